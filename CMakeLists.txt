@@ -1,0 +1,58 @@
+# FELT: Field Expression Language Toolkit — resolution-independent volumes.
+cmake_minimum_required(VERSION 3.25)
+project(felt VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FELT_WERROR "Treat warnings as errors" OFF)
+option(FELT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(FELT_BUILD_TESTS "Build the test suite" ON)
+option(FELT_BUILD_BENCH "Build the benchmarks" ON)
+
+# --- Dependencies (Debian 12 packages; see scripts/install-deps.sh) -----------------
+# TBB and OpenEXR must be found before OpenVDB's module directory joins the module
+# path: its stale FindOpenEXR otherwise breaks the Imath includes.
+find_package(Threads REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(Imath CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+find_library(FFTW3F_THREADS_LIB fftw3f_threads REQUIRED)
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
+
+# --- Warnings and sanitizers as INTERFACE targets -----------------------------------
+add_library(felt_warnings INTERFACE)
+target_compile_options(felt_warnings INTERFACE -Wall -Wextra -Wshadow -Werror=switch
+  $<$<BOOL:${FELT_WERROR}>:-Werror>)
+
+add_library(felt_sanitize INTERFACE)
+if(FELT_SANITIZE)
+  target_compile_options(felt_sanitize INTERFACE -fsanitize=address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(felt_sanitize INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Results must be bit-identical across machines and thread counts: never let the
+# compiler fuse a*b+c differently in vectorised and scalar loop bodies.
+add_library(felt_fp INTERFACE)
+target_compile_options(felt_fp INTERFACE -ffp-contract=off)
+
+add_subdirectory(src)
+add_subdirectory(tools/felt)
+if(FELT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FELT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

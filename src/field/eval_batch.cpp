@@ -1,0 +1,125 @@
+// The instruction loops of the batch evaluator.
+#include "field/eval_batch.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "field/scalar_ops.h"
+#include "grid/sampler.h"
+#include "noise/noise_source.h"
+#include "noise/perlin.h"
+
+namespace felt {
+
+namespace {
+
+constexpr size_t L = BatchEvaluator::kLanes;
+
+template <class F>
+inline void unary(float* __restrict d, const float* __restrict a, F f) {
+  for (size_t i = 0; i < L; ++i) d[i] = f(a[i]);
+}
+template <class F>
+inline void binary(float* __restrict d, const float* __restrict a, const float* __restrict b, F f) {
+  for (size_t i = 0; i < L; ++i) d[i] = f(a[i], b[i]);
+}
+
+void run_noise(const NoiseSource& src, int order, const float* x, const float* y, const float* z,
+               float* const* outs) {
+  if (order == 0 && src.kind() == NoiseKind::Perlin) {
+    const auto& perm = src.permutation();
+    float* __restrict d = outs[0];
+    for (size_t i = 0; i < L; ++i) d[i] = perlin_noise(perm, x[i], y[i], z[i]);
+    return;
+  }
+  const int n = noise_output_count(order);
+  float tmp[10];
+  for (size_t i = 0; i < L; ++i) {
+    src.eval(x[i], y[i], z[i], order, tmp);
+    for (int s = 0; s < n; ++s) outs[s][i] = tmp[s];
+  }
+}
+
+}  // namespace
+
+BatchEvaluator::BatchEvaluator(const Program& program)
+    : program_(&program), regs_(size_t(program.register_count) * L, 0.0f) {}
+
+void BatchEvaluator::run(const float* x, const float* y, const float* z) {
+  namespace s = scalar_ops;
+  float* R = regs_.data();
+  const Program& p = *program_;
+  float* outs[64];
+  for (const Instr& ins : p.code) {
+    // For multi-output instructions dst indexes Program::multi_out, not a register.
+    float* d = R + size_t(ins.nout == 1 ? ins.dst : 0) * L;
+    const float* a = R + size_t(ins.in[0]) * L;
+    const float* b = R + size_t(ins.in[1]) * L;
+    const float* c = R + size_t(ins.in[2]) * L;
+    switch (ins.op) {
+      case TapeOp::Input: {
+        const float* src = ins.imm == 0 ? x : (ins.imm == 1 ? y : z);
+        std::memcpy(d, src, L * sizeof(float));
+        break;
+      }
+      case TapeOp::Const: std::fill(d, d + L, ins.imm); break;
+      case TapeOp::Add: binary(d, a, b, s::add); break;
+      case TapeOp::Sub: binary(d, a, b, s::sub); break;
+      case TapeOp::Mul: binary(d, a, b, s::mul); break;
+      case TapeOp::Div: binary(d, a, b, s::div); break;
+      case TapeOp::Neg: unary(d, a, s::neg); break;
+      case TapeOp::Abs: unary(d, a, s::abs); break;
+      case TapeOp::Sqrt: unary(d, a, s::sqrt); break;
+      case TapeOp::Exp: unary(d, a, s::exp); break;
+      case TapeOp::Log: unary(d, a, s::log); break;
+      case TapeOp::Sin: unary(d, a, s::sin); break;
+      case TapeOp::Cos: unary(d, a, s::cos); break;
+      case TapeOp::Sign: unary(d, a, s::sign); break;
+      case TapeOp::Mask: unary(d, a, s::mask); break;
+      case TapeOp::Pow: binary(d, a, b, s::pow); break;
+      case TapeOp::Min: binary(d, a, b, s::min); break;
+      case TapeOp::Max: binary(d, a, b, s::max); break;
+      case TapeOp::Select: {
+        float* __restrict dd = d;
+        for (size_t i = 0; i < L; ++i) dd[i] = s::select(a[i], b[i], c[i]);
+        break;
+      }
+      case TapeOp::Noise:
+      case TapeOp::Sample: {
+        for (int j = 0; j < ins.nout; ++j) outs[j] = R + size_t(p.multi_out[ins.dst + size_t(j)]) * L;
+        if (ins.op == TapeOp::Noise) {
+          run_noise(*p.noises[ins.aux], ins.order, a, b, c, outs);
+        } else {
+          const SampleSource& src = p.samples[ins.aux];
+          sample_grid(*src.grid, src.interpolation, ins.order, a, b, c, L, outs);
+        }
+        break;
+      }
+    }
+  }
+}
+
+void BatchEvaluator::eval(const float* x, const float* y, const float* z, size_t n, float* const* out) {
+  const Program& p = *program_;
+  alignas(64) float bx[L], by[L], bz[L];
+  for (size_t start = 0; start < n; start += L) {
+    const size_t m = std::min(L, n - start);
+    const float *px = x + start, *py = y + start, *pz = z + start;
+    if (m < L) {
+      // Pad a short batch by repeating its first point, so every lane computes on a
+      // real position (no reads of uninitialised memory, no spurious NaN traps).
+      std::copy(px, px + m, bx);
+      std::copy(py, py + m, by);
+      std::copy(pz, pz + m, bz);
+      std::fill(bx + m, bx + L, px[0]);
+      std::fill(by + m, by + L, py[0]);
+      std::fill(bz + m, bz + L, pz[0]);
+      px = bx; py = by; pz = bz;
+    }
+    run(px, py, pz);
+    for (size_t k = 0; k < p.outputs.size(); ++k)
+      std::memcpy(out[k] + start, regs_.data() + size_t(p.outputs[k]) * L, m * sizeof(float));
+  }
+}
+
+}  // namespace felt

@@ -1,0 +1,32 @@
+// The batch evaluator: runs a program over structure-of-arrays batches of points.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "field/program.h"
+
+namespace felt {
+
+// Holds the register file for one thread. Evaluates any number of points, kLanes at a
+// time; each instruction is one tight loop over the lanes. Results for a point never
+// depend on the other points in its batch, so any batching gives the same bits.
+class BatchEvaluator {
+ public:
+  static constexpr size_t kLanes = 128;
+
+  explicit BatchEvaluator(const Program& program);
+
+  // out[k] receives n floats of output component k (Program::outputs order).
+  void eval(const float* x, const float* y, const float* z, size_t n, float* const* out);
+
+  const Program& program() const { return *program_; }
+
+ private:
+  void run(const float* x, const float* y, const float* z);
+
+  const Program* program_;
+  std::vector<float> regs_;
+};
+
+}  // namespace felt

@@ -1,0 +1,64 @@
+// A lowered field program: a linear tape of scalar instructions over registers.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "field/field.h"
+
+namespace felt {
+
+enum class TapeOp : unsigned char {
+#define FELT_TAPE_OP(name, inputs, doc) name,
+#include "field/tape_ops.def"
+#undef FELT_TAPE_OP
+};
+
+const char* tape_op_name(TapeOp op);
+int tape_op_inputs(TapeOp op);
+
+struct Instr {
+  TapeOp op;
+  uint8_t order = 0;   // derivative order of Noise and Sample
+  uint16_t nout = 1;   // outputs; more than one only for Noise and Sample
+  uint32_t in[3] = {0, 0, 0};  // input registers
+  uint32_t dst = 0;    // output register, or for nout > 1 the index of the first entry
+                       // in Program::multi_out
+  float imm = 0;       // Const value, Input axis
+  uint32_t aux = 0;    // index into Program::noises or Program::samples
+};
+
+struct SampleSource {
+  std::shared_ptr<const class GridData> grid;
+  Interpolation interpolation;
+};
+
+// Immutable after compile(); evaluators on many threads may share one.
+class Program {
+ public:
+  std::vector<Instr> code;
+  std::vector<uint32_t> multi_out;  // output registers of multi-output instructions
+  uint32_t register_count = 0;
+  // Registers holding the result, root by root, component by component.
+  std::vector<uint32_t> outputs;
+  std::vector<FieldType> root_types;
+  std::vector<std::shared_ptr<const class NoiseSource>> noises;
+  std::vector<SampleSource> samples;
+
+  size_t output_count() const { return outputs.size(); }
+  std::string dump() const;
+};
+
+// Lowers a set of fields into one program, so work they share is done once: the
+// derivative pass, then lowering to scalar SSA with constant folding, algebraic
+// simplification and common-subexpression elimination (value numbering), then dead
+// code elimination and register allocation. FELT_DUMP=graph,tape (any subset) prints
+// each stage to stderr.
+Program compile(const std::vector<Field>& roots);
+
+// Text of a field graph, one node per line in dependency order.
+std::string dump_graph(const std::vector<Field>& roots);
+
+}  // namespace felt

@@ -1,0 +1,94 @@
+// Parallel, deterministic sampling of fields into grids.
+#include "grid/cache.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "field/eval_batch.h"
+#include "util/error.h"
+
+namespace felt {
+
+namespace {
+
+void check_cacheable(FieldType t, const char* what) {
+  if (t == FieldType::Matrix)
+    throw Error(std::string(what) + ": matrix fields cannot be cached yet; cache their rows as vectorfields");
+}
+
+}  // namespace
+
+GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
+  if (!f.valid()) throw Error("cachewrite: undefined field");
+  check_cacheable(f.type(), "cachewrite");
+  const int nc = component_count(f.type());
+  auto grid = std::make_shared<GridData>(domain, nc, background);
+  const Program prog = compile({f});
+  const int64_t nx = domain.cells()[0], ny = domain.cells()[1];
+  const int64_t total = domain.cell_count();
+  // Batches are fixed slices of the cell order, independent of the thread count.
+  constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
+  const int64_t batches = (total + kBatch - 1) / kBatch;
+  float* out = grid->mutable_data();
+  tbb::enumerable_thread_specific<BatchEvaluator> evaluators([&] { return BatchEvaluator(prog); });
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, batches, 16), [&](const tbb::blocked_range<int64_t>& r) {
+    BatchEvaluator& ev = evaluators.local();
+    float xs[kBatch], ys[kBatch], zs[kBatch], vals[3][kBatch];
+    float* outs[3] = {vals[0], vals[1], vals[2]};
+    for (int64_t b = r.begin(); b != r.end(); ++b) {
+      const int64_t start = b * kBatch, m = std::min(kBatch, total - start);
+      for (int64_t q = 0; q < m; ++q) {
+        const int64_t cell = start + q;
+        const int64_t i = cell % nx, j = (cell / nx) % ny, k = cell / (nx * ny);
+        const Vec3 p = domain.cell_center(i, j, k);
+        xs[q] = p.x;
+        ys[q] = p.y;
+        zs[q] = p.z;
+      }
+      ev.eval(xs, ys, zs, size_t(m), outs);
+      for (int64_t q = 0; q < m; ++q)
+        for (int c = 0; c < nc; ++c) out[(start + q) * nc + c] = vals[c][q];
+    }
+  });
+  return grid;
+}
+
+Field grid_field(const GridRef& grid, Interpolation interpolation) {
+  FELT_ASSERT(grid != nullptr);
+  if (grid->components() != 1 && grid->components() != 3)
+    throw Error("only scalar and vector caches can be read as fields");
+  Payload p;
+  p.grid = grid;
+  p.interpolation = interpolation;
+  const FieldType t = grid->components() == 1 ? FieldType::Scalar : FieldType::Vector;
+  return Field(Node::make(FieldOp::CacheSample, t, {}, std::move(p)));
+}
+
+Cache::Cache(const Domain& domain, FieldType type, float background)
+    : domain_(domain), type_(type), background_(background) {
+  check_cacheable(type, "cache");
+  grid_ = std::make_shared<GridData>(domain, component_count(type), background);
+}
+
+void Cache::write(const Field& f) {
+  if (!f.valid()) throw Error("cachewrite: undefined field");
+  if (f.type() != type_)
+    throw Error(std::string("cachewrite: cannot write a ") + field_type_name(f.type()) + " into a " +
+                (type_ == FieldType::Scalar ? "scalarcache" : "vectorcache"));
+  // The old contents stay until the new ones exist, so a failed write loses nothing.
+  grid_ = sample_to_grid(f, domain_, background_);
+}
+
+Field Cache::read(Interpolation interpolation) const { return grid_field(grid_, interpolation); }
+
+void Cache::assign(GridRef grid) {
+  FELT_ASSERT(grid != nullptr);
+  if (grid->components() != component_count(type_))
+    throw Error("cache assignment: grid has the wrong number of components");
+  domain_ = grid->domain();
+  background_ = grid->background();
+  grid_ = std::move(grid);
+}
+
+}  // namespace felt

@@ -1,0 +1,44 @@
+// Caches: grids that fields are sampled into (cachewrite) and read back from as fields
+// (cacheread), as in ch. 1.2.
+#pragma once
+
+#include "field/field.h"
+#include "grid/grid_data.h"
+
+namespace felt {
+
+// Samples `f` at every cell centre of `domain` in parallel; bit-identical for any
+// thread count. `f` must be a scalar or vector field; `background` is the value the
+// grid reads as outside its domain.
+GridRef sample_to_grid(const Field& f, const Domain& domain, float background = 0.0f);
+
+// The field that interpolates a grid (trilinear by default).
+Field grid_field(const GridRef& grid, Interpolation interpolation = Interpolation::Linear);
+
+// A named, rewritable cache, as scripts see it. Its contents are immutable snapshots:
+// a field read from the cache keeps the values it was read with, even after the cache
+// is written again (so cachewrite(c, cacheread(c) + 1) is well defined).
+class Cache {
+ public:
+  // Allocates (and checks the memory limit) now, so a too-large domain fails at the
+  // declaration. Contents start as the background value.
+  Cache(const Domain& domain, FieldType type, float background = 0.0f);
+
+  const Domain& domain() const { return domain_; }
+  FieldType type() const { return type_; }
+  float background() const { return background_; }
+  const GridRef& grid() const { return grid_; }
+
+  void write(const Field& f);  // cachewrite
+  Field read(Interpolation interpolation = Interpolation::Linear) const;  // cacheread
+  // Replaces the contents with an existing grid of the same kind (e.g. from a file).
+  void assign(GridRef grid);
+
+ private:
+  Domain domain_;
+  FieldType type_;
+  float background_;
+  GridRef grid_;
+};
+
+}  // namespace felt

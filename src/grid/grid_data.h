@@ -1,0 +1,47 @@
+// Immutable dense samples of a field at the cell centres of a domain.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "math/domain.h"
+
+namespace felt {
+
+// Values are stored x-fastest, components interleaved: value (i,j,k,c) is at
+// ((k * ny + j) * nx + i) * components + c. Outside its domain a grid reads as its
+// background value (all components).
+class GridData {
+ public:
+  // Checks the memory limit before allocating; throws felt::Error if over it.
+  GridData(const Domain& domain, int components, float background);
+
+  const Domain& domain() const { return domain_; }
+  int components() const { return components_; }
+  float background() const { return background_; }
+  const Domain::Affine& world_to_index() const { return to_index_; }
+  int64_t nx() const { return domain_.cells()[0]; }
+  int64_t ny() const { return domain_.cells()[1]; }
+  int64_t nz() const { return domain_.cells()[2]; }
+  size_t value_count() const { return values_.size(); }
+
+  size_t offset(int64_t i, int64_t j, int64_t k) const {
+    return size_t(((k * ny() + j) * nx() + i) * components_);
+  }
+  float at(int64_t i, int64_t j, int64_t k, int c = 0) const { return values_[offset(i, j, k) + size_t(c)]; }
+  const float* data() const { return values_.data(); }
+  // Mutable access is for the producer (cachewrite, file readers) before the grid is
+  // shared; once inside a field graph a GridData is never written again.
+  float* mutable_data() { return values_.data(); }
+
+ private:
+  Domain domain_;
+  int components_;
+  float background_;
+  Domain::Affine to_index_;
+  std::vector<float> values_;
+};
+
+using GridRef = std::shared_ptr<const GridData>;
+
+}  // namespace felt

@@ -1,0 +1,144 @@
+// Trilinear and Catmull-Rom kernels over dense grids.
+#include "grid/sampler.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace felt {
+
+namespace {
+
+// One axis of a sample: the cells it reads and their weights (and weight derivatives).
+template <int Taps>
+struct Axis {
+  int64_t idx[Taps];
+  float w[Taps];
+  float dw[Taps];  // d w / d u (index space)
+};
+
+// Index coordinate u in [-0.5, n - 0.5] (the caller checked) to taps.
+inline void linear_axis(float u, int64_t n, Axis<2>& a) {
+  if (n == 1) {
+    a.idx[0] = a.idx[1] = 0;
+    a.w[0] = 1; a.w[1] = 0;
+    a.dw[0] = a.dw[1] = 0;
+    return;
+  }
+  const float last = float(n - 1);
+  const bool interior = u >= 0 && u <= last;
+  const float c = std::clamp(u, 0.0f, last);
+  int64_t i0 = std::min(int64_t(c), n - 2);
+  const float f = c - float(i0);
+  a.idx[0] = i0;
+  a.idx[1] = i0 + 1;
+  a.w[0] = 1 - f;
+  a.w[1] = f;
+  a.dw[0] = interior ? -1.0f : 0.0f;
+  a.dw[1] = interior ? 1.0f : 0.0f;
+}
+
+inline void cubic_axis(float u, int64_t n, Axis<4>& a) {
+  const float last = float(n - 1);
+  const bool interior = n > 1 && u >= 0 && u <= last;
+  const float c = std::clamp(u, 0.0f, last);
+  const int64_t i0 = n > 1 ? std::min(int64_t(c), n - 2) : 0;
+  const float t = c - float(i0);
+  for (int k = 0; k < 4; ++k) a.idx[k] = std::clamp<int64_t>(i0 - 1 + k, 0, n - 1);
+  const float t2 = t * t, t3 = t2 * t;
+  a.w[0] = 0.5f * (-t3 + 2 * t2 - t);
+  a.w[1] = 0.5f * (3 * t3 - 5 * t2 + 2);
+  a.w[2] = 0.5f * (-3 * t3 + 4 * t2 + t);
+  a.w[3] = 0.5f * (t3 - t2);
+  const float s = interior ? 1.0f : 0.0f;
+  a.dw[0] = s * 0.5f * (-3 * t2 + 4 * t - 1);
+  a.dw[1] = s * 0.5f * (9 * t2 - 10 * t);
+  a.dw[2] = s * 0.5f * (-9 * t2 + 8 * t + 1);
+  a.dw[3] = s * 0.5f * (3 * t2 - 2 * t);
+}
+
+template <int Taps>
+inline void make_axis(float u, int64_t n, Axis<Taps>& a) {
+  if constexpr (Taps == 2) linear_axis(u, n, a);
+  else cubic_axis(u, n, a);
+}
+
+template <int Taps, int NC>
+void sample_points(const GridData& g, int order, const float* x, const float* y, const float* z,
+                   size_t n, float* const* out) {
+  const Domain::Affine& t = g.world_to_index();
+  const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const float* data = g.data();
+  const float bg = g.background();
+  constexpr int kOut = NC * 4;
+  for (size_t p = 0; p < n; ++p) {
+    const float px = x[p], py = y[p], pz = z[p];
+    const float u = t.a.m[0][0] * px + t.a.m[0][1] * py + t.a.m[0][2] * pz + t.b.x;
+    const float v = t.a.m[1][0] * px + t.a.m[1][1] * py + t.a.m[1][2] * pz + t.b.y;
+    const float w = t.a.m[2][0] * px + t.a.m[2][1] * py + t.a.m[2][2] * pz + t.b.z;
+    // Written so NaN fails the test and reads as background.
+    const bool inside = u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f && v <= float(ny) - 0.5f &&
+                        w >= -0.5f && w <= float(nz) - 0.5f;
+    if (!inside) {
+      for (int c = 0; c < NC; ++c) out[c][p] = bg;
+      if (order > 0)
+        for (int c = NC; c < kOut; ++c) out[c][p] = 0;
+      continue;
+    }
+    Axis<Taps> ax, ay, az;
+    make_axis(u, nx, ax);
+    make_axis(v, ny, ay);
+    make_axis(w, nz, az);
+    float val[NC] = {}, du[NC] = {}, dv[NC] = {}, dw[NC] = {};
+    for (int k = 0; k < Taps; ++k) {
+      for (int j = 0; j < Taps; ++j) {
+        const float* row = data + ((az.idx[k] * ny + ay.idx[j]) * nx) * NC;
+        const float wjk = ay.w[j] * az.w[k];
+        for (int i = 0; i < Taps; ++i) {
+          const float* cell = row + ax.idx[i] * NC;
+          const float wt = ax.w[i] * wjk;
+          for (int c = 0; c < NC; ++c) val[c] += wt * cell[c];
+          if (order > 0) {
+            for (int c = 0; c < NC; ++c) {
+              du[c] += ax.dw[i] * wjk * cell[c];
+              dv[c] += ax.w[i] * ay.dw[j] * az.w[k] * cell[c];
+              dw[c] += ax.w[i] * ay.w[j] * az.dw[k] * cell[c];
+            }
+          }
+        }
+      }
+    }
+    for (int c = 0; c < NC; ++c) out[c][p] = val[c];
+    if (order > 0) {
+      // World gradient: d/dx_i = sum_k A[k][i] d/du_k.
+      for (int c = 0; c < NC; ++c) {
+        for (int i = 0; i < 3; ++i) {
+          const float gi = t.a.m[0][i] * du[c] + t.a.m[1][i] * dv[c] + t.a.m[2][i] * dw[c];
+          out[NC + i * NC + c][p] = gi;
+        }
+      }
+    }
+  }
+}
+
+template <int Taps>
+void sample_taps(const GridData& g, int order, const float* x, const float* y, const float* z,
+                 size_t n, float* const* out) {
+  switch (g.components()) {
+    case 1: sample_points<Taps, 1>(g, order, x, y, z, n, out); return;
+    case 3: sample_points<Taps, 3>(g, order, x, y, z, n, out); return;
+    case 9: sample_points<Taps, 9>(g, order, x, y, z, n, out); return;
+    default: return;
+  }
+}
+
+}  // namespace
+
+void sample_grid(const GridData& grid, Interpolation interpolation, int order, const float* x,
+                 const float* y, const float* z, size_t n, float* const* out) {
+  switch (interpolation) {
+    case Interpolation::Linear: sample_taps<2>(grid, order, x, y, z, n, out); return;
+    case Interpolation::Cubic: sample_taps<4>(grid, order, x, y, z, n, out); return;
+  }
+}
+
+}  // namespace felt

@@ -1,0 +1,201 @@
+// OpenVDB reading and writing of dense FELT grids.
+#include "grid/vdb_io.h"
+
+#include <openvdb/openvdb.h>
+
+#include <cmath>
+#include <cstring>
+#include <mutex>
+
+#include "math/rotation.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace felt {
+
+namespace {
+
+void init_vdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+// Row-vector matrix (OpenVDB convention) from index space to world space.
+openvdb::Mat4d index_to_world_matrix(const Domain& d) {
+  const Mat3& r = d.rotation();
+  const Vec3 h = d.cell_size();
+  openvdb::Mat4d m = openvdb::Mat4d::identity();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = double(r.m[j][i]) * double(h[i]);
+  const Vec3 centre0 = d.index_to_world(Vec3(0, 0, 0));
+  m(3, 0) = centre0.x;
+  m(3, 1) = centre0.y;
+  m(3, 2) = centre0.z;
+  return m;
+}
+
+bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+template <class GridT, class Get>
+typename GridT::Ptr to_vdb(const GridData& g, typename GridT::ValueType background, Get get) {
+  auto grid = GridT::create(background);
+  grid->setTransform(openvdb::math::Transform::createLinearTransform(index_to_world_matrix(g.domain())));
+  auto acc = grid->getAccessor();
+  for (int64_t k = 0; k < g.nz(); ++k)
+    for (int64_t j = 0; j < g.ny(); ++j)
+      for (int64_t i = 0; i < g.nx(); ++i) {
+        bool differs = false;
+        const auto v = get(i, j, k, differs);
+        if (differs) acc.setValue(openvdb::Coord(int(i), int(j), int(k)), v);
+      }
+  const Domain& d = g.domain();
+  grid->insertMeta("felt_origin", openvdb::Vec3DMetadata(openvdb::Vec3d(d.origin().x, d.origin().y, d.origin().z)));
+  grid->insertMeta("felt_lengths", openvdb::Vec3DMetadata(openvdb::Vec3d(d.lengths().x, d.lengths().y, d.lengths().z)));
+  grid->insertMeta("felt_orientation",
+                   openvdb::Vec3DMetadata(openvdb::Vec3d(d.orientation().x, d.orientation().y, d.orientation().z)));
+  grid->insertMeta("felt_cells", openvdb::Vec3IMetadata(openvdb::Vec3i(int(d.cells()[0]), int(d.cells()[1]),
+                                                                        int(d.cells()[2]))));
+  return grid;
+}
+
+// The domain of a grid: FELT's own metadata if present, else the transform and the
+// bounding box of the active voxels. Returns the index of cell (0,0,0) in `first`.
+Domain domain_of(const openvdb::GridBase& grid, openvdb::Coord& first, const std::string& path) {
+  const auto origin = grid.getMetadata<openvdb::Vec3DMetadata>("felt_origin");
+  const auto lengths = grid.getMetadata<openvdb::Vec3DMetadata>("felt_lengths");
+  const auto orient = grid.getMetadata<openvdb::Vec3DMetadata>("felt_orientation");
+  const auto cells = grid.getMetadata<openvdb::Vec3IMetadata>("felt_cells");
+  if (origin && lengths && orient && cells) {
+    const auto o = origin->value(), l = lengths->value(), r = orient->value();
+    const auto c = cells->value();
+    first = openvdb::Coord(0, 0, 0);
+    return Domain::with_cells(Vec3(float(o[0]), float(o[1]), float(o[2])), Vec3(float(l[0]), float(l[1]), float(l[2])),
+                              Vec3(float(r[0]), float(r[1]), float(r[2])), {c[0], c[1], c[2]});
+  }
+  const auto map = grid.transform().baseMap();
+  if (!map->isLinear()) throw Error("'" + path + "': grid '" + grid.getName() + "' has a non-linear (frustum) transform");
+  const openvdb::Mat4d m = map->getAffineMap()->getMat4();
+  Mat3 rot;
+  Vec3 h;
+  for (int i = 0; i < 3; ++i) {
+    const double len = std::sqrt(m(i, 0) * m(i, 0) + m(i, 1) * m(i, 1) + m(i, 2) * m(i, 2));
+    if (!(len > 0)) throw Error("'" + path + "': grid '" + grid.getName() + "' has a degenerate transform");
+    h[i] = float(len);
+    for (int j = 0; j < 3; ++j) rot.m[j][i] = float(m(i, j) / len);
+  }
+  const Mat3 rtr = rot.transposed() * rot;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (std::fabs(rtr.m[i][j] - (i == j ? 1.0f : 0.0f)) > 1e-4f)
+        throw Error("'" + path + "': grid '" + grid.getName() + "' has a sheared transform, which FELT domains cannot represent");
+  const openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
+  if (box.empty()) throw Error("'" + path + "': grid '" + grid.getName() + "' has no active voxels");
+  first = box.min();
+  const openvdb::Coord dim = box.dim();
+  Vec3 corner;  // world position of index (min - 0.5)
+  for (int j = 0; j < 3; ++j) {
+    double w = m(3, j);
+    for (int i = 0; i < 3; ++i) w += (double(first[i]) - 0.5) * m(i, j);
+    corner[j] = float(w);
+  }
+  const Vec3 len(float(dim[0]) * h.x, float(dim[1]) * h.y, float(dim[2]) * h.z);
+  return Domain::with_cells(corner, len, rotation_vector(rot), {dim[0], dim[1], dim[2]});
+}
+
+openvdb::GridPtrVecPtr open_grids(const std::string& path, openvdb::io::File& file) {
+  init_vdb();
+  try {
+    file.open();
+    return file.getGrids();
+  } catch (const openvdb::Exception& e) {
+    throw Error("cannot read '" + path + "': " + e.what());
+  }
+}
+
+}  // namespace
+
+void write_vdb(const std::string& path, const std::vector<std::pair<std::string, GridRef>>& grids) {
+  init_vdb();
+  openvdb::GridPtrVec out;
+  for (const auto& [name, g] : grids) {
+    openvdb::GridBase::Ptr base;
+    if (g->components() == 1) {
+      const float bg = g->background();
+      base = to_vdb<openvdb::FloatGrid>(*g, bg, [&](int64_t i, int64_t j, int64_t k, bool& differs) {
+        const float v = g->at(i, j, k);
+        differs = !same_bits(v, bg);
+        return v;
+      });
+    } else if (g->components() == 3) {
+      const float bg = g->background();
+      base = to_vdb<openvdb::Vec3SGrid>(*g, openvdb::Vec3s(bg), [&](int64_t i, int64_t j, int64_t k, bool& differs) {
+        const openvdb::Vec3s v(g->at(i, j, k, 0), g->at(i, j, k, 1), g->at(i, j, k, 2));
+        differs = !same_bits(v[0], bg) || !same_bits(v[1], bg) || !same_bits(v[2], bg);
+        return v;
+      });
+    } else {
+      throw Error("only scalar and vector caches can be written to .vdb");
+    }
+    base->setName(name);
+    out.push_back(base);
+  }
+  write_atomically(path, [&](const std::string& temp) {
+    try {
+      openvdb::io::File file(temp);
+      file.write(out);
+      file.close();
+    } catch (const openvdb::Exception& e) {
+      throw Error("cannot write '" + path + "': " + e.what());
+    }
+  });
+}
+
+std::vector<std::string> vdb_grid_names(const std::string& path) {
+  openvdb::io::File file(path);
+  const auto grids = open_grids(path, file);
+  std::vector<std::string> names;
+  for (const auto& g : *grids) names.push_back(g->getName());
+  return names;
+}
+
+GridRef read_vdb(const std::string& path, const std::string& name) {
+  openvdb::io::File file(path);
+  const auto grids = open_grids(path, file);
+  openvdb::GridBase::Ptr base;
+  std::string present;
+  for (const auto& g : *grids) {
+    present += (present.empty() ? "" : ", ") + ("'" + g->getName() + "'");
+    if (!base && (name.empty() || g->getName() == name)) base = g;
+  }
+  if (!base) {
+    throw Error("'" + path + "' has no grid named '" + name + "'" +
+                (present.empty() ? std::string(" (it has no grids)") : " (it has " + present + ")"));
+  }
+  openvdb::Coord first;
+  const Domain domain = domain_of(*base, first, path);
+  auto fill = [&](auto& grid, int components, float background, auto put) {
+    auto data = std::make_shared<GridData>(domain, components, background);
+    auto acc = grid.getConstAccessor();
+    float* out = data->mutable_data();
+    for (int64_t k = 0; k < data->nz(); ++k)
+      for (int64_t j = 0; j < data->ny(); ++j)
+        for (int64_t i = 0; i < data->nx(); ++i)
+          put(out + data->offset(i, j, k),
+              acc.getValue(first.offsetBy(int(i), int(j), int(k))));
+    return GridRef(data);
+  };
+  if (auto fg = openvdb::gridPtrCast<openvdb::FloatGrid>(base))
+    return fill(*fg, 1, fg->background(), [](float* o, float v) { o[0] = v; });
+  if (auto vg = openvdb::gridPtrCast<openvdb::Vec3SGrid>(base))
+    return fill(*vg, 3, vg->background()[0], [](float* o, const openvdb::Vec3s& v) {
+      o[0] = v[0];
+      o[1] = v[1];
+      o[2] = v[2];
+    });
+  if (auto dg = openvdb::gridPtrCast<openvdb::DoubleGrid>(base))
+    return fill(*dg, 1, float(dg->background()), [](float* o, double v) { o[0] = float(v); });
+  throw Error("'" + path + "': grid '" + base->getName() + "' holds " + base->valueType() +
+              " values; FELT reads float, double and vec3s grids");
+}
+
+}  // namespace felt

@@ -1,0 +1,64 @@
+// Shared noise sources: permutation tables by seed, and dispatch to the kernels.
+#include "noise/noise_source.h"
+
+#include <map>
+#include <mutex>
+#include <utility>
+
+#include "math/hash_rng.h"
+#include "noise/perlin.h"
+#include "noise/worley.h"
+
+namespace felt {
+
+NoiseSource::NoiseSource(NoiseKind kind, uint32_t seed) : kind_(kind), seed_(seed) {
+  perm_ = perlin_reference_permutation();
+  if (seed != 0) {
+    // Fisher-Yates shuffle of Perlin's table driven by a counter-based hash.
+    std::array<uint8_t, 256> p{};
+    for (int i = 0; i < 256; ++i) p[size_t(i)] = perm_[size_t(i)];
+    for (uint32_t i = 255; i > 0; --i) {
+      const uint32_t j = hash32(seed, i) % (i + 1);
+      std::swap(p[i], p[j]);
+    }
+    for (int i = 0; i < 512; ++i) perm_[size_t(i)] = p[size_t(i & 255)];
+  }
+}
+
+std::shared_ptr<const NoiseSource> NoiseSource::get(NoiseKind kind, uint32_t seed) {
+  static std::mutex mutex;
+  static auto* sources = new std::map<std::pair<int, uint32_t>, std::shared_ptr<const NoiseSource>>;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = (*sources)[{int(kind), seed}];
+  if (!slot) slot = std::make_shared<const NoiseSource>(kind, seed);
+  return slot;
+}
+
+std::string NoiseSource::describe() const {
+  return std::string(kind_ == NoiseKind::Perlin ? "perlin" : "worley") + " seed " + std::to_string(seed_);
+}
+
+void NoiseSource::eval(float x, float y, float z, int order, float* out) const {
+  switch (kind_) {
+    case NoiseKind::Perlin: perlin_noise(perm_, x, y, z, order, out); return;
+    case NoiseKind::Worley: worley_noise(seed_, x, y, z, order, out); return;
+  }
+}
+
+float NoiseSource::lower_bound() const {
+  switch (kind_) {
+    case NoiseKind::Perlin: return -1.05f;
+    case NoiseKind::Worley: return 0.0f;
+  }
+  return 0;
+}
+
+float NoiseSource::upper_bound() const {
+  switch (kind_) {
+    case NoiseKind::Perlin: return 1.05f;
+    case NoiseKind::Worley: return 1.7321f;
+  }
+  return 0;
+}
+
+}  // namespace felt

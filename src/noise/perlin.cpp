@@ -1,0 +1,161 @@
+// Improved Perlin noise: the reference algorithm, extended with exact derivatives.
+#include "noise/perlin.h"
+
+#include <cmath>
+
+namespace felt {
+
+namespace {
+
+constexpr uint8_t kReference[256] = {
+    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,
+    103, 30,  69,  142, 8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,
+    0,   26,  197, 62,  94,  252, 219, 203, 117, 35,  11,  32,  57,  177, 33,  88,  237, 149,
+    56,  87,  174, 20,  125, 136, 171, 168, 68,  175, 74,  165, 71,  134, 139, 48,  27,  166,
+    77,  146, 158, 231, 83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,  55,  46,
+    245, 40,  244, 102, 143, 54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187,
+    208, 89,  18,  169, 200, 196, 135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186,
+    3,   64,  52,  217, 226, 250, 124, 123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212,
+    207, 206, 59,  227, 47,  16,  58,  17,  182, 189, 28,  42,  223, 183, 170, 213, 119, 248,
+    152, 2,   44,  154, 163, 70,  221, 153, 101, 155, 167, 43,  172, 9,   129, 22,  39,  253,
+    19,  98,  108, 110, 79,  113, 224, 232, 178, 185, 112, 104, 218, 246, 97,  228, 251, 34,
+    242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,  51,  145, 235, 249, 14,  239, 107,
+    49,  192, 214, 31,  181, 199, 106, 157, 184, 84,  204, 176, 115, 121, 50,  45,  127, 4,
+    150, 254, 138, 236, 205, 93,  222, 114, 67,  29,  24,  72,  243, 141, 128, 195, 78,  66,
+    215, 61,  156, 180};
+
+inline float fade(float t) { return t * t * t * (t * (t * 6 - 15) + 10); }
+inline float dfade(float t) { return 30 * t * t * (t * (t - 2) + 1); }
+inline float ddfade(float t) { return 60 * t * (t * (2 * t - 3) + 1); }
+inline float lerp(float t, float a, float b) { return a + t * (b - a); }
+
+// Perlin's gradient selection: the 12 cube-edge directions (4 of them repeated).
+inline float grad_dot(int hash, float x, float y, float z) {
+  const int h = hash & 15;
+  const float u = h < 8 ? x : y;
+  const float v = h < 4 ? y : (h == 12 || h == 14 ? x : z);
+  return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
+}
+
+// The same direction as a vector, for derivatives.
+inline void grad_vector(int hash, float g[3]) {
+  const int h = hash & 15;
+  g[0] = g[1] = g[2] = 0;
+  const int ua = h < 8 ? 0 : 1;
+  const int va = h < 4 ? 1 : (h == 12 || h == 14 ? 0 : 2);
+  g[ua] += (h & 1) == 0 ? 1.0f : -1.0f;
+  g[va] += (h & 2) == 0 ? 1.0f : -1.0f;
+}
+
+struct Cell {
+  int X, Y, Z;
+  float fx, fy, fz;
+};
+
+inline Cell locate(float x, float y, float z) {
+  const float flx = std::floor(x), fly = std::floor(y), flz = std::floor(z);
+  // Wrap in double-free integer arithmetic; the cast of a huge float is clamped to keep
+  // it defined (such positions give the noise of some far lattice cell).
+  auto wrap = [](float f) {
+    const float c = f < -2.0e9f ? -2.0e9f : (f > 2.0e9f ? 2.0e9f : f);
+    return int(static_cast<long long>(c) & 255);
+  };
+  return {wrap(flx), wrap(fly), wrap(flz), x - flx, y - fly, z - flz};
+}
+
+}  // namespace
+
+const std::array<uint8_t, 512>& perlin_reference_permutation() {
+  static const std::array<uint8_t, 512> p = [] {
+    std::array<uint8_t, 512> a{};
+    for (int i = 0; i < 512; ++i) a[size_t(i)] = kReference[i & 255];
+    return a;
+  }();
+  return p;
+}
+
+float perlin_noise(const std::array<uint8_t, 512>& p, float x, float y, float z) {
+  if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) return 0.0f;
+  const Cell c = locate(x, y, z);
+  x = c.fx; y = c.fy; z = c.fz;
+  const float u = fade(x), v = fade(y), w = fade(z);
+  const int A = p[size_t(c.X)] + c.Y, AA = p[size_t(A)] + c.Z, AB = p[size_t(A + 1)] + c.Z;
+  const int B = p[size_t(c.X + 1)] + c.Y, BA = p[size_t(B)] + c.Z, BB = p[size_t(B + 1)] + c.Z;
+  return lerp(w,
+              lerp(v, lerp(u, grad_dot(p[size_t(AA)], x, y, z), grad_dot(p[size_t(BA)], x - 1, y, z)),
+                   lerp(u, grad_dot(p[size_t(AB)], x, y - 1, z), grad_dot(p[size_t(BB)], x - 1, y - 1, z))),
+              lerp(v, lerp(u, grad_dot(p[size_t(AA + 1)], x, y, z - 1), grad_dot(p[size_t(BA + 1)], x - 1, y, z - 1)),
+                   lerp(u, grad_dot(p[size_t(AB + 1)], x, y - 1, z - 1),
+                        grad_dot(p[size_t(BB + 1)], x - 1, y - 1, z - 1))));
+}
+
+void perlin_noise(const std::array<uint8_t, 512>& p, float x, float y, float z, int order,
+                  float* out) {
+  if (order == 0) {
+    out[0] = perlin_noise(p, x, y, z);
+    return;
+  }
+  const int n = order == 1 ? 4 : 10;
+  if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) {
+    for (int i = 0; i < n; ++i) out[i] = 0;
+    return;
+  }
+  const Cell c = locate(x, y, z);
+  const float f[3] = {c.fx, c.fy, c.fz};
+  const int A = p[size_t(c.X)] + c.Y, AA = p[size_t(A)] + c.Z, AB = p[size_t(A + 1)] + c.Z;
+  const int B = p[size_t(c.X + 1)] + c.Y, BA = p[size_t(B)] + c.Z, BB = p[size_t(B + 1)] + c.Z;
+  // Corner hashes indexed by bits (bx | by << 1 | bz << 2), as the reference lerps them.
+  const int hashes[8] = {p[size_t(AA)],     p[size_t(BA)],     p[size_t(AB)],     p[size_t(BB)],
+                         p[size_t(AA + 1)], p[size_t(BA + 1)], p[size_t(AB + 1)], p[size_t(BB + 1)]};
+  float s[3], ds[3], dds[3];
+  for (int a = 0; a < 3; ++a) {
+    s[a] = fade(f[a]);
+    ds[a] = dfade(f[a]);
+    dds[a] = ddfade(f[a]);
+  }
+  // noise = sum_c W(c) g_c with W = prod_a (b_a ? s_a : 1 - s_a) and g_c = G_c . (f - b).
+  float gr[3] = {0, 0, 0};
+  float h[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (int corner = 0; corner < 8; ++corner) {
+    float G[3];
+    grad_vector(hashes[corner], G);
+    float W[3], dW[3], ddW[3], rel[3];
+    for (int a = 0; a < 3; ++a) {
+      const bool b = (corner >> a) & 1;
+      W[a] = b ? s[a] : 1 - s[a];
+      dW[a] = b ? ds[a] : -ds[a];
+      ddW[a] = b ? dds[a] : -dds[a];
+      rel[a] = f[a] - (b ? 1.0f : 0.0f);
+    }
+    const float g = G[0] * rel[0] + G[1] * rel[1] + G[2] * rel[2];
+    const float w = W[0] * W[1] * W[2];
+    for (int a = 0; a < 3; ++a) {
+      const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
+      const float others = W[b1] * W[b2];
+      gr[a] += dW[a] * others * g + w * G[a];
+      if (order >= 2) {
+        h[a][a] += ddW[a] * others * g + 2 * dW[a] * others * G[a];
+        for (int b = a + 1; b < 3; ++b) {
+          const int o = 3 - a - b;  // the remaining axis
+          h[a][b] += dW[a] * dW[b] * W[o] * g + dW[a] * W[b] * W[o] * G[b] + W[a] * dW[b] * W[o] * G[a];
+        }
+      }
+    }
+  }
+  // The value comes from the reference evaluation order, so a tape that also needs
+  // derivatives returns bit-for-bit the same value as a value-only tape.
+  out[0] = perlin_noise(p, x, y, z);
+  out[1] = gr[0];
+  out[2] = gr[1];
+  out[3] = gr[2];
+  if (order >= 2) {
+    out[4] = h[0][0];
+    out[5] = h[0][1];
+    out[6] = h[0][2];
+    out[7] = h[1][1];
+    out[8] = h[1][2];
+    out[9] = h[2][2];
+  }
+}
+
+}  // namespace felt

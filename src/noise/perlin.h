@@ -1,0 +1,20 @@
+// Perlin's improved noise (2002) with analytic gradient and Hessian.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace felt {
+
+// The reference permutation of Perlin's paper, doubled.
+const std::array<uint8_t, 512>& perlin_reference_permutation();
+
+// Writes 1, 4 or 10 values (see noise_output_count) for order 0, 1, 2.
+// The noise is zero at every integer lattice point and has period 256.
+void perlin_noise(const std::array<uint8_t, 512>& perm, float x, float y, float z, int order,
+                  float* out);
+
+// Value only: the fast path used by value-only tapes and hand-written baselines.
+float perlin_noise(const std::array<uint8_t, 512>& perm, float x, float y, float z);
+
+}  // namespace felt
