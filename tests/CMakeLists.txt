@@ -1,1 +1,27 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
 
+add_executable(felt_unit_tests
+  unit/math_test.cpp
+  unit/field_build_test.cpp
+  unit/derivative_test.cpp
+  unit/conformance_test.cpp
+  unit/evaluator_test.cpp
+  unit/cache_test.cpp
+  unit/vdb_test.cpp
+  unit/noise_test.cpp
+  unit/gridless_test.cpp
+)
+target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main)
+target_compile_definitions(felt_unit_tests PRIVATE FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+gtest_discover_tests(felt_unit_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
+
+# The CLI's default job must run and write its image.
+add_test(NAME cli.default_job
+  COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tmp/cli-demo.png
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/default_job.cmake)
+add_test(NAME cli.bad_option COMMAND felt_cli --width -3)
+set_tests_properties(cli.bad_option PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.version COMMAND felt_cli --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^felt [0-9]+\\.[0-9]+\\.[0-9]+")

@@ -52,7 +52,7 @@ void BatchEvaluator::run(const float* x, const float* y, const float* z) {
   float* outs[64];
   for (const Instr& ins : p.code) {
     // For multi-output instructions dst indexes Program::multi_out, not a register.
-    float* d = R + size_t(ins.nout == 1 ? ins.dst : 0) * L;
+    float* d = R + size_t(has_multi_out(ins.op) ? 0 : ins.dst) * L;
     const float* a = R + size_t(ins.in[0]) * L;
     const float* b = R + size_t(ins.in[1]) * L;
     const float* c = R + size_t(ins.in[2]) * L;

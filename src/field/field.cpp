@@ -109,8 +109,8 @@ Field operator-(const Field& a, const Field& b) {
   if (a.type() != b.type()) type_error("subtract", a, b);
   if (is_zero(b)) return a;
   if (is_zero(a)) return -b;
-  if (a == b) return zero(a.type());
   if (both_constant(a, b)) return fold_elementwise(a, b, [](float x, float y) { return x - y; });
+  if (a == b) return zero(a.type());
   return Field(make(FieldOp::Sub, a.type(), {a.node(), b.node()}));
 }
 
@@ -357,6 +357,11 @@ Field partial(const Field& f, int axis) {
   require_valid(f, "partial");
   if (axis < 0 || axis > 2) throw Error("partial derivative axis must be 0, 1 or 2");
   if (!f.node()->depends_on_position()) return zero(f.type());
+  if (f.node()->op() == FieldOp::Identity) {
+    Vec3 e;
+    e[axis] = 1;
+    return constant(e);
+  }
   Payload p;
   p.index = axis;
   return Field(make(FieldOp::Partial, f.type(), {f.node()}, std::move(p)));

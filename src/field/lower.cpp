@@ -287,7 +287,7 @@ void allocate(const std::vector<SsaInstr>& ssa, const std::vector<Value>& result
     ins.imm = s.imm;
     ins.aux = s.aux;
     for (int j = 0; j < tape_op_inputs(s.op); ++j) ins.in[j] = reg[value_instr(s.in[j])][value_slot(s.in[j])];
-    if (s.nout == 1) {
+    if (!has_multi_out(s.op)) {
       ins.dst = reg[k][0];
     } else {
       ins.dst = uint32_t(prog.multi_out.size());
@@ -378,7 +378,7 @@ std::string Program::dump() const {
   std::string out;
   char buf[200];
   for (const Instr& ins : code) {
-    if (ins.nout == 1) {
+    if (!has_multi_out(ins.op)) {
       std::snprintf(buf, sizeof buf, "  r%u = %s", ins.dst, tape_op_name(ins.op));
     } else {
       std::string dsts;

@@ -17,6 +17,8 @@ enum class TapeOp : unsigned char {
 };
 
 const char* tape_op_name(TapeOp op);
+// Noise and Sample write a variable number of outputs, listed in Program::multi_out.
+constexpr bool has_multi_out(TapeOp op) { return op == TapeOp::Noise || op == TapeOp::Sample; }
 int tape_op_inputs(TapeOp op);
 
 struct Instr {
@@ -24,8 +26,8 @@ struct Instr {
   uint8_t order = 0;   // derivative order of Noise and Sample
   uint16_t nout = 1;   // outputs; more than one only for Noise and Sample
   uint32_t in[3] = {0, 0, 0};  // input registers
-  uint32_t dst = 0;    // output register, or for nout > 1 the index of the first entry
-                       // in Program::multi_out
+  uint32_t dst = 0;    // output register, or for Noise and Sample the index of the
+                       // first of their nout registers in Program::multi_out
   float imm = 0;       // Const value, Input axis
   uint32_t aux = 0;    // index into Program::noises or Program::samples
 };

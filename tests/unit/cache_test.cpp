@@ -1,0 +1,167 @@
+// grid/: cachewrite and cacheread, interpolation, background, rotation, limits.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "grid/cache.h"
+#include "noise/noise_fields.h"
+#include "test_util.h"
+#include "util/error.h"
+#include "util/memory_limit.h"
+#include "util/parallel.h"
+
+namespace felt {
+namespace {
+
+using test::Probe;
+
+Field x0() { return component(identity(), 0); }
+Field x1() { return component(identity(), 1); }
+Field x2() { return component(identity(), 2); }
+
+// A trilinear function: every monomial of degree <= 1 in each coordinate.
+Field trilinear() {
+  return Field(0.5f) + Field(2.0f) * x0() - x1() + Field(0.25f) * x2() + x0() * x1() -
+         Field(1.5f) * x1() * x2() + Field(0.75f) * x0() * x2() + Field(2.0f) * x0() * x1() * x2();
+}
+
+TEST(Cache, TrilinearReadReproducesTrilinearFunctionExactly) {
+  // Axis-aligned, so the function is trilinear in index space too.
+  const Domain d({-1, -2, -0.5f}, {2, 3, 1.5f}, {0, 0, 0}, {0.125f, 0.25f, 0.125f});
+  const Field c = grid_field(sample_to_grid(trilinear(), d));
+  Probe got(c), want(trilinear());
+  // Anywhere inside the hull of cell centres.
+  for (const Vec3& u : test::random_points(500, 0, 1, 2)) {
+    const Vec3 lo = d.cell_center(0, 0, 0), hi = d.cell_center(d.cells()[0] - 1, d.cells()[1] - 1, d.cells()[2] - 1);
+    const Vec3 p(lo.x + u.x * (hi.x - lo.x), lo.y + u.y * (hi.y - lo.y), lo.z + u.z * (hi.z - lo.z));
+    EXPECT_NEAR(got.s(p), want.s(p), 2e-5f * (1 + std::fabs(want.s(p))));
+  }
+}
+
+TEST(Cache, CellCentresHoldTheFieldValues) {
+  const Domain d({0, 0, 0}, {1, 1, 1}, {0.3f, 0.2f, 0.1f}, {0.1f, 0.1f, 0.1f});
+  const GridRef g = sample_to_grid(length(identity()), d);
+  for (int64_t k : {0, 4, 9})
+    for (int64_t j : {0, 7})
+      for (int64_t i : {0, 3, 9}) EXPECT_FLOAT_EQ(g->at(i, j, k), length(d.cell_center(i, j, k)));
+}
+
+TEST(Cache, RotatedDomainSamplesInTheRightPlace) {
+  // A rotated domain holding a linear function reads it back exactly inside.
+  const Domain d({0.2f, -0.4f, 0.1f}, {2, 1.5f, 1}, {0.4f, -0.7f, 1.1f}, {0.1f, 0.1f, 0.1f});
+  const Field lin = identity() * Field(Vec3(1, -2, 0.5f)) + Field(0.3f);
+  Probe got(grid_field(sample_to_grid(lin, d))), want(lin);
+  for (const Vec3& u : test::random_points(300, 0.1f, 0.9f, 4)) {
+    const Vec3 p = d.to_world(hadamard(u, d.lengths()));
+    EXPECT_NEAR(got.s(p), want.s(p), 1e-4f);
+  }
+}
+
+TEST(Cache, BackgroundOutsideTheDomain) {
+  const Domain d({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.25f, 0.25f, 0.25f});
+  const Field c = grid_field(sample_to_grid(Field(7.0f) + x0() * Field(0.0f) + length(identity()), d, -3.0f));
+  Probe p(c), g(grad(c));
+  EXPECT_EQ(p.s({-0.01f, 0.5f, 0.5f}), -3.0f);
+  EXPECT_EQ(p.s({0.5f, 1.01f, 0.5f}), -3.0f);
+  EXPECT_EQ(p.s({0.5f, 0.5f, 50}), -3.0f);
+  EXPECT_EQ(p.s({std::nanf(""), 0.5f, 0.5f}), -3.0f);
+  EXPECT_EQ(g.v({2, 2, 2}), Vec3(0, 0, 0));
+  EXPECT_NE(p.s({0.5f, 0.5f, 0.5f}), -3.0f);
+}
+
+TEST(Cache, VectorCacheAndItsGradient) {
+  const Domain d({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  const Field v = make_vector(Field(2.0f) * x0() + x1(), x2() - x0(), Field(3.0f) * x1());
+  const Field c = grid_field(sample_to_grid(v, d));
+  Probe val(c), g(grad(c));
+  for (const Vec3& p : test::random_points(50, -0.8f, 0.8f, 5)) {
+    const Vec3 a = val.v(p);
+    EXPECT_NEAR(a.x, 2 * p.x + p.y, 1e-5f);
+    EXPECT_NEAR(a.z, 3 * p.y, 1e-5f);
+    const Mat3 m = g.m(p);  // m[i][j] = d v_j / d x_i
+    EXPECT_NEAR(m.m[0][0], 2, 1e-4f);
+    EXPECT_NEAR(m.m[1][0], 1, 1e-4f);
+    EXPECT_NEAR(m.m[0][1], -1, 1e-4f);
+    EXPECT_NEAR(m.m[2][1], 1, 1e-4f);
+    EXPECT_NEAR(m.m[1][2], 3, 1e-4f);
+    EXPECT_NEAR(m.m[2][2], 0, 1e-4f);
+  }
+}
+
+TEST(Cache, CubicInterpolationIsExactForQuadraticsAndCloseForSmoothFields) {
+  const Domain d({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  const Field q = x0() * x0() - Field(2.0f) * x1() * x2() + x2();
+  Probe cubic(grid_field(sample_to_grid(q, d), Interpolation::Cubic)), want(q);
+  for (const Vec3& p : test::random_points(200, -0.8f, 0.8f, 6)) EXPECT_NEAR(cubic.s(p), want.s(p), 2e-5f);
+  // On a smooth non-polynomial field cubic beats linear by a wide margin.
+  const Field s = sin(Field(3.0f) * x0()) * cos(Field(2.0f) * x1());
+  const GridRef g = sample_to_grid(s, d);
+  Probe lin(grid_field(g)), cub(grid_field(g, Interpolation::Cubic)), exact(s);
+  double el = 0, ec = 0;
+  for (const Vec3& p : test::random_points(400, -0.8f, 0.8f, 7)) {
+    el = std::max(el, double(std::fabs(lin.s(p) - exact.s(p))));
+    ec = std::max(ec, double(std::fabs(cub.s(p) - exact.s(p))));
+  }
+  EXPECT_LT(ec, el / 4);
+}
+
+TEST(Cache, CubicGradientMatchesFiniteDifferences) {
+  const Domain d({-1, -1, -1}, {2, 2, 2}, {0.1f, 0, 0.2f}, {0.1f, 0.1f, 0.1f});
+  const Field s = sin(Field(3.0f) * x0()) * cos(Field(2.0f) * x1()) + x2();
+  const Field c = grid_field(sample_to_grid(s, d), Interpolation::Cubic);
+  Probe v(c), g(grad(c));
+  for (const Vec3& p : test::random_points(50, -0.7f, 0.7f, 8)) {
+    const Vec3 e = g.v(p);
+    for (int a = 0; a < 3; ++a) EXPECT_TRUE(test::near_rel(e[a], test::fd(v, p, a, 0, 1e-3f), 5e-3f, 5e-3f));
+  }
+}
+
+TEST(Cache, CachewriteIsBitIdenticalOnOneAndTwoThreads) {
+  const Domain d({-1, -1, -1}, {2, 2, 2}, {0.1f, 0.2f, 0.3f}, {0.05f, 0.05f, 0.05f});
+  const Field f = Field(0.7f) - length(identity()) +
+                  abs(compose(fractal_sum(perlin(), 4, 2, 2, 0.5f), normalize(identity())));
+  set_thread_count(1);
+  const GridRef a = sample_to_grid(f, d);
+  set_thread_count(2);
+  const GridRef b = sample_to_grid(f, d);
+  set_thread_count(0);
+  ASSERT_EQ(a->value_count(), b->value_count());
+  EXPECT_EQ(std::memcmp(a->data(), b->data(), a->value_count() * sizeof(float)), 0);
+}
+
+TEST(Cache, SnapshotsSurviveRewrites) {
+  const Domain d({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.5f, 0.5f, 0.5f});
+  Cache c(d, FieldType::Scalar);
+  c.write(Field(1.0f));
+  const Field first = c.read();
+  c.write(c.read() + Field(1.0f));  // reads the old snapshot while writing the new
+  EXPECT_EQ(evaluate(first, {0.5f, 0.5f, 0.5f}).scalar(), 1.0f);
+  EXPECT_EQ(evaluate(c.read(), {0.5f, 0.5f, 0.5f}).scalar(), 2.0f);
+  EXPECT_THROW(c.write(identity()), Error);  // a vectorfield into a scalarcache
+}
+
+TEST(Cache, AllocationLimitIsCheckedBeforeAllocating) {
+  const Domain huge({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {1e-4f, 1e-4f, 1e-4f});  // 10^12 cells
+  try {
+    Cache c(huge, FieldType::Vector);
+    FAIL() << "allocated 12 TB";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("vectorcache"), std::string::npos) << m;
+    EXPECT_NE(m.find("10000x10000x10000"), std::string::npos) << m;
+    EXPECT_NE(m.find("TiB"), std::string::npos) << m;
+    EXPECT_NE(m.find("memory limit"), std::string::npos) << m;
+  }
+  set_memory_limit_bytes(1 << 20);
+  EXPECT_THROW(Cache(Domain({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.01f, 0.01f, 0.01f}), FieldType::Scalar), Error);
+  set_memory_limit_bytes(0);
+  EXPECT_NO_THROW(Cache(Domain({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.01f, 0.01f, 0.01f}), FieldType::Scalar));
+}
+
+TEST(Cache, MatrixFieldsAreRejectedClearly) {
+  const Domain d({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.5f, 0.5f, 0.5f});
+  EXPECT_THROW(sample_to_grid(grad(identity()), d), Error);
+}
+
+}  // namespace
+}  // namespace felt

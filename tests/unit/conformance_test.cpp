@@ -1,0 +1,201 @@
+// The conformance table: every field op once, with an independent double-precision
+// reference, checked against each evaluator: the batch tape (random inputs and edge
+// cases), constant folding (the same op on constant inputs) and exact derivatives.
+//
+// Documented edge-case behaviour (IEEE unless stated):
+//   sqrt(x<0) = NaN, log(0) = -inf, log(x<0) = NaN, x/0 = +-inf, 0/0 = NaN,
+//   pow follows C pow (pow(-8, 1/3) = NaN, pow(0, -1) = inf, pow(x, 0) = 1),
+//   mask(x) = 1 for x >= 0 (so mask(-0) = 1) and 0 for NaN, sign(0) = sign(NaN) = 0,
+//   min/max return their first argument when either is NaN,
+//   clamp(x, lo, hi) = min(max(x, lo), hi) (so hi wins when lo > hi),
+//   select(c, a, b) = c >= 0 ? a : b (NaN picks b).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "field/field.h"
+#include "test_util.h"
+
+namespace felt {
+namespace {
+
+using test::Probe;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct OpCase {
+  const char* name;
+  std::function<Field(const Field&, const Field&, const Field&)> build;
+  std::function<double(double, double, double)> reference;
+  float lo, hi;  // random inputs in [lo, hi]^3
+  std::vector<std::array<double, 4>> edges;  // (a, b, c) -> expected
+  bool differentiable = true;
+};
+
+const std::vector<OpCase>& table() {
+  static const std::vector<OpCase> t = {
+      {"add", [](auto& a, auto& b, auto&) { return a + b; }, [](double a, double b, double) { return a + b; }, -9, 9,
+       {{kInf, -kInf, 0, kNaN}}},
+      {"sub", [](auto& a, auto& b, auto&) { return a - b; }, [](double a, double b, double) { return a - b; }, -9, 9,
+       {{kInf, kInf, 0, kNaN}}},
+      {"neg", [](auto& a, auto&, auto&) { return -a; }, [](double a, double, double) { return -a; }, -9, 9,
+       {{0, 0, 0, -0.0}}},
+      {"mul", [](auto& a, auto& b, auto&) { return a * b; }, [](double a, double b, double) { return a * b; }, -9, 9,
+       {{1e30, 1e30, 0, kInf}}},
+      {"div", [](auto& a, auto& b, auto&) { return a / b; }, [](double a, double b, double) { return a / b; }, 0.5, 4,
+       {{1, 0, 0, kInf}, {-1, 0, 0, -kInf}, {0, 0, 0, kNaN}}},
+      {"abs", [](auto& a, auto&, auto&) { return abs(a); }, [](double a, double, double) { return std::fabs(a); }, -9, 9,
+       {{-0.0, 0, 0, 0}, {-kInf, 0, 0, kInf}}, false},
+      {"sqrt", [](auto& a, auto&, auto&) { return sqrt(a); }, [](double a, double, double) { return std::sqrt(a); }, 0.1, 9,
+       {{-1, 0, 0, kNaN}, {0, 0, 0, 0}, {kInf, 0, 0, kInf}}},
+      {"exp", [](auto& a, auto&, auto&) { return exp(a); }, [](double a, double, double) { return std::exp(a); }, -5, 5,
+       {{-kInf, 0, 0, 0}, {100, 0, 0, kInf}}},
+      {"log", [](auto& a, auto&, auto&) { return log(a); }, [](double a, double, double) { return std::log(a); }, 0.1, 9,
+       {{0, 0, 0, -kInf}, {-1, 0, 0, kNaN}}},
+      {"sin", [](auto& a, auto&, auto&) { return sin(a); }, [](double a, double, double) { return std::sin(a); }, -6, 6,
+       {{0, 0, 0, 0}}},
+      {"cos", [](auto& a, auto&, auto&) { return cos(a); }, [](double a, double, double) { return std::cos(a); }, -6, 6,
+       {{0, 0, 0, 1}}},
+      {"sign", [](auto& a, auto&, auto&) { return sign(a); },
+       [](double a, double, double) { return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0); }, -9, 9,
+       {{0, 0, 0, 0}, {kNaN, 0, 0, 0}, {-1e-30, 0, 0, -1}}},
+      {"mask", [](auto& a, auto&, auto&) { return mask(a); }, [](double a, double, double) { return a >= 0 ? 1.0 : 0.0; },
+       -9, 9, {{0, 0, 0, 1}, {-0.0, 0, 0, 1}, {kNaN, 0, 0, 0}, {-1e-30, 0, 0, 0}}},
+      {"pow", [](auto& a, auto& b, auto&) { return pow(a, b); }, [](double a, double b, double) { return std::pow(a, b); },
+       0.2, 3, {{-8, 1.0 / 3, 0, kNaN}, {0, -1, 0, kInf}, {-2, 3, 0, -8}, {kNaN, 0, 0, 1}}},
+      {"min", [](auto& a, auto& b, auto&) { return min(a, b); }, [](double a, double b, double) { return b < a ? b : a; },
+       -9, 9, {{kNaN, 1, 0, kNaN}, {1, kNaN, 0, 1}}},
+      {"max", [](auto& a, auto& b, auto&) { return max(a, b); }, [](double a, double b, double) { return b > a ? b : a; },
+       -9, 9, {{kNaN, 1, 0, kNaN}, {1, kNaN, 0, 1}}},
+      {"clamp", [](auto& a, auto& b, auto& c) { return clamp(a, b, c); },
+       [](double a, double b, double c) {
+         const double m = b > a ? b : a;
+         return c < m ? c : m;
+       },
+       -9, 9, {{5, 0, 1, 1}, {-5, 0, 1, 0}, {0.5, 2, 1, 1}}},
+      {"select", [](auto& a, auto& b, auto& c) { return select(a, b, c); },
+       [](double a, double b, double c) { return a >= 0 ? b : c; }, -9, 9, {{0, 1, 2, 1}, {kNaN, 1, 2, 2}}},
+      {"dot", [](auto& a, auto& b, auto& c) { return make_vector(a, b, c) * make_vector(c, a, b); },
+       [](double a, double b, double c) { return a * c + b * a + c * b; }, -3, 3, {}},
+      {"length", [](auto& a, auto& b, auto& c) { return length(make_vector(a, b, c)); },
+       [](double a, double b, double c) { return std::sqrt(a * a + b * b + c * c); }, -3, 3, {{0, 0, 0, 0}}},
+      {"normalize_y", [](auto& a, auto& b, auto& c) { return component(normalize(make_vector(a, b, c)), 1); },
+       [](double a, double b, double c) { return b / std::sqrt(a * a + b * b + c * c); }, -3, 3, {{0, 0, 0, kNaN}}},
+      {"cross_z", [](auto& a, auto& b, auto& c) { return component(cross(make_vector(a, b, c), make_vector(c, Field(1.0f), a)), 2); },
+       [](double a, double b, double c) { return a * 1 - b * c; }, -3, 3, {}},
+      {"outer_01", [](auto& a, auto& b, auto& c) { return component(outer(make_vector(a, b, c), make_vector(c, b, a)), 0, 1); },
+       [](double a, double b, double) { return a * b; }, -3, 3, {}},
+      {"matvec_1", [](auto& a, auto& b, auto& c) {
+         const Field m = make_matrix(make_vector(a, b, c), make_vector(b, c, a), make_vector(c, a, b));
+         return component(m * make_vector(Field(1.0f), Field(2.0f), Field(3.0f)), 1);
+       },
+       [](double a, double b, double c) { return b + 2 * c + 3 * a; }, -3, 3, {}},
+      {"vecmat_1", [](auto& a, auto& b, auto& c) {
+         const Field m = make_matrix(make_vector(a, b, c), make_vector(b, b, a), make_vector(c, a, c));
+         return component(make_vector(Field(1.0f), Field(2.0f), Field(3.0f)) * m, 1);
+       },
+       [](double a, double b, double) { return b + 2 * b + 3 * a; }, -3, 3, {}},
+      {"matmul_trace", [](auto& a, auto& b, auto& c) {
+         const Field m = make_matrix(make_vector(a, b, Field(0.0f)), make_vector(Field(0.0f), c, a), make_vector(b, Field(1.0f), c));
+         return trace(m * transpose(m));
+       },
+       [](double a, double b, double c) { return (a * a + b * b) + (c * c + a * a) + (b * b + 1 + c * c); }, -3, 3, {}},
+      {"det", [](auto& a, auto& b, auto& c) {
+         return det(make_matrix(make_vector(a, b, Field(1.0f)), make_vector(Field(0.0f), c, a), make_vector(b, Field(2.0f), c)));
+       },
+       [](double a, double b, double c) { return a * (c * c - 2 * a) - b * (0 * c - a * b) + 1 * (0 * 2 - c * b); }, -3, 3, {}},
+      {"inverse_12", [](auto& a, auto& b, auto& c) {
+         return component(inverse(make_matrix(make_vector(Field(4.0f) + a, b, Field(1.0f)),
+                                              make_vector(Field(0.0f), Field(4.0f) + c, a),
+                                              make_vector(b, Field(2.0f), Field(5.0f) + c))), 1, 2);
+       },
+       [](double a, double b, double c) {
+         Mat3 m = Mat3::from_rows({float(4 + a), float(b), 1}, {0, float(4 + c), float(a)}, {float(b), 2, float(5 + c)});
+         return double(m.inverse().m[1][2]);
+       },
+       -1, 1, {}},
+  };
+  return t;
+}
+
+bool same(double want, float got, double rel) {
+  if (std::isnan(want)) return std::isnan(got);
+  if (std::isinf(want)) return double(got) == want;
+  return std::fabs(double(got) - want) <= rel * std::max(1.0, std::fabs(want));
+}
+
+TEST(Conformance, BatchEvaluatorMatchesReferenceAtRandomInputs) {
+  const Field x0 = component(identity(), 0), x1 = component(identity(), 1), x2 = component(identity(), 2);
+  for (const OpCase& op : table()) {
+    Probe p(op.build(x0, x1, x2));
+    for (const Vec3& q : test::random_points(200, op.lo, op.hi, 31)) {
+      const double want = op.reference(q.x, q.y, q.z);
+      EXPECT_TRUE(same(want, p.s(q), 2e-6)) << op.name << "(" << q.x << ", " << q.y << ", " << q.z << ") = "
+                                            << p.s(q) << ", reference " << want;
+    }
+  }
+}
+
+TEST(Conformance, EdgeCasesBehaveAsDocumentedInTapeAndConstantFolding) {
+  const Field x0 = component(identity(), 0), x1 = component(identity(), 1), x2 = component(identity(), 2);
+  for (const OpCase& op : table()) {
+    Probe p(op.build(x0, x1, x2));
+    for (const auto& e : op.edges) {
+      const Vec3 q{float(e[0]), float(e[1]), float(e[2])};
+      EXPECT_TRUE(same(e[3], p.s(q), 1e-6)) << op.name << " tape at (" << e[0] << ", " << e[1] << ", " << e[2]
+                                            << ") = " << p.s(q) << ", documented " << e[3];
+      // The same op on constants is folded while building; it must agree.
+      const Field folded = op.build(Field(q.x), Field(q.y), Field(q.z));
+      const float v = evaluate(folded, {0, 0, 0}).scalar();
+      EXPECT_TRUE(same(e[3], v, 1e-6)) << op.name << " folded = " << v << ", documented " << e[3];
+    }
+  }
+}
+
+TEST(Conformance, ConstantFoldingMatchesTapeAtRandomInputs) {
+  const Field x0 = component(identity(), 0), x1 = component(identity(), 1), x2 = component(identity(), 2);
+  for (const OpCase& op : table()) {
+    Probe p(op.build(x0, x1, x2));
+    for (const Vec3& q : test::random_points(20, op.lo, op.hi, 37)) {
+      const float folded = evaluate(op.build(Field(q.x), Field(q.y), Field(q.z)), {0, 0, 0}).scalar();
+      EXPECT_TRUE(same(p.s(q), folded, 2e-6)) << op.name;
+    }
+  }
+}
+
+TEST(Conformance, ExactDerivativesMatchReferenceFiniteDifferences) {
+  const Field x0 = component(identity(), 0), x1 = component(identity(), 1), x2 = component(identity(), 2);
+  for (const OpCase& op : table()) {
+    if (!op.differentiable) continue;
+    Probe g(grad(op.build(x0, x1, x2)));
+    for (const Vec3& q : test::random_points(50, op.lo, op.hi, 41)) {
+      const Vec3 exact = g.v(q);
+      for (int axis = 0; axis < 3; ++axis) {
+        auto f = [&](double t) {
+          double a[3] = {q.x, q.y, q.z};
+          a[axis] += t;
+          return op.reference(a[0], a[1], a[2]);
+        };
+        auto fd = [&](double h) { return (-f(2 * h) + 8 * f(h) - 8 * f(-h) + f(-2 * h)) / (12 * h); };
+        const double d1 = fd(1e-3), d2 = fd(5e-4);
+        if (std::fabs(d1 - d2) > 1e-6 * (1 + std::fabs(d1))) continue;  // a kink of min/max/clamp/select
+        EXPECT_TRUE(same(d2, exact[axis], 1e-4)) << op.name << " d/dx" << axis << " = " << exact[axis]
+                                                 << ", reference " << d2;
+      }
+    }
+  }
+}
+
+TEST(Conformance, DerivativesOfStepsAndAbsAreDocumented) {
+  // mask, sign and comparisons have zero gradient; abs has sign * grad.
+  const Field x0 = component(identity(), 0);
+  EXPECT_TRUE(grad(mask(x0)).node()->is_constant() || evaluate(grad(mask(x0)), {1, 0, 0}).vector() == Vec3(0, 0, 0));
+  EXPECT_EQ(evaluate(grad(sign(x0)), {1, 0, 0}).vector(), Vec3(0, 0, 0));
+  EXPECT_EQ(evaluate(grad(abs(x0)), {-2, 0, 0}).vector(), Vec3(-1, 0, 0));
+  EXPECT_EQ(evaluate(grad(abs(x0)), {0, 0, 0}).vector(), Vec3(0, 0, 0));
+}
+
+}  // namespace
+}  // namespace felt

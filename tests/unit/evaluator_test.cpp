@@ -1,0 +1,135 @@
+// Lowering and the batch evaluator: batching, shared roots, CSE, deep graphs.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "field/eval_batch.h"
+#include "field/evaluate.h"
+#include "noise/noise_fields.h"
+#include "test_util.h"
+#include "util/parallel.h"
+
+namespace felt {
+namespace {
+
+Field sample_field() {
+  const Field x = identity();
+  return sin(component(x, 0) * Field(3.0f)) * length(x) + fractal_sum(perlin(), 3, 1.5f, 2.0f, 0.5f);
+}
+
+TEST(Evaluator, AnyBatchingGivesTheSameBits) {
+  const Field f = sample_field();
+  const Program prog = compile({f});
+  const auto pts = test::random_points(1000, -2, 2);
+  std::vector<float> xs, ys, zs;
+  for (const Vec3& p : pts) {
+    xs.push_back(p.x);
+    ys.push_back(p.y);
+    zs.push_back(p.z);
+  }
+  BatchEvaluator ev(prog);
+  std::vector<float> all(pts.size());
+  float* o = all.data();
+  ev.eval(xs.data(), ys.data(), zs.data(), pts.size(), &o);
+  // Odd-sized pieces, one point at a time, and in parallel all agree exactly.
+  for (size_t chunk : {size_t(1), size_t(7), size_t(129), size_t(333)}) {
+    std::vector<float> part(pts.size());
+    for (size_t s = 0; s < pts.size(); s += chunk) {
+      float* po = part.data() + s;
+      ev.eval(xs.data() + s, ys.data() + s, zs.data() + s, std::min(chunk, pts.size() - s), &po);
+    }
+    EXPECT_EQ(std::memcmp(part.data(), all.data(), all.size() * sizeof(float)), 0) << "chunk " << chunk;
+  }
+  const std::vector<float> par = evaluate_points(prog, pts);
+  EXPECT_EQ(std::memcmp(par.data(), all.data(), all.size() * sizeof(float)), 0);
+}
+
+TEST(Evaluator, OneAndTwoThreadsGiveTheSameBits) {
+  const Program prog = compile({sample_field(), grad(sample_field())});
+  const auto pts = test::random_points(20000, -2, 2, 3);
+  set_thread_count(1);
+  const std::vector<float> one = evaluate_points(prog, pts);
+  set_thread_count(2);
+  const std::vector<float> two = evaluate_points(prog, pts);
+  set_thread_count(0);
+  ASSERT_EQ(one.size(), two.size());
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
+}
+
+TEST(Evaluator, RootsCompiledTogetherShareWork) {
+  const Field f = sample_field();
+  const Field g = f * f + Field(1.0f);
+  const size_t alone = compile({f}).code.size() + compile({g}).code.size();
+  const size_t together = compile({f, g}).code.size();
+  EXPECT_LT(together, alone);
+  EXPECT_LE(together, compile({g}).code.size() + 2);  // f is inside g: nothing new
+}
+
+TEST(Evaluator, ValueAndGradientShareOneNoiseEvaluation) {
+  const Field n = perlin();
+  const Program p = compile({n, grad(n)});
+  int noise_instructions = 0;
+  for (const Instr& i : p.code) noise_instructions += i.op == TapeOp::Noise;
+  EXPECT_EQ(noise_instructions, 1);
+  // The shared instruction gives the same value as a value-only program.
+  for (const Vec3& q : test::random_points(50, -4, 4)) {
+    const float alone = evaluate(n, q).scalar();
+    const auto both = evaluate_points(p, {q});
+    EXPECT_EQ(alone, both[0]);
+  }
+}
+
+TEST(Evaluator, CommonSubexpressionsAreComputedOnce) {
+  const Field x = identity();
+  const Field a = sin(x * x) + cos(x * x);
+  const Program p = compile({a});
+  int trig = 0, muls = 0;
+  for (const Instr& i : p.code) {
+    trig += i.op == TapeOp::Sin || i.op == TapeOp::Cos;
+    muls += i.op == TapeOp::Mul;
+  }
+  EXPECT_EQ(trig, 2);
+  EXPECT_EQ(muls, 3);  // x.x once
+}
+
+TEST(Evaluator, ConstantsFoldAwayInDerivatives) {
+  // d/dx of 3x is the constant 3: no arithmetic left in the tape.
+  const Field f = Field(3.0f) * component(identity(), 0);
+  const Program p = compile({grad(f)});
+  for (const Instr& i : p.code) EXPECT_TRUE(i.op == TapeOp::Const) << tape_op_name(i.op);
+  EXPECT_EQ(evaluate(grad(f), {1, 2, 3}).vector(), Vec3(3, 0, 0));
+}
+
+TEST(Evaluator, RegisterAllocationReusesRegisters) {
+  Field f = component(identity(), 0);
+  for (int i = 0; i < 200; ++i) f = sin(f) + Field(float(i));
+  const Program p = compile({f});
+  EXPECT_GT(p.code.size(), 400u);
+  EXPECT_LT(p.register_count, 8u);
+  // Against a scalar evaluation of the same recurrence.
+  float want = 0.25f;
+  for (int i = 0; i < 200; ++i) want = std::sin(want) + float(i);
+  EXPECT_EQ(evaluate(f, {0.25f, 0, 0}).scalar(), want);
+}
+
+TEST(Evaluator, VeryDeepGraphsCompileWithoutOverflowingTheStack) {
+  Field f = component(identity(), 0);
+  const Field u = Field(Vec3(0.001f, 0, 0));
+  for (int i = 0; i < 100000; ++i) f = advect(f, u, Field(1.0f));
+  // x advected by a constant velocity: x - 100000 * 0.001 = x - 100.
+  EXPECT_NEAR(evaluate(f, {1, 0, 0}).scalar(), -99.0f, 0.05f);
+}
+
+TEST(Evaluator, NaNAndHugePositionsAreHarmless) {
+  // Noise is documented as 0 at non-finite positions, and stays finite far away.
+  const Field n = perlin() + worley();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(evaluate(n, {nan, 0, 0}).scalar(), 0.0f);
+  EXPECT_EQ(evaluate(grad(n), {0, nan, 0}).vector(), Vec3(0, 0, 0));
+  const Vec3 g = evaluate(grad(sample_field() + n), {1e30f, -1e30f, 3e38f}).vector();
+  EXPECT_FALSE(std::isinf(g.x) && std::isinf(g.y) && std::isinf(g.z) && g.x == 0);
+  EXPECT_TRUE(std::isfinite(evaluate(perlin(), {1e30f, -1e30f, 3e38f}).scalar()));
+}
+
+}  // namespace
+}  // namespace felt

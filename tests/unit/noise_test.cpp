@@ -1,0 +1,133 @@
+// noise/: Perlin's improved noise, its derivatives, Worley, fractal sums.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "noise/noise_fields.h"
+#include "noise/perlin.h"
+#include "noise/worley.h"
+#include "test_util.h"
+#include "util/error.h"
+
+namespace felt {
+namespace {
+
+using test::Probe;
+
+TEST(Perlin, MatchesPerlinsReferenceImplementation) {
+  // Ken Perlin's Java ImprovedNoise.noise(3.14, 42, 7), computed in double there.
+  EXPECT_NEAR(perlin_noise(perlin_reference_permutation(), 3.14f, 42.0f, 7.0f), 0.136919958784, 2e-6);
+}
+
+TEST(Perlin, ZeroAtEveryLatticePoint) {
+  for (int i = -5; i <= 5; ++i)
+    for (int j = -3; j <= 3; ++j)
+      for (int k : {-7, 0, 2, 300}) {
+        float out[10];
+        perlin_noise(perlin_reference_permutation(), float(i), float(j), float(k), 2, out);
+        EXPECT_EQ(out[0], 0.0f);
+      }
+}
+
+TEST(Perlin, BoundedAndContinuous) {
+  Probe n(perlin(7));
+  float lo = 0, hi = 0;
+  for (const Vec3& p : test::random_points(200000, -50, 50, 11)) {
+    const float v = n.s(p);
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+    // Continuity: a tiny step changes the value by at most |grad| * step, |grad| <= ~3.
+    const float w = n.s(p + Vec3(1e-3f, -1e-3f, 1e-3f));
+    ASSERT_LE(std::fabs(w - v), 6e-3f);
+  }
+  EXPECT_GE(lo, NoiseSource::get(NoiseKind::Perlin, 7)->lower_bound());
+  EXPECT_LE(hi, NoiseSource::get(NoiseKind::Perlin, 7)->upper_bound());
+  EXPECT_LT(lo, -0.6f);  // and it does use its range
+  EXPECT_GT(hi, 0.6f);
+}
+
+TEST(Perlin, SeedsGiveDifferentNoiseAndSeedZeroIsTheReference) {
+  Probe a(perlin(0)), b(perlin(1));
+  EXPECT_EQ(a.s({3.14f, 42, 7}), perlin_noise(perlin_reference_permutation(), 3.14f, 42, 7));
+  int differ = 0;
+  for (const Vec3& p : test::random_points(100, -10, 10)) differ += a.s(p) != b.s(p);
+  EXPECT_GT(differ, 95);
+}
+
+TEST(Perlin, DerivativesMatchFiniteDifferences) {
+  const auto& perm = perlin_reference_permutation();
+  for (const Vec3& p : test::random_points(300, -20, 20, 12)) {
+    float o[10];
+    perlin_noise(perm, p.x, p.y, p.z, 2, o);
+    const double h = 1e-3;
+    for (int a = 0; a < 3; ++a) {
+      float up[10], dn[10];
+      Vec3 q = p, r = p;
+      q[a] += float(h);
+      r[a] -= float(h);
+      perlin_noise(perm, q.x, q.y, q.z, 1, up);
+      perlin_noise(perm, r.x, r.y, r.z, 1, dn);
+      EXPECT_NEAR(o[1 + a], (up[0] - dn[0]) / (2 * h), 2e-2);
+      // Hessian row a from differences of the exact gradient.
+      const int slots[3][3] = {{4, 5, 6}, {5, 7, 8}, {6, 8, 9}};
+      for (int b = 0; b < 3; ++b) EXPECT_NEAR(o[slots[a][b]], (up[1 + b] - dn[1 + b]) / (2 * h), 5e-2);
+    }
+  }
+}
+
+TEST(Worley, IsTheExactDistanceToTheNearestFeaturePoint) {
+  // Against a brute-force search over a 7x7x7 neighbourhood of cells.
+  for (const Vec3& p : test::random_points(300, -10, 10, 13)) {
+    float out[4];
+    worley_noise(3, p.x, p.y, p.z, 1, out);
+    const int cx = int(std::floor(p.x)), cy = int(std::floor(p.y)), cz = int(std::floor(p.z));
+    double best = 1e9;
+    for (int dz = -3; dz <= 3; ++dz)
+      for (int dy = -3; dy <= 3; ++dy)
+        for (int dx = -3; dx <= 3; ++dx) {
+          const uint32_t h = hash32(3, uint32_t(cx + dx), uint32_t(cy + dy), uint32_t(cz + dz));
+          const double fx = double(cx + dx) + unit_float(mix32(h ^ 1u));
+          const double fy = double(cy + dy) + unit_float(mix32(h ^ 2u));
+          const double fz = double(cz + dz) + unit_float(mix32(h ^ 3u));
+          best = std::min(best, std::sqrt((p.x - fx) * (p.x - fx) + (p.y - fy) * (p.y - fy) + (p.z - fz) * (p.z - fz)));
+        }
+    EXPECT_NEAR(out[0], best, 2e-5);
+    EXPECT_NEAR(out[1] * out[1] + out[2] * out[2] + out[3] * out[3], 1.0, 1e-5);  // |grad| = 1
+  }
+}
+
+TEST(FractalSum, EqualsEquation3_6TermByTerm) {
+  const float f = 1.7f, fjump = 2.2f, r = 0.6f;
+  Probe fs(fractal_sum(perlin(4), 4, f, fjump, r));
+  Probe fs_frac(fractal_sum(perlin(4), 2.25f, f, fjump, r));
+  const auto& perm = NoiseSource::get(NoiseKind::Perlin, 4)->permutation();
+  for (const Vec3& p : test::random_points(100, -3, 3, 14)) {
+    double sum = 0, frac = 0;
+    float freq = f, amp = 1;
+    for (int i = 0; i < 4; ++i) {
+      const float term = amp * perlin_noise(perm, p.x * freq, p.y * freq, p.z * freq);
+      sum += term;
+      if (i < 2) frac += term;
+      if (i == 2) frac += 0.25 * term;
+      freq *= fjump;
+      amp *= r;
+    }
+    EXPECT_NEAR(fs.s(p), sum, 1e-5);
+    EXPECT_NEAR(fs_frac.s(p), frac, 1e-5);
+  }
+  EXPECT_THROW(fractal_sum(perlin(), -1, 1, 2, 0.5f), Error);
+}
+
+TEST(NoisyVelocity, IsThreeOffsetSamplesEq3_9) {
+  const Vec3 d1(0.3f, 0.1f, -0.2f), d2(1.1f, -0.7f, 0.4f);
+  Probe u(noisy_velocity(perlin(), d1, d2)), n(perlin());
+  for (const Vec3& p : test::random_points(50, -4, 4, 15)) {
+    const Vec3 v = u.v(p);
+    EXPECT_EQ(v.x, n.s(p));
+    EXPECT_EQ(v.y, n.s(p + d1));
+    EXPECT_EQ(v.z, n.s(p + d2));
+  }
+}
+
+}  // namespace
+}  // namespace felt
