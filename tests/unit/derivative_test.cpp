@@ -180,7 +180,7 @@ TEST(Derivative, CacheOfLinearFunctionHasExactGradient) {
     EXPECT_NEAR(v.z, a.z, 2e-5f);
   }
   // Chain rule through a sampled cache: grad(c(X)) = grad(X) * cachegrad(c, X).
-  const Field w = Field(0.3f) * warp();
+  const Field w = Field(0.3f) * warp() + Field(d.to_world(d.lengths() * 0.5f));
   Probe composed(grad(compose(c, w)));
   Probe jacobian(grad(w));
   int checked = 0;
