@@ -43,9 +43,10 @@ if(FELT_SANITIZE)
 endif()
 
 # Results must be bit-identical across machines and thread counts: never let the
-# compiler fuse a*b+c differently in vectorised and scalar loop bodies.
+# compiler fuse a*b+c differently in vectorised and scalar loop bodies. FELT never
+# reads errno, so math calls need not set it (which lets sqrt loops vectorise).
 add_library(felt_fp INTERFACE)
-target_compile_options(felt_fp INTERFACE -ffp-contract=off)
+target_compile_options(felt_fp INTERFACE -ffp-contract=off -fno-math-errno)
 
 add_subdirectory(src)
 add_subdirectory(tools/felt)

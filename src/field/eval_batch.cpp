@@ -63,22 +63,22 @@ void BatchEvaluator::run(const float* x, const float* y, const float* z) {
         break;
       }
       case TapeOp::Const: std::fill(d, d + L, ins.imm); break;
-      case TapeOp::Add: binary(d, a, b, s::add); break;
-      case TapeOp::Sub: binary(d, a, b, s::sub); break;
-      case TapeOp::Mul: binary(d, a, b, s::mul); break;
-      case TapeOp::Div: binary(d, a, b, s::div); break;
-      case TapeOp::Neg: unary(d, a, s::neg); break;
-      case TapeOp::Abs: unary(d, a, s::abs); break;
-      case TapeOp::Sqrt: unary(d, a, s::sqrt); break;
-      case TapeOp::Exp: unary(d, a, s::exp); break;
-      case TapeOp::Log: unary(d, a, s::log); break;
-      case TapeOp::Sin: unary(d, a, s::sin); break;
-      case TapeOp::Cos: unary(d, a, s::cos); break;
-      case TapeOp::Sign: unary(d, a, s::sign); break;
-      case TapeOp::Mask: unary(d, a, s::mask); break;
-      case TapeOp::Pow: binary(d, a, b, s::pow); break;
-      case TapeOp::Min: binary(d, a, b, s::min); break;
-      case TapeOp::Max: binary(d, a, b, s::max); break;
+      case TapeOp::Add: binary(d, a, b, [](float u, float v) { return s::add(u, v); }); break;
+      case TapeOp::Sub: binary(d, a, b, [](float u, float v) { return s::sub(u, v); }); break;
+      case TapeOp::Mul: binary(d, a, b, [](float u, float v) { return s::mul(u, v); }); break;
+      case TapeOp::Div: binary(d, a, b, [](float u, float v) { return s::div(u, v); }); break;
+      case TapeOp::Neg: unary(d, a, [](float u) { return s::neg(u); }); break;
+      case TapeOp::Abs: unary(d, a, [](float u) { return s::abs(u); }); break;
+      case TapeOp::Sqrt: unary(d, a, [](float u) { return s::sqrt(u); }); break;
+      case TapeOp::Exp: unary(d, a, [](float u) { return s::exp(u); }); break;
+      case TapeOp::Log: unary(d, a, [](float u) { return s::log(u); }); break;
+      case TapeOp::Sin: unary(d, a, [](float u) { return s::sin(u); }); break;
+      case TapeOp::Cos: unary(d, a, [](float u) { return s::cos(u); }); break;
+      case TapeOp::Sign: unary(d, a, [](float u) { return s::sign(u); }); break;
+      case TapeOp::Mask: unary(d, a, [](float u) { return s::mask(u); }); break;
+      case TapeOp::Pow: binary(d, a, b, [](float u, float v) { return s::pow(u, v); }); break;
+      case TapeOp::Min: binary(d, a, b, [](float u, float v) { return s::min(u, v); }); break;
+      case TapeOp::Max: binary(d, a, b, [](float u, float v) { return s::max(u, v); }); break;
       case TapeOp::Select: {
         float* __restrict dd = d;
         for (size_t i = 0; i < L; ++i) dd[i] = s::select(a[i], b[i], c[i]);

@@ -343,7 +343,7 @@ Program compile(const std::vector<Field>& roots) {
   }
   uint32_t depth = 0;
   for (const Field& r : roots) depth = std::max(depth, r.node()->depth());
-  constexpr uint32_t kMaxDepth = 400000;
+  constexpr uint32_t kMaxDepth = 200000;
   if (depth > kMaxDepth)
     throw Error("field expression is nested " + std::to_string(depth) + " levels deep (limit " +
                 std::to_string(kMaxDepth) + "); cache an intermediate result with cachewrite");
@@ -365,9 +365,10 @@ Program compile(const std::vector<Field>& roots) {
     allocate(lowerer.builder().code(), results, prog);
     if (dump_requested("tape")) std::fprintf(stderr, "== tape\n%s", prog.dump().c_str());
   };
-  // Each nesting level costs a few hundred bytes of stack in the recursive passes.
+  // Each nesting level costs up to a few KiB of stack in the recursive passes (more
+  // under sanitizers); the reservation is virtual, touched only as deep as needed.
   if (depth > 2000) {
-    run_with_stack(size_t(depth) * 4096 + (64u << 20), work);
+    run_with_stack(size_t(depth) * 16384 + (64u << 20), work);
   } else {
     work();
   }

@@ -120,6 +120,40 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
   }
 }
 
+// The hot path of cacheread: trilinear values of a scalar grid, no derivatives.
+void sample_linear_scalar(const GridData& g, const float* x, const float* y, const float* z, size_t n, float* out) {
+  const Domain::Affine& t = g.world_to_index();
+  const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
+  // An axis of one cell has nothing to interpolate: stride 0 reads the same cell twice.
+  const int64_t sx = nx > 1 ? 1 : 0, sy = ny > 1 ? nx : 0, sz = nz > 1 ? nx * ny : 0;
+  const float lx = float(nx - 1), ly = float(ny - 1), lz = float(nz - 1);
+  const float hx = float(nx) - 0.5f, hy = float(ny) - 0.5f, hz = float(nz) - 0.5f;
+  const float* data = g.data();
+  const float bg = g.background();
+  for (size_t p = 0; p < n; ++p) {
+    const float px = x[p], py = y[p], pz = z[p];
+    const float u = t.a.m[0][0] * px + t.a.m[0][1] * py + t.a.m[0][2] * pz + t.b.x;
+    const float v = t.a.m[1][0] * px + t.a.m[1][1] * py + t.a.m[1][2] * pz + t.b.y;
+    const float w = t.a.m[2][0] * px + t.a.m[2][1] * py + t.a.m[2][2] * pz + t.b.z;
+    if (!(u >= -0.5f && u <= hx && v >= -0.5f && v <= hy && w >= -0.5f && w <= hz)) {
+      out[p] = bg;
+      continue;
+    }
+    const float cu = std::clamp(u, 0.0f, lx), cv = std::clamp(v, 0.0f, ly), cw = std::clamp(w, 0.0f, lz);
+    const int64_t i = sx ? std::min(int64_t(cu), nx - 2) : 0;
+    const int64_t j = sy ? std::min(int64_t(cv), ny - 2) : 0;
+    const int64_t k = sz ? std::min(int64_t(cw), nz - 2) : 0;
+    const float fx = cu - float(i), fy = cv - float(j), fz = cw - float(k);
+    const float* c = data + (k * ny + j) * nx + i;
+    const float c00 = c[0] + fx * (c[sx] - c[0]);
+    const float c10 = c[sy] + fx * (c[sy + sx] - c[sy]);
+    const float c01 = c[sz] + fx * (c[sz + sx] - c[sz]);
+    const float c11 = c[sz + sy] + fx * (c[sz + sy + sx] - c[sz + sy]);
+    const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+    out[p] = c0 + fz * (c1 - c0);
+  }
+}
+
 template <int Taps>
 void sample_taps(const GridData& g, int order, const float* x, const float* y, const float* z,
                  size_t n, float* const* out) {
@@ -136,7 +170,13 @@ void sample_taps(const GridData& g, int order, const float* x, const float* y, c
 void sample_grid(const GridData& grid, Interpolation interpolation, int order, const float* x,
                  const float* y, const float* z, size_t n, float* const* out) {
   switch (interpolation) {
-    case Interpolation::Linear: sample_taps<2>(grid, order, x, y, z, n, out); return;
+    case Interpolation::Linear:
+      if (order == 0 && grid.components() == 1) {
+        sample_linear_scalar(grid, x, y, z, n, out[0]);
+        return;
+      }
+      sample_taps<2>(grid, order, x, y, z, n, out);
+      return;
     case Interpolation::Cubic: sample_taps<4>(grid, order, x, y, z, n, out); return;
   }
 }

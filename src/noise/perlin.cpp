@@ -29,22 +29,24 @@ inline float dfade(float t) { return 30 * t * t * (t * (t - 2) + 1); }
 inline float ddfade(float t) { return 60 * t * (t * (2 * t - 3) + 1); }
 inline float lerp(float t, float a, float b) { return a + t * (b - a); }
 
-// Perlin's gradient selection: the 12 cube-edge directions (4 of them repeated).
+// Perlin's gradient selection: the 12 cube-edge directions (4 of them repeated), as a
+// table. The reference computes (+-u) + (+-v) with u, v two of x, y, z; the table's dot
+// product adds the same two terms and exact zeros, so it rounds identically, without
+// the reference's data-dependent branches.
+constexpr float kGradients[16][3] = {
+    {1, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {-1, -1, 0}, {1, 0, 1}, {-1, 0, 1}, {1, 0, -1}, {-1, 0, -1},
+    {0, 1, 1}, {0, -1, 1}, {0, 1, -1}, {0, -1, -1}, {1, 1, 0}, {0, -1, 1}, {-1, 1, 0}, {0, -1, -1}};
+
 inline float grad_dot(int hash, float x, float y, float z) {
-  const int h = hash & 15;
-  const float u = h < 8 ? x : y;
-  const float v = h < 4 ? y : (h == 12 || h == 14 ? x : z);
-  return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
+  const float* g = kGradients[hash & 15];
+  return g[0] * x + g[1] * y + g[2] * z;
 }
 
-// The same direction as a vector, for derivatives.
 inline void grad_vector(int hash, float g[3]) {
-  const int h = hash & 15;
-  g[0] = g[1] = g[2] = 0;
-  const int ua = h < 8 ? 0 : 1;
-  const int va = h < 4 ? 1 : (h == 12 || h == 14 ? 0 : 2);
-  g[ua] += (h & 1) == 0 ? 1.0f : -1.0f;
-  g[va] += (h & 2) == 0 ? 1.0f : -1.0f;
+  const float* t = kGradients[hash & 15];
+  g[0] = t[0];
+  g[1] = t[1];
+  g[2] = t[2];
 }
 
 struct Cell {

@@ -1,0 +1,145 @@
+// B1, B3, B4: the batch evaluator against hand-written C++, cachewrite scaling, and
+// the cost of exact gradients, all on the pyroclastic sphere of ch. 3.3.1.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "field/eval_batch.h"
+#include "grid/cache.h"
+#include "math/hash_rng.h"
+#include "noise/noise_fields.h"
+#include "noise/perlin.h"
+#include "ratio.h"
+#include "util/parallel.h"
+
+namespace felt::bench {
+namespace {
+
+constexpr float kRadius = 1.0f, kFreq = 1.0f, kJump = 2.0f, kRough = 0.5f;
+constexpr int kOctaves = 4;
+constexpr size_t kPoints = 1 << 16;
+
+// R - |x| + |FS(x/|x|)| as FELT fields.
+Field pyroclastic_sphere() {
+  const Field x = identity();
+  const Field fs = fractal_sum(perlin(), float(kOctaves), kFreq, kJump, kRough);
+  return Field(kRadius) - length(x) + abs(compose(fs, normalize(x)));
+}
+
+// The same function written by hand, point by point, with the same noise kernel.
+inline float pyroclastic_sphere_by_hand(const std::array<uint8_t, 512>& perm, float x, float y, float z) {
+  const float r = std::sqrt(x * x + y * y + z * z);
+  const float nx = x / r, ny = y / r, nz = z / r;
+  float sum = 0, f = kFreq, amp = 1;
+  for (int i = 0; i < kOctaves; ++i) {
+    sum += amp * perlin_noise(perm, nx * f, ny * f, nz * f);
+    f *= kJump;
+    amp *= kRough;
+  }
+  return kRadius - r + std::fabs(sum);
+}
+
+struct Points {
+  std::vector<float> x, y, z;
+  Points() {
+    for (uint32_t i = 0; i < kPoints; ++i) {
+      x.push_back(-1.5f + 3 * unit_float(hash32(1, i, 0)));
+      y.push_back(-1.5f + 3 * unit_float(hash32(1, i, 1)));
+      z.push_back(-1.5f + 3 * unit_float(hash32(1, i, 2)));
+    }
+  }
+};
+const Points& points() {
+  static const Points p;
+  return p;
+}
+
+void check(bool ok, const char* what) {
+  if (!ok) {
+    std::fprintf(stderr, "benchmark self-check failed: %s\n", what);
+    std::exit(1);
+  }
+}
+
+void B1_HandWritten(benchmark::State& state) {
+  const Points& p = points();
+  const auto& perm = perlin_reference_permutation();
+  std::vector<float> out(kPoints);
+  for (auto _ : state) {
+    for (size_t i = 0; i < kPoints; ++i) out[i] = pyroclastic_sphere_by_hand(perm, p.x[i], p.y[i], p.z[i]);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kPoints));
+}
+
+void B1_FeltBatch(benchmark::State& state) {
+  const Points& p = points();
+  const Program prog = compile({pyroclastic_sphere()});
+  BatchEvaluator ev(prog);
+  std::vector<float> out(kPoints);
+  float* o = out.data();
+  // The two must compute the same function before their speed means anything.
+  ev.eval(p.x.data(), p.y.data(), p.z.data(), kPoints, &o);
+  const auto& perm = perlin_reference_permutation();
+  for (size_t i = 0; i < kPoints; ++i)
+    check(std::fabs(out[i] - pyroclastic_sphere_by_hand(perm, p.x[i], p.y[i], p.z[i])) < 1e-5f, "B1 values differ");
+  for (auto _ : state) {
+    ev.eval(p.x.data(), p.y.data(), p.z.data(), kPoints, &o);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kPoints));
+}
+
+void B4_FeltGradient(benchmark::State& state) {
+  const Points& p = points();
+  const Program prog = compile({grad(pyroclastic_sphere())});
+  BatchEvaluator ev(prog);
+  std::vector<float> gx(kPoints), gy(kPoints), gz(kPoints);
+  float* o[3] = {gx.data(), gy.data(), gz.data()};
+  // Check against central differences of the hand-written function, away from kinks.
+  ev.eval(p.x.data(), p.y.data(), p.z.data(), kPoints, o);
+  const auto& perm = perlin_reference_permutation();
+  int agree = 0;
+  for (size_t i = 0; i < 1000; ++i) {
+    const float h = 1e-3f;
+    const float d = (pyroclastic_sphere_by_hand(perm, p.x[i] + h, p.y[i], p.z[i]) -
+                     pyroclastic_sphere_by_hand(perm, p.x[i] - h, p.y[i], p.z[i])) / (2 * h);
+    agree += std::fabs(d - gx[i]) < 2e-2f * (1 + std::fabs(d));
+  }
+  check(agree > 950, "B4 gradient disagrees with finite differences");
+  for (auto _ : state) {
+    ev.eval(p.x.data(), p.y.data(), p.z.data(), kPoints, o);
+    benchmark::DoNotOptimize(gx.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kPoints));
+}
+
+void B3_Cachewrite(benchmark::State& state) {
+  set_thread_count(int(state.range(0)));
+  const Domain d({-1.5f, -1.5f, -1.5f}, {3, 3, 3}, {0, 0, 0}, {3.0f / 128, 3.0f / 128, 3.0f / 128});
+  const Field f = pyroclastic_sphere();
+  for (auto _ : state) {
+    GridRef g = sample_to_grid(f, d);
+    benchmark::DoNotOptimize(g->data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * d.cell_count());
+  set_thread_count(0);
+}
+
+BENCHMARK(B1_HandWritten)->Unit(benchmark::kMillisecond);
+BENCHMARK(B1_FeltBatch)->Unit(benchmark::kMillisecond);
+BENCHMARK(B4_FeltGradient)->Unit(benchmark::kMillisecond);
+BENCHMARK(B3_Cachewrite)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+const RegisterRatio b1({"B1", "batch pyroclastic sphere / hand-written C++ (time)", "B1_FeltBatch", "B1_HandWritten",
+                        "<= 1.5", 1.5, true});
+const RegisterRatio b3({"B3", "cachewrite 128^3: 1 thread / 2 threads (speed-up)", "B3_Cachewrite/1/real_time",
+                        "B3_Cachewrite/2/real_time", ">= 1.8", 1.8, false});
+const RegisterRatio b4({"B4", "exact gradient / value of the same field (time)", "B4_FeltGradient", "B1_FeltBatch",
+                        "<= 4", 4.0, true});
+
+}  // namespace
+}  // namespace felt::bench
