@@ -11,6 +11,7 @@ add_executable(felt_unit_tests
   unit/vdb_test.cpp
   unit/noise_test.cpp
   unit/gridless_test.cpp
+  unit/api_example_test.cpp
 )
 target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main)
 target_compile_definitions(felt_unit_tests PRIVATE FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
