@@ -32,7 +32,9 @@ find_package(OpenVDB REQUIRED)
 
 # --- Warnings and sanitizers as INTERFACE targets -----------------------------------
 add_library(felt_warnings INTERFACE)
-target_compile_options(felt_warnings INTERFACE -Wall -Wextra -Wshadow -Werror=switch
+# -Wno-restrict: GCC 12 reports false positives for std::string concatenation at -O3
+# (GCC bug 105651).
+target_compile_options(felt_warnings INTERFACE -Wall -Wextra -Wshadow -Werror=switch -Wno-restrict
   $<$<BOOL:${FELT_WERROR}>:-Werror>)
 
 add_library(felt_sanitize INTERFACE)

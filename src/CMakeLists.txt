@@ -7,7 +7,19 @@ add_library(felt STATIC
   grid/grid_data.cpp grid/sampler.cpp grid/cache.cpp grid/vdb_io.cpp
   noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp
   image/png_io.cpp
+  lang/source.cpp lang/lexer.cpp lang/parser.cpp lang/types.cpp lang/checker.cpp lang/builtins.cpp
+  lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp
 )
+
+# The standard library written in FELT, compiled into the library.
+file(GLOB FELT_STDLIB_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/felt/*.felt)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp
+  COMMAND ${CMAKE_COMMAND} -DLIB_DIR=${PROJECT_SOURCE_DIR}/lib/felt -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_stdlib.cmake
+  DEPENDS ${FELT_STDLIB_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_stdlib.cmake
+  COMMENT "Embedding the FELT standard library")
 target_include_directories(felt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(felt
   PUBLIC TBB::tbb Threads::Threads

@@ -1,0 +1,420 @@
+// Every builtin of the language, registered once.
+#include "lang/builtins.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "field/evaluate.h"
+#include "grid/vdb_io.h"
+#include "noise/noise_fields.h"
+#include "util/error.h"
+
+namespace felt::lang {
+
+namespace {
+
+constexpr Kind I = Kind::Int, F = Kind::Float, B = Kind::Bool, S = Kind::String, V = Kind::Vector,
+               M = Kind::Matrix, SF = Kind::ScalarField, VF = Kind::VectorField, MF = Kind::MatrixField,
+               D = Kind::Domain, SC = Kind::ScalarCache, VC = Kind::VectorCache, VOID = Kind::Void;
+
+Param p(const std::string& name, Type t) { return {name, t, false, {}}; }
+Param opt(const std::string& name, Type t, Value def) { return {name, t, true, std::move(def)}; }
+
+Kind plain_of(Kind k) {
+  switch (k) {
+    case Kind::ScalarField: return Kind::Float;
+    case Kind::VectorField: return Kind::Vector;
+    case Kind::MatrixField: return Kind::Matrix;
+    default: return k;
+  }
+}
+
+// A value read off a field that does not depend on position.
+Value plain_value(const Field& f) {
+  const FieldValue v = evaluate(f, Vec3(0, 0, 0));
+  switch (f.type()) {
+    case FieldType::Scalar: return double(v.scalar());
+    case FieldType::Vector: return v.vector();
+    case FieldType::Matrix: return v.matrix();
+  }
+  return {};
+}
+
+Field as_field(const Value& v) {
+  if (auto* f = std::get_if<Field>(&v.v)) return *f;
+  if (auto* d = std::get_if<double>(&v.v)) return Field(float(*d));
+  if (auto* n = std::get_if<int64_t>(&v.v)) return Field(float(*n));
+  if (auto* x = std::get_if<Vec3>(&v.v)) return Field(*x);
+  if (auto* m = std::get_if<Mat3>(&v.v)) return Field(*m);
+  throw Error("internal: value is not a field");
+}
+
+using FieldFn = std::function<Field(const std::vector<Field>&)>;
+
+// Registers a field operation twice: on fields, and on plain values (the same op on
+// constant fields, folded), so sqrt(2.0) is a float and sqrt(f) a scalarfield.
+void lifted(Builtin& b, std::vector<Param> params, Kind result, FieldFn fn) {
+  Overload on_fields;
+  on_fields.params = params;
+  on_fields.result = result;
+  on_fields.impl = [fn, n = params.size()](const CallArgs& a) {
+    std::vector<Field> fs;
+    for (size_t i = 0; i < n; ++i) fs.push_back(as_field(a[i]));
+    return Value(fn(fs));
+  };
+  Overload on_values;
+  for (Param& q : params) q.type = Type(plain_of(q.type.kind));
+  on_values.params = params;
+  on_values.result = plain_of(result);
+  on_values.impl = [fn, n = params.size()](const CallArgs& a) {
+    std::vector<Field> fs;
+    for (size_t i = 0; i < n; ++i) fs.push_back(as_field(a[i]));
+    return plain_value(fn(fs));
+  };
+  b.overloads.push_back(std::move(on_values));
+  b.overloads.push_back(std::move(on_fields));
+}
+
+void add_overload(Builtin& b, std::vector<Param> params, Type result, std::function<Value(const CallArgs&)> impl) {
+  Overload o;
+  o.params = std::move(params);
+  o.result = result;
+  o.impl = std::move(impl);
+  b.overloads.push_back(std::move(o));
+}
+
+Interpolation interpolation_named(const std::string& s) {
+  if (s == "linear") return Interpolation::Linear;
+  if (s == "cubic") return Interpolation::Cubic;
+  throw Error("interpolation must be \"linear\" or \"cubic\", got \"" + s + "\"");
+}
+
+uint32_t seed_of(int64_t s) {
+  if (s < 0 || s > int64_t(0xffffffffu)) throw Error("noise seed must be between 0 and 4294967295");
+  return uint32_t(s);
+}
+
+Registry make_registry() {
+  Registry r;
+  auto unary_scalar = [&](const char* name, const char* doc, Field (*fn)(const Field&)) {
+    lifted(r.add(name, doc), {p("x", SF)}, SF, [fn](const std::vector<Field>& f) { return fn(f[0]); });
+  };
+  unary_scalar("abs", "absolute value", abs);
+  unary_scalar("sqrt", "square root (NaN below zero)", sqrt);
+  unary_scalar("exp", "e to the power x", exp);
+  unary_scalar("log", "natural logarithm", log);
+  unary_scalar("sin", "sine (radians)", sin);
+  unary_scalar("cos", "cosine (radians)", cos);
+  unary_scalar("sign", "-1, 0 or 1", sign);
+  unary_scalar("mask", "1 where x >= 0, else 0 (eq. 5.3)", mask);
+  lifted(r.add("pow", "x to the power y (also written x ^ y)"), {p("x", SF), p("y", SF)}, SF,
+         [](const std::vector<Field>& f) { return pow(f[0], f[1]); });
+  lifted(r.add("min", "the smaller of a and b"), {p("a", SF), p("b", SF)}, SF,
+         [](const std::vector<Field>& f) { return min(f[0], f[1]); });
+  lifted(r.add("max", "the larger of a and b"), {p("a", SF), p("b", SF)}, SF,
+         [](const std::vector<Field>& f) { return max(f[0], f[1]); });
+  lifted(r.add("clamp", "x limited to [lo, hi]"), {p("x", SF), p("lo", SF), p("hi", SF)}, SF,
+         [](const std::vector<Field>& f) { return clamp(f[0], f[1], f[2]); });
+  {
+    Builtin& b = r.add("select", "a where c >= 0, else b, point by point");
+    for (Kind k : {SF, VF, MF})
+      lifted(b, {p("c", SF), p("a", k), p("b", k)}, k, [](const std::vector<Field>& f) { return select(f[0], f[1], f[2]); });
+  }
+  lifted(r.add("dot", "inner product (same as a * b)"), {p("a", VF), p("b", VF)}, SF,
+         [](const std::vector<Field>& f) { return dot(f[0], f[1]); });
+  lifted(r.add("cross", "cross product"), {p("a", VF), p("b", VF)}, VF,
+         [](const std::vector<Field>& f) { return cross(f[0], f[1]); });
+  lifted(r.add("outer", "outer product: outer(a, b)[i][j] = a_i b_j"), {p("a", VF), p("b", VF)}, MF,
+         [](const std::vector<Field>& f) { return outer(f[0], f[1]); });
+  lifted(r.add("length", "Euclidean length"), {p("v", VF)}, SF, [](const std::vector<Field>& f) { return length(f[0]); });
+  lifted(r.add("normalize", "v / length(v)"), {p("v", VF)}, VF, [](const std::vector<Field>& f) { return normalize(f[0]); });
+  lifted(r.add("transpose", "matrix transpose"), {p("m", MF)}, MF, [](const std::vector<Field>& f) { return transpose(f[0]); });
+  lifted(r.add("det", "determinant"), {p("m", MF)}, SF, [](const std::vector<Field>& f) { return det(f[0]); });
+  lifted(r.add("inverse", "matrix inverse"), {p("m", MF)}, MF, [](const std::vector<Field>& f) { return inverse(f[0]); });
+  lifted(r.add("trace", "sum of the diagonal"), {p("m", MF)}, SF, [](const std::vector<Field>& f) { return trace(f[0]); });
+  {
+    Builtin& b = r.add("component", "component i of a vector, or entry (i, j) of a matrix (also v[i], m[i][j])");
+    add_overload(b, {p("v", V), p("i", I)}, F, [](const CallArgs& a) {
+      const int64_t i = a.i(1);
+      if (i < 0 || i > 2) throw Error("component index " + std::to_string(i) + " is not 0, 1 or 2");
+      return Value(double(a.vec(0)[int(i)]));
+    });
+    add_overload(b, {p("v", VF), p("i", I)}, SF, [](const CallArgs& a) {
+      const int64_t i = a.i(1);
+      if (i < 0 || i > 2) throw Error("component index " + std::to_string(i) + " is not 0, 1 or 2");
+      return Value(component(a.field(0), int(i)));
+    });
+    add_overload(b, {p("m", MF), p("i", I), p("j", I)}, SF, [](const CallArgs& a) {
+      if (a.i(1) < 0 || a.i(1) > 2 || a.i(2) < 0 || a.i(2) > 2) throw Error("matrix indices must be 0, 1 or 2");
+      return Value(component(a.field(0), int(a.i(1)), int(a.i(2))));
+    });
+  }
+
+  // Fields
+  add_overload(r.add("identity", "the vectorfield whose value is the position x"), {}, VF,
+               [](const CallArgs&) { return Value(identity()); });
+  add_overload(r.add("scalarfield", "a constant scalarfield (numbers also promote by themselves)"), {p("value", SF)}, SF,
+               [](const CallArgs& a) { return a[0]; });
+  add_overload(r.add("vectorfield", "a constant vectorfield"), {p("value", VF)}, VF, [](const CallArgs& a) { return a[0]; });
+  add_overload(r.add("colorfield", "a constant colorfield (a vectorfield holding RGB)"), {p("value", VF)}, VF,
+               [](const CallArgs& a) { return a[0]; });
+  add_overload(r.add("matrixfield", "a constant matrixfield"), {p("value", MF)}, MF, [](const CallArgs& a) { return a[0]; });
+  {
+    Builtin& b = r.add("float", "convert to float");
+    add_overload(b, {p("x", F)}, F, [](const CallArgs& a) { return Value(a.f(0)); });
+  }
+  {
+    Builtin& b = r.add("int", "convert to int, truncating toward zero");
+    add_overload(b, {p("x", F)}, I, [](const CallArgs& a) {
+      const double x = a.f(0);
+      if (!(std::fabs(x) < 9.2e18)) throw Error("int() of a value out of range");
+      return Value(int64_t(x));
+    });
+  }
+  {
+    Builtin& b = r.add("vector", "a vector from three numbers (same as (x, y, z))");
+    add_overload(b, {p("x", F), p("y", F), p("z", F)}, V,
+                 [](const CallArgs& a) { return Value(Vec3(float(a.f(0)), float(a.f(1)), float(a.f(2)))); });
+  }
+  {
+    Builtin& b = r.add("grad", "exact gradient: grad(s)[i] = ds/dx_i, grad(v)[i][j] = dv_j/dx_i");
+    add_overload(b, {p("f", SF)}, VF, [](const CallArgs& a) { return Value(grad(a.field(0))); });
+    add_overload(b, {p("f", VF)}, MF, [](const CallArgs& a) { return Value(grad(a.field(0))); });
+  }
+  add_overload(r.add("div", "divergence of a vectorfield"), {p("v", VF)}, SF, [](const CallArgs& a) { return Value(div(a.field(0))); });
+  add_overload(r.add("curl", "curl of a vectorfield"), {p("v", VF)}, VF, [](const CallArgs& a) { return Value(curl(a.field(0))); });
+  {
+    Builtin& b = r.add("compose", "compose(A, X): A evaluated at the positions X(x)");
+    for (Kind k : {SF, VF, MF})
+      add_overload(b, {p("a", k), p("x", VF)}, k, [](const CallArgs& a) { return Value(compose(a.field(0), a.field(1))); });
+  }
+  {
+    Builtin& b = r.add("advect", "advect(A, u, dt) = compose(A, identity() - dt * u), eq. 6.4");
+    for (Kind k : {SF, VF, MF})
+      add_overload(b, {p("a", k), p("u", VF), p("dt", SF)}, k,
+                   [](const CallArgs& a) { return Value(advect(a.field(0), a.field(1), a.field(2))); });
+  }
+  {
+    Builtin& b = r.add("evaluate", "the value of a field at a point");
+    add_overload(b, {p("f", SF), p("point", V)}, F, [](const CallArgs& a) { return Value(double(evaluate(a.field(0), a.vec(1)).scalar())); });
+    add_overload(b, {p("f", VF), p("point", V)}, V, [](const CallArgs& a) { return Value(evaluate(a.field(0), a.vec(1)).vector()); });
+    add_overload(b, {p("f", MF), p("point", V)}, M, [](const CallArgs& a) { return Value(evaluate(a.field(0), a.vec(1)).matrix()); });
+  }
+
+  // Domains and caches
+  {
+    Builtin& b = r.add("domain", "an oriented box: domain d(origin, lengths, orientation, dx, dy, dz)");
+    add_overload(b, {p("origin", V), p("lengths", V), p("orientation", V), p("dx", F), p("dy", F), p("dz", F)}, D,
+                 [](const CallArgs& a) {
+                   return Value(Domain(a.vec(0), a.vec(1), a.vec(2), Vec3(float(a.f(3)), float(a.f(4)), float(a.f(5)))));
+                 });
+    add_overload(b, {p("origin", V), p("lengths", V), p("orientation", V), p("cellsize", F)}, D, [](const CallArgs& a) {
+      const float h = float(a.f(3));
+      return Value(Domain(a.vec(0), a.vec(1), a.vec(2), Vec3(h, h, h)));
+    });
+  }
+  add_overload(r.add("scalarcache", "a grid of scalars over a domain: scalarcache c(d)"),
+               {p("domain", D), opt("background", F, 0.0)}, SC, [](const CallArgs& a) {
+                 return Value(std::make_shared<Cache>(a[0].as_domain(), FieldType::Scalar, float(a.f(1))));
+               });
+  add_overload(r.add("vectorcache", "a grid of vectors over a domain: vectorcache c(d)"),
+               {p("domain", D), opt("background", F, 0.0)}, VC, [](const CallArgs& a) {
+                 return Value(std::make_shared<Cache>(a[0].as_domain(), FieldType::Vector, float(a.f(1))));
+               });
+  {
+    Builtin& b = r.add("cachewrite", "sample a field at every cell centre of the cache, on all cores");
+    add_overload(b, {p("cache", SC), p("f", SF)}, VOID, [](const CallArgs& a) {
+      a[0].as_cache()->write(a.field(1));
+      return Value();
+    });
+    add_overload(b, {p("cache", VC), p("f", VF)}, VOID, [](const CallArgs& a) {
+      a[0].as_cache()->write(a.field(1));
+      return Value();
+    });
+  }
+  {
+    Builtin& b = r.add("cacheread", "the field interpolating a cache (interpolation = \"linear\" or \"cubic\")");
+    add_overload(b, {p("cache", SC), opt("interpolation", S, std::string("linear"))}, SF,
+                 [](const CallArgs& a) { return Value(a[0].as_cache()->read(interpolation_named(a.str(1)))); });
+    add_overload(b, {p("cache", VC), opt("interpolation", S, std::string("linear"))}, VF,
+                 [](const CallArgs& a) { return Value(a[0].as_cache()->read(interpolation_named(a.str(1)))); });
+  }
+  {
+    Builtin& b = r.add("writecache", "save a cache as an OpenVDB grid: writecache(c, \"f.vdb\", name = \"density\")");
+    for (Kind k : {SC, VC})
+      add_overload(b, {p("cache", k), p("path", S), opt("name", S, std::string(k == SC ? "density" : "vel"))}, VOID,
+                   [](const CallArgs& a) {
+                     write_vdb(a.str(1), {{a.str(2), a[0].as_cache()->grid()}});
+                     return Value();
+                   });
+  }
+  {
+    auto reader = [](FieldType t) {
+      return [t](const CallArgs& a) {
+        GridRef g = read_vdb(a.str(0), a.str(1));
+        if (g->components() != component_count(t))
+          throw Error("'" + a.str(0) + "': grid '" + a.str(1) + "' is not a " + (t == FieldType::Scalar ? "scalar" : "vector") + " grid");
+        auto c = std::make_shared<Cache>(g->domain(), t, g->background());
+        c->assign(g);
+        return Value(c);
+      };
+    };
+    add_overload(r.add("readcache", "load a scalar grid from a .vdb file: readcache(\"f.vdb\", \"gridname\")"),
+                 {p("path", S), opt("name", S, std::string(""))}, SC, reader(FieldType::Scalar));
+    add_overload(r.add("readvectorcache", "load a vector grid from a .vdb file"), {p("path", S), opt("name", S, std::string(""))},
+                 VC, reader(FieldType::Vector));
+  }
+
+  // Noise
+  add_overload(r.add("perlin", "Perlin's improved noise (2002), range about [-1, 1]"), {opt("seed", I, int64_t(0))}, SF,
+               [](const CallArgs& a) { return Value(perlin(seed_of(a.i(0)))); });
+  add_overload(r.add("worley", "cellular noise: distance to the nearest feature point"), {opt("seed", I, int64_t(0))}, SF,
+               [](const CallArgs& a) { return Value(worley(seed_of(a.i(0)))); });
+  add_overload(r.add("fractalsum", "eq. 3.6: sum of rough^i noise(x freq fjump^i), fractional octaves allowed"),
+               {p("noise", SF), opt("octaves", F, 4.0), opt("freq", F, 1.0), opt("fjump", F, 2.0), opt("rough", F, 0.5)}, SF,
+               [](const CallArgs& a) {
+                 return Value(fractal_sum(a.field(0), float(a.f(1)), float(a.f(2)), float(a.f(3)), float(a.f(4))));
+               });
+  add_overload(r.add("noisyvelocity", "eq. 3.9: (N(x), N(x + dx1), N(x + dx2))"),
+               {p("noise", SF), opt("dx1", V, Vec3(0.37f, 1.73f, 2.11f)), opt("dx2", V, Vec3(4.19f, 3.07f, 5.71f))}, VF,
+               [](const CallArgs& a) { return Value(noisy_velocity(a.field(0), a.vec(1), a.vec(2))); });
+
+  // Level sets, positive inside
+  add_overload(r.add("sphere", "level set of a sphere: radius - |x - center|"), {p("center", V), p("radius", F)}, SF,
+               [](const CallArgs& a) { return Value(Field(float(a.f(1))) - length(identity() - Field(a.vec(0)))); });
+  add_overload(r.add("plane", "level set of a half space: positive on the side the normal points away from"),
+               {p("point", V), p("normal", V)}, SF, [](const CallArgs& a) {
+                 const float n = length(a.vec(1));
+                 if (!(n > 0)) throw Error("plane normal must not be zero");
+                 return Value((Field(a.vec(0)) - identity()) * Field(a.vec(1) / n));
+               });
+  add_overload(r.add("box", "level set of an axis-aligned box (exact signed distance)"), {p("center", V), p("size", V)}, SF,
+               [](const CallArgs& a) {
+                 const Field d = identity() - Field(a.vec(0));
+                 Field q[3];
+                 for (int i = 0; i < 3; ++i) q[i] = abs(component(d, i)) - Field(0.5f * a.vec(1)[i]);
+                 const Field zero(0.0f);
+                 const Field outside = length(make_vector(max(q[0], zero), max(q[1], zero), max(q[2], zero)));
+                 const Field inside = min(max(q[0], max(q[1], q[2])), zero);
+                 return Value(-(outside + inside));
+               });
+  add_overload(r.add("torus", "level set of a torus: torus(center, axis, R, r)"),
+               {p("center", V), p("axis", V), p("R", F), p("r", F)}, SF, [](const CallArgs& a) {
+                 const float n = length(a.vec(1));
+                 if (!(n > 0)) throw Error("torus axis must not be zero");
+                 const Field axis(a.vec(1) / n);
+                 const Field d = identity() - Field(a.vec(0));
+                 const Field h = d * axis;
+                 const Field radial = length(d - h * axis) - Field(float(a.f(2)));
+                 return Value(Field(float(a.f(3))) - sqrt(radial * radial + h * h));
+               });
+  add_overload(r.add("cone", "level set of a capped cone: cone(apex, axis, half_angle, height)"),
+               {p("apex", V), p("axis", V), p("half_angle", F), p("height", F)}, SF, [](const CallArgs& a) {
+                 const float n = length(a.vec(1));
+                 if (!(n > 0)) throw Error("cone axis must not be zero");
+                 const Field axis(a.vec(1) / n);
+                 const Field d = identity() - Field(a.vec(0));
+                 const Field h = d * axis;
+                 const Field q = length(d - h * axis);
+                 const float c = float(std::cos(a.f(2))), s = float(std::sin(a.f(2)));
+                 const Field side = h * Field(s) - q * Field(c);
+                 return Value(min(side, min(h, Field(float(a.f(3))) - h)));
+               });
+
+  // Arrays, strings, output
+  {
+    Builtin& b = r.add("size", "number of elements of an array");
+    Overload o;
+    o.params = {p("array", Type(Kind::Error, true))};  // any array: checked specially
+    o.result = I;
+    o.impl = [](const CallArgs& a) { return Value(int64_t(a[0].as_array()->size())); };
+    b.overloads.push_back(std::move(o));
+  }
+  {
+    Builtin& b = r.add("print", "print values on one line: floats as %.9g, vectors as (x, y, z)");
+    Overload o;
+    o.variadic = true;
+    o.result = VOID;
+    o.impl = [](const CallArgs&) { return Value(); };  // formatted by the interpreter, which knows the types
+    b.overloads.push_back(std::move(o));
+  }
+  return r;
+}
+
+}  // namespace
+
+std::string Overload::signature(const std::string& name) const {
+  if (variadic) return name + "(...)";
+  std::string s = type_name(result) + " " + name + "(";
+  for (size_t i = 0; i < params.size(); ++i) {
+    if (i) s += ", ";
+    s += (params[i].type.kind == Kind::Error ? std::string("T[]") : type_name(params[i].type)) + " " + params[i].name;
+    if (params[i].has_default) s += " = " + format_value(params[i].default_value, params[i].type);
+  }
+  return s + ")";
+}
+
+Builtin& Registry::add(const std::string& name, const std::string& doc) {
+  Builtin& b = builtins_[name];
+  b.name = name;
+  b.doc = doc;
+  return b;
+}
+
+const Builtin* Registry::find(const std::string& name) const {
+  auto it = builtins_.find(name);
+  return it == builtins_.end() ? nullptr : &it->second;
+}
+
+const Registry& builtins() {
+  static const Registry r = make_registry();
+  return r;
+}
+
+Value convert(const Value& v, const Type& from, const Type& to) {
+  if (from == to || to.kind == Kind::Error || from.array) return v;
+  switch (to.kind) {
+    case Kind::Float: return v.as_float();
+    case Kind::ScalarField:
+    case Kind::VectorField:
+    case Kind::MatrixField: return as_field(v);
+    default: return v;
+  }
+}
+
+std::string format_value(const Value& v, const Type& t) {
+  char buf[64];
+  auto num = [&](double x) {
+    std::snprintf(buf, sizeof buf, "%.9g", x);
+    return std::string(buf);
+  };
+  auto vec = [&](const Vec3& x) { return "(" + num(x.x) + ", " + num(x.y) + ", " + num(x.z) + ")"; };
+  if (t.array) {
+    std::string s = "[";
+    const auto& a = *v.as_array();
+    for (size_t i = 0; i < a.size(); ++i) s += (i ? ", " : "") + format_value(a[i], t.element());
+    return s + "]";
+  }
+  switch (t.kind) {
+    case Kind::Int: return std::to_string(v.as_int());
+    case Kind::Float: return num(v.as_float());
+    case Kind::Bool: return v.as_bool() ? "true" : "false";
+    case Kind::String: return v.as_string();
+    case Kind::Vector: return vec(v.as_vector());
+    case Kind::Matrix: {
+      const Mat3& m = v.as_matrix();
+      return "(" + vec(m.row(0)) + ", " + vec(m.row(1)) + ", " + vec(m.row(2)) + ")";
+    }
+    case Kind::ScalarField:
+    case Kind::VectorField:
+    case Kind::MatrixField: return "<" + type_name(t) + ">";
+    case Kind::Domain: return "<domain " + v.as_domain().describe() + ">";
+    case Kind::ScalarCache:
+    case Kind::VectorCache: return "<" + type_name(t) + " " + v.as_cache()->domain().describe() + ">";
+    case Kind::Void:
+    case Kind::Error: return "";
+  }
+  return "";
+}
+
+}  // namespace felt::lang

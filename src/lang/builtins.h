@@ -1,0 +1,72 @@
+// The builtin registry: every builtin once, with its signatures, named optional
+// arguments and defaults, a one-line doc and its implementation.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "lang/types.h"
+#include "lang/value.h"
+
+namespace felt::lang {
+
+struct Param {
+  std::string name;
+  Type type;
+  bool has_default = false;
+  Value default_value;
+};
+
+// What an implementation receives: arguments already converted to the parameter types,
+// in parameter order (defaults filled in).
+struct CallArgs {
+  std::vector<Value> values;
+  std::ostream* out = nullptr;  // print's destination
+
+  const Value& operator[](size_t i) const { return values[i]; }
+  double f(size_t i) const { return values[i].as_float(); }
+  int64_t i(size_t k) const { return values[k].as_int(); }
+  const Field& field(size_t i) const { return values[i].as_field(); }
+  const Vec3& vec(size_t i) const { return values[i].as_vector(); }
+  const std::string& str(size_t i) const { return values[i].as_string(); }
+};
+
+struct Overload {
+  std::vector<Param> params;
+  Type result;
+  std::function<Value(const CallArgs&)> impl;
+  bool variadic = false;  // print: any number of arguments of any type
+  std::string signature(const std::string& name) const;
+};
+
+struct Builtin {
+  std::string name;
+  std::string doc;
+  std::string details;  // longer help text for `felt help NAME`
+  std::vector<Overload> overloads;
+};
+
+class Registry {
+ public:
+  const Builtin* find(const std::string& name) const;
+  const std::map<std::string, Builtin>& all() const { return builtins_; }
+  Builtin& add(const std::string& name, const std::string& doc);
+
+ private:
+  std::map<std::string, Builtin> builtins_;
+};
+
+const Registry& builtins();
+
+// Converts a value of type `from` to `to` along the promotion ladder (int -> float ->
+// scalarfield, vector -> vectorfield, matrix -> matrixfield).
+Value convert(const Value& v, const Type& from, const Type& to);
+
+// print's formatting: floats as %.9g, vectors as (x, y, z), matrices as
+// ((a, b, c), (d, e, f), (g, h, i)), arrays as [a, b].
+std::string format_value(const Value& v, const Type& t);
+
+}  // namespace felt::lang

@@ -1,0 +1,102 @@
+// The script pipeline: read, parse, check, run; errors formatted once.
+#include "lang/driver.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "lang/builtins.h"
+#include "lang/checker.h"
+#include "lang/interpreter.h"
+#include "lang/parser.h"
+#include "lang/stdlib.h"
+#include "util/error.h"
+
+namespace felt::lang {
+
+namespace {
+
+std::optional<std::string> read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return std::nullopt;
+  std::ostringstream s;
+  s << f.rdbuf();
+  if (f.bad()) return std::nullopt;
+  return s.str();
+}
+
+}  // namespace
+
+int run_script_text(const std::string& path, const std::string& text, const ScriptOptions& options,
+                    std::ostream& out, std::ostream& err) {
+  Diagnostics diags;
+  Program prog = parse_program(path, text, diags, read_file);
+  if (!diags.has_errors()) check_program(prog, diags, options.overrides);
+  err << diags.format();
+  if (diags.has_errors()) {
+    bool usage_only = true;
+    for (const Diagnostic& d : diags.all())
+      if (d.severity == Severity::Error && d.loc.file) usage_only = false;
+    return usage_only ? 2 : 1;
+  }
+  if (options.check_only) return 0;
+  RunOptions ro;
+  ro.out = &out;
+  ro.overrides = options.overrides;
+  try {
+    run_program(prog, ro);
+  } catch (const ScriptError& e) {
+    out.flush();
+    err << Diagnostics::format({Severity::Error, e.loc, e.message});
+    return 1;
+  } catch (const Error& e) {
+    out.flush();
+    err << "felt: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+int run_script(const std::string& path, const ScriptOptions& options, std::ostream& out, std::ostream& err) {
+  const auto text = read_file(path);
+  if (!text) {
+    err << "felt: error: cannot read script '" << path << "'\n";
+    return 2;
+  }
+  return run_script_text(path, *text, options, out, err);
+}
+
+bool print_help(const std::string& name, std::ostream& out) {
+  const Registry& reg = builtins();
+  if (name.empty()) {
+    out << "Builtins (felt help NAME for details):\n";
+    for (const auto& [n, b] : reg.all()) {
+      std::string pad(n.size() < 16 ? 16 - n.size() : 1, ' ');
+      out << "  " << n << pad << b.doc << "\n";
+    }
+    out << "\nStandard library (written in FELT):\n";
+    for (const auto& [file, source] : stdlib_files()) {
+      std::istringstream lines(source);
+      std::string line, comment;
+      while (std::getline(lines, line)) {
+        if (line.rfind("//", 0) == 0) {
+          comment = line.substr(line.find_first_not_of("/ "));
+        } else if (line.rfind("func ", 0) == 0) {
+          out << "  " << line.substr(5) << (comment.empty() ? "" : "\n      " + comment) << "\n";
+          comment.clear();
+        } else if (line.empty()) {
+          comment.clear();
+        }
+      }
+      (void)file;
+    }
+    return true;
+  }
+  const Builtin* b = reg.find(name);
+  if (!b) return false;
+  out << name << ": " << b->doc << "\n";
+  for (const Overload& o : b->overloads) out << "  " << o.signature(name) << "\n";
+  if (!b->details.empty()) out << "\n" << b->details << "\n";
+  return true;
+}
+
+}  // namespace felt::lang

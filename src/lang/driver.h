@@ -1,0 +1,27 @@
+// Running and checking script files: what `felt run` and `felt check` do.
+#pragma once
+
+#include <map>
+#include <ostream>
+#include <string>
+
+namespace felt::lang {
+
+struct ScriptOptions {
+  std::map<std::string, std::string> overrides;  // --set name=value
+  bool check_only = false;                       // parse and check, run nothing
+};
+
+// Exit status: 0 success, 1 a script error (syntax, type or runtime; reported as
+// file:line:col: error: ... with the source line), 2 a usage error (a bad --set, a
+// missing script). `out` receives print output; `err` diagnostics.
+int run_script(const std::string& path, const ScriptOptions& options, std::ostream& out, std::ostream& err);
+
+// The same for script text held in memory (tests, fuzzing); `path` names it in messages.
+int run_script_text(const std::string& path, const std::string& text, const ScriptOptions& options,
+                    std::ostream& out, std::ostream& err);
+
+// `felt help` (all builtins, one line each) and `felt help NAME`; false if unknown.
+bool print_help(const std::string& name, std::ostream& out);
+
+}  // namespace felt::lang

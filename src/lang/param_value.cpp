@@ -1,0 +1,69 @@
+// --set value parsing.
+#include "lang/param_value.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace felt::lang {
+
+bool parse_param_value(const Type& type, const std::string& text, Value& out, std::string& why) {
+  char* end = nullptr;
+  switch (type.kind) {
+    case Kind::Int: {
+      errno = 0;
+      const long long v = std::strtoll(text.c_str(), &end, 10);
+      if (text.empty() || *end || errno == ERANGE) {
+        why = "not an integer";
+        return false;
+      }
+      out = int64_t(v);
+      return true;
+    }
+    case Kind::Float: {
+      const double v = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end || !std::isfinite(v)) {
+        why = "not a finite number";
+        return false;
+      }
+      out = v;
+      return true;
+    }
+    case Kind::Bool:
+      if (text == "true" || text == "1") out = true;
+      else if (text == "false" || text == "0") out = false;
+      else {
+        why = "not true or false";
+        return false;
+      }
+      return true;
+    case Kind::String: out = text; return true;
+    case Kind::Vector: {
+      float c[3];
+      const char* p = text.c_str();
+      for (int i = 0; i < 3; ++i) {
+        while (*p == ' ' || *p == '(') ++p;
+        c[i] = std::strtof(p, &end);
+        if (end == p || !std::isfinite(c[i])) {
+          why = "not three numbers x,y,z";
+          return false;
+        }
+        p = end;
+        while (*p == ' ' || *p == ')') ++p;
+        if (i < 2 && *p++ != ',') {
+          why = "not three numbers x,y,z";
+          return false;
+        }
+      }
+      if (*p) {
+        why = "not three numbers x,y,z";
+        return false;
+      }
+      out = Vec3(c[0], c[1], c[2]);
+      return true;
+    }
+    default: why = "params of this type cannot be set"; return false;
+  }
+}
+
+}  // namespace felt::lang

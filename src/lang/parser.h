@@ -1,0 +1,21 @@
+// The parser: tokens to AST, resolving includes; syntax errors go to diagnostics.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "lang/ast.h"
+
+namespace felt::lang {
+
+// Reads an included file: returns its text, or nullopt if it cannot be read.
+using FileReader = std::function<std::optional<std::string>(const std::string& path)>;
+
+// Parses `main` (its text given) and everything it includes (paths relative to the
+// including file), then the standard library prelude. Errors are collected; the
+// returned program is complete where parsing succeeded.
+Program parse_program(const std::string& path, const std::string& text, Diagnostics& diags,
+                      const FileReader& reader, bool with_prelude = true);
+
+}  // namespace felt::lang
