@@ -26,3 +26,14 @@ add_test(NAME cli.bad_option COMMAND felt_cli --width -3)
 set_tests_properties(cli.bad_option PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.version COMMAND felt_cli --version)
 set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^felt [0-9]+\\.[0-9]+\\.[0-9]+")
+
+# Golden language tests and the error corpus: one test per script.
+add_executable(felt_golden_tests lang/golden_test.cpp)
+target_link_libraries(felt_golden_tests PRIVATE felt_warnings GTest::gtest_main)
+target_compile_definitions(felt_golden_tests PRIVATE
+  FELT_BINARY="$<TARGET_FILE:felt_cli>"
+  FELT_LANG_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/lang"
+  FELT_ERROR_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/errors"
+  FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+add_dependencies(felt_golden_tests felt_cli)
+gtest_discover_tests(felt_golden_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS lang)

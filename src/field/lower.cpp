@@ -367,7 +367,7 @@ Program compile(const std::vector<Field>& roots) {
   };
   // Each nesting level costs up to a few KiB of stack in the recursive passes (more
   // under sanitizers); the reservation is virtual, touched only as deep as needed.
-  if (depth > 2000) {
+  if (depth > 256) {
     run_with_stack(size_t(depth) * 16384 + (64u << 20), work);
   } else {
     work();

@@ -62,6 +62,8 @@ struct VarDecl {
   ExprPtr init;                  // `= expr`
   bool constructor = false;      // `name(args)`
   std::vector<ExprPtr> ctor_args;
+  std::vector<NamedArg> ctor_named;
+  std::vector<int> ctor_order;     // checker: parameter -> argument index
   bool param = false;            // `param type name = expr;`
   VarRef var;                    // checker
   const Overload* ctor = nullptr;  // checker: the constructor builtin

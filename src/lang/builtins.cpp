@@ -385,7 +385,7 @@ Value convert(const Value& v, const Type& from, const Type& to) {
 std::string format_value(const Value& v, const Type& t) {
   char buf[64];
   auto num = [&](double x) {
-    std::snprintf(buf, sizeof buf, "%.9g", x);
+    std::snprintf(buf, sizeof buf, "%.9g", x == 0 ? 0.0 : x);  // no "-0"
     return std::string(buf);
   };
   auto vec = [&](const Vec3& x) { return "(" + num(x.x) + ", " + num(x.y) + ", " + num(x.z) + ")"; };

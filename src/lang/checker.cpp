@@ -317,14 +317,17 @@ class Checker {
     } else if (d.constructor) {
       std::vector<Type> types;
       for (auto& a : d.ctor_args) types.push_back(check_expr(*a));
+      for (auto& n : d.ctor_named) types.push_back(check_expr(*n.value));
       const std::string ctor = d.type.array ? "" : type_name(d.type);
       const Builtin* b = builtins().find(ctor);
       if (!b) {
         diags_.error(d.loc, type_name(d.type) + " '" + d.name + "' cannot be constructed with arguments");
       } else {
-        std::vector<int> order;
-        d.ctor = resolve_builtin(*b, d.ctor_args, {}, types, d.loc, order, "constructor of " + ctor);
-        if (d.ctor && conversion_cost(d.ctor->result, d.type) < 0) d.ctor = nullptr;
+        d.ctor = resolve_builtin(*b, d.ctor_args, d.ctor_named, types, d.loc, d.ctor_order, "constructor of " + ctor);
+        if (d.ctor && conversion_cost(d.ctor->result, d.type) < 0) {
+          diags_.error(d.loc, "the constructor of " + ctor + " makes a " + type_name(d.ctor->result) + ", not a " + type_name(d.type));
+          d.ctor = nullptr;
+        }
       }
     } else if (!d.type.array) {
       const Kind k = d.type.kind;

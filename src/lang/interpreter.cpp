@@ -117,7 +117,8 @@ class Interpreter {
     } else if (d.constructor) {
       std::vector<Type> types;
       for (const auto& a : d.ctor_args) types.push_back(a->type);
-      v = call_builtin(*d.ctor, d.ctor_args, {}, {}, types, d.loc);
+      for (const auto& n : d.ctor_named) types.push_back(n.value->type);
+      v = call_builtin(*d.ctor, d.ctor_args, d.ctor_named, d.ctor_order, types, d.loc);
     } else {
       v = default_value(d.type);
     }

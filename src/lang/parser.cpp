@@ -226,11 +226,7 @@ class Parser {
     } else if (at(Tok::LParen)) {
       advance();
       d->constructor = true;
-      if (!at(Tok::RParen)) {
-        do d->ctor_args.push_back(parse_expr());
-        while (accept(Tok::Comma));
-      }
-      expect(Tok::RParen, "after the constructor arguments");
+      parse_arguments(d->ctor_args, d->ctor_named);
     }
     if (d->param && !d->init) fail(d->loc, "param '" + d->name + "' needs a default value");
     if (need_semi) expect(Tok::Semi, "after the declaration");
@@ -483,20 +479,25 @@ class Parser {
     advance();  // (
     auto e = std::make_unique<Expr>(Expr::K::Call, name.loc);
     e->text = name.text;
+    parse_arguments(e->args, e->named);
+    return e;
+  }
+
+  // args := [ arg { ',' arg } ] ')' ; arg := [ IDENT '=' ] expr   (after the '(')
+  void parse_arguments(std::vector<ExprPtr>& args, std::vector<NamedArg>& named) {
     if (!at(Tok::RParen)) {
       do {
         if (at(Tok::Ident) && peek(1).kind == Tok::Assign) {
           const Token n = advance();
           advance();
-          e->named.push_back({n.text, n.loc, parse_expr()});
+          named.push_back({n.text, n.loc, parse_expr()});
         } else {
-          if (!e->named.empty()) fail(peek().loc, "positional arguments must come before named ones");
-          e->args.push_back(parse_expr());
+          if (!named.empty()) fail(peek().loc, "positional arguments must come before named ones");
+          args.push_back(parse_expr());
         }
       } while (accept(Tok::Comma));
     }
     expect(Tok::RParen, "to close the argument list");
-    return e;
   }
 
   Program& prog_;
