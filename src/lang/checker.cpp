@@ -359,6 +359,10 @@ class Checker {
           else
             diags_.error(e.loc, "'" + e.text + "' is not defined" +
                                     std::string(current_ ? " (functions see only their parameters and locals)" : ""));
+          // Reported once: later uses in this scope see an error-typed stand-in.
+          Var stand_in;
+          stand_in.type = Kind::Error;
+          scopes_.back()[e.text] = stand_in;
           return Kind::Error;
         }
         if (v->decl) v->decl->used = true;

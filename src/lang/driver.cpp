@@ -31,13 +31,16 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   Diagnostics diags;
   Program prog = parse_program(path, text, diags, read_file);
   if (!diags.has_errors()) check_program(prog, diags, options.overrides);
-  err << diags.format();
   if (diags.has_errors()) {
+    // Errors first: warnings (unused variables and the like) wait until they are fixed.
+    for (const Diagnostic& d : diags.all())
+      if (d.severity == Severity::Error) err << Diagnostics::format(d);
     bool usage_only = true;
     for (const Diagnostic& d : diags.all())
       if (d.severity == Severity::Error && d.loc.file) usage_only = false;
     return usage_only ? 2 : 1;
   }
+  err << diags.format();
   if (options.check_only) return 0;
   RunOptions ro;
   ro.out = &out;

@@ -33,8 +33,11 @@ class Parser {
     const SourceFile& file = *prog_.files.back();
     std::vector<Token> saved_toks = std::move(toks_);
     const size_t saved_pos = pos_;
+    const int errors_before = diags_.error_count();
     toks_ = lex(file, diags_);
     pos_ = 0;
+    // A lexical error would only cascade into syntax errors: report it alone.
+    if (diags_.error_count() > errors_before) toks_.erase(toks_.begin(), toks_.end() - 1);
     stack_.push_back(path);
     while (!at(Tok::End)) {
       try {

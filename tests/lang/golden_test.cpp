@@ -1,7 +1,9 @@
 // The golden driver: runs every tests/lang and tests/errors script through the felt
 // binary and compares with the expectations written in the script itself:
 //   // expect: TEXT                one line of stdout, in order
-//   // expect error L:C: MESSAGE   a diagnostic at line L, column C (exact message)
+//   // expect error L:C: MESSAGE   a diagnostic at line L, column C (exact message; a
+//                                 trailing "..." makes it a prefix; no L:C: matches
+//                                 a diagnostic anywhere, e.g. in an included file)
 //   // expect warning L:C: MESSAGE
 //   // expect exit N               the exit status (default 0, or 1 if errors are expected)
 //   // args: ARGS                  extra command-line arguments after the script
@@ -96,7 +98,9 @@ TEST_P(Golden, Script) {
     const std::string needle = e.find(": ") != std::string::npos && std::isdigit(static_cast<unsigned char>(e[0]))
                                    ? name + ":" + e.substr(0, e.find(": ")) + ": error: " + e.substr(e.find(": ") + 2)
                                    : "error: " + e;
-    EXPECT_NE(stderr_text.find(needle + "\n"), std::string::npos) << "missing: " << needle << "\nstderr:\n" << stderr_text;
+    const bool prefix = needle.size() >= 3 && needle.compare(needle.size() - 3, 3, "...") == 0;
+    const std::string find = prefix ? needle.substr(0, needle.size() - 3) : needle + "\n";
+    EXPECT_NE(stderr_text.find(find), std::string::npos) << "missing: " << needle << "\nstderr:\n" << stderr_text;
   }
   for (const std::string& w : want.warnings) {
     const std::string needle = name + ":" + w.substr(0, w.find(": ")) + ": warning: " + w.substr(w.find(": ") + 2);
