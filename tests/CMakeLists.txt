@@ -12,9 +12,11 @@ add_executable(felt_unit_tests
   unit/noise_test.cpp
   unit/gridless_test.cpp
   unit/api_example_test.cpp
+  unit/notes_scripts_test.cpp
 )
 target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main)
-target_compile_definitions(felt_unit_tests PRIVATE FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+target_compile_definitions(felt_unit_tests PRIVATE FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  FELT_NOTES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/notes")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 gtest_discover_tests(felt_unit_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
 

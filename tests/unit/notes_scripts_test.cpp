@@ -1,0 +1,149 @@
+// The notes' FELT fragments (tests/notes/*.felt) run as written, and their probed
+// values match independent C++ computations of the same formulas.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "grid/cache.h"
+#include "grid/sampler.h"
+#include "lang/driver.h"
+#include "noise/noise_fields.h"
+#include "noise/perlin.h"
+
+namespace felt {
+namespace {
+
+// Runs a notes script and returns its printed lines.
+std::vector<std::string> run_notes(const std::string& name) {
+  const std::string path = std::string(FELT_NOTES_DIR) + "/" + name;
+  std::ifstream f(path);
+  std::stringstream text;
+  text << f.rdbuf();
+  std::ostringstream out, err;
+  const int rc = lang::run_script_text(name, text.str(), {}, out, err);
+  EXPECT_EQ(rc, 0) << err.str();
+  EXPECT_EQ(err.str().find("error"), std::string::npos) << err.str();
+  std::vector<std::string> lines;
+  std::stringstream s(out.str());
+  for (std::string l; std::getline(s, l);) lines.push_back(l);
+  return lines;
+}
+
+// Numbers in a printed line, in order: "(1, 2, 3) 4" -> {1, 2, 3, 4}.
+std::vector<double> numbers(const std::string& line) {
+  std::vector<double> v;
+  std::string clean = line;
+  for (char& c : clean)
+    if (c == '(' || c == ')' || c == ',') c = ' ';
+  std::stringstream s(clean);
+  for (std::string tok; s >> tok;) v.push_back(std::strtod(tok.c_str(), nullptr));
+  return v;
+}
+
+double perlin_ref(double x, double y, double z) {
+  return perlin_noise(perlin_reference_permutation(), float(x), float(y), float(z));
+}
+
+TEST(NotesScripts, CumuloOnASphereIsThePyroclasticSphere) {
+  const auto out = run_notes("cumulo_sphere.felt");
+  ASSERT_EQ(out.size(), 3u);
+  const double pts[3][3] = {{0.3, 0.5, 0.7}, {-0.9, 0.2, 0.1}, {0.05, -1.2, 0.4}};
+  for (int k = 0; k < 3; ++k) {
+    const double* p = pts[k];
+    const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    // Eq. 3.3 lands on the sphere x_l = R x / |x| (R = 1); eq. 3.4 adds |N(x_l)|.
+    double fs = 0, f = 2, amp = 1;
+    for (int i = 0; i < 3; ++i, f *= 2, amp *= 0.5) fs += amp * perlin_ref(p[0] / r * f, p[1] / r * f, p[2] / r * f);
+    const double want = 1 - r + std::fabs(0.3 * fs);
+    EXPECT_NEAR(numbers(out[size_t(k)])[0], want, 2e-5) << k;
+  }
+}
+
+TEST(NotesScripts, NoiseLayersFollowEquation3_7AndGriddedCumuloAgrees) {
+  const auto out = run_notes("noise_layers.felt");
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(out[0], "2");
+  // layer i = noise(x freq fjump^i) rough^i scale, freq 1.5, fjump 2, rough 0.5, scale 0.25
+  EXPECT_NEAR(numbers(out[1])[0], 0.25 * perlin_ref(0.45, 0.75, 1.05), 1e-6);
+  EXPECT_NEAR(numbers(out[2])[0], 0.25 * 0.5 * perlin_ref(0.9, 1.5, 2.1), 1e-6);
+  EXPECT_EQ(out[3], "true");
+}
+
+TEST(NotesScripts, NacelleStepMatchesEquations4_7To4_10) {
+  const auto out = run_notes("nacelle.felt");
+  ASSERT_EQ(out.size(), 2u);
+  const double pts[2][3] = {{0.3, 0.2, 0.1}, {-0.5, 0.4, 0.3}};
+  const double inv[3] = {1.0, 1 / 0.49, 1 / 0.25};
+  for (int k = 0; k < 2; ++k) {
+    const double* x = pts[k];
+    const double lr = 1 - (x[0] * x[0] * inv[0] + x[1] * x[1] * inv[1] + x[2] * x[2] * inv[2]);
+    const double lo = 0.8 - std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    double b[3], bb = 0, bmb = 0;
+    for (int i = 0; i < 3; ++i) {
+      b[i] = -2 * x[i] * inv[i];
+      bb += b[i] * b[i];
+      bmb += b[i] * (-2 * inv[i]) * b[i];  // M is the constant diagonal Hessian
+    }
+    const double del = (lo - lr) / bb, gamma = bmb / bb;
+    const double a = (-1 + std::sqrt(1 + 2 * del * gamma)) / gamma;
+    const auto got = numbers(out[size_t(k)]);
+    ASSERT_EQ(got.size(), 3u);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(got[size_t(i)], x[i] + a * b[i], 2e-6) << k << " " << i;
+  }
+}
+
+TEST(NotesScripts, KnifeCutSeparatesTheTwoSides) {
+  const auto out = run_notes("knife.felt");
+  ASSERT_EQ(out.size(), 4u);
+  auto l0 = [](double x, double y) { return 1 - std::sqrt(x * x + y * y); };
+  EXPECT_NEAR(numbers(out[0])[0], 0.5 - 0.2, 1e-6);
+  const double in = l0(0.5, 0.1);
+  EXPECT_NEAR(numbers(out[1])[0], 0.3 * in, 1e-6);
+  EXPECT_NEAR(numbers(out[1])[1], -0.3 * in, 1e-6);
+  EXPECT_NEAR(numbers(out[2])[0], -0.7 * l0(-0.5, 0.1), 1e-6);
+  EXPECT_NEAR(numbers(out[2])[1], 0.7 * l0(-0.5, 0.1), 1e-6);
+  EXPECT_NEAR(numbers(out[3])[0], -0.5, 1e-6);  // outside: the level set itself
+  EXPECT_NEAR(numbers(out[3])[1], -0.5, 1e-6);
+}
+
+TEST(NotesScripts, BoundaryReflectionEquation6_6) {
+  const auto out = run_notes("reflect.felt");
+  ASSERT_EQ(out.size(), 3u);
+  const double pts[3][3] = {{1.3, 0.1, 0}, {0.8, 0.1, 0}, {3, 0, 0}};
+  for (int k = 0; k < 3; ++k) {
+    const double d[3] = {pts[k][0] - 1, pts[k][1], pts[k][2]};
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const double n[3] = {d[0] / len, d[1] / len, d[2] / len};  // -grad(object) / |grad(object)|
+    double u[3] = {1, 0.5, 0};
+    const double un = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
+    const double object = 0.5 - len;
+    const double s = (un >= 0 ? 1 : 0) * (object >= 0 ? 1 : 0) * 2 * un;
+    const auto got = numbers(out[size_t(k)]);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(got[size_t(i)], u[i] - s * n[i], 1e-6) << k;
+  }
+}
+
+TEST(NotesScripts, GridlessAdvectionEqualsItsMapAndSelmaIsClose) {
+  const auto out = run_notes("gridless_selma.felt");
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[0], "true");
+  EXPECT_EQ(out[1], "true true");
+  // The map X_20(x), traced back step by step through the same sampled velocity.
+  const Domain region({-2, -2, -2}, {4, 4, 4}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  const GridRef u = sample_to_grid(noisy_velocity(perlin(), {0.5f, 0.1f, 0.3f}, {0.2f, 0.7f, 0.4f}), region);
+  float p[3] = {0.3f, 0.2f, 0.1f};
+  // Xmap_n(x) = Xmap_{n-1}(x - dt u(x)): apply the steps from the newest inward.
+  for (int i = 0; i < 20; ++i) {
+    float v[3];
+    float* outs[3] = {&v[0], &v[1], &v[2]};
+    sample_grid(*u, Interpolation::Linear, 0, &p[0], &p[1], &p[2], 1, outs);
+    for (int a = 0; a < 3; ++a) p[a] = p[a] - 0.05f * v[a];
+  }
+  const auto got = numbers(out[2]);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(got[size_t(a)], p[a], 1e-5);
+}
+
+}  // namespace
+}  // namespace felt
