@@ -39,3 +39,13 @@ target_compile_definitions(felt_golden_tests PRIVATE
   FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(felt_golden_tests felt_cli)
 gtest_discover_tests(felt_golden_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS lang)
+
+# The fuzzer: bounded in time, run under the sanitizers in CI like every test.
+add_executable(felt_fuzz_tests fuzz/fuzz_test.cpp)
+target_link_libraries(felt_fuzz_tests PRIVATE felt felt_warnings GTest::gtest_main)
+target_compile_definitions(felt_fuzz_tests PRIVATE
+  FELT_LANG_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/lang"
+  FELT_ERROR_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/errors"
+  FELT_NOTES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/notes")
+add_test(NAME fuzz.language COMMAND felt_fuzz_tests)
+set_tests_properties(fuzz.language PROPERTIES LABELS fuzz TIMEOUT 600)

@@ -45,6 +45,7 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   RunOptions ro;
   ro.out = &out;
   ro.overrides = options.overrides;
+  ro.max_steps = options.max_steps;
   try {
     run_program(prog, ro);
   } catch (const ScriptError& e) {

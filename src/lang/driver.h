@@ -1,6 +1,7 @@
 // Running and checking script files: what `felt run` and `felt check` do.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <ostream>
 #include <string>
@@ -10,6 +11,7 @@ namespace felt::lang {
 struct ScriptOptions {
   std::map<std::string, std::string> overrides;  // --set name=value
   bool check_only = false;                       // parse and check, run nothing
+  uint64_t max_steps = 0;                        // see RunOptions::max_steps
 };
 
 // Exit status: 0 success, 1 a script error (syntax, type or runtime; reported as

@@ -10,6 +10,7 @@
 #include "lang/param_value.h"
 #include "util/error.h"
 #include "util/large_stack.h"
+#include "util/memory_limit.h"
 
 namespace felt::lang {
 
@@ -73,6 +74,8 @@ class Interpreter {
   }
 
   Flow exec(const Stmt& s) {
+    if (opt_.max_steps && ++steps_ > opt_.max_steps)
+      fail(s.loc, "stopped after " + std::to_string(opt_.max_steps) + " statements (the step limit)");
     switch (s.k) {
       case Stmt::K::VarDecl: declare(*s.decl); return Flow::Normal;
       case Stmt::K::Expr: eval(*s.expr); return Flow::Normal;
@@ -314,7 +317,11 @@ class Interpreter {
       Value& arr_v = slot(target.args[0]->var);
       const int64_t i = eval(*target.args[1]).as_int();
       if (i < 0) fail(target.loc, "negative array index " + std::to_string(i));
-      if (i > 100000000) fail(target.loc, "array index " + std::to_string(i) + " is absurdly large");
+      try {
+        check_allocation(double(i + 1) * sizeof(Value), "an array of " + std::to_string(i + 1) + " elements");
+      } catch (const Error& err) {
+        fail(target.loc, err.what());
+      }
       // Detach from other holders before writing (value semantics).
       auto& arr = std::get<std::shared_ptr<Array>>(arr_v.v);
       if (arr.use_count() > 1) arr = std::make_shared<Array>(*arr);
@@ -408,6 +415,7 @@ class Interpreter {
   Value return_value_;
   Type return_type_;
   int depth_ = 0;
+  uint64_t steps_ = 0;
 };
 
 }  // namespace

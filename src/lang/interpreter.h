@@ -2,6 +2,7 @@
 // `sf1 + sf2` costs O(1) whatever the fields are.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <ostream>
 #include <string>
@@ -14,6 +15,9 @@ struct RunOptions {
   std::ostream* out = nullptr;                  // print's destination
   std::map<std::string, std::string> overrides;  // --set name=value
   int max_call_depth = 2000;
+  // Statements a run may execute before it is stopped (0: no limit). For fuzzing and
+  // sandboxed runs; an ordinary `felt run` has no limit.
+  uint64_t max_steps = 0;
 };
 
 // Throws ScriptError (with the failing construct's position) on a runtime error.

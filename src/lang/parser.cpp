@@ -241,6 +241,7 @@ class Parser {
   // statement := vardecl | block | if | for | while | return | break | continue | expr ';'
   StmtPtr parse_statement() {
     const Loc loc = peek().loc;
+    Nest nest(*this, loc);
     if (at(Tok::LBrace)) return parse_block();
     if (at_declaration()) return parse_declaration();
     if (accept(Tok::KwIf)) {
@@ -303,8 +304,24 @@ class Parser {
     return s;
   }
 
+  // Recursion guard: absurdly nested input gets an error, not a stack overflow.
+  struct Nest {
+    Parser& p;
+    explicit Nest(Parser& parser, const Loc& loc) : p(parser) {
+      if (++p.depth_ > kMaxNesting) {
+        --p.depth_;  // no destructor runs for a constructor that throws
+        p.fail(loc, "nested too deeply (more than " + std::to_string(kMaxNesting) + " levels)");
+      }
+    }
+    ~Nest() { --p.depth_; }
+  };
+  static constexpr int kMaxNesting = 200;
+
   // expr := assignment
-  ExprPtr parse_expr() { return parse_assignment(); }
+  ExprPtr parse_expr() {
+    Nest nest(*this, peek().loc);
+    return parse_assignment();
+  }
 
   // assignment := logic_or [ ('=' | '+=' | '-=' | '*=' | '/=') assignment ]
   ExprPtr parse_assignment() {
@@ -361,6 +378,7 @@ class Parser {
 
   // unary := ('-' | '+' | '!' | '++' | '--') unary | power
   ExprPtr parse_unary() {
+    Nest nest(*this, peek().loc);
     if (at(Tok::Minus) || at(Tok::Bang) || at(Tok::Plus)) {
       const Token op = advance();
       ExprPtr operand = parse_unary();
@@ -508,6 +526,7 @@ class Parser {
   const FileReader& reader_;
   std::vector<Token> toks_;
   size_t pos_ = 0;
+  int depth_ = 0;
   std::vector<std::string> stack_;
   std::set<std::string> done_;
 };
