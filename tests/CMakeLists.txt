@@ -38,7 +38,7 @@ target_compile_definitions(felt_golden_tests PRIVATE
   FELT_ERROR_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/errors"
   FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(felt_golden_tests felt_cli)
-gtest_discover_tests(felt_golden_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS lang)
+gtest_discover_tests(felt_golden_tests DISCOVERY_TIMEOUT 120 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS lang)
 
 # The fuzzer: bounded in time, run under the sanitizers in CI like every test.
 add_executable(felt_fuzz_tests fuzz/fuzz_test.cpp)
@@ -49,3 +49,21 @@ target_compile_definitions(felt_fuzz_tests PRIVATE
   FELT_NOTES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/notes")
 add_test(NAME fuzz.language COMMAND felt_fuzz_tests)
 set_tests_properties(fuzz.language PROPERTIES LABELS fuzz TIMEOUT 600)
+
+# The CLI's subcommands and exit statuses.
+add_test(NAME cli.help COMMAND felt_cli help)
+set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "cacheread +the field interpolating a cache")
+add_test(NAME cli.help_one COMMAND felt_cli help grad)
+set_tests_properties(cli.help_one PROPERTIES PASS_REGULAR_EXPRESSION "matrixfield grad\\(vectorfield f\\)")
+add_test(NAME cli.help_unknown COMMAND felt_cli help no_such_builtin)
+set_tests_properties(cli.help_unknown PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.check_ok COMMAND felt_cli check ${CMAKE_CURRENT_SOURCE_DIR}/notes/nacelle.felt)
+add_test(NAME cli.check_error COMMAND felt_cli check ${CMAKE_CURRENT_SOURCE_DIR}/errors/type_no_cascade.felt)
+set_tests_properties(cli.check_error PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.missing_script COMMAND felt_cli run ${CMAKE_CURRENT_SOURCE_DIR}/no_such_script.felt)
+set_tests_properties(cli.missing_script PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.bad_set_syntax COMMAND felt_cli run ${CMAKE_CURRENT_SOURCE_DIR}/lang/params.felt --set novalue)
+set_tests_properties(cli.bad_set_syntax PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.readme_tour
+  COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DREADME=${PROJECT_SOURCE_DIR}/README.md
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tmp/readme_tour.felt -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_tour.cmake)

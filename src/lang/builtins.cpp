@@ -349,7 +349,10 @@ std::string Overload::signature(const std::string& name) const {
   for (size_t i = 0; i < params.size(); ++i) {
     if (i) s += ", ";
     s += (params[i].type.kind == Kind::Error ? std::string("T[]") : type_name(params[i].type)) + " " + params[i].name;
-    if (params[i].has_default) s += " = " + format_value(params[i].default_value, params[i].type);
+    if (params[i].has_default) {
+      const std::string v = format_value(params[i].default_value, params[i].type);
+      s += " = " + (params[i].type.kind == Kind::String ? "\"" + v + "\"" : v);
+    }
   }
   return s + ")";
 }

@@ -1,6 +1,8 @@
 // The script pipeline: read, parse, check, run; errors formatted once.
 #include "lang/driver.h"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <sstream>
 
@@ -78,16 +80,24 @@ bool print_help(const std::string& name, std::ostream& out) {
       out << "  " << n << pad << b.doc << "\n";
     }
     out << "\nStandard library (written in FELT):\n";
+    // Each library function with the first line of the comment above it.
     for (const auto& [file, source] : stdlib_files()) {
       std::istringstream lines(source);
       std::string line, comment;
       while (std::getline(lines, line)) {
         if (line.rfind("//", 0) == 0) {
-          comment = line.substr(line.find_first_not_of("/ "));
+          if (comment.empty()) comment = line.substr(std::min(line.size(), line.find_first_not_of("/ ")));
         } else if (line.rfind("func ", 0) == 0) {
-          out << "  " << line.substr(5) << (comment.empty() ? "" : "\n      " + comment) << "\n";
+          std::string sig = line.substr(5);
+          while (sig.find(')') == std::string::npos && std::getline(lines, line)) sig += " " + line;
+          sig = sig.substr(0, sig.find(')') + 1);
+          std::string clean;  // collapse runs of whitespace
+          for (char c : sig)
+            if (!(std::isspace(static_cast<unsigned char>(c)) && (clean.empty() || clean.back() == ' ' || clean.back() == '(')))
+              clean += std::isspace(static_cast<unsigned char>(c)) ? ' ' : c;
+          out << "  " << clean << (comment.empty() ? "" : "\n      " + comment) << "\n";
           comment.clear();
-        } else if (line.empty()) {
+        } else {
           comment.clear();
         }
       }
