@@ -94,6 +94,20 @@ uint32_t seed_of(int64_t s) {
   return uint32_t(s);
 }
 
+// Cylindrical coordinates about an axis through `origin`: the height along the axis
+// and the distance from it, as fields.
+struct Axial {
+  Field height, radius;
+};
+Axial axial(const Vec3& origin, const Vec3& axis_vector, const char* what) {
+  const float n = length(axis_vector);
+  if (!(n > 0)) throw Error(std::string(what) + " axis must not be zero");
+  const Field axis(axis_vector / n);
+  const Field d = identity() - Field(origin);
+  const Field h = d * axis;
+  return {h, length(d - h * axis)};
+}
+
 Registry make_registry() {
   Registry r;
   auto unary_scalar = [&](const char* name, const char* doc, Field (*fn)(const Field&)) {
@@ -300,22 +314,14 @@ Registry make_registry() {
                });
   add_overload(r.add("torus", "level set of a torus: torus(center, axis, R, r)"),
                {p("center", V), p("axis", V), p("R", F), p("r", F)}, SF, [](const CallArgs& a) {
-                 const float n = length(a.vec(1));
-                 if (!(n > 0)) throw Error("torus axis must not be zero");
-                 const Field axis(a.vec(1) / n);
-                 const Field d = identity() - Field(a.vec(0));
-                 const Field h = d * axis;
-                 const Field radial = length(d - h * axis) - Field(float(a.f(2)));
-                 return Value(Field(float(a.f(3))) - sqrt(radial * radial + h * h));
+                 const Axial c = axial(a.vec(0), a.vec(1), "torus");
+                 const Field radial = c.radius - Field(float(a.f(2)));
+                 return Value(Field(float(a.f(3))) - sqrt(radial * radial + c.height * c.height));
                });
   add_overload(r.add("cone", "level set of a capped cone: cone(apex, axis, half_angle, height)"),
                {p("apex", V), p("axis", V), p("half_angle", F), p("height", F)}, SF, [](const CallArgs& a) {
-                 const float n = length(a.vec(1));
-                 if (!(n > 0)) throw Error("cone axis must not be zero");
-                 const Field axis(a.vec(1) / n);
-                 const Field d = identity() - Field(a.vec(0));
-                 const Field h = d * axis;
-                 const Field q = length(d - h * axis);
+                 const Axial ax = axial(a.vec(0), a.vec(1), "cone");
+                 const Field h = ax.height, q = ax.radius;
                  const float c = float(std::cos(a.f(2))), s = float(std::sin(a.f(2)));
                  const Field side = h * Field(s) - q * Field(c);
                  return Value(min(side, min(h, Field(float(a.f(3))) - h)));

@@ -222,26 +222,9 @@ class Interpreter {
                                              : a.as_vector() == b.as_vector();
         return op == Tok::Eq ? eq : !eq;
       }
-      if (ka == Kind::Int && kb == Kind::Int) {
-        const int64_t x = a.as_int(), y = b.as_int();
-        switch (op) {
-          case Tok::Lt: return x < y;
-          case Tok::Le: return x <= y;
-          case Tok::Gt: return x > y;
-          case Tok::Ge: return x >= y;
-          case Tok::Eq: return x == y;
-          default: return x != y;
-        }
-      }
-      const double x = a.as_float(), y = b.as_float();
-      switch (op) {
-        case Tok::Lt: return x < y;
-        case Tok::Le: return x <= y;
-        case Tok::Gt: return x > y;
-        case Tok::Ge: return x >= y;
-        case Tok::Eq: return x == y;
-        default: return x != y;
-      }
+      // Ints compare exactly (no rounding through double), mixed pairs as doubles.
+      if (ka == Kind::Int && kb == Kind::Int) return compare(op, a.as_int(), b.as_int());
+      return compare(op, a.as_float(), b.as_float());
     }
     if (r.kind == Kind::Int) {
       const int64_t x = a.as_int(), y = b.as_int();
@@ -344,6 +327,18 @@ class Interpreter {
     }
     v = convert(value, vt, target.type);
     return v;
+  }
+
+  template <class T>
+  static bool compare(Tok op, T x, T y) {
+    switch (op) {
+      case Tok::Lt: return x < y;
+      case Tok::Le: return x <= y;
+      case Tok::Gt: return x > y;
+      case Tok::Ge: return x >= y;
+      case Tok::Eq: return x == y;
+      default: return x != y;
+    }
   }
 
   static Tok compound(Tok t) {
