@@ -7,8 +7,9 @@ add_library(felt STATIC
   grid/grid_data.cpp grid/sampler.cpp grid/cache.cpp grid/vdb_io.cpp
   noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp
   image/png_io.cpp
+  render/phase.cpp render/camera.cpp render/image.cpp render/renderer.cpp
   lang/source.cpp lang/lexer.cpp lang/parser.cpp lang/types.cpp lang/checker.cpp lang/builtins.cpp
-  lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp
+  lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp lang/builtins_render.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp
 )
 
@@ -23,5 +24,5 @@ add_custom_command(
 target_include_directories(felt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(felt
   PUBLIC TBB::tbb Threads::Threads
-  PRIVATE felt_warnings felt_fp felt_sanitize OpenVDB::openvdb PNG::PNG)
+  PRIVATE felt_warnings felt_fp felt_sanitize OpenVDB::openvdb PNG::PNG OpenEXR::OpenEXR)
 target_link_libraries(felt INTERFACE felt_sanitize)

@@ -75,13 +75,6 @@ void lifted(Builtin& b, std::vector<Param> params, Kind result, FieldFn fn) {
   b.overloads.push_back(std::move(on_fields));
 }
 
-void add_overload(Builtin& b, std::vector<Param> params, Type result, std::function<Value(const CallArgs&)> impl) {
-  Overload o;
-  o.params = std::move(params);
-  o.result = result;
-  o.impl = std::move(impl);
-  b.overloads.push_back(std::move(o));
-}
 
 Interpolation interpolation_named(const std::string& s) {
   if (s == "linear") return Interpolation::Linear;
@@ -327,6 +320,8 @@ Registry make_registry() {
                  return Value(min(side, min(h, Field(float(a.f(3))) - h)));
                });
 
+  register_render_builtins(r);
+
   // Arrays, strings, output
   {
     Builtin& b = r.add("size", "number of elements of an array");
@@ -348,6 +343,17 @@ Registry make_registry() {
 }
 
 }  // namespace
+
+Param param(const std::string& name, Type t) { return p(name, t); }
+Param optional_param(const std::string& name, Type t, Value def) { return opt(name, t, std::move(def)); }
+
+void add_overload(Builtin& b, std::vector<Param> params, Type result, std::function<Value(const CallArgs&)> impl) {
+  Overload o;
+  o.params = std::move(params);
+  o.result = result;
+  o.impl = std::move(impl);
+  b.overloads.push_back(std::move(o));
+}
 
 std::string Overload::signature(const std::string& name) const {
   if (variadic) return name + "(...)";
@@ -420,6 +426,8 @@ std::string format_value(const Value& v, const Type& t) {
     case Kind::Domain: return "<domain " + v.as_domain().describe() + ">";
     case Kind::ScalarCache:
     case Kind::VectorCache: return "<" + type_name(t) + " " + v.as_cache()->domain().describe() + ">";
+    case Kind::Camera: return "<camera " + std::to_string(v.as_camera().width()) + "x" + std::to_string(v.as_camera().height()) + ">";
+    case Kind::Light: return v.as_light().kind == Light::Kind::Point ? "<point light>" : "<directional light>";
     case Kind::Void:
     case Kind::Error: return "";
   }

@@ -20,11 +20,20 @@ struct Param {
   Value default_value;
 };
 
+// Command-line overrides of render settings (felt run --width --height --step -o).
+struct RenderOverrides {
+  int width = 0, height = 0;
+  float step = 0;
+  std::string output;
+  int frame = -1;  // fills %04d in output names when set
+};
+
 // What an implementation receives: arguments already converted to the parameter types,
 // in parameter order (defaults filled in).
 struct CallArgs {
   std::vector<Value> values;
   std::ostream* out = nullptr;  // print's destination
+  const RenderOverrides* render = nullptr;
 
   const Value& operator[](size_t i) const { return values[i]; }
   double f(size_t i) const { return values[i].as_float(); }
@@ -60,6 +69,12 @@ class Registry {
 };
 
 const Registry& builtins();
+
+// Registration helpers for builtins defined in other files.
+Param param(const std::string& name, Type t);
+Param optional_param(const std::string& name, Type t, Value def);
+void add_overload(Builtin& b, std::vector<Param> params, Type result, std::function<Value(const CallArgs&)> impl);
+void register_render_builtins(Registry& r);  // builtins_render.cpp
 
 // Converts a value of type `from` to `to` along the promotion ladder (int -> float ->
 // scalarfield, vector -> vectorfield, matrix -> matrixfield).

@@ -331,8 +331,11 @@ class Checker {
       }
     } else if (!d.type.array) {
       const Kind k = d.type.kind;
-      if (k == Kind::Domain || k == Kind::ScalarCache || k == Kind::VectorCache) {
-        const char* hint = k == Kind::Domain ? "domain d(origin, lengths, orientation, dx, dy, dz)" : "scalarcache c(d)";
+      if (k == Kind::Domain || k == Kind::ScalarCache || k == Kind::VectorCache || k == Kind::Camera || k == Kind::Light) {
+        const char* hint = k == Kind::Domain   ? "domain d(origin, lengths, orientation, dx, dy, dz)"
+                           : k == Kind::Camera ? "camera cam(eye, lookat, up, fov, width, height)"
+                           : k == Kind::Light  ? "light sun = directionallight(direction, color)"
+                                               : "scalarcache c(d)";
         diags_.error(d.loc, type_name(d.type) + " '" + d.name + "' needs constructor arguments, as in " + hint);
       }
     }

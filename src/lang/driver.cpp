@@ -48,6 +48,7 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   ro.out = &out;
   ro.overrides = options.overrides;
   ro.max_steps = options.max_steps;
+  ro.render = options.render;
   try {
     run_program(prog, ro);
   } catch (const ScriptError& e) {

@@ -6,12 +6,15 @@
 #include <ostream>
 #include <string>
 
+#include "lang/builtins.h"
+
 namespace felt::lang {
 
 struct ScriptOptions {
   std::map<std::string, std::string> overrides;  // --set name=value
   bool check_only = false;                       // parse and check, run nothing
   uint64_t max_steps = 0;                        // see RunOptions::max_steps
+  RenderOverrides render;                        // felt run --width --height --step -o
 };
 
 // Exit status: 0 success, 1 a script error (syntax, type or runtime; reported as

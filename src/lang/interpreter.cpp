@@ -374,6 +374,7 @@ class Interpreter {
       for (size_t i = 0; i < o.params.size(); ++i) order.push_back(i < raw.size() ? int(i) : -1);
     CallArgs ca;
     ca.out = opt_.out;
+    ca.render = &opt_.render;
     for (size_t i = 0; i < o.params.size(); ++i) {
       const int k = order[i];
       if (k < 0) ca.values.push_back(o.params[i].default_value);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "lang/ast.h"
+#include "lang/builtins.h"
 
 namespace felt::lang {
 
@@ -18,6 +19,7 @@ struct RunOptions {
   // Statements a run may execute before it is stopped (0: no limit). For fuzzing and
   // sandboxed runs; an ordinary `felt run` has no limit.
   uint64_t max_steps = 0;
+  RenderOverrides render;
 };
 
 // Throws ScriptError (with the failing construct's position) on a runtime error.

@@ -10,6 +10,8 @@
 #include "field/field.h"
 #include "grid/cache.h"
 #include "math/domain.h"
+#include "render/camera.h"
+#include "render/renderer.h"
 
 namespace felt::lang {
 
@@ -20,7 +22,7 @@ using Array = std::vector<Value>;
 // cheap); caches are shared objects that cachewrite mutates.
 struct Value {
   std::variant<std::monostate, int64_t, double, bool, std::string, Vec3, Mat3, Field, Domain,
-               std::shared_ptr<Cache>, std::shared_ptr<Array>>
+               std::shared_ptr<Cache>, std::shared_ptr<Array>, Camera, Light>
       v;
 
   Value() = default;
@@ -37,6 +39,8 @@ struct Value {
   const Domain& as_domain() const { return std::get<Domain>(v); }
   const std::shared_ptr<Cache>& as_cache() const { return std::get<std::shared_ptr<Cache>>(v); }
   const std::shared_ptr<Array>& as_array() const { return std::get<std::shared_ptr<Array>>(v); }
+  const Camera& as_camera() const { return std::get<Camera>(v); }
+  const Light& as_light() const { return std::get<Light>(v); }
 };
 
 }  // namespace felt::lang

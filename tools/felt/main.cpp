@@ -10,6 +10,10 @@
 #include "util/error.h"
 #include "util/parallel.h"
 
+namespace felt {
+const char* default_scene_source();  // examples/pyroclastic_sphere.felt, embedded
+}
+
 namespace {
 
 // "name=value" pairs of --set.
@@ -34,19 +38,30 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "worker threads (default: all cores); results never depend on it")
       ->check(CLI::NonNegativeNumber);
 
+  // With no subcommand felt renders the default scene (the pyroclastic sphere of
+  // ch. 3.3.1) to pyroclastic_sphere.png; these options override its render() call.
+  felt::lang::RenderOverrides overrides;
+  std::vector<std::string> sets;
+  auto render_options = [&](CLI::App* a) {
+    a->add_option("-o,--output", overrides.output, "image path (.png or .exr) for render()");
+    a->add_option("--width", overrides.width, "image width")->check(CLI::Range(1, 65536));
+    a->add_option("--height", overrides.height, "image height")->check(CLI::Range(1, 65536));
+    a->add_option("--step", overrides.step, "ray-march step")->check(CLI::PositiveNumber);
+    a->add_option("--frame", overrides.frame, "frame number for %04d in image names")->check(CLI::NonNegativeNumber);
+    a->add_option("--set", sets, "override a param: --set name=value (repeatable)");
+  };
+  render_options(&app);
+
   felt::DemoOptions demo;
-  auto* demo_cmd = app.add_subcommand("demo", "render the built-in demo slice (the default job)");
-  for (CLI::App* a : {static_cast<CLI::App*>(&app), demo_cmd}) {
-    a->add_option("-o,--output", demo.output, "output PNG path")->capture_default_str();
-    a->add_option("--width", demo.width, "image width")->check(CLI::Range(1, 16384))->capture_default_str();
-    a->add_option("--height", demo.height, "image height")->check(CLI::Range(1, 16384))->capture_default_str();
-  }
+  auto* demo_cmd = app.add_subcommand("demo", "write a slice image of a procedural field and its exact gradient");
+  demo_cmd->add_option("-o,--output", demo.output, "output PNG path")->capture_default_str();
+  demo_cmd->add_option("--width", demo.width, "image width")->check(CLI::Range(1, 16384))->capture_default_str();
+  demo_cmd->add_option("--height", demo.height, "image height")->check(CLI::Range(1, 16384))->capture_default_str();
 
   std::string script;
-  std::vector<std::string> sets;
   auto* run_cmd = app.add_subcommand("run", "run a FELT script");
   run_cmd->add_option("script", script, "the .felt file")->required();
-  run_cmd->add_option("--set", sets, "override a param: --set name=value (repeatable)");
+  render_options(run_cmd);
   run_cmd->add_option("--threads", threads, "worker threads")->check(CLI::NonNegativeNumber);
   auto* check_cmd = app.add_subcommand("check", "parse and type-check a script without running it");
   check_cmd->add_option("script", script, "the .felt file")->required();
@@ -69,17 +84,22 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
+  felt::lang::ScriptOptions options;
+  options.render = overrides;
+  if (!parse_sets(sets, options.overrides)) return 2;
   if (*run_cmd || *check_cmd) {
-    felt::lang::ScriptOptions options;
     options.check_only = bool(*check_cmd);
-    if (!parse_sets(sets, options.overrides)) return 2;
     return felt::lang::run_script(script, options, std::cout, std::cerr);
   }
-  try {
-    felt::run_demo(demo);
-  } catch (const felt::Error& e) {
-    std::fprintf(stderr, "felt: error: %s\n", e.what());
-    return 1;
+  if (*demo_cmd) {
+    try {
+      felt::run_demo(demo);
+    } catch (const felt::Error& e) {
+      std::fprintf(stderr, "felt: error: %s\n", e.what());
+      return 1;
+    }
+    return 0;
   }
-  return 0;
+  return felt::lang::run_script_text("<default scene: examples/pyroclastic_sphere.felt>", felt::default_scene_source(),
+                                     options, std::cout, std::cerr);
 }

@@ -1,0 +1,73 @@
+// Camera ray generation.
+#include "render/camera.h"
+
+#include <cmath>
+
+#include "util/error.h"
+
+namespace felt {
+
+namespace {
+
+void frame(const Vec3& eye, const Vec3& look_at, const Vec3& up, Vec3& f, Vec3& r, Vec3& u) {
+  const Vec3 d = look_at - eye;
+  if (!(length(d) > 0)) throw Error("camera: eye and look-at point are the same");
+  f = normalize(d);
+  const Vec3 side = cross(f, up);
+  if (!(length(side) > 1e-6f * length(up)) || !(length(up) > 0)) throw Error("camera: the up vector is parallel to the view direction");
+  r = normalize(side);
+  u = cross(r, f);
+}
+
+void check_size(int width, int height) {
+  if (width < 1 || height < 1 || width > 65536 || height > 65536)
+    throw Error("camera: image size must be between 1 and 65536 pixels, got " + std::to_string(width) + "x" +
+                std::to_string(height));
+}
+
+}  // namespace
+
+Camera Camera::perspective(const Vec3& eye, const Vec3& look_at, const Vec3& up, float fov_degrees, int width,
+                           int height) {
+  if (!(fov_degrees > 0 && fov_degrees < 180)) throw Error("camera: field of view must be between 0 and 180 degrees");
+  check_size(width, height);
+  Camera c;
+  frame(eye, look_at, up, c.forward_, c.right_, c.up_);
+  c.eye_ = eye;
+  c.scale_ = float(std::tan(double(fov_degrees) * M_PI / 360.0));
+  c.width_ = width;
+  c.height_ = height;
+  return c;
+}
+
+Camera Camera::orthographic(const Vec3& eye, const Vec3& look_at, const Vec3& up, float view_height, int width,
+                            int height) {
+  if (!(view_height > 0)) throw Error("camera: orthographic view height must be positive");
+  check_size(width, height);
+  Camera c;
+  frame(eye, look_at, up, c.forward_, c.right_, c.up_);
+  c.eye_ = eye;
+  c.scale_ = view_height / 2;
+  c.ortho_ = true;
+  c.width_ = width;
+  c.height_ = height;
+  return c;
+}
+
+Ray Camera::ray(float x, float y) const {
+  const float aspect = float(width_) / float(height_);
+  const float u = (2 * x / float(width_) - 1) * aspect * scale_;
+  const float v = (1 - 2 * y / float(height_)) * scale_;
+  if (ortho_) return {eye_ + right_ * u + up_ * v, forward_};
+  return {eye_, normalize(forward_ + right_ * u + up_ * v)};
+}
+
+Camera Camera::resized(int width, int height) const {
+  check_size(width, height);
+  Camera c = *this;
+  c.width_ = width;
+  c.height_ = height;
+  return c;
+}
+
+}  // namespace felt

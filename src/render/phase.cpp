@@ -1,0 +1,107 @@
+// Phase function evaluation, with the Fournier-Forand removable singularity handled.
+#include "render/phase.h"
+
+#include <cmath>
+
+#include "util/error.h"
+
+namespace felt {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Fournier-Forand, eq. A.9, as a function of s = sin^2(theta / 2).
+double ff(double n, double nu, double s) {
+  const double k = 4.0 / (3.0 * (n - 1) * (n - 1));
+  const double d180 = k;
+  const double back = (1 - std::pow(d180, nu)) / (16 * kPi * (d180 - 1) * std::pow(d180, nu));
+  const double cos_t = 1 - 2 * s;
+  const double tail = back * (3 * cos_t * cos_t - 1);
+  s = std::max(s, 1e-12);  // the forward peak is integrable but infinite at theta = 0
+  const double d = k * s;
+  const double e = 1 - d;
+  if (std::fabs(e) < 1e-4) {
+    // delta -> 1 (e = 1 - delta -> 0): the bracket and (1 - delta)^2 both vanish.
+    // With 1 - d^nu = nu e - a1 e^2 + a2 e^3 + O(e^4),
+    //   nu e - (1 - d^nu)          = a1 e^2 - a2 e^3
+    //   d (1 - d^nu) - nu e        = -(a1 + nu) e^2 + (a1 + a2) e^3
+    // so bracket / e^2 is finite and continuous through delta = 1.
+    const double a1 = nu * (nu - 1) / 2, a2 = nu * (nu - 1) * (nu - 2) / 6;
+    const double bracket_over_e2 = a1 - a2 * e + (-(a1 + nu) + (a1 + a2) * e) / s;
+    return bracket_over_e2 / (4 * kPi * std::pow(d, nu)) + tail;
+  }
+  const double dnu = std::pow(d, nu);
+  const double bracket = nu * e - (1 - dnu) + (d * (1 - dnu) - nu * e) / s;
+  return bracket / (4 * kPi * e * e * dnu) + tail;
+}
+
+}  // namespace
+
+Phase Phase::isotropic() { return Phase(); }
+
+Phase Phase::henyey_greenstein(double g) {
+  if (!(g > -1 && g < 1)) throw Error("Henyey-Greenstein g must be between -1 and 1 (exclusive), got " + std::to_string(g));
+  Phase p;
+  p.kind_ = PhaseKind::HenyeyGreenstein;
+  p.g_ = g;
+  return p;
+}
+
+Phase Phase::fournier_forand(double n, double mu) {
+  if (!(n > 1 && n < 2)) throw Error("Fournier-Forand n must be between 1 and 2, got " + std::to_string(n));
+  if (!(mu > 1 && mu < 5.5)) throw Error("Fournier-Forand mu must be between 1 and 5.5, got " + std::to_string(mu));
+  Phase p;
+  p.kind_ = PhaseKind::FournierForand;
+  p.n_ = n;
+  p.mu_ = mu;
+  return p;
+}
+
+Phase Phase::fournier_forand_backscatter(double n, double backscatter) {
+  if (!(backscatter > 0 && backscatter < 0.5))
+    throw Error("Fournier-Forand backscatter fraction must be between 0 and 0.5, got " + std::to_string(backscatter));
+  // The backscatter fraction grows monotonically with mu: bisect.
+  double lo = 3.0001, hi = 5.4999;
+  if (fournier_forand(n, lo).backscatter_fraction() > backscatter || fournier_forand(n, hi).backscatter_fraction() < backscatter)
+    throw Error("no Fournier-Forand mu in (3, 5.5) gives backscatter " + std::to_string(backscatter) + " for n = " + std::to_string(n));
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (fournier_forand(n, mid).backscatter_fraction() < backscatter ? lo : hi) = mid;
+  }
+  return fournier_forand(n, 0.5 * (lo + hi));
+}
+
+double Phase::operator()(double cos_theta) const {
+  switch (kind_) {
+    case PhaseKind::Isotropic: return 1.0;
+    case PhaseKind::HenyeyGreenstein: {
+      const double denom = 1 + g_ * g_ - 2 * g_ * cos_theta;
+      return (1 - g_ * g_) / (4 * kPi * denom * std::sqrt(denom));
+    }
+    case PhaseKind::FournierForand: return ff(n_, (3 - mu_) / 2, (1 - cos_theta) / 2);
+  }
+  return 1.0;
+}
+
+double Phase::backscatter_fraction() const {
+  // 2 pi * integral over cos theta in [-1, 0] / same over [-1, 1], Simpson in cos theta
+  // (the forward peak lies outside the backward half).
+  auto integrate = [&](double a, double b, int n) {
+    const double h = (b - a) / n;
+    double s = (*this)(a) + (*this)(b);
+    for (int i = 1; i < n; ++i) s += (i % 2 ? 4 : 2) * (*this)(a + i * h);
+    return s * h / 3;
+  };
+  const double back = integrate(-1, 0, 2000);
+  // The forward half: substitute u = theta to resolve the peak.
+  double fwd = 0;
+  const int m = 20000;
+  for (int i = 0; i < m; ++i) {
+    const double t0 = (kPi / 2) * i / m, t1 = (kPi / 2) * (i + 1) / m, tm = 0.5 * (t0 + t1);
+    fwd += (*this)(std::cos(tm)) * std::sin(tm) * (t1 - t0);
+  }
+  return back / (back + fwd);
+}
+
+}  // namespace felt

@@ -1,0 +1,33 @@
+// Phase functions of appendix A: how much light scatters through an angle.
+#pragma once
+
+namespace felt {
+
+enum class PhaseKind { Isotropic, HenyeyGreenstein, FournierForand };
+
+// P(cos theta), theta the angle between the light's travel direction and the direction
+// toward the camera (cos theta = n . n_L in eq. A.4).
+//  - Isotropic is P = 1, as the notes allow: unnormalised (it integrates to 4 pi), so a
+//    light of intensity 1 lights a white medium with weight 1.
+//  - Henyey-Greenstein (A.8) and Fournier-Forand (A.9-A.12) integrate to 1 over the sphere.
+class Phase {
+ public:
+  static Phase isotropic();
+  static Phase henyey_greenstein(double g);        // -1 < g < 1
+  static Phase fournier_forand(double n, double mu);  // n > 1 refractive index, mu slope (3 < mu <= 5 physically)
+  // The (n, B) parameterisation: mu chosen so the backscattered fraction is B.
+  static Phase fournier_forand_backscatter(double n, double backscatter);
+
+  double operator()(double cos_theta) const;
+  PhaseKind kind() const { return kind_; }
+  double g() const { return g_; }
+  double mu() const { return mu_; }
+  // Fraction of scattered light going backwards (theta > 90 degrees), by quadrature.
+  double backscatter_fraction() const;
+
+ private:
+  PhaseKind kind_ = PhaseKind::Isotropic;
+  double g_ = 0, n_ = 1.1, mu_ = 3.5;
+};
+
+}  // namespace felt
