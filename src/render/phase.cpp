@@ -18,7 +18,7 @@ double ff(double n, double nu, double s) {
   const double back = (1 - std::pow(d180, nu)) / (16 * kPi * (d180 - 1) * std::pow(d180, nu));
   const double cos_t = 1 - 2 * s;
   const double tail = back * (3 * cos_t * cos_t - 1);
-  s = std::max(s, 1e-12);  // the forward peak is integrable but infinite at theta = 0
+  s = std::max(s, 1e-300);  // the forward peak is integrable but infinite at theta = 0
   const double d = k * s;
   const double e = 1 - d;
   if (std::fabs(e) < 1e-4) {
@@ -72,6 +72,12 @@ Phase Phase::fournier_forand_backscatter(double n, double backscatter) {
   return fournier_forand(n, 0.5 * (lo + hi));
 }
 
+double Phase::at_angle(double theta) const {
+  if (kind_ != PhaseKind::FournierForand) return (*this)(std::cos(theta));
+  const double half = std::sin(theta / 2);
+  return ff(n_, (3 - mu_) / 2, half * half);
+}
+
 double Phase::operator()(double cos_theta) const {
   switch (kind_) {
     case PhaseKind::Isotropic: return 1.0;
@@ -79,7 +85,7 @@ double Phase::operator()(double cos_theta) const {
       const double denom = 1 + g_ * g_ - 2 * g_ * cos_theta;
       return (1 - g_ * g_) / (4 * kPi * denom * std::sqrt(denom));
     }
-    case PhaseKind::FournierForand: return ff(n_, (3 - mu_) / 2, (1 - cos_theta) / 2);
+    case PhaseKind::FournierForand: return ff(n_, (3 - mu_) / 2, std::max((1 - cos_theta) / 2, 2.5e-9));
   }
   return 1.0;
 }
@@ -99,7 +105,7 @@ double Phase::backscatter_fraction() const {
   const int m = 20000;
   for (int i = 0; i < m; ++i) {
     const double t0 = (kPi / 2) * i / m, t1 = (kPi / 2) * (i + 1) / m, tm = 0.5 * (t0 + t1);
-    fwd += (*this)(std::cos(tm)) * std::sin(tm) * (t1 - t0);
+    fwd += at_angle(tm) * std::sin(tm) * (t1 - t0);
   }
   return back / (back + fwd);
 }

@@ -18,7 +18,11 @@ class Phase {
   // The (n, B) parameterisation: mu chosen so the backscattered fraction is B.
   static Phase fournier_forand_backscatter(double n, double backscatter);
 
+  // From cos(theta): below theta ~ 1e-4 the cosine is 1 in floating point, so the
+  // extreme forward peak of Fournier-Forand is capped at its value there.
   double operator()(double cos_theta) const;
+  // From the angle itself, exact down to theta -> 0 (for integrals and plots).
+  double at_angle(double theta) const;
   PhaseKind kind() const { return kind_; }
   double g() const { return g_; }
   double mu() const { return mu_; }

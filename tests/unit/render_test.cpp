@@ -1,0 +1,297 @@
+// The renderer against closed forms (appendix A): transmittance, emission, lighting,
+// phase functions, sampling orders, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+
+#include "noise/noise_fields.h"
+#include "render/renderer.h"
+#include "util/error.h"
+#include "util/parallel.h"
+
+namespace felt {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A slab 0 <= z <= L (laterally [-1, 1]^2) seen by an orthographic camera looking down -z.
+struct Slab {
+  float L = 0.8f;
+  Domain bounds() const { return Domain({-1, -1, 0}, {2, 2, L}, {0, 0, 0}, {0.1f, 0.1f, 0.1f}); }
+  Camera camera(int w = 8, int h = 8) const { return Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 1.0f, w, h); }
+};
+
+RenderSettings settings_for(const Domain& bounds, float step, float kappa = 1) {
+  RenderSettings s;
+  s.bounds = bounds;
+  s.step = step;
+  s.kappa = kappa;
+  s.threshold = 0;
+  return s;
+}
+
+TEST(Render, HomogeneousSlabTransmittanceForAnyStep) {
+  const Slab slab;
+  const float rho = 1.7f, kappa = 1.3f;
+  for (float step : {0.8f, 0.3f, 0.07f, 0.013f}) {  // 0.3 does not divide 0.8
+    RenderInputs in;
+    in.density = Field(rho);
+    const Image img = render(slab.camera(), in, {}, settings_for(slab.bounds(), step, kappa));
+    const double alpha = 1 - std::exp(-double(kappa) * rho * slab.L);
+    EXPECT_NEAR(img.pixel(3, 4)[3], alpha, 2e-6) << "step " << step;
+  }
+}
+
+TEST(Render, SphereChordTransmittance) {
+  const float R = 0.6f, rho = 2.0f;
+  RenderInputs in;
+  in.density = Field(rho) * mask(Field(R) - length(identity()));
+  const Domain bounds({-R, -R, -R}, {2 * R, 2 * R, 2 * R}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  const int w = 16;
+  const Camera cam = Camera::orthographic({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 2 * R, w, w);
+  const float step = 2e-4f;
+  const Image img = render(cam, in, {}, settings_for(bounds, step));
+  for (int px : {8, 10, 12, 14}) {
+    const Ray ray = cam.ray(float(px) + 0.5f, 8.5f);
+    const double b = std::hypot(double(ray.origin.x), double(ray.origin.y));  // impact parameter
+    if (b >= R) continue;
+    const double want = 1 - std::exp(-rho * 2 * std::sqrt(R * R - b * b));
+    // A hard edge is found to within one step at each end.
+    EXPECT_NEAR(img.pixel(px, 8)[3], want, 2 * rho * step * 1.5) << px;
+  }
+}
+
+TEST(Render, EmissionOnlySlabIsExactForAnyNumberOfSteps) {
+  const Slab slab;
+  const float rho = 0.9f, kappa = 2.0f;
+  const Vec3 ce(0.3f, 0.6f, 0.9f);
+  for (float step : {0.8f, 0.25f, 0.01f}) {
+    RenderInputs in;
+    in.density = Field(rho);
+    in.emission = Field(ce);
+    const Image img = render(slab.camera(), in, {}, settings_for(slab.bounds(), step, kappa));
+    const double f = (1 - std::exp(-double(kappa) * rho * slab.L)) / kappa;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.pixel(2, 2)[c], ce[c] * f, 2e-6) << step;
+  }
+}
+
+TEST(Render, EmissionIdentityForHeterogeneousDensity) {
+  // For constant C_E and any density: C + (C_E / kappa) T_final = C_E / kappa.
+  const Slab slab;
+  const float kappa = 1.5f;
+  const Vec3 ce(0.5f, 1.0f, 0.25f);
+  RenderInputs in;
+  in.density = Field(2.0f) * abs(fractal_sum(perlin(), 3, 3, 2, 0.5f));
+  in.emission = Field(ce);
+  for (Sampling mode : {Sampling::Constant, Sampling::Linear, Sampling::Jittered, Sampling::Subdivide}) {
+    RenderSettings s = settings_for(slab.bounds(), 0.03f, kappa);
+    s.sampling = mode;
+    const Image img = render(slab.camera(), in, {}, s);
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x) {
+        const float* p = img.pixel(x, y);
+        const double T = 1 - p[3];
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(p[c] + ce[c] / kappa * T, ce[c] / kappa, 1e-5);
+      }
+  }
+}
+
+// Sum over the march steps of f(s_j) (1 - dT_j) / kappa, for constant density.
+double discrete(float L, float step, double kr, double kappa, const std::function<double(double)>& f) {
+  double sum = 0;
+  for (double s = 0; s < L - 1e-9; s += step) {
+    const double ds = std::min(double(step), L - s);
+    sum += f(s) * std::exp(-kr * s) * (1 - std::exp(-kr * ds)) / kappa;
+  }
+  return sum;
+}
+
+TEST(Render, LitSlabMatchesClosedFormsBackFrontAndSide) {
+  const Slab slab;
+  const float rho = 1.2f, kappa = 1.0f, step = 0.02f;
+  const double kr = kappa * rho, L = slab.L;
+  RenderInputs in;
+  in.density = Field(rho);
+  in.scattering = Field(Vec3(1, 1, 1));
+  const RenderSettings s = settings_for(slab.bounds(), step, kappa);
+  auto lit = [&](const Vec3& travel) {
+    Light l;
+    l.kind = Light::Kind::Directional;
+    l.direction = normalize(travel);
+    return render(slab.camera(), in, {l}, s);
+  };
+  // Back-lit: light travels toward the camera (+z), T_L(s) = exp(-kr (L - s)).
+  const double back = discrete(slab.L, step, kr, kappa, [&](double d) { return std::exp(-kr * (L - d)); });
+  EXPECT_NEAR(lit({0, 0, 1}).pixel(4, 4)[0], back, 1e-5);
+  EXPECT_NEAR(back, rho * L * std::exp(-kr * L), 2e-2 * back);  // the continuous limit
+  // Front-lit: light travels with the view (-z), T_L(s) = exp(-kr s).
+  const double front = discrete(slab.L, step, kr, kappa, [&](double d) { return std::exp(-kr * d); });
+  EXPECT_NEAR(lit({0, 0, -1}).pixel(4, 4)[0], front, 1e-5);
+  EXPECT_NEAR(front, (1 - std::exp(-2 * kr * L)) / (2 * kappa), 2e-2 * front);
+  // Side-lit: light travels along +x; T_L = exp(-kr (x - xmin)) is constant along the ray.
+  const Image side = lit({1, 0, 0});
+  const Camera cam = slab.camera();
+  for (int px : {1, 4, 6}) {
+    const Ray r = cam.ray(float(px) + 0.5f, 4.5f);
+    const double want = std::exp(-kr * (r.origin.x + 1)) * (1 - std::exp(-kr * L)) / kappa;
+    EXPECT_NEAR(side.pixel(px, 4)[0], want, 1e-5) << px;
+  }
+}
+
+TEST(Render, ShadowGridConvergesToTheExactMarch) {
+  const Domain bounds({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  RenderInputs in;
+  in.density = Field(3.0f) * clamp(Field(0.7f) - length(identity()), Field(0.0f), Field(1.0f));
+  Light l;
+  l.direction = normalize(Vec3(-1, -0.5f, -0.3f));
+  RenderSettings s = settings_for(bounds, 0.02f);
+  const Camera cam = Camera::perspective({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 40, 24, 24);
+  const Image exact = render(cam, in, {l}, s);
+  s.shadows = Shadows::Grid;
+  double previous = 1e30;
+  for (int res : {8, 16, 32, 64}) {
+    s.shadow_resolution = res;
+    const Image g = render(cam, in, {l}, s);
+    double err = 0;
+    for (size_t i = 0; i < g.rgba.size(); ++i) err += std::fabs(g.rgba[i] - exact.rgba[i]);
+    EXPECT_LT(err, previous) << res;
+    previous = err;
+  }
+}
+
+double integrate_sphere(const Phase& p) {
+  // 2 pi * integral of P sin(theta) d theta: midpoint rule in log(theta) near the
+  // forward peak (theta < 0.01), uniform in theta beyond.
+  double sum = 0;
+  const int n = 200000;
+  const double a = std::log(1e-9), b = std::log(0.01);
+  for (int i = 0; i < n; ++i) {
+    const double u0 = a + (b - a) * i / n, u1 = a + (b - a) * (i + 1) / n, um = 0.5 * (u0 + u1);
+    const double t = std::exp(um);
+    sum += p.at_angle(t) * std::sin(t) * t * (u1 - u0);
+  }
+  for (int i = 0; i < n; ++i) {
+    const double t0 = 0.01 + (kPi - 0.01) * i / n, t1 = 0.01 + (kPi - 0.01) * (i + 1) / n, tm = 0.5 * (t0 + t1);
+    sum += p.at_angle(tm) * std::sin(tm) * (t1 - t0);
+  }
+  return 2 * kPi * sum;
+}
+
+TEST(Phase, HenyeyGreensteinIsNormalisedWithMeanCosineG) {
+  for (double g : {-0.7, 0.0, 0.3, 0.8}) {
+    const Phase p = Phase::henyey_greenstein(g);
+    EXPECT_NEAR(integrate_sphere(p), 1.0, 1e-4) << g;
+    double mean = 0;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+      const double mu = -1 + 2 * (i + 0.5) / n;
+      mean += mu * p(mu) * 2.0 / n;
+    }
+    EXPECT_NEAR(2 * kPi * mean, g, 1e-4) << g;
+  }
+  EXPECT_EQ(Phase::isotropic()(0.3), 1.0);  // P = 1: unnormalised, as documented
+}
+
+TEST(Phase, FournierForandIsNormalisedFiniteAndContinuousAtDeltaOne) {
+  for (double mu : {3.5, 4.0, 4.5}) {
+    const Phase p = Phase::fournier_forand(1.1, mu);
+    EXPECT_NEAR(integrate_sphere(p), 1.0, 2e-3) << mu;
+    // The cosine form agrees wherever the cosine resolves the angle.
+    for (double t : {0.01, 0.3, 1.5, 3.0}) EXPECT_NEAR(p(std::cos(t)), p.at_angle(t), 1e-6 * p.at_angle(t)) << t;
+    // delta = 1 where sin^2(theta/2) = 3 (n-1)^2 / 4.
+    const double s = 3 * 0.1 * 0.1 / 4, c = 1 - 2 * s;
+    const double at = p(c), below = p(c + 1e-7), above = p(c - 1e-7);
+    EXPECT_TRUE(std::isfinite(at));
+    EXPECT_NEAR(at, below, 1e-4 * std::fabs(at));
+    EXPECT_NEAR(at, above, 1e-4 * std::fabs(at));
+  }
+}
+
+TEST(Phase, FournierForandBackscatterParameterisation) {
+  const Phase p = Phase::fournier_forand_backscatter(1.1, 0.02);
+  EXPECT_NEAR(p.backscatter_fraction(), 0.02, 1e-4);
+  EXPECT_GT(p.mu(), 3.0);
+  EXPECT_LT(p.mu(), 5.5);
+}
+
+TEST(Render, LinearSamplingConvergesFasterThanConstant) {
+  // rho(s) = s^2 across the slab: optical depth 1/3 exactly (kappa = 1).
+  const Domain bounds({-1, -1, 0}, {2, 2, 1}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  RenderInputs in;
+  const Field depth = Field(1.0f) - component(identity(), 2);  // distance from the entry face
+  in.density = depth * depth;
+  const Camera cam = Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 1.0f, 4, 4);
+  auto error = [&](Sampling mode, float step) {
+    RenderSettings s = settings_for(bounds, step);
+    s.sampling = mode;
+    const double tau = -std::log(1 - double(render(cam, in, {}, s).pixel(1, 1)[3]));
+    return std::fabs(tau - 1.0 / 3);
+  };
+  const double c1 = error(Sampling::Constant, 0.1f), c2 = error(Sampling::Constant, 0.05f);
+  const double l1 = error(Sampling::Linear, 0.1f), l2 = error(Sampling::Linear, 0.05f);
+  EXPECT_NEAR(c1 / c2, 2.0, 0.2);  // first order
+  EXPECT_NEAR(l1 / l2, 4.0, 0.4);  // second order
+  EXPECT_LT(l2, c2 / 10);
+}
+
+TEST(Render, JitteredOpticalDepthIsUnbiased) {
+  const Domain bounds({-1, -1, 0}, {2, 2, 1}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  RenderInputs in;
+  const Field depth = Field(1.0f) - component(identity(), 2);
+  in.density = depth * depth;
+  const int w = 64;
+  const Camera cam = Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 1.0f, w, w);
+  RenderSettings s = settings_for(bounds, 0.25f);  // coarse: constant sampling would be badly off
+  s.sampling = Sampling::Jittered;
+  s.samples = 1;
+  const Image img = render(cam, in, {}, s);
+  double mean = 0, m2 = 0;
+  const int n = w * w;
+  for (int i = 0; i < n; ++i) {
+    const double tau = -std::log(1 - double(img.rgba[size_t(4 * i + 3)]));
+    mean += tau / n;
+    m2 += tau * tau / n;
+  }
+  const double sigma = std::sqrt(std::max(0.0, m2 - mean * mean) / n);
+  EXPECT_NEAR(mean, 1.0 / 3, 4 * sigma + 1e-6);
+  EXPECT_GT(sigma, 0);  // it is random
+}
+
+TEST(Render, OneAndTwoThreadsGiveIdenticalImages) {
+  RenderInputs in;
+  in.density = Field(4.0f) * clamp(Field(0.8f) - length(identity()) + Field(0.3f) * abs(perlin()), Field(0.0f), Field(1.0f));
+  in.emission = Field(Vec3(0.1f, 0.05f, 0.02f));
+  Light l;
+  l.direction = normalize(Vec3(-1, -1, -1));
+  RenderSettings s = settings_for(Domain({-1.2f, -1.2f, -1.2f}, {2.4f, 2.4f, 2.4f}, {0, 0, 0}, {0.1f, 0.1f, 0.1f}), 0.03f);
+  s.sampling = Sampling::Jittered;
+  s.shadows = Shadows::Grid;
+  s.shadow_resolution = 16;
+  const Camera cam = Camera::perspective({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 45, 40, 30);
+  set_thread_count(1);
+  const Image a = render(cam, in, {l}, s);
+  set_thread_count(2);
+  const Image b = render(cam, in, {l}, s);
+  set_thread_count(0);
+  ASSERT_EQ(a.rgba.size(), b.rgba.size());
+  EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0);
+}
+
+TEST(Render, FramePathsAndBadSettings) {
+  EXPECT_EQ(frame_path("cloud.%04d.exr", 7), "cloud.0007.exr");
+  EXPECT_EQ(frame_path("still.png", 7), "still.png");
+  RenderInputs in;
+  in.density = Field(1.0f);
+  RenderSettings s = settings_for(Domain({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.5f, 0.5f, 0.5f}), 0.0f);
+  const Camera cam = Camera::perspective({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 45, 4, 4);
+  EXPECT_THROW(render(cam, in, {}, s), Error);
+  s.step = 1e-9f;
+  EXPECT_THROW(render(cam, in, {}, s), Error);
+  EXPECT_THROW(Camera::perspective({0, 0, 0}, {0, 0, 0}, {0, 1, 0}, 45, 4, 4), Error);
+  EXPECT_THROW(Phase::henyey_greenstein(1.0), Error);
+}
+
+}  // namespace
+}  // namespace felt
