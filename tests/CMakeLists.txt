@@ -14,10 +14,11 @@ add_executable(felt_unit_tests
   unit/api_example_test.cpp
   unit/notes_scripts_test.cpp
   unit/render_test.cpp
+  unit/render_golden_test.cpp
 )
-target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main)
+target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main OpenEXR::OpenEXR)
 target_compile_definitions(felt_unit_tests PRIVATE FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-  FELT_NOTES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/notes")
+  FELT_NOTES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/notes" FELT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 gtest_discover_tests(felt_unit_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
 
@@ -68,3 +69,4 @@ set_tests_properties(cli.bad_set_syntax PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.readme_tour
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DREADME=${PROJECT_SOURCE_DIR}/README.md
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tmp/readme_tour.felt -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_tour.cmake)
+add_test(NAME cli.demo_slice COMMAND felt_cli demo --width 32 --height 24 -o ${CMAKE_CURRENT_BINARY_DIR}/tmp/demo-slice.png)

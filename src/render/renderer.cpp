@@ -57,7 +57,8 @@ struct Programs {
 // Per-thread state: evaluators and scratch arrays.
 struct Worker {
   TimedEval density, colors;
-  std::vector<float> x, y, z, rho, c[6], px, py, pz, tau, left, lx, ly, lz;
+  std::vector<float> x, y, z, rho, c[6], px, py, pz, tau, left, lx, ly, lz, ct, tl;
+  std::vector<size_t> owner, lit;
   explicit Worker(const Programs& p) : density(p.density), colors(p.colors) {}
 };
 
@@ -147,7 +148,8 @@ class Marcher {
                         : s_.sampling == Sampling::Jittered ? 1 + S
                                                             : S;
     std::vector<float> offsets(static_cast<size_t>(per_ray)), lengths(static_cast<size_t>(per_ray));
-    std::vector<size_t> owner;
+    std::vector<size_t>& owner = w.owner;
+    std::vector<size_t>& lit = w.lit;
     for (int k = 0;; ++k) {
       owner.clear();
       w.x.clear();
@@ -177,7 +179,7 @@ class Marcher {
       float* o = w.rho.data();
       w.density.eval(w.x, w.y, w.z, n, &o);
       // Colour and light only where the segment carries density.
-      std::vector<size_t> lit;
+      lit.clear();
       for (size_t i = 0; i < n; ++i) {
         const size_t j = i % size_t(per_ray);
         const bool colour_point = s_.sampling == Sampling::Subdivide || j == 0;
@@ -187,7 +189,8 @@ class Marcher {
         for (size_t q = first; q < first + count; ++q) any |= w.rho[q] > 0;
         if (any) lit.push_back(i);
       }
-      std::vector<float> ct(lit.size() * 3, 0.0f);
+      std::vector<float>& ct = w.ct;
+      ct.assign(lit.size() * 3, 0.0f);
       if (!lit.empty()) {
         w.px.resize(lit.size());
         w.py.resize(lit.size());
@@ -203,7 +206,8 @@ class Marcher {
           co[c] = w.c[c].data();
         }
         w.colors.eval(w.px, w.py, w.pz, lit.size(), co);
-        std::vector<float> tl(lit.size());
+        std::vector<float>& tl = w.tl;
+        tl.resize(lit.size());
         for (size_t a = 0; a < lit.size(); ++a)
           for (int c = 0; c < 3; ++c) ct[3 * a + size_t(c)] = w.c[c][a];
         for (size_t li = 0; li < lights_.size(); ++li) {
@@ -229,7 +233,7 @@ class Marcher {
         RayState& st = rays[owner[i]];
         const float start = st.t0 + float(k) * s_.step;
         const float len = std::min(s_.step, st.t1 - start);
-        sample_offsets(st.px, st.py, k, S, offsets.data(), lengths.data());
+        if (s_.sampling == Sampling::Subdivide) sample_offsets(st.px, st.py, k, S, offsets.data(), lengths.data());
         auto colour_of = [&](size_t point, Vec3& c) {
           if (li < lit.size() && lit[li] == point) {
             c = Vec3(ct[3 * li], ct[3 * li + 1], ct[3 * li + 2]);

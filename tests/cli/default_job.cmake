@@ -1,8 +1,11 @@
-# Runs the CLI with no arguments but an output path and checks it wrote a PNG.
+# Runs the default job (the default scene) small and checks it wrote a PNG and said so.
 file(REMOVE ${OUT})
-execute_process(COMMAND ${FELT} --width 96 --height 64 -o ${OUT} RESULT_VARIABLE rc ERROR_VARIABLE err)
+execute_process(COMMAND ${FELT} --width 96 --height 64 --set shadowres=24 -o ${OUT} RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "felt exited with ${rc}: ${err}")
+endif()
+if(NOT err MATCHES "render: wrote .* samples/s")
+  message(FATAL_ERROR "no render summary line: ${err}")
 endif()
 file(READ ${OUT} header LIMIT 8 HEX)
 if(NOT header STREQUAL "89504e470d0a1a0a")
