@@ -7,7 +7,7 @@
 #include <ImfOutputFile.h>
 
 #include <cstdio>
-#include <regex>
+#include <cctype>
 
 #include "image/png_io.h"
 #include "util/atomic_file.h"
@@ -62,12 +62,17 @@ void write_image(const std::string& path, const Image& img, const float backgrou
 }
 
 std::string frame_path(const std::string& pattern, int frame) {
-  static const std::regex field("%0?[0-9]*d");
-  std::smatch m;
-  if (!std::regex_search(pattern, m, field)) return pattern;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, m.str().c_str(), frame);
-  return m.prefix().str() + buf + m.suffix().str();
+  // The first %d, %4d or %04d field.
+  for (size_t i = pattern.find('%'); i != std::string::npos; i = pattern.find('%', i + 1)) {
+    size_t j = i + 1;
+    while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) ++j;
+    if (j < pattern.size() && pattern[j] == 'd' && j - i <= 4) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, pattern.substr(i, j - i + 1).c_str(), frame);
+      return pattern.substr(0, i) + buf + pattern.substr(j + 1);
+    }
+  }
+  return pattern;
 }
 
 }  // namespace felt

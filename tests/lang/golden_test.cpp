@@ -15,7 +15,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 namespace {
@@ -34,15 +33,20 @@ Expectations read_expectations(const fs::path& p) {
   Expectations e;
   std::ifstream f(p);
   std::string line;
-  const std::regex out_re(R"(//\s*expect:\s?(.*)$)"), err_re(R"(//\s*expect error\s+(.*)$)"),
-      warn_re(R"(//\s*expect warning\s+(.*)$)"), exit_re(R"(//\s*expect exit\s+(\d+))"), args_re(R"(//\s*args:\s*(.*)$)");
-  std::smatch m;
+  // The text after "// <key>" on a line, if the line has it.
+  auto after = [&](const std::string& key, std::string& rest) {
+    const size_t at = line.find("// " + key);
+    if (at == std::string::npos) return false;
+    rest = line.substr(at + 3 + key.size());
+    return true;
+  };
+  std::string rest;
   while (std::getline(f, line)) {
-    if (std::regex_search(line, m, out_re)) e.out.push_back(m[1]);
-    else if (std::regex_search(line, m, err_re)) e.errors.push_back(m[1]);
-    else if (std::regex_search(line, m, warn_re)) e.warnings.push_back(m[1]);
-    else if (std::regex_search(line, m, exit_re)) e.exit_code = std::stoi(m[1]);
-    else if (std::regex_search(line, m, args_re)) e.args = m[1];
+    if (after("expect: ", rest) || after("expect:", rest)) e.out.push_back(rest);
+    else if (after("expect error ", rest)) e.errors.push_back(rest);
+    else if (after("expect warning ", rest)) e.warnings.push_back(rest);
+    else if (after("expect exit ", rest)) e.exit_code = std::stoi(rest);
+    else if (after("args: ", rest)) e.args = rest;
   }
   if (e.exit_code < 0) e.exit_code = e.errors.empty() ? 0 : 1;
   return e;
