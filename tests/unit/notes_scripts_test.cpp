@@ -94,6 +94,16 @@ TEST(NotesScripts, NacelleStepMatchesEquations4_7To4_10) {
   }
 }
 
+TEST(NotesScripts, CachedNacelleAgreesWithinInterpolationError) {
+  const auto exact = run_notes("nacelle.felt"), cached = run_notes("nacelle_cached.felt");
+  ASSERT_EQ(cached.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    const auto a = numbers(exact[k]), b = numbers(cached[k]);
+    ASSERT_EQ(b.size(), 3u);
+    for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(a[i], b[i], 2e-3) << k << " " << i;
+  }
+}
+
 TEST(NotesScripts, KnifeCutSeparatesTheTwoSides) {
   const auto out = run_notes("knife.felt");
   ASSERT_EQ(out.size(), 4u);
