@@ -7,6 +7,7 @@
 #include <cstring>
 #include <mutex>
 
+#include "grid/vdb_transform.h"
 #include "math/rotation.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -18,20 +19,6 @@ namespace {
 void init_vdb() {
   static std::once_flag once;
   std::call_once(once, [] { openvdb::initialize(); });
-}
-
-// Row-vector matrix (OpenVDB convention) from index space to world space.
-openvdb::Mat4d index_to_world_matrix(const Domain& d) {
-  const Mat3& r = d.rotation();
-  const Vec3 h = d.cell_size();
-  openvdb::Mat4d m = openvdb::Mat4d::identity();
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) m(i, j) = double(r.m[j][i]) * double(h[i]);
-  const Vec3 centre0 = d.index_to_world(Vec3(0, 0, 0));
-  m(3, 0) = centre0.x;
-  m(3, 1) = centre0.y;
-  m(3, 2) = centre0.z;
-  return m;
 }
 
 bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
