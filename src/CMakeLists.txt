@@ -10,7 +10,7 @@ add_library(felt STATIC
   render/phase.cpp render/camera.cpp render/image.cpp render/renderer.cpp
   geom/mesh.cpp geom/mesh_io.cpp geom/levelset_mesh.cpp
   lang/source.cpp lang/lexer.cpp lang/parser.cpp lang/types.cpp lang/checker.cpp lang/builtins.cpp
-  lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp lang/builtins_render.cpp
+  lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp lang/builtins_render.cpp lang/builtins_shape.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp
 )
 

@@ -321,6 +321,7 @@ Registry make_registry() {
                });
 
   register_render_builtins(r);
+  register_shape_builtins(r);
 
   // Arrays, strings, output
   {
@@ -428,6 +429,9 @@ std::string format_value(const Value& v, const Type& t) {
     case Kind::VectorCache: return "<" + type_name(t) + " " + v.as_cache()->domain().describe() + ">";
     case Kind::Camera: return "<camera " + std::to_string(v.as_camera().width()) + "x" + std::to_string(v.as_camera().height()) + ">";
     case Kind::Light: return v.as_light().kind == Light::Kind::Point ? "<point light>" : "<directional light>";
+    case Kind::Shape:
+      return "<shape " + std::to_string(v.as_shape().vertices.size()) + " vertices, " +
+             std::to_string(v.as_shape().triangles.size()) + " triangles>";
     case Kind::Void:
     case Kind::Error: return "";
   }

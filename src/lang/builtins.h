@@ -75,6 +75,7 @@ Param param(const std::string& name, Type t);
 Param optional_param(const std::string& name, Type t, Value def);
 void add_overload(Builtin& b, std::vector<Param> params, Type result, std::function<Value(const CallArgs&)> impl);
 void register_render_builtins(Registry& r);  // builtins_render.cpp
+void register_shape_builtins(Registry& r);   // builtins_shape.cpp
 
 // Converts a value of type `from` to `to` along the promotion ladder (int -> float ->
 // scalarfield, vector -> vectorfield, matrix -> matrixfield).

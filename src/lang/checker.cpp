@@ -331,10 +331,12 @@ class Checker {
       }
     } else if (!d.type.array) {
       const Kind k = d.type.kind;
-      if (k == Kind::Domain || k == Kind::ScalarCache || k == Kind::VectorCache || k == Kind::Camera || k == Kind::Light) {
+      if (k == Kind::Domain || k == Kind::ScalarCache || k == Kind::VectorCache || k == Kind::Camera || k == Kind::Light ||
+          k == Kind::Shape) {
         const char* hint = k == Kind::Domain   ? "domain d(origin, lengths, orientation, dx, dy, dz)"
                            : k == Kind::Camera ? "camera cam(eye, lookat, up, fov, width, height)"
                            : k == Kind::Light  ? "light sun = directionallight(direction, color)"
+                           : k == Kind::Shape  ? "shape s = readshape(\"model.obj\")"
                                                : "scalarcache c(d)";
         diags_.error(d.loc, type_name(d.type) + " '" + d.name + "' needs constructor arguments, as in " + hint);
       }

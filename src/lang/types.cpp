@@ -23,6 +23,7 @@ std::string type_name(const Type& t) {
     case Kind::VectorCache: n = "vectorcache"; break;
     case Kind::Camera: n = "camera"; break;
     case Kind::Light: n = "light"; break;
+    case Kind::Shape: n = "shape"; break;
     case Kind::Error: n = "<error>"; break;
   }
   return std::string(n) + (t.array ? "[]" : "");
@@ -35,7 +36,7 @@ bool parse_type_name(const std::string& name, Kind& out) {
       {"scalarfield", Kind::ScalarField}, {"vectorfield", Kind::VectorField},
       {"colorfield", Kind::VectorField},  {"matrixfield", Kind::MatrixField},
       {"domain", Kind::Domain},     {"scalarcache", Kind::ScalarCache}, {"vectorcache", Kind::VectorCache},
-      {"camera", Kind::Camera}, {"light", Kind::Light},
+      {"camera", Kind::Camera}, {"light", Kind::Light}, {"shape", Kind::Shape},
       {"void", Kind::Void}};
   auto it = names.find(name);
   if (it == names.end()) return false;

@@ -9,6 +9,7 @@
 
 #include "field/field.h"
 #include "grid/cache.h"
+#include "geom/mesh.h"
 #include "math/domain.h"
 #include "render/camera.h"
 #include "render/renderer.h"
@@ -22,7 +23,7 @@ using Array = std::vector<Value>;
 // cheap); caches are shared objects that cachewrite mutates.
 struct Value {
   std::variant<std::monostate, int64_t, double, bool, std::string, Vec3, Mat3, Field, Domain,
-               std::shared_ptr<Cache>, std::shared_ptr<Array>, Camera, Light>
+               std::shared_ptr<Cache>, std::shared_ptr<Array>, Camera, Light, std::shared_ptr<const Mesh>>
       v;
 
   Value() = default;
@@ -41,6 +42,7 @@ struct Value {
   const std::shared_ptr<Array>& as_array() const { return std::get<std::shared_ptr<Array>>(v); }
   const Camera& as_camera() const { return std::get<Camera>(v); }
   const Light& as_light() const { return std::get<Light>(v); }
+  const Mesh& as_shape() const { return *std::get<std::shared_ptr<const Mesh>>(v); }
 };
 
 }  // namespace felt::lang

@@ -118,6 +118,17 @@ TEST(NotesScripts, KnifeCutSeparatesTheTwoSides) {
   EXPECT_NEAR(numbers(out[3])[1], -0.5, 1e-6);
 }
 
+TEST(NotesScripts, KnifePiecesAreTheTwoSphericalCaps) {
+  // ls2shape needs a domain to sample on; otherwise the notes' lines as written.
+  const auto out = run_notes("knife_shapes.felt");
+  ASSERT_EQ(out.size(), 2u);
+  // A plane at x = 0.2 cuts the unit sphere into caps of height 0.8 and 1.2:
+  // V = pi h^2 (3 - h) / 3.
+  auto cap = [](double h) { return 3.14159265358979 * h * h * (3 - h) / 3; };
+  EXPECT_NEAR(numbers(out[0])[0], cap(0.8), 0.03 * cap(0.8));
+  EXPECT_NEAR(numbers(out[1])[0], cap(1.2), 0.03 * cap(1.2));
+}
+
 TEST(NotesScripts, BoundaryReflectionEquation6_6) {
   const auto out = run_notes("reflect.felt");
   ASSERT_EQ(out.size(), 3u);

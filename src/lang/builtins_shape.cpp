@@ -1,0 +1,44 @@
+// Builtins of shapes: triangle meshes, their files, and level sets from and to them.
+#include "geom/levelset_mesh.h"
+#include "geom/mesh_io.h"
+#include "grid/cache.h"
+#include "lang/builtins.h"
+#include "util/error.h"
+
+namespace felt::lang {
+
+namespace {
+
+constexpr Kind F = Kind::Float, I = Kind::Int, S = Kind::String, SF = Kind::ScalarField, D = Kind::Domain,
+               SH = Kind::Shape, VOID = Kind::Void;
+
+Value shape(Mesh m) { return Value(std::shared_ptr<const Mesh>(std::make_shared<Mesh>(std::move(m)))); }
+
+}  // namespace
+
+void register_shape_builtins(Registry& r) {
+  add_overload(r.add("readshape", "load a triangle mesh from an .obj or .ply file"), {param("path", S)}, SH,
+               [](const CallArgs& a) { return shape(read_mesh(a.str(0))); });
+  add_overload(r.add("writeshape", "save a shape as .obj or .ply (ply keeps vertex attributes)"),
+               {param("shape", SH), param("path", S)}, VOID, [](const CallArgs& a) {
+                 write_mesh(a.str(1), a[0].as_shape());
+                 return Value();
+               });
+  add_overload(r.add("meshlevelset", "signed distance to a closed shape, positive inside, cached over a domain (cubic cells)"),
+               {param("shape", SH), param("domain", D), optional_param("bandwidth", F, 3.0)}, SF, [](const CallArgs& a) {
+                 return Value(grid_field(mesh_to_levelset(a[0].as_shape(), a[1].as_domain(), float(a.f(2)))));
+               });
+  add_overload(r.add("ls2shape", "the zero surface of a level set (positive inside) sampled over a domain, as a shape"),
+               {param("levelset", SF), param("domain", D)}, SH,
+               [](const CallArgs& a) { return shape(levelset_to_mesh(a.field(0), a[1].as_domain())); });
+  add_overload(r.add("area", "surface area of a shape"), {param("shape", SH)}, F,
+               [](const CallArgs& a) { return Value(a[0].as_shape().area()); });
+  add_overload(r.add("volume", "volume enclosed by a closed shape"), {param("shape", SH)}, F,
+               [](const CallArgs& a) { return Value(a[0].as_shape().volume()); });
+  add_overload(r.add("vertexcount", "number of vertices of a shape"), {param("shape", SH)}, I,
+               [](const CallArgs& a) { return Value(int64_t(a[0].as_shape().vertices.size())); });
+  add_overload(r.add("trianglecount", "number of triangles of a shape"), {param("shape", SH)}, I,
+               [](const CallArgs& a) { return Value(int64_t(a[0].as_shape().triangles.size())); });
+}
+
+}  // namespace felt::lang
