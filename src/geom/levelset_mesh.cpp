@@ -2,6 +2,7 @@
 #include "geom/levelset_mesh.h"
 
 #include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
@@ -21,13 +22,6 @@ void init_vdb() {
   std::call_once(once, [] { openvdb::initialize(); });
 }
 
-float cubic_cell(const Domain& d, const char* what) {
-  const Vec3 h = d.cell_size();
-  const float lo = std::min({h.x, h.y, h.z}), hi = std::max({h.x, h.y, h.z});
-  if (hi > lo * 1.001f)
-    throw Error(std::string(what) + " needs a domain with cubic cells, got " + d.describe());
-  return h.x;
-}
 
 openvdb::math::Transform::Ptr transform_of(const Domain& d) {
   return openvdb::math::Transform::createLinearTransform(index_to_world_matrix(d));
@@ -37,7 +31,10 @@ openvdb::math::Transform::Ptr transform_of(const Domain& d) {
 
 GridRef mesh_to_levelset(const Mesh& mesh, const Domain& domain, float bandwidth) {
   init_vdb();
-  const float h = cubic_cell(domain, "meshlevelset");
+  // OpenVDB level sets have cubic voxels: build one at the domain's finest cell size,
+  // oriented with the domain, then sample it at the domain's cell centres.
+  const Vec3 cells = domain.cell_size();
+  const float h = std::min({cells.x, cells.y, cells.z});
   if (!(bandwidth >= 1 && bandwidth <= 1000)) throw Error("meshlevelset bandwidth must be between 1 and 1000 cells");
   if (mesh.triangles.empty()) throw Error("meshlevelset: the shape has no triangles");
   std::vector<openvdb::Vec3s> points;
@@ -46,7 +43,9 @@ GridRef mesh_to_levelset(const Mesh& mesh, const Domain& domain, float bandwidth
   std::vector<openvdb::Vec3I> tris;
   tris.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles) tris.emplace_back(t[0], t[1], t[2]);
-  auto xform = transform_of(domain);
+  const Domain cubic(domain.origin(), domain.lengths(), domain.orientation(), Vec3(h, h, h));
+  const bool same = cubic.cells() == domain.cells();
+  auto xform = transform_of(same ? domain : cubic);
   openvdb::FloatGrid::Ptr vdb = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*xform, points, tris, bandwidth);
   const float outside = -bandwidth * h;
   auto grid = std::make_shared<GridData>(domain, 1, outside);
@@ -54,8 +53,16 @@ GridRef mesh_to_levelset(const Mesh& mesh, const Domain& domain, float bandwidth
   float* out = grid->mutable_data();
   for (int64_t k = 0; k < grid->nz(); ++k)
     for (int64_t j = 0; j < grid->ny(); ++j)
-      for (int64_t i = 0; i < grid->nx(); ++i)
-        out[grid->offset(i, j, k)] = -acc.getValue(openvdb::Coord(int(i), int(j), int(k)));
+      for (int64_t i = 0; i < grid->nx(); ++i) {
+        float v;
+        if (same) {
+          v = acc.getValue(openvdb::Coord(int(i), int(j), int(k)));
+        } else {
+          const Vec3 p = domain.cell_center(i, j, k);
+          v = openvdb::tools::BoxSampler::sample(acc, xform->worldToIndex(openvdb::Vec3d(p.x, p.y, p.z)));
+        }
+        out[grid->offset(i, j, k)] = -v;
+      }
   return grid;
 }
 

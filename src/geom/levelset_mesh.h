@@ -8,8 +8,9 @@
 namespace felt {
 
 // The signed distance to a closed mesh, positive inside (the notes' convention), over
-// `domain` (cubic cells), exact within `bandwidth` cells of the surface and clamped to
-// +-bandwidth cells beyond. Outside the domain it reads as "outside".
+// `domain`, exact within `bandwidth` cells of the surface and clamped to +-bandwidth
+// cells beyond. Outside the domain it reads as "outside". (OpenVDB computes it on cubic
+// voxels of the domain's finest cell size; other cells are sampled from those.)
 GridRef mesh_to_levelset(const Mesh& mesh, const Domain& domain, float bandwidth = 3);
 
 // The zero surface of a level set (positive inside) sampled over `domain`, as

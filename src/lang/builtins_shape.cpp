@@ -24,7 +24,7 @@ void register_shape_builtins(Registry& r) {
                  write_mesh(a.str(1), a[0].as_shape());
                  return Value();
                });
-  add_overload(r.add("meshlevelset", "signed distance to a closed shape, positive inside, cached over a domain (cubic cells)"),
+  add_overload(r.add("meshlevelset", "signed distance to a closed shape, positive inside, cached over a domain"),
                {param("shape", SH), param("domain", D), optional_param("bandwidth", F, 3.0)}, SF, [](const CallArgs& a) {
                  return Value(grid_field(mesh_to_levelset(a[0].as_shape(), a[1].as_domain(), float(a.f(2)))));
                });

@@ -159,7 +159,31 @@ TEST(LevelsetMesh, RoundTripKeepsVolume) {
   const Domain d({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.02f, 0.02f, 0.02f});
   const Mesh back = levelset_to_mesh(grid_field(mesh_to_levelset(sphere, d)), d);
   EXPECT_NEAR(back.volume(), sphere.volume(), 0.02 * sphere.volume());
-  EXPECT_THROW(mesh_to_levelset(sphere, Domain({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.1f, 0.2f, 0.1f})), Error);
+  EXPECT_THROW(mesh_to_levelset(Mesh(), d), Error);
+}
+
+}  // namespace
+}  // namespace felt
+
+namespace felt {
+namespace {
+
+TEST(LevelsetMesh, BunnyRoundTripKeepsItsVolume) {
+  const Mesh bunny = read_mesh(std::string(FELT_SOURCE_DIR) + "/data/bunny.obj");
+  ASSERT_EQ(bunny.vertices.size(), 1839u);
+  EXPECT_TRUE(bunny.is_closed());
+  Vec3 lo(1e30f), hi(-1e30f);
+  for (const Vec3& v : bunny.vertices)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], v[a]);
+      hi[a] = std::max(hi[a], v[a]);
+    }
+  const float h = length(hi - lo) / 120;
+  const Vec3 margin(4 * h);
+  const Domain d(lo - margin, hi - lo + 2.0f * margin, {0, 0, 0}, {h, h, h});
+  const Mesh back = levelset_to_mesh(grid_field(mesh_to_levelset(bunny, d)), d);
+  EXPECT_TRUE(back.is_closed());
+  EXPECT_NEAR(back.volume(), bunny.volume(), 0.02 * bunny.volume());
 }
 
 }  // namespace
