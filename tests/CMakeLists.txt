@@ -71,3 +71,9 @@ add_test(NAME cli.readme_tour
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DREADME=${PROJECT_SOURCE_DIR}/README.md
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tmp/readme_tour.felt -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_tour.cmake)
 add_test(NAME cli.demo_slice COMMAND felt_cli demo --width 32 --height 24 -o ${CMAKE_CURRENT_BINARY_DIR}/tmp/demo-slice.png)
+# Every example runs at a small size.
+add_test(NAME examples.bunny_cloud
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/bunny_cloud.felt --set width=32 --set height=24 --set cell=0.4
+          --set meshout=${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud.ply -o ${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud.png
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(examples.bunny_cloud PROPERTIES LABELS examples)
