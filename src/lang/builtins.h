@@ -26,6 +26,7 @@ struct RenderOverrides {
   float step = 0;
   std::string output;
   int frame = -1;  // fills %04d in output names when set
+  std::string suffix;  // inserted before the extension of every image written (wedges)
 };
 
 // What an implementation receives: arguments already converted to the parameter types,

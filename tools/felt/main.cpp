@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "demo.h"
 #include "felt/version.h"
@@ -58,10 +59,11 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--width", demo.width, "image width")->check(CLI::Range(1, 16384))->capture_default_str();
   demo_cmd->add_option("--height", demo.height, "image height")->check(CLI::Range(1, 16384))->capture_default_str();
 
-  std::string script;
+  std::string script, wedge;
   auto* run_cmd = app.add_subcommand("run", "run a FELT script");
   run_cmd->add_option("script", script, "the .felt file")->required();
   render_options(run_cmd);
+  run_cmd->add_option("--wedge", wedge, "run once per value of a param: --wedge billow=0.33,0.5,1 (images get .billow0.33 etc.)");
   run_cmd->add_option("--threads", threads, "worker threads")->check(CLI::NonNegativeNumber);
   auto* check_cmd = app.add_subcommand("check", "parse and type-check a script without running it");
   check_cmd->add_option("script", script, "the .felt file")->required();
@@ -87,6 +89,24 @@ int main(int argc, char** argv) {
   felt::lang::ScriptOptions options;
   options.render = overrides;
   if (!parse_sets(sets, options.overrides)) return 2;
+  if (*run_cmd && !wedge.empty()) {
+    // One run per value; every image it writes is tagged with the value.
+    const size_t eq = wedge.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 >= wedge.size()) {
+      std::fprintf(stderr, "felt: error: --wedge needs name=v1,v2,..., got '%s'\n", wedge.c_str());
+      return 2;
+    }
+    const std::string name = wedge.substr(0, eq);
+    std::stringstream values(wedge.substr(eq + 1));
+    for (std::string v; std::getline(values, v, ',');) {
+      felt::lang::ScriptOptions one = options;
+      one.overrides[name] = v;
+      one.render.suffix = "." + name + v;
+      const int rc = felt::lang::run_script(script, one, std::cout, std::cerr);
+      if (rc != 0) return rc;
+    }
+    return 0;
+  }
   if (*run_cmd || *check_cmd) {
     options.check_only = bool(*check_cmd);
     return felt::lang::run_script(script, options, std::cout, std::cerr);
