@@ -8,7 +8,7 @@ add_library(felt STATIC
   noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp
   image/png_io.cpp
   render/phase.cpp render/camera.cpp render/image.cpp render/renderer.cpp
-  geom/mesh.cpp geom/mesh_io.cpp geom/levelset_mesh.cpp
+  geom/mesh.cpp geom/mesh_io.cpp geom/levelset_mesh.cpp geom/splat.cpp
   lang/source.cpp lang/lexer.cpp lang/parser.cpp lang/types.cpp lang/checker.cpp lang/builtins.cpp
   lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp lang/builtins_render.cpp lang/builtins_shape.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp

@@ -1,6 +1,7 @@
 // Builtins of shapes: triangle meshes, their files, and level sets from and to them.
 #include "geom/levelset_mesh.h"
 #include "geom/mesh_io.h"
+#include "geom/splat.h"
 #include "grid/cache.h"
 #include "lang/builtins.h"
 #include "util/error.h"
@@ -31,6 +32,12 @@ void register_shape_builtins(Registry& r) {
   add_overload(r.add("ls2shape", "the zero surface of a level set (positive inside) sampled over a domain, as a shape"),
                {param("levelset", SF), param("domain", D)}, SH,
                [](const CallArgs& a) { return shape(levelset_to_mesh(a.field(0), a[1].as_domain())); });
+  add_overload(r.add("splat", "ch. 3.6: a cached field from a vertex attribute, spheres of `radius` averaged where they overlap"),
+               {param("shape", SH), param("attribute", S), param("domain", D), param("radius", F),
+                optional_param("fallback", F, 0.0)},
+               SF, [](const CallArgs& a) {
+                 return Value(grid_field(splat_attribute(a[0].as_shape(), a.str(1), a[2].as_domain(), float(a.f(3)), float(a.f(4)))));
+               });
   add_overload(r.add("area", "surface area of a shape"), {param("shape", SH)}, F,
                [](const CallArgs& a) { return Value(a[0].as_shape().area()); });
   add_overload(r.add("volume", "volume enclosed by a closed shape"), {param("shape", SH)}, F,

@@ -188,3 +188,25 @@ TEST(LevelsetMesh, BunnyRoundTripKeepsItsVolume) {
 
 }  // namespace
 }  // namespace felt
+
+#include "geom/splat.h"
+
+namespace felt {
+namespace {
+
+TEST(Splat, WeightedAverageOfAttributeSpheres) {
+  Mesh m;
+  m.vertices = {Vec3(-0.5f, 0, 0), Vec3(0.5f, 0, 0)};
+  m.attributes["billow"] = {1.0f, 3.0f};
+  const Domain d({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.05f, 0.05f, 0.05f});
+  const GridRef g = splat_attribute(m, "billow", d, 0.6f, -1.0f);
+  test::Probe p(grid_field(g));
+  EXPECT_NEAR(p.s({-0.5f, 0, 0}), 1.0f, 0.05f);   // one sphere dominates at its centre
+  EXPECT_NEAR(p.s({0.5f, 0, 0}), 3.0f, 0.05f);
+  EXPECT_NEAR(p.s({0, 0, 0}), 2.0f, 1e-4f);      // equidistant: the plain average
+  EXPECT_EQ(p.s({0, 0.9f, 0}), -1.0f);          // no sphere: the fallback
+  EXPECT_THROW(splat_attribute(m, "nope", d, 0.5f), Error);
+}
+
+}  // namespace
+}  // namespace felt
