@@ -5,7 +5,7 @@ add_library(felt STATIC
   field/node.cpp field/field.cpp field/derivative.cpp field/ssa.cpp field/lower.cpp
   field/eval_batch.cpp field/evaluate.cpp
   grid/grid_data.cpp grid/sampler.cpp grid/cache.cpp grid/vdb_io.cpp
-  noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp
+  noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp noise/fft_noise.cpp
   image/png_io.cpp
   render/phase.cpp render/camera.cpp render/image.cpp render/renderer.cpp
   geom/mesh.cpp geom/mesh_io.cpp geom/levelset_mesh.cpp geom/splat.cpp
@@ -25,5 +25,5 @@ add_custom_command(
 target_include_directories(felt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(felt
   PUBLIC TBB::tbb Threads::Threads
-  PRIVATE felt_warnings felt_fp felt_sanitize OpenVDB::openvdb PNG::PNG OpenEXR::OpenEXR)
+  PRIVATE felt_warnings felt_fp felt_sanitize OpenVDB::openvdb PNG::PNG OpenEXR::OpenEXR PkgConfig::FFTW3F)
 target_link_libraries(felt INTERFACE felt_sanitize)

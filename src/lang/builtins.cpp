@@ -6,6 +6,7 @@
 
 #include "field/evaluate.h"
 #include "grid/vdb_io.h"
+#include "noise/fft_noise.h"
 #include "noise/noise_fields.h"
 #include "util/error.h"
 
@@ -281,6 +282,10 @@ Registry make_registry() {
                {p("noise", SF), opt("octaves", F, 4.0), opt("freq", F, 1.0), opt("fjump", F, 2.0), opt("rough", F, 0.5)}, SF,
                [](const CallArgs& a) {
                  return Value(fractal_sum(a.field(0), float(a.f(1)), float(a.f(2)), float(a.f(3)), float(a.f(4))));
+               });
+  add_overload(r.add("fftnoise", "periodic Gaussian noise with a Gaussian spectrum over a domain (fig. 3.4): zero mean, unit variance"),
+               {p("domain", D), opt("length", F, 0.25), opt("seed", I, int64_t(0))}, SF, [](const CallArgs& a) {
+                 return Value(grid_field(fft_noise(a[0].as_domain(), float(a.f(1)), seed_of(a.i(2))), Interpolation::Cubic));
                });
   add_overload(r.add("noisyvelocity", "eq. 3.9: (N(x), N(x + dx1), N(x + dx2))"),
                {p("noise", SF), opt("dx1", V, Vec3(0.37f, 1.73f, 2.11f)), opt("dx2", V, Vec3(4.19f, 3.07f, 5.71f))}, VF,
