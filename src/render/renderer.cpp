@@ -64,9 +64,9 @@ struct Worker {
 
 class Marcher {
  public:
-  Marcher(const Camera& cam, const std::vector<Light>& lights, const RenderSettings& s, const Programs& programs,
+  Marcher(const Camera& cam, const std::vector<Light>& lights, const RenderSettings& s,
           const std::vector<GridRef>& shadow_grids)
-      : cam_(cam), lights_(lights), s_(s), programs_(programs), shadow_grids_(shadow_grids) {}
+      : cam_(cam), lights_(lights), s_(s), shadow_grids_(shadow_grids) {}
 
   // Transmissivity toward light `l` from n points, by marching (midpoint rule).
   void light_transmittance(Worker& w, const Light& l, size_t n, const float* x, const float* y, const float* z,
@@ -308,7 +308,6 @@ class Marcher {
   const Camera& cam_;
   const std::vector<Light>& lights_;
   const RenderSettings& s_;
-  const Programs& programs_;
   const std::vector<GridRef>& shadow_grids_;
 };
 
@@ -365,8 +364,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
     const Vec3 l = sd.lengths();
     const float h = std::max({l.x, l.y, l.z}) / float(s.shadow_resolution);
     const Domain grid_domain(sd.origin(), l, sd.orientation(), Vec3(h, h, h));
-    RenderSettings march = s;
-    Marcher m(camera, lights, march, programs, shadow_grids);
+    Marcher m(camera, lights, s, shadow_grids);
     for (const Light& light : lights) {
       auto g = std::make_shared<GridData>(grid_domain, 1, 1.0f);
       const int64_t total = grid_domain.cell_count();
@@ -399,7 +397,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   img.width = camera.width();
   img.height = camera.height();
   img.rgba.assign(size_t(img.width) * size_t(img.height) * 4, 0.0f);
-  Marcher marcher(camera, lights, s, programs, shadow_grids);
+  Marcher marcher(camera, lights, s, shadow_grids);
   const int tiles_x = (img.width + kTile - 1) / kTile, tiles_y = (img.height + kTile - 1) / kTile;
   const int tiles = tiles_x * tiles_y;
   std::atomic<int> done{0};
