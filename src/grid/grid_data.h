@@ -10,7 +10,8 @@ namespace felt {
 
 // Values are stored x-fastest, components interleaved: value (i,j,k,c) is at
 // ((k * ny + j) * nx + i) * components + c. Outside its domain a grid reads as its
-// background value (all components).
+// background value (all components), unless it is periodic: then it tiles space, the
+// cell after the last along an axis being the first (spectral noise is built that way).
 class GridData {
  public:
   // Checks the memory limit before allocating; throws felt::Error if over it.
@@ -19,6 +20,7 @@ class GridData {
   const Domain& domain() const { return domain_; }
   int components() const { return components_; }
   float background() const { return background_; }
+  bool periodic() const { return periodic_; }
   const Domain::Affine& world_to_index() const { return to_index_; }
   int64_t nx() const { return domain_.cells()[0]; }
   int64_t ny() const { return domain_.cells()[1]; }
@@ -33,11 +35,13 @@ class GridData {
   // Mutable access is for the producer (cachewrite, file readers) before the grid is
   // shared; once inside a field graph a GridData is never written again.
   float* mutable_data() { return values_.data(); }
+  void set_periodic(bool periodic) { periodic_ = periodic; }
 
  private:
   Domain domain_;
   int components_;
   float background_;
+  bool periodic_ = false;
   Domain::Affine to_index_;
   std::vector<float> values_;
 };

@@ -56,9 +56,46 @@ inline void cubic_axis(float u, int64_t n, Axis<4>& a) {
   a.dw[3] = s * 0.5f * (3 * t2 - 2 * t);
 }
 
+// Periodic axes: u (finite) is taken modulo n, so the taps wrap around and the
+// interpolant (and its derivative) is continuous across the seam.
+inline int64_t wrap_base(float u, int64_t n, float& t) {
+  const float m0 = u - float(n) * std::floor(u / float(n));
+  const float m = m0 >= 0 && m0 < float(n) ? m0 : 0.0f;  // rounding can land on n
+  const int64_t i0 = std::min(int64_t(m), n - 1);
+  t = m - float(i0);
+  return i0;
+}
+
+inline void periodic_axis(float u, int64_t n, Axis<2>& a) {
+  float f;
+  const int64_t i0 = wrap_base(u, n, f);
+  a.idx[0] = i0;
+  a.idx[1] = (i0 + 1) % n;
+  a.w[0] = 1 - f;
+  a.w[1] = f;
+  a.dw[0] = -1.0f;
+  a.dw[1] = 1.0f;
+}
+
+inline void periodic_axis(float u, int64_t n, Axis<4>& a) {
+  float t;
+  const int64_t i0 = wrap_base(u, n, t);
+  for (int k = 0; k < 4; ++k) a.idx[k] = ((i0 - 1 + k) % n + n) % n;
+  const float t2 = t * t, t3 = t2 * t;
+  a.w[0] = 0.5f * (-t3 + 2 * t2 - t);
+  a.w[1] = 0.5f * (3 * t3 - 5 * t2 + 2);
+  a.w[2] = 0.5f * (-3 * t3 + 4 * t2 + t);
+  a.w[3] = 0.5f * (t3 - t2);
+  a.dw[0] = 0.5f * (-3 * t2 + 4 * t - 1);
+  a.dw[1] = 0.5f * (9 * t2 - 10 * t);
+  a.dw[2] = 0.5f * (-9 * t2 + 8 * t + 1);
+  a.dw[3] = 0.5f * (3 * t2 - 2 * t);
+}
+
 template <int Taps>
-inline void make_axis(float u, int64_t n, Axis<Taps>& a) {
-  if constexpr (Taps == 2) linear_axis(u, n, a);
+inline void make_axis(float u, int64_t n, bool periodic, Axis<Taps>& a) {
+  if (periodic) periodic_axis(u, n, a);
+  else if constexpr (Taps == 2) linear_axis(u, n, a);
   else cubic_axis(u, n, a);
 }
 
@@ -69,15 +106,18 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
   const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
   const float* data = g.data();
   const float bg = g.background();
+  const bool periodic = g.periodic();
   constexpr int kOut = NC * 4;
   for (size_t p = 0; p < n; ++p) {
     const float px = x[p], py = y[p], pz = z[p];
     const float u = t.a.m[0][0] * px + t.a.m[0][1] * py + t.a.m[0][2] * pz + t.b.x;
     const float v = t.a.m[1][0] * px + t.a.m[1][1] * py + t.a.m[1][2] * pz + t.b.y;
     const float w = t.a.m[2][0] * px + t.a.m[2][1] * py + t.a.m[2][2] * pz + t.b.z;
-    // Written so NaN fails the test and reads as background.
-    const bool inside = u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f && v <= float(ny) - 0.5f &&
-                        w >= -0.5f && w <= float(nz) - 0.5f;
+    // Written so NaN (and, for a periodic grid, infinity) fails the test and reads as
+    // background.
+    const bool inside = periodic ? std::isfinite(u) && std::isfinite(v) && std::isfinite(w)
+                                 : u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f &&
+                                       v <= float(ny) - 0.5f && w >= -0.5f && w <= float(nz) - 0.5f;
     if (!inside) {
       for (int c = 0; c < NC; ++c) out[c][p] = bg;
       if (order > 0)
@@ -85,9 +125,9 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
       continue;
     }
     Axis<Taps> ax, ay, az;
-    make_axis(u, nx, ax);
-    make_axis(v, ny, ay);
-    make_axis(w, nz, az);
+    make_axis(u, nx, periodic, ax);
+    make_axis(v, ny, periodic, ay);
+    make_axis(w, nz, periodic, az);
     float val[NC] = {}, du[NC] = {}, dv[NC] = {}, dw[NC] = {};
     for (int k = 0; k < Taps; ++k) {
       for (int j = 0; j < Taps; ++j) {
@@ -171,7 +211,7 @@ void sample_grid(const GridData& grid, Interpolation interpolation, int order, c
                  const float* y, const float* z, size_t n, float* const* out) {
   switch (interpolation) {
     case Interpolation::Linear:
-      if (order == 0 && grid.components() == 1) {
+      if (order == 0 && grid.components() == 1 && !grid.periodic()) {
         sample_linear_scalar(grid, x, y, z, n, out[0]);
         return;
       }

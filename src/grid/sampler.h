@@ -15,7 +15,8 @@ namespace felt {
 // Linear is trilinear between cell centres; Cubic is Catmull-Rom (interpolating, C1).
 // Inside the half cell between the outermost centres and the domain boundary the value
 // is held constant (zero derivative across it); outside the domain it is the
-// background, as it is for NaN positions.
+// background, as it is for NaN positions. A periodic grid has neither: it wraps, and
+// interpolates across the seam between its last and first cells.
 void sample_grid(const GridData& grid, Interpolation interpolation, int order, const float* x,
                  const float* y, const float* z, size_t n, float* const* out);
 

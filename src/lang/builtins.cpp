@@ -283,7 +283,7 @@ Registry make_registry() {
                [](const CallArgs& a) {
                  return Value(fractal_sum(a.field(0), float(a.f(1)), float(a.f(2)), float(a.f(3)), float(a.f(4))));
                });
-  add_overload(r.add("fftnoise", "periodic Gaussian noise with a Gaussian spectrum over a domain (fig. 3.4): zero mean, unit variance"),
+  add_overload(r.add("fftnoise", "Gaussian noise with a Gaussian spectrum (fig. 3.4): zero mean, unit variance, tiling space with the domain as its period"),
                {p("domain", D), opt("length", F, 0.25), opt("seed", I, int64_t(0))}, SF, [](const CallArgs& a) {
                  return Value(grid_field(fft_noise(a[0].as_domain(), float(a.f(1)), seed_of(a.i(2))), Interpolation::Cubic));
                });

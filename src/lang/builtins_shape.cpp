@@ -1,4 +1,5 @@
 // Builtins of shapes: triangle meshes, their files, and level sets from and to them.
+#include "field/evaluate.h"
 #include "geom/levelset_mesh.h"
 #include "geom/mesh_io.h"
 #include "geom/splat.h"
@@ -37,6 +38,14 @@ void register_shape_builtins(Registry& r) {
                 optional_param("fallback", F, 0.0)},
                SF, [](const CallArgs& a) {
                  return Value(grid_field(splat_attribute(a[0].as_shape(), a.str(1), a[2].as_domain(), float(a.f(3)), float(a.f(4)))));
+               });
+  add_overload(r.add("setattribute", "a copy of a shape whose vertices carry a field's values as a named attribute"),
+               {param("shape", SH), param("attribute", S), param("values", SF)}, SH, [](const CallArgs& a) {
+                 Mesh m = a[0].as_shape();
+                 if (a.str(1).empty()) throw Error("setattribute: the attribute name must not be empty");
+                 const std::vector<float> v = evaluate_points(compile({a.field(2)}), m.vertices);
+                 m.attributes[a.str(1)] = v;
+                 return shape(std::move(m));
                });
   add_overload(r.add("area", "surface area of a shape"), {param("shape", SH)}, F,
                [](const CallArgs& a) { return Value(a[0].as_shape().area()); });

@@ -67,6 +67,7 @@ GridRef fft_noise(const Domain& domain, float l, uint32_t seed) {
   const float scale = sum2 > 0 ? float(1.0 / std::sqrt(sum2 / double(n))) : 0.0f;
   float* out = grid->mutable_data();
   for (int64_t c = 0; c < n; ++c) out[c] = real[c] * scale;
+  grid->set_periodic(true);
   {
     std::lock_guard<std::mutex> lock(planner);
     fftwf_destroy_plan(forward);

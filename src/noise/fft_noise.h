@@ -9,8 +9,9 @@ namespace felt {
 
 // White noise on the cells of `domain`, filtered in Fourier space by the Gaussian
 // spectrum exp(-|k|^2 l^2 / 2) (l = `correlation_length`, in world units), then scaled
-// to zero mean and unit variance. The result is periodic across the domain (it tiles)
-// and a pure function of (domain, correlation_length, seed).
+// to zero mean and unit variance. The grid is periodic: it tiles all of space with the
+// domain as its cell, so layers may sample it at any frequency. It is a pure function of
+// (domain, correlation_length, seed).
 GridRef fft_noise(const Domain& domain, float correlation_length, uint32_t seed);
 
 }  // namespace felt

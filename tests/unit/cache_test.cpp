@@ -116,6 +116,46 @@ TEST(Cache, CubicGradientMatchesFiniteDifferences) {
   }
 }
 
+// A periodic grid (as fftnoise makes) tiles space: shifting by the domain's length reads
+// the same value, and between the last and first cell centres it interpolates across the
+// seam rather than holding or dropping to the background.
+TEST(Cache, PeriodicGridsTileSpaceAndInterpolateAcrossTheSeam) {
+  const Domain d({0, 0, 0}, {2, 1, 1}, {0, 0, 0}, {0.125f, 0.125f, 0.125f});  // 16 x 8 x 8
+  auto grid = std::make_shared<GridData>(d, 1, -5.0f);
+  const float twopi = 6.2831853f;
+  for (int64_t k = 0; k < grid->nz(); ++k)
+    for (int64_t j = 0; j < grid->ny(); ++j)
+      for (int64_t i = 0; i < grid->nx(); ++i) {
+        const Vec3 c = d.cell_center(i, j, k);
+        grid->mutable_data()[grid->offset(i, j, k)] = std::sin(twopi * c.x / 2) + std::cos(twopi * c.y) * std::sin(twopi * c.z);
+      }
+  grid->set_periodic(true);
+  for (Interpolation interp : {Interpolation::Linear, Interpolation::Cubic}) {
+    const Field f = grid_field(grid, interp);
+    Probe v(f), g(grad(f));
+    for (const Vec3& p : test::random_points(100, 0, 1, 11)) {
+      const Vec3 q(2 * p.x, p.y, p.z);
+      EXPECT_NEAR(v.s(q + Vec3(2, 0, 0)), v.s(q), 2e-5f);
+      EXPECT_NEAR(v.s(q - Vec3(0, 3, 0)), v.s(q), 2e-5f);
+      EXPECT_NEAR(v.s(q + Vec3(-4, 1, 7)), v.s(q), 5e-5f);
+    }
+    // Across the seam x = 0 (= 2): halfway between the last centre (1.9375) and the
+    // first (0.0625) linear reads their mean.
+    const Vec3 seam(0, 0.3125f, 0.4375f);
+    if (interp == Interpolation::Linear) {
+      const int64_t j = 2, k = 3;
+      EXPECT_NEAR(v.s(seam), 0.5f * (grid->at(15, j, k) + grid->at(0, j, k)), 1e-6f);
+    }
+    // The interpolant's gradient is its derivative there too (no clamped zero slope).
+    const float h = 1e-3f;
+    const float fdx = (v.s(seam + Vec3(h, 0, 0)) - v.s(seam - Vec3(h, 0, 0))) / (2 * h);
+    EXPECT_NEAR(g.v(seam).x, fdx, 2e-2f);
+    EXPECT_GT(std::fabs(fdx), 1.0f);  // sin(pi x) has slope pi at 0
+    EXPECT_EQ(v.s({std::nanf(""), 0.5f, 0.5f}), -5.0f);
+    EXPECT_EQ(v.s({INFINITY, 0.5f, 0.5f}), -5.0f);
+  }
+}
+
 TEST(Cache, CachewriteIsBitIdenticalOnOneAndTwoThreads) {
   const Domain d({-1, -1, -1}, {2, 2, 2}, {0.1f, 0.2f, 0.3f}, {0.05f, 0.05f, 0.05f});
   const Field f = Field(0.7f) - length(identity()) +
