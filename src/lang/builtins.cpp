@@ -252,7 +252,7 @@ Registry make_registry() {
     for (Kind k : {SC, VC})
       add_overload(b, {p("cache", k), p("path", S), opt("name", S, std::string(k == SC ? "density" : "vel"))}, VOID,
                    [](const CallArgs& a) {
-                     write_vdb(a.str(1), {{a.str(2), a[0].as_cache()->grid()}});
+                     write_vdb(a.output_path(a.str(1)), {{a.str(2), a[0].as_cache()->grid()}});
                      return Value();
                    });
   }
@@ -359,6 +359,13 @@ void add_overload(Builtin& b, std::vector<Param> params, Type result, std::funct
   o.result = result;
   o.impl = std::move(impl);
   b.overloads.push_back(std::move(o));
+}
+
+std::string CallArgs::output_path(const std::string& path) const {
+  if (!render || render->suffix.empty()) return path;
+  const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
+  const size_t at = dot != std::string::npos && (slash == std::string::npos || dot > slash) ? dot : path.size();
+  return path.substr(0, at) + render->suffix + path.substr(at);
 }
 
 std::string Overload::signature(const std::string& name) const {

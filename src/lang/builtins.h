@@ -26,7 +26,7 @@ struct RenderOverrides {
   float step = 0;
   std::string output;
   int frame = -1;  // fills %04d in output names when set
-  std::string suffix;  // inserted before the extension of every image written (wedges)
+  std::string suffix;  // inserted before the extension of every file written (wedges)
 };
 
 // What an implementation receives: arguments already converted to the parameter types,
@@ -42,6 +42,9 @@ struct CallArgs {
   const Field& field(size_t i) const { return values[i].as_field(); }
   const Vec3& vec(size_t i) const { return values[i].as_vector(); }
   const std::string& str(size_t i) const { return values[i].as_string(); }
+  // Where a file a script names is written: with the wedge suffix (if any) inserted
+  // before its extension, so each run of a wedge keeps its own images, meshes and grids.
+  std::string output_path(const std::string& path) const;
 };
 
 struct Overload {

@@ -126,12 +126,7 @@ void register_render_builtins(Registry& r) {
         s.progress = true;
         const int frame = ov.frame >= 0 ? ov.frame : int(a.i(21));
         const std::string pattern = ov.output.empty() ? a.str(0) : ov.output;
-        std::string path = frame >= 0 ? frame_path(pattern, frame) : pattern;
-        if (!ov.suffix.empty()) {
-          const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
-          const size_t at = dot != std::string::npos && (slash == std::string::npos || dot > slash) ? dot : path.size();
-          path.insert(at, ov.suffix);
-        }
+        const std::string path = a.output_path(frame >= 0 ? frame_path(pattern, frame) : pattern);
         RenderStats stats;
         const Image img = render(cam, in, lights, s, &stats);
         const Vec3 bgv = a.vec(22);

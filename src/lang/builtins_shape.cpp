@@ -23,7 +23,7 @@ void register_shape_builtins(Registry& r) {
                [](const CallArgs& a) { return shape(read_mesh(a.str(0))); });
   add_overload(r.add("writeshape", "save a shape as .obj or .ply (ply keeps vertex attributes)"),
                {param("shape", SH), param("path", S)}, VOID, [](const CallArgs& a) {
-                 write_mesh(a.str(1), a[0].as_shape());
+                 write_mesh(a.output_path(a.str(1)), a[0].as_shape());
                  return Value();
                });
   add_overload(r.add("meshlevelset", "signed distance to a closed shape, positive inside, cached over a domain"),

@@ -57,7 +57,12 @@ struct Programs {
 // Per-thread state: evaluators and scratch arrays.
 struct Worker {
   TimedEval density, colors;
-  std::vector<float> x, y, z, rho, c[6], px, py, pz, tau, left, lx, ly, lz, ct, tl;
+  std::vector<float> x, y, z, rho, c[6], px, py, pz, ct, tl;
+  // The light march's own buffers: it runs between the view march's density
+  // evaluation and its accumulation, so it must not touch x, y, z or rho.
+  std::vector<float> tau, left, lx, ly, lz, lrho;
+  std::vector<Vec3> ldir;
+  std::vector<size_t> active;
   std::vector<size_t> owner, lit;
   explicit Worker(const Programs& p) : density(p.density), colors(p.colors) {}
 };
@@ -74,7 +79,8 @@ class Marcher {
     const float ds = s_.shadow_step > 0 ? s_.shadow_step : s_.step;
     w.tau.assign(n, 0.0f);
     w.left.resize(n);
-    std::vector<Vec3> dir(n);
+    std::vector<Vec3>& dir = w.ldir;
+    dir.resize(n);
     for (size_t i = 0; i < n; ++i) {
       const Vec3 p(x[i], y[i], z[i]);
       Vec3 d;
@@ -92,7 +98,7 @@ class Marcher {
       w.left[i] = hit ? std::max(0.0f, std::min(t1, dist)) : 0.0f;
       dir[i] = d;
     }
-    std::vector<size_t> active;
+    std::vector<size_t>& active = w.active;
     for (int k = 0;; ++k) {
       active.clear();
       w.lx.clear();
@@ -108,13 +114,13 @@ class Marcher {
         w.lz.push_back(z[i] + dir[i].z * mid);
       }
       if (active.empty()) break;
-      w.rho.resize(active.size());
-      float* o = w.rho.data();
+      w.lrho.resize(active.size());
+      float* o = w.lrho.data();
       w.density.eval(w.lx, w.ly, w.lz, active.size(), &o);
       for (size_t a = 0; a < active.size(); ++a) {
         const size_t i = active[a];
         const float len = std::min(ds, w.left[i] - float(k) * ds);
-        w.tau[i] += s_.kappa * std::max(0.0f, w.rho[a]) * len;
+        w.tau[i] += s_.kappa * std::max(0.0f, w.lrho[a]) * len;
       }
     }
     for (size_t i = 0; i < n; ++i) t_out[i] = std::exp(-w.tau[i]);

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <functional>
 
+#include "field/eval_batch.h"
 #include "noise/noise_fields.h"
 #include "render/renderer.h"
 #include "util/error.h"
@@ -138,6 +139,64 @@ TEST(Render, LitSlabMatchesClosedFormsBackFrontAndSide) {
     const double want = std::exp(-kr * (r.origin.x + 1)) * (1 - std::exp(-kr * L)) / kappa;
     EXPECT_NEAR(side.pixel(px, 4)[0], want, 1e-5) << px;
   }
+}
+
+// The packet marcher with exact shadows against a one-ray-at-a-time march written out
+// here: a heterogeneous medium, so light-march densities differ from view-march ones
+// (a marcher that mixed them up would show stripes).
+TEST(Render, ExactShadowsMatchAPerPixelReferenceMarch) {
+  const Domain bounds({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  const Field ball = Field(0.6f) - length(identity() - Field(Vec3(0.1f, 0, 0)));
+  RenderInputs in;
+  in.density = Field(6.0f) * clamp(Field(4.0f) * ball, Field(0.0f), Field(1.0f));
+  Light l;
+  l.direction = normalize(Vec3(-1, -0.4f, -0.6f));
+  RenderSettings s = settings_for(bounds, 0.03f);
+  s.shadow_step = 0.05f;
+  const Camera cam = Camera::perspective({0.2f, 0.3f, 3}, {0, 0, 0}, {0, 1, 0}, 40, 20, 20);
+  const Image img = render(cam, in, {l}, s);
+  Program density = compile({in.density});
+  BatchEvaluator ev(density);
+  auto rho_at = [&](const Vec3& p) {
+    float v;
+    float* o = &v;
+    ev.eval(&p.x, &p.y, &p.z, 1, &o);
+    return std::max(0.0f, v);
+  };
+  auto light_t = [&](const Vec3& p) {
+    float t0, t1;
+    const Vec3 d = -l.direction;
+    if (!intersect(bounds, {p, d}, t0, t1)) return 1.0;
+    const float left = std::max(0.0f, t1);
+    double tau = 0;
+    for (int k = 0; float(k) * s.shadow_step < left; ++k) {
+      const float start = float(k) * s.shadow_step, len = std::min(s.shadow_step, left - start);
+      tau += rho_at(p + d * (start + 0.5f * len)) * len;
+    }
+    return std::exp(-tau);
+  };
+  const double phase = s.phase(double(dot(cam.ray(10, 10).direction, -l.direction)));
+  int lit_pixels = 0;
+  for (int py = 0; py < 20; ++py)
+    for (int px = 0; px < 20; ++px) {
+      const Ray r = cam.ray(float(px) + 0.5f, float(py) + 0.5f);
+      float t0, t1;
+      double L = 0, T = 1;
+      if (intersect(bounds, r, t0, t1))
+        for (int k = 0; t0 + float(k) * s.step < t1; ++k) {
+          const float start = t0 + float(k) * s.step, len = std::min(s.step, t1 - start);
+          const Vec3 p = r.origin + r.direction * start;
+          const float rho = rho_at(p);
+          if (rho == 0) continue;
+          const double ph = s.phase(double(dot(r.direction, -l.direction)));
+          L += ph * light_t(p) * T * -std::expm1(-double(rho * len));
+          T *= std::exp(-double(rho * len));
+        }
+      EXPECT_NEAR(img.pixel(px, py)[0], L, 1e-4 + 1e-3 * L) << px << "," << py;
+      EXPECT_NEAR(img.pixel(px, py)[3], 1 - T, 1e-4) << px << "," << py;
+      lit_pixels += L > 0.1 * phase;
+    }
+  EXPECT_GT(lit_pixels, 40);  // the ball is lit, not just opaque
 }
 
 TEST(Render, ShadowGridConvergesToTheExactMarch) {

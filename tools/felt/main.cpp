@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "run a FELT script");
   run_cmd->add_option("script", script, "the .felt file")->required();
   render_options(run_cmd);
-  run_cmd->add_option("--wedge", wedge, "run once per value of a param: --wedge billow=0.33,0.5,1 (images get .billow0.33 etc.)");
+  run_cmd->add_option("--wedge", wedge, "run once per value of a param: --wedge billow=0.33,0.5,1 (output files get .billow0.33 etc.)");
   run_cmd->add_option("--threads", threads, "worker threads")->check(CLI::NonNegativeNumber);
   auto* check_cmd = app.add_subcommand("check", "parse and type-check a script without running it");
   check_cmd->add_option("script", script, "the .felt file")->required();
