@@ -17,6 +17,7 @@ add_executable(felt_unit_tests
   unit/render_golden_test.cpp
   unit/geom_test.cpp
   unit/fft_noise_test.cpp
+  unit/cloud_figures_test.cpp
 )
 target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main OpenEXR::OpenEXR)
 target_compile_definitions(felt_unit_tests PRIVATE FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
@@ -74,7 +75,7 @@ add_test(NAME cli.readme_tour
 add_test(NAME cli.demo_slice COMMAND felt_cli demo --width 32 --height 24 -o ${CMAKE_CURRENT_BINARY_DIR}/tmp/demo-slice.png)
 # Every example runs at a small size.
 add_test(NAME examples.bunny_cloud
-  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/bunny_cloud.felt --set width=32 --set height=24 --set cell=0.4
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/bunny_cloud.felt --set width=32 --set height=24 --set cell=0.4 --set shadowres=16
           --set meshout=${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud.ply -o ${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud.png
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(examples.bunny_cloud PROPERTIES LABELS examples)

@@ -3,35 +3,15 @@
 //   build/felt --width 64 --height 48 --set shadowres=24 -o tests/render/default_scene_64x48.exr
 #include <gtest/gtest.h>
 
-#include <ImfChannelList.h>
-#include <ImfFrameBuffer.h>
-#include <ImfHeader.h>
-#include <ImfInputFile.h>
-#include <ImathBox.h>
-
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "lang/driver.h"
+#include "read_exr.h"
 
 namespace felt {
 namespace {
-
-std::vector<float> read_exr(const std::string& path, int& w, int& h) {
-  Imf::InputFile file(path.c_str());
-  const Imath::Box2i dw = file.header().dataWindow();
-  w = dw.max.x - dw.min.x + 1;
-  h = dw.max.y - dw.min.y + 1;
-  std::vector<float> px(size_t(w) * size_t(h) * 4);
-  Imf::FrameBuffer fb;
-  const char* names[4] = {"R", "G", "B", "A"};
-  for (int c = 0; c < 4; ++c)
-    fb.insert(names[c], Imf::Slice(Imf::FLOAT, (char*)(px.data() + c), 4 * sizeof(float), 4 * sizeof(float) * size_t(w)));
-  file.setFrameBuffer(fb);
-  file.readPixels(dw.min.y, dw.max.y);
-  return px;
-}
 
 TEST(RenderGolden, DefaultSceneMatchesTheGoldenImage) {
   std::ifstream f(std::string(FELT_SOURCE_DIR) + "/examples/pyroclastic_sphere.felt");
@@ -45,8 +25,8 @@ TEST(RenderGolden, DefaultSceneMatchesTheGoldenImage) {
   std::ostringstream out, err;
   ASSERT_EQ(lang::run_script_text("pyroclastic_sphere.felt", text.str(), options, out, err), 0) << err.str();
   int w, h, gw, gh;
-  const std::vector<float> got = read_exr(options.render.output, w, h);
-  const std::vector<float> want = read_exr(std::string(FELT_SOURCE_DIR) + "/tests/render/default_scene_64x48.exr", gw, gh);
+  const std::vector<float> got = test::read_exr(options.render.output, w, h);
+  const std::vector<float> want = test::read_exr(std::string(FELT_SOURCE_DIR) + "/tests/render/default_scene_64x48.exr", gw, gh);
   ASSERT_EQ(w, gw);
   ASSERT_EQ(h, gh);
   double worst = 0, alpha_sum = 0;

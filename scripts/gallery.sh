@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Renders docs/gallery.md's pictures: the figures of chapter 3 as wedges of the examples.
+#   scripts/gallery.sh [WIDTH HEIGHT]     (default 320 240; takes a few minutes on 2 cores)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+W=${1:-320}
+H=${2:-240}
+cmake --preset release >/dev/null
+cmake --build --preset release --target felt_cli
+out=docs/images/gallery
+mkdir -p "$out"
+run() { ./build/felt run "$@" --set width="$W" --set height="$H"; }
+# Fig. 3.3: 0-3 layers, no billow, shown as geometry (and written as meshes).
+run examples/bunny_cloud.felt --set billow=0 --set look=solid --wedge layers=0,1,2,3 -o "$out/layers.png"
+# Figs. 3.4 and 3.5: the billow wedge with FFT noise and Q = 1, as geometry and as cloud.
+run examples/bunny_cloud.felt --set look=solid --wedge billow=0.33,0.5,0.67,1,2 -o "$out/billow_solid.png"
+run examples/bunny_cloud.felt --wedge billow=0.33,0.5,0.67,1,2 -o "$out/billow.png"
+# Fig. 3.7: no, medium and strong render-time advection, billow = 1.
+run examples/bunny_cloud.felt --wedge advection=0,1,2.5 -o "$out/advection.png"
+# Fig. 3.8: spatially varying displacement.
+run examples/bunny_spatial.felt -o "$out/spatial.png"
