@@ -1,4 +1,4 @@
-# --wedge renders one image per value, tagged with the value.
+# --wedge runs the script once per value; every file it writes is tagged with the value.
 file(REMOVE ${DIR}/wedge.amplitude0.2.png ${DIR}/wedge.amplitude0.6.png)
 execute_process(COMMAND ${FELT} run ${SCRIPT} --wedge amplitude=0.2,0.6 --width 24 --height 16 --set shadowres=8
                         -o ${DIR}/wedge.png RESULT_VARIABLE rc ERROR_VARIABLE err)
@@ -10,3 +10,30 @@ foreach(v 0.2 0.6)
     message(FATAL_ERROR "missing ${DIR}/wedge.amplitude${v}.png:\n${err}")
   endif()
 endforeach()
+
+# Meshes and caches are tagged too, so the runs of a wedge never overwrite each other.
+set(tagged)
+foreach(v 0.5 0.7)
+  foreach(ext obj vdb)
+    list(APPEND tagged ${DIR}/wedge_ball.radius${v}.${ext})
+  endforeach()
+endforeach()
+file(REMOVE ${tagged} ${DIR}/wedge_ball.obj ${DIR}/wedge_ball.vdb)
+execute_process(COMMAND ${FELT} run ${FILES_SCRIPT} --wedge radius=0.5,0.7 --set dir=${DIR}
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "wedge of files failed (${rc}): ${err}")
+endif()
+foreach(f ${tagged})
+  if(NOT EXISTS ${f})
+    message(FATAL_ERROR "missing ${f}")
+  endif()
+endforeach()
+if(EXISTS ${DIR}/wedge_ball.obj OR EXISTS ${DIR}/wedge_ball.vdb)
+  message(FATAL_ERROR "a wedge wrote an untagged file")
+endif()
+file(SHA256 ${DIR}/wedge_ball.radius0.5.obj a)
+file(SHA256 ${DIR}/wedge_ball.radius0.7.obj b)
+if(a STREQUAL b)
+  message(FATAL_ERROR "the wedge's runs wrote the same mesh")
+endif()
