@@ -1,6 +1,6 @@
 # libfelt: the field engine, grids, noise and I/O.
 add_library(felt STATIC
-  util/error.cpp util/memory_limit.cpp util/large_stack.cpp util/parallel.cpp util/atomic_file.cpp
+  util/error.cpp util/memory_limit.cpp util/large_stack.cpp util/parallel.cpp util/atomic_file.cpp util/progress.cpp
   math/domain.cpp math/rotation.cpp
   field/node.cpp field/field.cpp field/derivative.cpp field/ssa.cpp field/lower.cpp
   field/eval_batch.cpp field/evaluate.cpp

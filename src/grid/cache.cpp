@@ -7,6 +7,7 @@
 
 #include "field/eval_batch.h"
 #include "util/error.h"
+#include "util/progress.h"
 
 namespace felt {
 
@@ -32,6 +33,7 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
   const int64_t batches = (total + kBatch - 1) / kBatch;
   float* out = grid->mutable_data();
   tbb::enumerable_thread_specific<BatchEvaluator> evaluators([&] { return BatchEvaluator(prog); });
+  Progress progress("cachewrite", batches);
   tbb::parallel_for(tbb::blocked_range<int64_t>(0, batches, 16), [&](const tbb::blocked_range<int64_t>& r) {
     BatchEvaluator& ev = evaluators.local();
     float xs[kBatch], ys[kBatch], zs[kBatch], vals[3][kBatch];
@@ -50,6 +52,7 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
       for (int64_t q = 0; q < m; ++q)
         for (int c = 0; c < nc; ++c) out[(start + q) * nc + c] = vals[c][q];
     }
+    progress.advance(r.size());
   });
   return grid;
 }

@@ -5,6 +5,7 @@
 #include "lang/builtins.h"
 #include "util/error.h"
 #include "util/parallel.h"
+#include "util/progress.h"
 
 namespace felt::lang {
 
@@ -123,7 +124,7 @@ void register_render_builtins(Registry& r) {
         s.phase = phase_named(a.str(15), a.f(16), a.f(17), a.f(18), a.f(19));
         s.threshold = float(a.f(20));
         s.seed = uint32_t(a.i(23) & 0xffffffff);
-        s.progress = true;
+        s.progress = progress_enabled();
         const int frame = ov.frame >= 0 ? ov.frame : int(a.i(21));
         const std::string pattern = ov.output.empty() ? a.str(0) : ov.output;
         const std::string path = a.output_path(frame >= 0 ? frame_path(pattern, frame) : pattern);

@@ -4,20 +4,18 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <mutex>
 
 #include "field/eval_batch.h"
 #include "grid/cache.h"
 #include "grid/sampler.h"
 #include "math/hash_rng.h"
 #include "util/error.h"
+#include "util/progress.h"
 
 namespace felt {
 
@@ -371,11 +369,13 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
     const float h = std::max({l.x, l.y, l.z}) / float(s.shadow_resolution);
     const Domain grid_domain(sd.origin(), l, sd.orientation(), Vec3(h, h, h));
     Marcher m(camera, lights, s, shadow_grids);
+    constexpr int64_t kChunk = 256;
+    const int64_t chunks_per_light = (grid_domain.cell_count() + kChunk - 1) / kChunk;
+    Progress progress("shadows", chunks_per_light * int64_t(lights.size()), s.progress);
     for (const Light& light : lights) {
       auto g = std::make_shared<GridData>(grid_domain, 1, 1.0f);
       const int64_t total = grid_domain.cell_count();
       const int64_t nx = grid_domain.cells()[0], ny = grid_domain.cells()[1];
-      constexpr int64_t kChunk = 256;
       float* out = g->mutable_data();
       tbb::parallel_for(tbb::blocked_range<int64_t>(0, (total + kChunk - 1) / kChunk), [&](const auto& r) {
         Worker& w = workers.local();
@@ -393,6 +393,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
             z[size_t(q)] = p.z;
           }
           m.light_transmittance(w, light, size_t(n), x.data(), y.data(), z.data(), out + b);
+          progress.advance();
         }
       });
       shadow_grids.push_back(g);
@@ -406,28 +407,14 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   Marcher marcher(camera, lights, s, shadow_grids);
   const int tiles_x = (img.width + kTile - 1) / kTile, tiles_y = (img.height + kTile - 1) / kTile;
   const int tiles = tiles_x * tiles_y;
-  std::atomic<int> done{0};
-  std::mutex progress_mutex;
-  const bool show = s.progress && isatty(2);
-  int shown = -1;
+  Progress progress("render", tiles, s.progress);
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
     Worker& w = workers.local();
     for (int t = r.begin(); t != r.end(); ++t) {
       marcher.shade_tile(w, t % tiles_x, t / tiles_x, img);
-      const int d = ++done;
-      if (show) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        const int pct = d * 100 / tiles;
-        if (pct != shown) {
-          shown = pct;
-          const int bar = pct * 40 / 100;
-          std::fprintf(stderr, "\rrender [%.*s%*s] %3d%%", bar, "########################################", 40 - bar, "", pct);
-          std::fflush(stderr);
-        }
-      }
+      progress.advance();
     }
   });
-  if (show) std::fprintf(stderr, "\n");
   if (stats) {
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();
     for (const Worker& w : workers) {

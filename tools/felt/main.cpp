@@ -10,6 +10,7 @@
 #include "lang/driver.h"
 #include "util/error.h"
 #include "util/parallel.h"
+#include "util/progress.h"
 
 namespace felt {
 const char* default_scene_source();  // examples/pyroclastic_sphere.felt, embedded
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   felt::set_thread_count(threads);
+  felt::set_progress_enabled(true);  // bars on a terminal, for work over half a second
   if (*help_cmd) {
     if (!felt::lang::print_help(topic, std::cout)) {
       std::fprintf(stderr, "felt: error: no builtin named '%s' (felt help lists them)\n", topic.c_str());
