@@ -40,6 +40,9 @@ double cloud_volume(const std::string& tag, std::map<std::string, std::string> p
   return read_mesh(mesh).volume();
 }
 
+// Each layer adds |N| >= 0 to the level set. The runs cache their early layers on
+// different grids (coarse to fine by layer count), so the volumes are not nested exactly;
+// they grow by 7-70% per layer at this size, far beyond the 2% asked.
 TEST(CloudFigures, LayersOnlyAddVolume) {  // fig. 3.3
   const double bunny = read_mesh(kSource + "/data/bunny.obj").volume();
   double previous = 0;
