@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <mutex>
 
 #include "math/hash_rng.h"
@@ -64,7 +65,10 @@ GridRef fft_noise(const Domain& domain, float l, uint32_t seed) {
   fftwf_execute(backward);
   double sum2 = 0;
   for (int64_t c = 0; c < n; ++c) sum2 += double(real[c]) * double(real[c]);
-  const float scale = sum2 > 0 ? float(1.0 / std::sqrt(sum2 / double(n))) : 0.0f;
+  // A correlation length far beyond the domain filters out every non-constant wave (or
+  // a domain of one cell has none): there is no variance to normalise.
+  const bool flat = !(sum2 > 1e-12 * double(n));
+  const float scale = flat ? 0.0f : float(1.0 / std::sqrt(sum2 / double(n)));
   float* out = grid->mutable_data();
   for (int64_t c = 0; c < n; ++c) out[c] = real[c] * scale;
   grid->set_periodic(true);
@@ -75,6 +79,13 @@ GridRef fft_noise(const Domain& domain, float l, uint32_t seed) {
   }
   fftwf_free(real);
   fftwf_free(spec);
+  if (flat)
+  {
+    char length[32];
+    std::snprintf(length, sizeof length, "%g", double(l));
+    throw Error(std::string("fftnoise: correlation length ") + length + " leaves no variation over " + domain.describe() +
+                "; use a length below the domain's size");
+  }
   return grid;
 }
 
