@@ -3,8 +3,8 @@ add_library(felt STATIC
   util/error.cpp util/memory_limit.cpp util/large_stack.cpp util/parallel.cpp util/atomic_file.cpp util/progress.cpp
   math/domain.cpp math/rotation.cpp
   field/node.cpp field/field.cpp field/derivative.cpp field/ssa.cpp field/lower.cpp
-  field/eval_batch.cpp field/evaluate.cpp
-  grid/grid_data.cpp grid/sampler.cpp grid/cache.cpp grid/vdb_io.cpp
+  field/eval_batch.cpp field/eval_interval.cpp field/evaluate.cpp
+  grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/cache.cpp grid/vdb_io.cpp
   noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp noise/fft_noise.cpp
   image/png_io.cpp
   render/phase.cpp render/camera.cpp render/image.cpp render/renderer.cpp

@@ -1,6 +1,9 @@
 // Dense grid allocation with the memory-limit check.
 #include "grid/grid_data.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "util/error.h"
 #include "util/memory_limit.h"
 
@@ -14,6 +17,32 @@ GridData::GridData(const Domain& domain, int components, float background)
   const char* kind = components == 1 ? "scalarcache" : (components == 3 ? "vectorcache" : "matrixcache");
   check_allocation(count * sizeof(float), std::string("a ") + kind + " over " + domain.describe());
   values_.assign(size_t(count), background);
+}
+
+const GridData::Bricks& GridData::bricks() const {
+  std::call_once(bricks_once_, [this] {
+    Bricks& b = bricks_;
+    b.nx = (nx() + kBrick - 1) / kBrick;
+    b.ny = (ny() + kBrick - 1) / kBrick;
+    b.nz = (nz() + kBrick - 1) / kBrick;
+    const size_t n = size_t(b.nx * b.ny * b.nz * components_);
+    b.lo.assign(n, INFINITY);
+    b.hi.assign(n, -INFINITY);
+    for (int64_t k = 0; k < nz(); ++k)
+      for (int64_t j = 0; j < ny(); ++j) {
+        const int64_t row = ((k / kBrick) * b.ny + j / kBrick) * b.nx;
+        for (int64_t i = 0; i < nx(); ++i) {
+          const size_t brick = size_t((row + i / kBrick) * components_);
+          const float* v = values_.data() + offset(i, j, k);
+          for (int c = 0; c < components_; ++c) {
+            if (std::isnan(v[c])) b.has_nan = true;
+            b.lo[brick + size_t(c)] = std::min(b.lo[brick + size_t(c)], v[c]);  // NaN loses
+            b.hi[brick + size_t(c)] = std::max(b.hi[brick + size_t(c)], v[c]);
+          }
+        }
+      }
+  });
+  return bricks_;
 }
 
 }  // namespace felt

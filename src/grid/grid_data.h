@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "math/domain.h"
@@ -37,6 +38,17 @@ class GridData {
   float* mutable_data() { return values_.data(); }
   void set_periodic(bool periodic) { periodic_ = periodic; }
 
+  // Per-component minimum and maximum over bricks of kBrick^3 cells (the last bricks
+  // along an axis may be partial), for bounding reads over boxes. Built on first use,
+  // thread-safely; only for a grid that is no longer written.
+  static constexpr int64_t kBrick = 8;
+  struct Bricks {
+    int64_t nx = 0, ny = 0, nz = 0;  // bricks along each axis
+    std::vector<float> lo, hi;       // [((k * ny + j) * nx + i) * components + c]
+    bool has_nan = false;            // some cell holds NaN
+  };
+  const Bricks& bricks() const;
+
  private:
   Domain domain_;
   int components_;
@@ -44,6 +56,8 @@ class GridData {
   bool periodic_ = false;
   Domain::Affine to_index_;
   std::vector<float> values_;
+  mutable std::once_flag bricks_once_;
+  mutable Bricks bricks_;
 };
 
 using GridRef = std::shared_ptr<const GridData>;

@@ -1,6 +1,7 @@
 // The conformance table: every field op once, with an independent double-precision
 // reference, checked against each evaluator: the batch tape (random inputs and edge
-// cases), constant folding (the same op on constant inputs) and exact derivatives.
+// cases), constant folding (the same op on constant inputs), exact derivatives, and the
+// interval evaluator (its bounds over a box contain the batch value at every point).
 //
 // Documented edge-case behaviour (IEEE unless stated):
 //   sqrt(x<0) = NaN, log(0) = -inf, log(x<0) = NaN, x/0 = +-inf, 0/0 = NaN,
@@ -15,7 +16,11 @@
 #include <functional>
 #include <limits>
 
+#include "field/eval_batch.h"
+#include "field/eval_interval.h"
 #include "field/field.h"
+#include "grid/cache.h"
+#include "noise/noise_fields.h"
 #include "test_util.h"
 
 namespace felt {
@@ -195,6 +200,111 @@ TEST(Conformance, DerivativesOfStepsAndAbsAreDocumented) {
   EXPECT_EQ(evaluate(grad(sign(x0)), {1, 0, 0}).vector(), Vec3(0, 0, 0));
   EXPECT_EQ(evaluate(grad(abs(x0)), {-2, 0, 0}).vector(), Vec3(-1, 0, 0));
   EXPECT_EQ(evaluate(grad(abs(x0)), {0, 0, 0}).vector(), Vec3(0, 0, 0));
+}
+
+// Checks that `f`'s interval bounds over random boxes in [lo, hi]^3 (and over the
+// degenerate boxes of `points`) contain the batch evaluator's value at points inside.
+void expect_bounds_contain_values(const Field& f, float lo, float hi, const std::vector<Vec3>& points,
+                                  const std::string& name) {
+  const Program prog = compile({f});
+  IntervalEvaluator iv(prog);
+  BatchEvaluator ev(prog);
+  auto check_box = [&](const Interval box[3], const std::vector<Vec3>& inside) {
+    Bound b;
+    iv.eval(box[0], box[1], box[2], &b);
+    for (const Vec3& q : inside) {
+      float v;
+      float* o = &v;
+      ev.eval(&q.x, &q.y, &q.z, 1, &o);
+      if (std::isnan(v)) {
+        EXPECT_TRUE(b.nan) << name << ": NaN at (" << q.x << ", " << q.y << ", " << q.z << ") not flagged";
+      } else {
+        EXPECT_TRUE(b.v.lo <= v && v <= b.v.hi) << name << ": " << v << " at (" << q.x << ", " << q.y << ", " << q.z
+                                                << ") outside [" << b.v.lo << ", " << b.v.hi << "]";
+      }
+    }
+  };
+  uint32_t seed = 7;
+  auto u = [&] { return unit_float(hash32(seed++, 0x1234u)); };
+  for (int t = 0; t < 120; ++t) {
+    Interval box[3];
+    // Widths from a point to the whole range, so both tight and loose bounds are tried.
+    const float scale = t % 4 == 0 ? 0.0f : (t % 4 == 1 ? 0.01f : (t % 4 == 2 ? 0.2f : 1.0f));
+    for (auto& a : box) {
+      const float c = lo + (hi - lo) * u(), w = (hi - lo) * scale * u();
+      a = Interval(std::max(lo, c - w), std::min(hi, c + w));
+    }
+    std::vector<Vec3> inside;
+    for (int k = 0; k < 24; ++k) {
+      const int corner = k < 8 ? k : -1;
+      auto at = [&](int axis) {
+        const Interval& a = box[axis];
+        if (corner >= 0) return (corner >> axis) & 1 ? a.hi : a.lo;
+        return a.lo + (a.hi - a.lo) * u();
+      };
+      inside.push_back({at(0), at(1), at(2)});
+    }
+    check_box(box, inside);
+  }
+  for (const Vec3& q : points) {
+    const Interval box[3] = {Interval(q.x), Interval(q.y), Interval(q.z)};
+    check_box(box, {q});
+  }
+}
+
+TEST(Conformance, IntervalBoundsContainEveryValue) {
+  const Field x0 = component(identity(), 0), x1 = component(identity(), 1), x2 = component(identity(), 2);
+  for (const OpCase& op : table()) {
+    std::vector<Vec3> edges;
+    for (const auto& e : op.edges) edges.push_back({float(e[0]), float(e[1]), float(e[2])});
+    const Field f = op.build(x0, x1, x2);
+    expect_bounds_contain_values(f, op.lo, op.hi, edges, op.name);
+    // Wider ranges reach the ops' singular and negative regions too.
+    expect_bounds_contain_values(f, -20, 20, {}, std::string(op.name) + " (wide)");
+  }
+  // Powers of negative bases with integer exponents, as x^2 and x^3 are written.
+  for (float e : {2.0f, 3.0f, -1.0f, -2.0f, 0.0f, 0.5f})
+    expect_bounds_contain_values(pow(x0, Field(e)), -3, 3, {{0, 0, 0}}, "pow(x, " + std::to_string(e) + ")");
+}
+
+TEST(Conformance, IntervalBoundsOfNoiseAndCachesContainEveryValue) {
+  const Field x = identity();
+  expect_bounds_contain_values(perlin(3), -40, 40, {}, "perlin");
+  expect_bounds_contain_values(worley(5), -40, 40, {}, "worley");
+  expect_bounds_contain_values(abs(fractal_sum(perlin(), 4, 1.3f, 2, 0.5f)) - length(x), -4, 4, {}, "pyroclastic");
+  const Domain d({-1, -1, -1}, {2, 2, 2}, {0.3f, -0.2f, 0.5f}, {0.1f, 0.1f, 0.1f});
+  const Field wavy = sin(Field(3.0f) * component(x, 0)) * cos(Field(2.0f) * component(x, 1)) - length(x);
+  const GridRef g = sample_to_grid(wavy, d, -5.0f);
+  expect_bounds_contain_values(grid_field(g), -1.6f, 1.6f, {}, "linear cache");
+  expect_bounds_contain_values(grid_field(g, Interpolation::Cubic), -1.6f, 1.6f, {}, "cubic cache");
+  const GridRef v = sample_to_grid(make_vector(wavy, component(x, 2), Field(1.0f)), d);
+  expect_bounds_contain_values(component(grid_field(v), 0) + component(grid_field(v), 1), -1.6f, 1.6f, {}, "vector cache");
+  auto periodic = std::make_shared<GridData>(d, 1, 0.0f);
+  std::copy(g->data(), g->data() + g->value_count(), periodic->mutable_data());
+  periodic->set_periodic(true);
+  expect_bounds_contain_values(grid_field(periodic, Interpolation::Cubic), -5, 5, {}, "periodic cache");
+  // Composition: a cache read at positions moved by another cache.
+  expect_bounds_contain_values(compose(grid_field(g), x - Field(0.3f) * grid_field(v)), -1.6f, 1.6f, {}, "advected cache");
+}
+
+TEST(Conformance, IntervalBoundsAreTightEnoughToCull) {
+  // A sphere's level set is negative far from it, and its cache says so too.
+  const Field ball = Field(0.5f) - length(identity());
+  const Program prog = compile({ball});
+  IntervalEvaluator iv(prog);
+  Bound b;
+  iv.eval(Interval(0.8f, 0.9f), Interval(-0.05f, 0.05f), Interval(-0.05f, 0.05f), &b);
+  EXPECT_LT(b.v.hi, 0.0f);
+  EXPECT_FALSE(b.nan);
+  const Domain d({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.05f, 0.05f, 0.05f});
+  const Program cached = compile({max(grid_field(sample_to_grid(ball, d, -1.0f)), Field(0.0f))});
+  IntervalEvaluator ic(cached);
+  ic.eval(Interval(0.75f, 0.95f), Interval(0.6f, 0.8f), Interval(-0.1f, 0.1f), &b);
+  EXPECT_EQ(b.v.hi, 0.0f);  // max(negative values, 0): exactly empty
+  ic.eval(Interval(-0.1f, 0.1f), Interval(-0.1f, 0.1f), Interval(-0.1f, 0.1f), &b);
+  EXPECT_GT(b.v.lo, 0.15f);  // inside: bounded away from 0 (bricks of 8 cells widen it from 0.33)
+  ic.eval(Interval(2, 3), Interval(2, 3), Interval(2, 3), &b);
+  EXPECT_EQ(b.v.hi, 0.0f);  // outside the domain: the background, clamped
 }
 
 }  // namespace

@@ -1,0 +1,31 @@
+// The interval evaluator (DESIGN §3): the same program over an axis-aligned box of
+// positions returns guaranteed bounds of every output. Used to skip empty space.
+#pragma once
+
+#include <vector>
+
+#include "field/program.h"
+#include "math/interval.h"
+
+namespace felt {
+
+// Bounds of one scalar over a box: every non-NaN value the batch evaluator can return
+// at a point of the box lies in `v`; `nan` is set when some point may give NaN.
+struct Bound {
+  Interval v;
+  bool nan = false;
+};
+
+class IntervalEvaluator {
+ public:
+  explicit IntervalEvaluator(const Program& program);
+
+  // out[k] bounds output component k (Program::outputs order) over x * y * z.
+  void eval(Interval x, Interval y, Interval z, Bound* out);
+
+ private:
+  const Program* program_;
+  std::vector<Bound> regs_;
+};
+
+}  // namespace felt

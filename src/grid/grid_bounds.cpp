@@ -1,0 +1,64 @@
+// Box queries over brick minima and maxima.
+#include "grid/grid_bounds.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace felt {
+
+Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c, Interval x, Interval y, Interval z,
+                           bool& nan) {
+  const GridData::Bricks& b = g.bricks();
+  nan = b.has_nan;
+  const Domain::Affine& t = g.world_to_index();
+  const Interval p[3] = {x, y, z};
+  const int64_t n[3] = {g.nx(), g.ny(), g.nz()};
+  // The box in index space (u = A p + b, by interval arithmetic), then the cells whose
+  // values the interpolant can weigh there: trilinear reads floor(u) and floor(u) + 1,
+  // Catmull-Rom one more on each side.
+  const int64_t reach = interpolation == Interpolation::Cubic ? 2 : 1;
+  int64_t lo[3], hi[3];
+  bool outside = false, whole = g.periodic();
+  for (int i = 0; i < 3; ++i) {
+    Interval u(t.b[i]);
+    for (int j = 0; j < 3; ++j) u = u + Interval(t.a.m[i][j]) * p[j];
+    if (!std::isfinite(u.lo) || !std::isfinite(u.hi)) {
+      outside = true;  // NaN or infinite positions read the background
+      whole = true;
+      continue;
+    }
+    if (u.lo < -0.5f || u.hi > float(n[i]) - 0.5f) outside = true;
+    lo[i] = std::clamp<int64_t>(int64_t(std::floor(std::max(u.lo, -1.0f))) - reach + 1, 0, n[i] - 1);
+    hi[i] = std::clamp<int64_t>(int64_t(std::floor(std::min(u.hi, float(n[i])))) + reach, 0, n[i] - 1);
+    if (u.hi < -0.5f || u.lo > float(n[i]) - 0.5f) hi[i] = lo[i] - 1;  // misses the domain on this axis
+  }
+  if (g.periodic()) outside = !std::isfinite(x.lo + x.hi + y.lo + y.hi + z.lo + z.hi);
+  if (whole)
+    for (int i = 0; i < 3; ++i) lo[i] = 0, hi[i] = n[i] - 1;
+  float vlo = INFINITY, vhi = -INFINITY;
+  if (lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2]) {
+    const int64_t K = GridData::kBrick;
+    const int nc = g.components();
+    for (int64_t bk = lo[2] / K; bk <= hi[2] / K; ++bk)
+      for (int64_t bj = lo[1] / K; bj <= hi[1] / K; ++bj)
+        for (int64_t bi = lo[0] / K; bi <= hi[0] / K; ++bi) {
+          const size_t at = size_t(((bk * b.ny + bj) * b.nx + bi) * nc + c);
+          vlo = std::min(vlo, b.lo[at]);
+          vhi = std::max(vhi, b.hi[at]);
+        }
+    if (interpolation == Interpolation::Cubic && vhi >= vlo) {
+      const float over = 0.5f * (vhi - vlo);
+      vlo -= over;
+      vhi += over;
+    }
+  }
+  if (outside || !(vhi >= vlo)) {
+    vlo = std::min(vlo, g.background());
+    vhi = std::max(vhi, g.background());
+  }
+  // The interpolation's own rounding: a few ulps of the largest magnitude.
+  const float slack = 4e-7f * std::max(std::fabs(vlo), std::fabs(vhi));
+  return {vlo - slack, vhi + slack};
+}
+
+}  // namespace felt

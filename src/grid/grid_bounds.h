@@ -1,0 +1,18 @@
+// Guaranteed bounds of a grid's interpolated values over a box of world positions.
+#pragma once
+
+#include "field/node.h"
+#include "grid/grid_data.h"
+#include "math/interval.h"
+
+namespace felt {
+
+// Bounds of component `c` of the interpolant (as sample_grid reads it) at every point of
+// the box x * y * z, from the grid's brick minima and maxima: the background joins in
+// where the box leaves the domain (or has infinite or NaN corners), and Catmull-Rom's
+// overshoot (at most 0.477 of the range) widens cubic reads. `nan` is set when the grid
+// holds NaN.
+Interval grid_value_bounds(const GridData& grid, Interpolation interpolation, int c, Interval x, Interval y, Interval z,
+                           bool& nan);
+
+}  // namespace felt
