@@ -7,7 +7,7 @@ add_library(felt STATIC
   grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/cache.cpp grid/vdb_io.cpp
   noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp noise/fft_noise.cpp
   image/png_io.cpp
-  render/phase.cpp render/camera.cpp render/image.cpp render/renderer.cpp
+  render/phase.cpp render/camera.cpp render/image.cpp render/renderer.cpp render/empty_space.cpp
   geom/mesh.cpp geom/mesh_io.cpp geom/levelset_mesh.cpp geom/splat.cpp
   lang/source.cpp lang/lexer.cpp lang/parser.cpp lang/types.cpp lang/checker.cpp lang/builtins.cpp
   lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp lang/builtins_render.cpp lang/builtins_shape.cpp

@@ -1,4 +1,5 @@
-// Interval arithmetic over the tape. Every rule is conservative: it may widen, never
+// Interval arithmetic over the tape. The bounds are of what the batch evaluator computes
+// in float, not of exact real values. Every rule is conservative: it may widen, never
 // narrow, and it tracks where NaN can arise, so that consumers may trust `hi <= 0`.
 #include "field/eval_interval.h"
 
@@ -35,23 +36,28 @@ Interval widened(double lo, double hi) {
   return {float(down(lo)), float(up(hi))};
 }
 
+// +, -, * and / need no widening: round-to-nearest is monotone, so the float result at
+// any point of the box lies between the float results at the extreme corners, which is
+// what these compute (the batch evaluator rounds the same way).
+Interval corners(float a, float b, float c, float d) { return {std::min({a, b, c, d}), std::max({a, b, c, d})}; }
+
 Bound add(const Bound& a, const Bound& b) {
   const bool nan = a.nan || b.nan || (a.v.hi == kInf && b.v.lo == -kInf) || (a.v.lo == -kInf && b.v.hi == kInf);
-  return fixed(a.v + b.v, nan);
+  return fixed({a.v.lo + b.v.lo, a.v.hi + b.v.hi}, nan);
 }
 Bound sub(const Bound& a, const Bound& b) {
   const bool nan = a.nan || b.nan || (a.v.hi == kInf && b.v.hi == kInf) || (a.v.lo == -kInf && b.v.lo == -kInf);
-  return fixed(a.v - b.v, nan);
+  return fixed({a.v.lo - b.v.hi, a.v.hi - b.v.lo}, nan);
 }
 Bound mul(const Bound& a, const Bound& b) {
-  // 0 * inf is NaN; the corner products (inf * 0 among them) are handled by fixed().
+  // 0 * inf is NaN; corner products that are NaN make fixed() give up.
   const bool zero_inf = (contains_zero(a.v) && infinite(b.v)) || (contains_zero(b.v) && infinite(a.v));
-  return fixed(a.v * b.v, a.nan || b.nan || zero_inf);
+  return fixed(corners(a.v.lo * b.v.lo, a.v.lo * b.v.hi, a.v.hi * b.v.lo, a.v.hi * b.v.hi), a.nan || b.nan || zero_inf);
 }
 Bound div(const Bound& a, const Bound& b) {
   const bool nan = a.nan || b.nan || (contains_zero(a.v) && contains_zero(b.v)) || (infinite(a.v) && infinite(b.v));
   if (contains_zero(b.v)) return {Interval::everything(), nan};
-  return fixed(a.v / b.v, nan);
+  return fixed(corners(a.v.lo / b.v.lo, a.v.lo / b.v.hi, a.v.hi / b.v.lo, a.v.hi / b.v.hi), nan);
 }
 
 Bound sqrt_bound(const Bound& a) {

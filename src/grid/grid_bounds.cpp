@@ -56,9 +56,14 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
     vlo = std::min(vlo, g.background());
     vhi = std::max(vhi, g.background());
   }
-  // The interpolation's own rounding: a few ulps of the largest magnitude.
+  // The interpolation's own rounding: a few ulps of the largest magnitude. Trilinear
+  // weights are non-negative and its lerps a + f (b - a) keep the sign their inputs
+  // share, so a bound of exactly 0 (a level set's empty outside, say) stays exact.
   const float slack = 4e-7f * std::max(std::fabs(vlo), std::fabs(vhi));
-  return {vlo - slack, vhi + slack};
+  const bool linear = interpolation == Interpolation::Linear;
+  const float lo_out = linear && vlo >= 0 ? std::max(vlo - slack, 0.0f) : vlo - slack;
+  const float hi_out = linear && vhi <= 0 ? std::min(vhi + slack, 0.0f) : vhi + slack;
+  return {lo_out, hi_out};
 }
 
 }  // namespace felt

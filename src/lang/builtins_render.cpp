@@ -135,9 +135,12 @@ void register_render_builtins(Registry& r) {
         write_image(path, img, bg);
         // R2: the share of the threads' time spent evaluating fields.
         const double share = stats.field_seconds / std::max(stats.seconds * thread_count(), 1e-9);
-        std::fprintf(stderr, "render: wrote %s (%dx%d) in %.2f s, %.2f M samples, %.2f M samples/s, %.0f%% in field evaluation\n",
+        std::fprintf(stderr,
+                     "render: wrote %s (%dx%d) in %.2f s, %.2f M samples, %.2f M samples/s, %.0f%% in field evaluation, "
+                     "%.0f%% of the bounds skipped as empty\n",
                      path.c_str(), img.width, img.height, stats.seconds, double(stats.samples) * 1e-6,
-                     double(stats.samples) * 1e-6 / std::max(stats.seconds, 1e-9), 100.0 * std::min(share, 1.0));
+                     double(stats.samples) * 1e-6 / std::max(stats.seconds, 1e-9), 100.0 * std::min(share, 1.0),
+                     100.0 * stats.empty_fraction);
         return Value();
       });
 }

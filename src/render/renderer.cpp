@@ -9,11 +9,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "field/eval_batch.h"
 #include "grid/cache.h"
 #include "grid/sampler.h"
 #include "math/hash_rng.h"
+#include "render/empty_space.h"
 #include "util/error.h"
 #include "util/progress.h"
 
@@ -61,15 +63,36 @@ struct Worker {
   std::vector<float> tau, left, lx, ly, lz, lrho;
   std::vector<Vec3> ldir;
   std::vector<size_t> active;
+  // Occupied spans of each ray (view rays, then light rays), for empty-space skipping.
+  std::vector<EmptySpace::Span> spans, lspans;
+  std::vector<int> lk;
+  std::vector<uint32_t> lspan, lspan_end;
   std::vector<size_t> owner, lit;
   explicit Worker(const Programs& p) : density(p.density), colors(p.colors) {}
 };
 
+// Moves a march to its next step (k, from `start` = t0 + k ds) whose segment meets an
+// occupied span, skipping spans that end before it; false when none is left. The
+// spans [span, end) are sorted; without skipping (`spans` null) every step is next.
+bool next_occupied_step(const EmptySpace::Span* spans, uint32_t& span, uint32_t end, float t0, float t1, float ds,
+                        int& k) {
+  for (;;) {
+    const float start = t0 + float(k) * ds;
+    if (start >= t1) return false;
+    if (!spans) return true;
+    const float stop = std::min(start + ds, t1);
+    while (span < end && spans[span].end < start) ++span;
+    if (span == end) return false;
+    if (spans[span].begin <= stop) return true;
+    k = std::max(k + 1, int(std::floor((spans[span].begin - t0) / ds)));
+  }
+}
+
 class Marcher {
  public:
   Marcher(const Camera& cam, const std::vector<Light>& lights, const RenderSettings& s,
-          const std::vector<GridRef>& shadow_grids)
-      : cam_(cam), lights_(lights), s_(s), shadow_grids_(shadow_grids) {}
+          const std::vector<GridRef>& shadow_grids, const EmptySpace* empty)
+      : cam_(cam), lights_(lights), s_(s), shadow_grids_(shadow_grids), empty_(empty) {}
 
   // Transmissivity toward light `l` from n points, by marching (midpoint rule).
   void light_transmittance(Worker& w, const Light& l, size_t n, const float* x, const float* y, const float* z,
@@ -77,6 +100,10 @@ class Marcher {
     const float ds = s_.shadow_step > 0 ? s_.shadow_step : s_.step;
     w.tau.assign(n, 0.0f);
     w.left.resize(n);
+    w.lk.assign(n, 0);
+    w.lspan.assign(n, 0);
+    w.lspan_end.assign(n, 0);
+    w.lspans.clear();
     std::vector<Vec3>& dir = w.ldir;
     dir.resize(n);
     for (size_t i = 0; i < n; ++i) {
@@ -95,16 +122,26 @@ class Marcher {
       const bool hit = intersect(s_.bounds, {p, d}, t0, t1);
       w.left[i] = hit ? std::max(0.0f, std::min(t1, dist)) : 0.0f;
       dir[i] = d;
+      if (empty_) {
+        w.lspan[i] = uint32_t(w.lspans.size());
+        empty_->occupied(p, d, 0.0f, w.left[i], w.lspans);
+        w.lspan_end[i] = uint32_t(w.lspans.size());
+      }
     }
+    const EmptySpace::Span* spans = empty_ ? w.lspans.data() : nullptr;
     std::vector<size_t>& active = w.active;
-    for (int k = 0;; ++k) {
+    for (;;) {
       active.clear();
       w.lx.clear();
       w.ly.clear();
       w.lz.clear();
       for (size_t i = 0; i < n; ++i) {
-        const float start = float(k) * ds;
-        if (start >= w.left[i] || w.tau[i] > 30) continue;  // past the volume, or opaque
+        if (w.lk[i] < 0) continue;  // done
+        if (w.tau[i] > 30 || !next_occupied_step(spans, w.lspan[i], w.lspan_end[i], 0.0f, w.left[i], ds, w.lk[i])) {
+          w.lk[i] = -1;  // opaque, or past the volume
+          continue;
+        }
+        const float start = float(w.lk[i]) * ds;
         const float mid = start + 0.5f * std::min(ds, w.left[i] - start);
         active.push_back(i);
         w.lx.push_back(x[i] + dir[i].x * mid);
@@ -117,8 +154,9 @@ class Marcher {
       w.density.eval(w.lx, w.ly, w.lz, active.size(), &o);
       for (size_t a = 0; a < active.size(); ++a) {
         const size_t i = active[a];
-        const float len = std::min(ds, w.left[i] - float(k) * ds);
+        const float len = std::min(ds, w.left[i] - float(w.lk[i]) * ds);
         w.tau[i] += s_.kappa * std::max(0.0f, w.lrho[a]) * len;
+        ++w.lk[i];
       }
     }
     for (size_t i = 0; i < n; ++i) t_out[i] = std::exp(-w.tau[i]);
@@ -132,9 +170,12 @@ class Marcher {
       float t0 = 0, t1 = 0, T = 1;
       Vec3 L;
       int px, py;
+      int k = 0;                        // the next step
+      uint32_t span = 0, span_end = 0;  // its occupied spans in w.spans
       bool alive = false;
     };
     std::vector<RayState> rays;
+    w.spans.clear();
     for (int py = y0; py < y1; ++py)
       for (int px = x0; px < x1; ++px) {
         RayState r;
@@ -142,8 +183,14 @@ class Marcher {
         r.px = px;
         r.py = py;
         r.alive = intersect(s_.bounds, r.ray, r.t0, r.t1) && r.t1 > r.t0;
+        if (r.alive && empty_) {
+          r.span = uint32_t(w.spans.size());
+          empty_->occupied(r.ray.origin, r.ray.direction, r.t0, r.t1, w.spans);
+          r.span_end = uint32_t(w.spans.size());
+        }
         rays.push_back(r);
       }
+    const EmptySpace::Span* spans = empty_ ? w.spans.data() : nullptr;
     const int S = (s_.sampling == Sampling::Jittered || s_.sampling == Sampling::Subdivide) ? std::max(1, s_.samples) : 1;
     // Points evaluated per step of each ray: Constant 1; Linear 2 (both ends);
     // Jittered 1 + S (colour at the start, S densities); Subdivide S (sub-step starts).
@@ -154,7 +201,7 @@ class Marcher {
     std::vector<float> offsets(static_cast<size_t>(per_ray)), lengths(static_cast<size_t>(per_ray));
     std::vector<size_t>& owner = w.owner;
     std::vector<size_t>& lit = w.lit;
-    for (int k = 0;; ++k) {
+    for (;;) {
       owner.clear();
       w.x.clear();
       w.y.clear();
@@ -162,13 +209,13 @@ class Marcher {
       for (size_t r = 0; r < rays.size(); ++r) {
         RayState& st = rays[r];
         if (!st.alive) continue;
-        const float start = st.t0 + float(k) * s_.step;
-        if (start >= st.t1) {
+        if (!next_occupied_step(spans, st.span, st.span_end, st.t0, st.t1, s_.step, st.k)) {
           st.alive = false;
           continue;
         }
+        const float start = st.t0 + float(st.k) * s_.step;
         const float len = std::min(s_.step, st.t1 - start);
-        sample_offsets(st.px, st.py, k, S, offsets.data(), lengths.data());
+        sample_offsets(st.px, st.py, st.k, S, offsets.data(), lengths.data());
         for (int j = 0; j < per_ray; ++j) {
           owner.push_back(r);
           const Vec3 p = st.ray.origin + st.ray.direction * (start + offsets[size_t(j)] * len);
@@ -235,9 +282,9 @@ class Marcher {
       size_t li = 0;
       for (size_t i = 0; i < n; i += size_t(per_ray)) {
         RayState& st = rays[owner[i]];
-        const float start = st.t0 + float(k) * s_.step;
+        const float start = st.t0 + float(st.k) * s_.step;
         const float len = std::min(s_.step, st.t1 - start);
-        if (s_.sampling == Sampling::Subdivide) sample_offsets(st.px, st.py, k, S, offsets.data(), lengths.data());
+        if (s_.sampling == Sampling::Subdivide) sample_offsets(st.px, st.py, st.k, S, offsets.data(), lengths.data());
         auto colour_of = [&](size_t point, Vec3& c) {
           if (li < lit.size() && lit[li] == point) {
             c = Vec3(ct[3 * li], ct[3 * li + 1], ct[3 * li + 2]);
@@ -274,6 +321,7 @@ class Marcher {
           }
         }
         if (st.T < s_.threshold) st.alive = false;
+        ++st.k;
       }
     }
     for (const RayState& st : rays) {
@@ -313,7 +361,9 @@ class Marcher {
   const std::vector<Light>& lights_;
   const RenderSettings& s_;
   const std::vector<GridRef>& shadow_grids_;
+  const EmptySpace* empty_;  // null: march every step
 };
+
 
 void check_settings(const RenderSettings& s, const RenderInputs& in) {
   if (!in.density.valid() || in.density.type() != FieldType::Scalar) throw Error("render: density must be a scalarfield");
@@ -359,6 +409,11 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   check_settings(s, in);
   const auto start = Clock::now();
   Programs programs{compile({in.density}), compile({in.emission, in.scattering})};
+  // Blocks of about eight march steps: fine enough to hug a cloud, coarse enough that a
+  // ray crosses few of them.
+  std::optional<EmptySpace> empty;
+  if (s.skip_empty) empty.emplace(programs.density, s.bounds, 8 * s.step);
+  const EmptySpace* skip = empty ? &*empty : nullptr;
 
   // T_L grids per light (the production path of ch. 1.1).
   std::vector<GridRef> shadow_grids;
@@ -368,7 +423,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
     const Vec3 l = sd.lengths();
     const float h = std::max({l.x, l.y, l.z}) / float(s.shadow_resolution);
     const Domain grid_domain(sd.origin(), l, sd.orientation(), Vec3(h, h, h));
-    Marcher m(camera, lights, s, shadow_grids);
+    Marcher m(camera, lights, s, shadow_grids, skip);
     constexpr int64_t kChunk = 256;
     const int64_t chunks_per_light = (grid_domain.cell_count() + kChunk - 1) / kChunk;
     Progress progress("shadows", chunks_per_light * int64_t(lights.size()), s.progress);
@@ -404,7 +459,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   img.width = camera.width();
   img.height = camera.height();
   img.rgba.assign(size_t(img.width) * size_t(img.height) * 4, 0.0f);
-  Marcher marcher(camera, lights, s, shadow_grids);
+  Marcher marcher(camera, lights, s, shadow_grids, skip);
   const int tiles_x = (img.width + kTile - 1) / kTile, tiles_y = (img.height + kTile - 1) / kTile;
   const int tiles = tiles_x * tiles_y;
   Progress progress("render", tiles, s.progress);
@@ -416,6 +471,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
     }
   });
   if (stats) {
+    stats->empty_fraction = empty ? empty->empty_fraction() : 0.0;
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();
     for (const Worker& w : workers) {
       stats->field_seconds += w.density.seconds + w.colors.seconds;

@@ -46,6 +46,9 @@ struct RenderSettings {
   float threshold = 1e-3f;        // stop a ray when T falls below this
   Domain bounds;                  // the march runs where rays cross this box
   bool progress = false;          // a progress bar on stderr
+  // Skip steps where the interval evaluator proves the density <= 0; the image is
+  // the same bits either way.
+  bool skip_empty = true;
   uint32_t seed = 0;              // jitter
 };
 
@@ -59,6 +62,7 @@ struct RenderStats {
   double seconds = 0;
   double field_seconds = 0;  // summed over threads: time inside the field evaluator
   uint64_t samples = 0;      // density evaluations (primary and shadow)
+  double empty_fraction = 0; // share of the bounds' blocks proven empty (and skipped)
 };
 
 // Renders premultiplied RGBA: RGB the accumulated light, A = 1 - T. Bit-identical for

@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "field/eval_batch.h"
+#include "grid/cache.h"
 #include "noise/noise_fields.h"
 #include "render/renderer.h"
 #include "util/error.h"
@@ -197,6 +198,62 @@ TEST(Render, ExactShadowsMatchAPerPixelReferenceMarch) {
       lit_pixels += L > 0.1 * phase;
     }
   EXPECT_GT(lit_pixels, 40);  // the ball is lit, not just opaque
+}
+
+// Empty-space skipping only drops steps with no density, so it must not change a bit,
+// whatever the sampling, shadows, lights or the orientation of the bounds; and on a
+// sparse scene it must drop most of the work.
+TEST(Render, SkippingEmptySpaceChangesNoBitAndSavesWork) {
+  const Domain tilted({-1.5f, -1.2f, -1.4f}, {3, 2.6f, 2.8f}, {0.2f, -0.3f, 0.1f}, {0.1f, 0.1f, 0.1f});
+  const Domain straight({-1.5f, -1.5f, -1.5f}, {3, 3, 3}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  const Field x = identity();
+  // Two puffs: one procedural (noise-displaced), one cached, in a mostly empty box.
+  const Field puff = Field(0.35f) - length(x - Field(Vec3(0.4f, 0.2f, 0))) + Field(0.15f) * abs(fractal_sum(perlin(), 3, 3, 2, 0.5f));
+  const Domain cd({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.05f, 0.05f, 0.05f});
+  const Field cached = grid_field(sample_to_grid(Field(0.3f) - length(x + Field(Vec3(0.5f, 0.3f, 0.2f))), cd, -1.0f));
+  RenderInputs in;
+  in.density = Field(8.0f) * clamp(Field(4.0f) * max(puff, cached), Field(0.0f), Field(1.0f));
+  in.emission = Field(Vec3(0.05f, 0.04f, 0.03f));
+  Light sun;
+  sun.direction = normalize(Vec3(-1, -0.6f, -0.4f));
+  Light bulb;
+  bulb.kind = Light::Kind::Point;
+  bulb.position = Vec3(2.5f, 1.0f, 1.5f);  // outside the bounds: its rays enter them
+  struct Case {
+    Sampling sampling;
+    Shadows shadows;
+    const Domain* bounds;
+    bool ortho;
+  };
+  const Case cases[] = {{Sampling::Constant, Shadows::Exact, &straight, false},
+                        {Sampling::Linear, Shadows::Grid, &tilted, false},
+                        {Sampling::Jittered, Shadows::Exact, &tilted, true},
+                        {Sampling::Subdivide, Shadows::Grid, &straight, true}};
+  for (const Case& c : cases) {
+    RenderSettings s = settings_for(*c.bounds, 0.03f);
+    s.sampling = c.sampling;
+    s.samples = 3;
+    s.shadows = c.shadows;
+    s.shadow_resolution = 24;
+    s.shadow_step = 0.05f;
+    s.threshold = 1e-3f;
+    // A shadow grid wider than the bounds: its cells outside march in through them.
+    if (c.shadows == Shadows::Grid) s.shadow_domain = Domain({-2, -2, -2}, {4, 4, 4}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+    const Camera cam = c.ortho ? Camera::orthographic({0.3f, 0.5f, 4}, {0, 0, 0}, {0, 1, 0}, 3.2f, 40, 32)
+                               : Camera::perspective({0.6f, 0.4f, 4}, {0, 0, 0}, {0, 1, 0}, 45, 40, 32);
+    RenderStats skipped, full;
+    const Image a = render(cam, in, {sun, bulb}, s, &skipped);
+    s.skip_empty = false;
+    const Image b = render(cam, in, {sun, bulb}, s, &full);
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0)
+        << "sampling " << int(c.sampling) << ", shadows " << int(c.shadows);
+    EXPECT_GT(skipped.empty_fraction, 0.6);
+    EXPECT_LT(double(skipped.samples), 0.5 * double(full.samples));
+    double alpha = 0;
+    for (size_t i = 3; i < a.rgba.size(); i += 4) alpha += a.rgba[i];
+    EXPECT_GT(alpha, 20.0);  // the puffs are in the picture
+  }
 }
 
 TEST(Render, ShadowGridConvergesToTheExactMarch) {

@@ -1,0 +1,98 @@
+// Block classification by interval bounds, and a 3D DDA over the blocks along rays.
+#include "render/empty_space.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "field/eval_interval.h"
+#include "render/renderer.h"
+
+namespace felt {
+
+EmptySpace::EmptySpace(const Program& density, const Domain& bounds, float block_length) : bounds_(bounds) {
+  const Vec3 L = bounds.lengths();
+  for (int a = 0; a < 3; ++a) {
+    nb_[a] = std::clamp<int64_t>(int64_t(std::ceil(L[a] / block_length)), 1, 64);
+    block_[a] = L[a] / float(nb_[a]);
+  }
+  const int64_t total = nb_[0] * nb_[1] * nb_[2];
+  occupied_.assign(size_t(total), 1);
+  tbb::enumerable_thread_specific<IntervalEvaluator> evaluators([&] { return IntervalEvaluator(density); });
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, total, 64), [&](const tbb::blocked_range<int64_t>& r) {
+    IntervalEvaluator& ev = evaluators.local();
+    for (int64_t b = r.begin(); b != r.end(); ++b) {
+      const int64_t i = b % nb_[0], j = (b / nb_[0]) % nb_[1], k = b / (nb_[0] * nb_[1]);
+      // The block's world-space bounding box (the bounds may be rotated).
+      Vec3 lo(INFINITY, INFINITY, INFINITY), hi(-INFINITY, -INFINITY, -INFINITY);
+      for (int c = 0; c < 8; ++c) {
+        const Vec3 local(float(i + (c & 1)) * block_.x, float(j + ((c >> 1) & 1)) * block_.y,
+                         float(k + ((c >> 2) & 1)) * block_.z);
+        const Vec3 w = bounds_.to_world(local);
+        for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], w[a]), hi[a] = std::max(hi[a], w[a]);
+      }
+      // A hair wider than the block, for the rounding of to_world.
+      Bound bound;
+      const Vec3 pad = (hi - lo) * 1e-4f + Vec3(1e-6f, 1e-6f, 1e-6f);
+      ev.eval(Interval(lo.x - pad.x, hi.x + pad.x), Interval(lo.y - pad.y, hi.y + pad.y),
+              Interval(lo.z - pad.z, hi.z + pad.z), &bound);
+      occupied_[size_t(b)] = !(bound.v.hi <= 0);
+    }
+  });
+  int64_t empty = 0;
+  for (uint8_t o : occupied_) empty += !o;
+  empty_fraction_ = double(empty) / double(total);
+}
+
+void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std::vector<Span>& out) const {
+  if (!(t1 >= t0)) return;
+  const size_t first = out.size();
+  // Spans are widened by a thousandth of the smallest block, in t.
+  const float speed = std::max(length(d), 1e-30f);
+  const float pad = 1e-3f * std::min({block_.x, block_.y, block_.z}) / speed;
+  auto add = [&](float b, float e) {
+    if (out.size() > first && b - pad <= out.back().end) out.back().end = std::max(out.back().end, e + pad);
+    else out.push_back({b - pad, e + pad});
+  };
+  // Outside the bounds nothing is known: those parts of the ray count as occupied.
+  float ta, tb;
+  if (!intersect(bounds_, {o, d}, ta, tb) || tb < t0 || ta > t1) {
+    add(t0, t1);
+    return;
+  }
+  if (t0 < ta) add(t0, ta);
+  const float s0 = std::max(t0, ta), s1 = std::min(t1, tb);
+  // A 3D DDA over the blocks, in block coordinates q(t) = qo + t qd.
+  const Vec3 lo = bounds_.to_local(o), ld = d * bounds_.rotation();
+  const Vec3 qo(lo.x / block_.x, lo.y / block_.y, lo.z / block_.z), qd(ld.x / block_.x, ld.y / block_.y, ld.z / block_.z);
+  int64_t cell[3];
+  float next[3], delta[3];
+  int stepdir[3];
+  for (int a = 0; a < 3; ++a) {
+    const float q = qo[a] + s0 * qd[a];
+    cell[a] = std::clamp<int64_t>(int64_t(std::floor(q)), 0, nb_[a] - 1);
+    stepdir[a] = qd[a] > 0 ? 1 : (qd[a] < 0 ? -1 : 0);
+    next[a] = stepdir[a] > 0 ? (float(cell[a] + 1) - qo[a]) / qd[a] : (stepdir[a] < 0 ? (float(cell[a]) - qo[a]) / qd[a] : INFINITY);
+    delta[a] = stepdir[a] != 0 ? 1 / std::fabs(qd[a]) : INFINITY;
+  }
+  float t = s0;
+  for (;;) {
+    const int a = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
+    const float exit = std::min(std::max(next[a], t), s1);
+    if (is_occupied(cell[0], cell[1], cell[2])) add(t, exit);
+    if (exit >= s1) break;
+    t = exit;
+    cell[a] += stepdir[a];
+    if (cell[a] < 0 || cell[a] >= nb_[a]) {
+      add(t, s1);  // left the blocks early (rounding): the rest counts as occupied
+      break;
+    }
+    next[a] += delta[a];
+  }
+  if (t1 > tb) add(tb, t1);
+}
+
+}  // namespace felt

@@ -1,0 +1,42 @@
+// Empty-space skipping (DESIGN §3): the render bounds cut into blocks, each marked empty
+// when the interval evaluator proves the density <= 0 (or NaN, which the march also
+// reads as 0) everywhere in it. Marches then skip the steps that lie wholly in empty
+// blocks. A skipped step would have added nothing, so images are bit-identical with
+// and without skipping; only the work changes.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "field/program.h"
+#include "math/domain.h"
+
+namespace felt {
+
+class EmptySpace {
+ public:
+  // A part [begin, end] of a ray (in its parameter t) that crosses occupied blocks.
+  struct Span {
+    float begin, end;
+  };
+
+  // Blocks of about `block_length` (at most 64 per axis), classified in parallel.
+  EmptySpace(const Program& density, const Domain& bounds, float block_length);
+
+  // Appends to `out` the sorted, disjoint spans of o + t d, t in [t0, t1], that cross
+  // occupied blocks, each widened a little against rounding.
+  void occupied(const Vec3& o, const Vec3& d, float t0, float t1, std::vector<Span>& out) const;
+
+  double empty_fraction() const { return empty_fraction_; }
+
+ private:
+  bool is_occupied(int64_t i, int64_t j, int64_t k) const { return occupied_[size_t((k * nb_[1] + j) * nb_[0] + i)] != 0; }
+
+  Domain bounds_;
+  int64_t nb_[3];
+  Vec3 block_;  // block lengths along the bounds' axes
+  std::vector<uint8_t> occupied_;
+  double empty_fraction_ = 0;
+};
+
+}  // namespace felt
