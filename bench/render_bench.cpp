@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "grid/cache.h"
 #include "grid/sampler.h"
@@ -76,13 +77,16 @@ Image hand_march(const Scene& sc, uint64_t& samples) {
   return img;
 }
 
-Image felt_render(const Scene& sc, RenderStats& stats) {
+// R1 compares the march itself, so it marches every step as the baseline does; R3
+// measures what skipping empty space saves when the bounds are loose around the cloud.
+Image felt_render(const Scene& sc, RenderStats& stats, bool skip_empty = false, const Domain* bounds = nullptr) {
   RenderInputs in;
   in.density = grid_field(sc.grid);
   in.emission = Field(Vec3(0.8f, 0.7f, 0.6f));
   RenderSettings s;
-  s.bounds = sc.bounds;
+  s.bounds = bounds ? *bounds : sc.bounds;
   s.step = sc.step;
+  s.skip_empty = skip_empty;
   return render(sc.camera, in, {}, s, &stats);
 }
 
@@ -127,6 +131,37 @@ void R1_FeltRender(benchmark::State& state) {
 
 BENCHMARK(R1_HandWrittenMarch)->Unit(benchmark::kMillisecond);
 BENCHMARK(R1_FeltRender)->Unit(benchmark::kMillisecond);
+
+// The R1 cloud inside bounds three times wider per axis (27x the volume), 2 threads.
+const Domain& loose_bounds() {
+  static const Domain d({-3, -3, -3}, {6, 6, 6}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  return d;
+}
+
+void R3_Render(benchmark::State& state) {
+  const Scene& sc = scene();
+  const bool skip = state.range(0) != 0;
+  RenderStats stats;
+  {
+    RenderStats a, b;
+    const Image x = felt_render(sc, a, true, &loose_bounds()), y = felt_render(sc, b, false, &loose_bounds());
+    if (std::memcmp(x.rgba.data(), y.rgba.data(), x.rgba.size() * sizeof(float)) != 0) {
+      std::fprintf(stderr, "benchmark self-check failed: R3 skipping empty space changed the image\n");
+      std::exit(1);
+    }
+  }
+  for (auto _ : state) {
+    stats = {};
+    Image img = felt_render(sc, stats, skip, &loose_bounds());
+    benchmark::DoNotOptimize(img.rgba.data());
+  }
+  state.counters["empty"] = stats.empty_fraction;
+  state.counters["Msamples"] = double(stats.samples) * 1e-6;
+}
+BENCHMARK(R3_Render)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+const RegisterRatio r3({"R3", "render in loose bounds: marching every step / skipping empty space", "R3_Render/0/real_time",
+                        "R3_Render/1/real_time", ">= 2", 2.0, false});
 
 const RegisterRatio r1({"R1", "render of a 128^3 cache, 1 thread / hand-written march (time)", "R1_FeltRender",
                         "R1_HandWrittenMarch", "<= 1.3", 1.3, true});

@@ -20,8 +20,14 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
   int64_t lo[3], hi[3];
   bool outside = false, whole = g.periodic();
   for (int i = 0; i < 3; ++i) {
-    Interval u(t.b[i]);
-    for (int j = 0; j < 3; ++j) u = u + Interval(t.a.m[i][j]) * p[j];
+    // Plain float arithmetic, then a thousandth of a cell each way for its rounding.
+    float ulo = t.b[i], uhi = t.b[i];
+    for (int j = 0; j < 3; ++j) {
+      const float a = t.a.m[i][j], e0 = a * p[j].lo, e1 = a * p[j].hi;
+      ulo += std::min(e0, e1);
+      uhi += std::max(e0, e1);
+    }
+    const Interval u(ulo - 1e-3f - 1e-6f * std::fabs(ulo), uhi + 1e-3f + 1e-6f * std::fabs(uhi));
     if (!std::isfinite(u.lo) || !std::isfinite(u.hi)) {
       outside = true;  // NaN or infinite positions read the background
       whole = true;
