@@ -364,7 +364,6 @@ class Marcher {
   const EmptySpace* empty_;  // null: march every step
 };
 
-
 void check_settings(const RenderSettings& s, const RenderInputs& in) {
   if (!in.density.valid() || in.density.type() != FieldType::Scalar) throw Error("render: density must be a scalarfield");
   if (!in.emission.valid() || in.emission.type() != FieldType::Vector) throw Error("render: emission must be a colorfield");
@@ -378,6 +377,8 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
   // A march longer than 10^7 steps per ray is a mistake, not a render.
   const Vec3 l = s.bounds.lengths();
   if (double(length(l)) / double(s.step) > 1e7) throw Error("render: step is absurdly small for the bounds (more than 10^7 steps per ray)");
+  if (s.shadow_step > 0 && double(length(l)) / double(s.shadow_step) > 1e7)
+    throw Error("render: shadow step is absurdly small for the bounds (more than 10^7 steps per light ray)");
 }
 
 }  // namespace

@@ -405,6 +405,9 @@ TEST(Render, FramePathsAndBadSettings) {
   EXPECT_THROW(render(cam, in, {}, s), Error);
   s.step = 1e-9f;
   EXPECT_THROW(render(cam, in, {}, s), Error);
+  s.step = 0.1f;
+  s.shadow_step = 1e-9f;
+  EXPECT_THROW(render(cam, in, {}, s), Error);
   EXPECT_THROW(Camera::perspective({0, 0, 0}, {0, 0, 0}, {0, 1, 0}, 45, 4, 4), Error);
   EXPECT_THROW(Phase::henyey_greenstein(1.0), Error);
 }
