@@ -9,6 +9,7 @@
 
 #include "grid/grid_bounds.h"
 #include "noise/noise_source.h"
+#include "noise/perlin.h"
 
 namespace felt {
 
@@ -196,6 +197,11 @@ void IntervalEvaluator::eval(Interval x, Interval y, Interval z, Bound* out) {
           const NoiseSource& src = *p.noises[ins.aux];
           const bool bad = a.nan || b.nan || c.nan || infinite(a.v) || infinite(b.v) || infinite(c.v);
           values[0] = {Interval(src.lower_bound(), src.upper_bound()), bad};
+          if (src.kind() == NoiseKind::Perlin && !bad) {
+            // Small boxes get the noise's own bounds over the lattice cells they touch.
+            const float lo[3] = {a.v.lo, b.v.lo, c.v.lo}, hi[3] = {a.v.hi, b.v.hi, c.v.hi};
+            perlin_bounds(src.permutation(), lo, hi, values[0].v.lo, values[0].v.hi);
+          }
         } else {
           const SampleSource& src = p.samples[ins.aux];
           nvalues = src.grid->components();

@@ -1,6 +1,7 @@
 // Improved Perlin noise: the reference algorithm, extended with exact derivatives.
 #include "noise/perlin.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace felt {
@@ -158,6 +159,79 @@ void perlin_noise(const std::array<uint8_t, 512>& p, float x, float y, float z, 
     out[8] = h[1][2];
     out[9] = h[2][2];
   }
+}
+
+namespace {
+
+// Bounds of lerp(u, a, b) = a + u (b - a) for u in [ul, uh] (within [0, 1]), a in A,
+// b in B: for fixed u it is a convex combination, so the extremes are at the ends of u.
+inline void lerp_bounds(float ul, float uh, const float A[2], const float B[2], float out[2]) {
+  out[0] = std::min((1 - ul) * A[0] + ul * B[0], (1 - uh) * A[0] + uh * B[0]);
+  out[1] = std::max((1 - ul) * A[1] + ul * B[1], (1 - uh) * A[1] + uh * B[1]);
+}
+
+// Bounds of the gradient dot product g . (t - corner) for t in the sub-box [tl, th].
+inline void dot_bounds(int hash, const float tl[3], const float th[3], const int corner[3], float out[2]) {
+  const float* g = kGradients[hash & 15];
+  out[0] = out[1] = 0;
+  for (int a = 0; a < 3; ++a) {
+    const float e0 = g[a] * (tl[a] - float(corner[a])), e1 = g[a] * (th[a] - float(corner[a]));
+    out[0] += std::min(e0, e1);
+    out[1] += std::max(e0, e1);
+  }
+}
+
+}  // namespace
+
+void perlin_bounds(const std::array<uint8_t, 512>& p, const float box_lo[3], const float box_hi[3], float& lo,
+                   float& hi) {
+  lo = -1.05f;
+  hi = 1.05f;
+  float first[3];
+  int cells[3];
+  for (int a = 0; a < 3; ++a) {
+    if (!(std::fabs(box_lo[a]) < 1e6f && std::fabs(box_hi[a]) < 1e6f && box_lo[a] <= box_hi[a])) return;
+    first[a] = std::floor(box_lo[a]);
+    cells[a] = int(std::floor(box_hi[a]) - first[a]) + 1;
+  }
+  if (cells[0] * cells[1] * cells[2] > 8) return;
+  float blo = INFINITY, bhi = -INFINITY;
+  for (int k = 0; k < cells[2]; ++k)
+    for (int j = 0; j < cells[1]; ++j)
+      for (int i = 0; i < cells[0]; ++i) {
+        const float base[3] = {first[0] + float(i), first[1] + float(j), first[2] + float(k)};
+        float tl[3], th[3], ul[3], uh[3];
+        for (int a = 0; a < 3; ++a) {
+          tl[a] = std::max(box_lo[a] - base[a], 0.0f);
+          th[a] = std::min(box_hi[a] - base[a], 1.0f);
+          ul[a] = fade(tl[a]);  // fade is increasing on [0, 1]
+          uh[a] = fade(th[a]);
+        }
+        const Cell c = locate(base[0], base[1], base[2]);
+        const int A = p[size_t(c.X)] + c.Y, AA = p[size_t(A)] + c.Z, AB = p[size_t(A + 1)] + c.Z;
+        const int B = p[size_t(c.X + 1)] + c.Y, BA = p[size_t(B)] + c.Z, BB = p[size_t(B + 1)] + c.Z;
+        const int hashes[8] = {p[size_t(AA)],     p[size_t(BA)],     p[size_t(AB)],     p[size_t(BB)],
+                               p[size_t(AA + 1)], p[size_t(BA + 1)], p[size_t(AB + 1)], p[size_t(BB + 1)]};
+        float d[8][2];
+        for (int q = 0; q < 8; ++q) {
+          const int corner[3] = {q & 1, (q >> 1) & 1, (q >> 2) & 1};
+          dot_bounds(hashes[q], tl, th, corner, d[q]);
+        }
+        float x00[2], x10[2], x01[2], x11[2], y0[2], y1[2], r[2];
+        lerp_bounds(ul[0], uh[0], d[0], d[1], x00);
+        lerp_bounds(ul[0], uh[0], d[2], d[3], x10);
+        lerp_bounds(ul[0], uh[0], d[4], d[5], x01);
+        lerp_bounds(ul[0], uh[0], d[6], d[7], x11);
+        lerp_bounds(ul[1], uh[1], x00, x10, y0);
+        lerp_bounds(ul[1], uh[1], x01, x11, y1);
+        lerp_bounds(ul[2], uh[2], y0, y1, r);
+        blo = std::min(blo, r[0]);
+        bhi = std::max(bhi, r[1]);
+      }
+  // The float evaluation rounds differently from these bounds by a few ulps of O(1)
+  // values (and fade is increasing only up to rounding): 1e-5 covers both.
+  lo = std::max(blo - 1e-5f, -1.05f);
+  hi = std::min(bhi + 1e-5f, 1.05f);
 }
 
 }  // namespace felt

@@ -17,4 +17,10 @@ void perlin_noise(const std::array<uint8_t, 512>& perm, float x, float y, float 
 // Value only: the fast path used by value-only tapes and hand-written baselines.
 float perlin_noise(const std::array<uint8_t, 512>& perm, float x, float y, float z);
 
+// Guaranteed bounds of perlin_noise over the box [x0, x1] x [y0, y1] x [z0, z1]: the
+// interval extension of the noise's formula in each lattice cell the box touches (at
+// most 8; a larger or non-finite box gets the global bound). Writes lo <= hi.
+void perlin_bounds(const std::array<uint8_t, 512>& perm, const float box_lo[3], const float box_hi[3], float& lo,
+                   float& hi);
+
 }  // namespace felt

@@ -270,6 +270,9 @@ TEST(Conformance, IntervalBoundsContainEveryValue) {
 TEST(Conformance, IntervalBoundsOfNoiseAndCachesContainEveryValue) {
   const Field x = identity();
   expect_bounds_contain_values(perlin(3), -40, 40, {}, "perlin");
+  // Boxes within a few lattice cells get Perlin's own per-cell bounds: check them closely.
+  expect_bounds_contain_values(perlin(3), -2.5f, 2.5f, {{0, 0, 0}, {1, 2, -1}}, "perlin (cells)");
+  expect_bounds_contain_values(perlin(0) * Field(2.0f) + perlin(9), 250, 260, {}, "perlin (wrap at 256)");
   expect_bounds_contain_values(worley(5), -40, 40, {}, "worley");
   expect_bounds_contain_values(abs(fractal_sum(perlin(), 4, 1.3f, 2, 0.5f)) - length(x), -4, 4, {}, "pyroclastic");
   const Domain d({-1, -1, -1}, {2, 2, 2}, {0.3f, -0.2f, 0.5f}, {0.1f, 0.1f, 0.1f});
@@ -288,6 +291,14 @@ TEST(Conformance, IntervalBoundsOfNoiseAndCachesContainEveryValue) {
 }
 
 TEST(Conformance, IntervalBoundsAreTightEnoughToCull) {
+  {
+    // Perlin over a box a tenth of a cell wide is bounded to within a few tenths.
+    const Program prog = compile({perlin(0)});
+    IntervalEvaluator iv(prog);
+    Bound b;
+    iv.eval(Interval(0.31f, 0.41f), Interval(1.52f, 1.62f), Interval(-0.73f, -0.63f), &b);
+    EXPECT_LT(b.v.hi - b.v.lo, 0.5f);
+  }
   // A sphere's level set is negative far from it, and its cache says so too.
   const Field ball = Field(0.5f) - length(identity());
   const Program prog = compile({ball});
