@@ -95,4 +95,22 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
   if (t1 > tb) add(tb, t1);
 }
 
+bool EmptySpace::occupied_near(const Vec3& p, float radius) const {
+  // The box of half-size `radius` around p, in the bounds' frame (a rotation keeps it a
+  // box of the same size), in block indices.
+  const Vec3 q = bounds_.to_local(p);
+  int64_t lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    const float l = std::floor((q[a] - radius) / block_[a]), h = std::floor((q[a] + radius) / block_[a]);
+    if (!(h >= 0 && l < float(nb_[a]))) return false;  // wholly outside the bounds (or NaN)
+    lo[a] = l < 0 ? 0 : int64_t(l);
+    hi[a] = h >= float(nb_[a]) ? nb_[a] - 1 : int64_t(h);
+  }
+  for (int64_t k = lo[2]; k <= hi[2]; ++k)
+    for (int64_t j = lo[1]; j <= hi[1]; ++j)
+      for (int64_t i = lo[0]; i <= hi[0]; ++i)
+        if (is_occupied(i, j, k)) return true;
+  return false;
+}
+
 }  // namespace felt

@@ -27,6 +27,10 @@ class EmptySpace {
   // occupied blocks, each widened a little against rounding.
   void occupied(const Vec3& o, const Vec3& d, float t0, float t1, std::vector<Span>& out) const;
 
+  // Whether an occupied block lies within `radius` of p. Points farther than `radius`
+  // outside the bounds have no occupied block near them.
+  bool occupied_near(const Vec3& p, float radius) const;
+
   double empty_fraction() const { return empty_fraction_; }
 
  private:

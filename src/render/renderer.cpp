@@ -425,6 +425,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
     const float h = std::max({l.x, l.y, l.z}) / float(s.shadow_resolution);
     const Domain grid_domain(sd.origin(), l, sd.orientation(), Vec3(h, h, h));
     Marcher m(camera, lights, s, shadow_grids, skip);
+    const float read_reach = 1.75f * h + 1.01f * s.step;
     constexpr int64_t kChunk = 256;
     const int64_t chunks_per_light = (grid_domain.cell_count() + kChunk - 1) / kChunk;
     Progress progress("shadows", chunks_per_light * int64_t(lights.size()), s.progress);
@@ -435,20 +436,28 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
       float* out = g->mutable_data();
       tbb::parallel_for(tbb::blocked_range<int64_t>(0, (total + kChunk - 1) / kChunk), [&](const auto& r) {
         Worker& w = workers.local();
-        std::vector<float> x, y, z;
+        std::vector<float> x, y, z, t;
+        std::vector<int64_t> cells;
         for (int64_t c = r.begin(); c != r.end(); ++c) {
           const int64_t b = c * kChunk, n = std::min(kChunk, total - b);
-          x.resize(size_t(n));
-          y.resize(size_t(n));
-          z.resize(size_t(n));
+          x.clear();
+          y.clear();
+          z.clear();
+          cells.clear();
           for (int64_t q = 0; q < n; ++q) {
             const int64_t cell = b + q;
             const Vec3 p = grid_domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
-            x[size_t(q)] = p.x;
-            y[size_t(q)] = p.y;
-            z[size_t(q)] = p.z;
+            // The grid is read only at lit points, which lie within a step of occupied
+            // blocks, by a kernel one cell wide: other cells keep T = 1, unread.
+            if (skip && !skip->occupied_near(p, read_reach)) continue;
+            cells.push_back(cell);
+            x.push_back(p.x);
+            y.push_back(p.y);
+            z.push_back(p.z);
           }
-          m.light_transmittance(w, light, size_t(n), x.data(), y.data(), z.data(), out + b);
+          t.resize(cells.size());
+          m.light_transmittance(w, light, cells.size(), x.data(), y.data(), z.data(), t.data());
+          for (size_t q = 0; q < cells.size(); ++q) out[cells[size_t(q)]] = t[q];
           progress.advance();
         }
       });

@@ -228,7 +228,8 @@ TEST(Render, SkippingEmptySpaceChangesNoBitAndSavesWork) {
   const Case cases[] = {{Sampling::Constant, Shadows::Exact, &straight, false},
                         {Sampling::Linear, Shadows::Grid, &tilted, false},
                         {Sampling::Jittered, Shadows::Exact, &tilted, true},
-                        {Sampling::Subdivide, Shadows::Grid, &straight, true}};
+                        {Sampling::Subdivide, Shadows::Grid, &straight, true},
+                        {Sampling::Jittered, Shadows::Grid, &tilted, false}};
   for (const Case& c : cases) {
     RenderSettings s = settings_for(*c.bounds, 0.03f);
     s.sampling = c.sampling;
@@ -253,6 +254,33 @@ TEST(Render, SkippingEmptySpaceChangesNoBitAndSavesWork) {
     double alpha = 0;
     for (size_t i = 3; i < a.rgba.size(); i += 4) alpha += a.rgba[i];
     EXPECT_GT(alpha, 20.0);  // the puffs are in the picture
+  }
+}
+
+// A hard-edged cube is bounded tightly, so the blocks next to its faces are empty: the
+// shadow grid must still be computed there, where lit points near the faces read it.
+TEST(Render, SkippingKeepsTheShadowGridWhereItIsRead) {
+  const Domain bounds({-1.5f, -1.5f, -1.5f}, {3, 3, 3}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  const Field x = identity();
+  Field cube = Field(6.0f);
+  // Half-size 0.79: the faces lie just inside the blocks (of 3/13) that end at 0.808.
+  for (int a = 0; a < 3; ++a) cube = cube * mask(Field(0.79f) - abs(component(x, a)));
+  RenderInputs in;
+  in.density = cube;
+  Light l;
+  l.direction = normalize(Vec3(-1, -0.3f, -0.2f));
+  for (Sampling sampling : {Sampling::Constant, Sampling::Jittered}) {
+    RenderSettings s = settings_for(bounds, 0.03f);
+    s.sampling = sampling;
+    s.shadows = Shadows::Grid;
+    s.shadow_resolution = 18;
+    const Camera cam = Camera::perspective({1.8f, 1.2f, 4}, {0, 0, 0}, {0, 1, 0}, 40, 32, 32);
+    RenderStats stats;
+    const Image a = render(cam, in, {l}, s, &stats);
+    s.skip_empty = false;
+    const Image b = render(cam, in, {l}, s);
+    EXPECT_GT(stats.empty_fraction, 0.5);
+    EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0) << int(sampling);
   }
 }
 
