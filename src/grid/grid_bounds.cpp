@@ -45,13 +45,21 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
   if (lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2]) {
     const int64_t K = GridData::kBrick;
     const int nc = g.components();
-    for (int64_t bk = lo[2] / K; bk <= hi[2] / K; ++bk)
-      for (int64_t bj = lo[1] / K; bj <= hi[1] / K; ++bj)
-        for (int64_t bi = lo[0] / K; bi <= hi[0] / K; ++bi) {
-          const size_t at = size_t(((bk * b.ny + bj) * b.nx + bi) * nc + c);
-          vlo = std::min(vlo, b.lo[at]);
-          vhi = std::max(vhi, b.hi[at]);
-        }
+    const int64_t bricks = (hi[0] / K - lo[0] / K + 1) * (hi[1] / K - lo[1] / K + 1) * (hi[2] / K - lo[2] / K + 1);
+    if (bricks > 27) {
+      // A wide box (a long advection chain widens them fast): the grid's own bounds,
+      // so a query never costs more than a few bricks.
+      vlo = b.all_lo[size_t(c)];
+      vhi = b.all_hi[size_t(c)];
+    } else {
+      for (int64_t bk = lo[2] / K; bk <= hi[2] / K; ++bk)
+        for (int64_t bj = lo[1] / K; bj <= hi[1] / K; ++bj)
+          for (int64_t bi = lo[0] / K; bi <= hi[0] / K; ++bi) {
+            const size_t at = size_t(((bk * b.ny + bj) * b.nx + bi) * nc + c);
+            vlo = std::min(vlo, b.lo[at]);
+            vhi = std::max(vhi, b.hi[at]);
+          }
+    }
     if (interpolation == Interpolation::Cubic && vhi >= vlo) {
       const float over = 0.5f * (vhi - vlo);
       vlo -= over;

@@ -41,6 +41,13 @@ const GridData::Bricks& GridData::bricks() const {
           }
         }
       }
+    b.all_lo.assign(size_t(components_), INFINITY);
+    b.all_hi.assign(size_t(components_), -INFINITY);
+    for (size_t i = 0; i < b.lo.size(); ++i) {
+      const size_t c = i % size_t(components_);
+      b.all_lo[c] = std::min(b.all_lo[c], b.lo[i]);
+      b.all_hi[c] = std::max(b.all_hi[c], b.hi[i]);
+    }
   });
   return bricks_;
 }

@@ -45,6 +45,7 @@ class GridData {
   struct Bricks {
     int64_t nx = 0, ny = 0, nz = 0;  // bricks along each axis
     std::vector<float> lo, hi;       // [((k * ny + j) * nx + i) * components + c]
+    std::vector<float> all_lo, all_hi;  // over the whole grid, per component
     bool has_nan = false;            // some cell holds NaN
   };
   const Bricks& bricks() const;

@@ -15,8 +15,13 @@ namespace felt {
 
 EmptySpace::EmptySpace(const Program& density, const Domain& bounds, float block_length) : bounds_(bounds) {
   const Vec3 L = bounds.lengths();
+  // Classifying costs one interval evaluation of the whole tape per block: a long tape
+  // (a deep advection chain) gets coarser blocks, so that stays under ~5e7 instructions.
+  const double most_blocks = std::clamp(5e7 / double(std::max<size_t>(density.code.size(), 1)), 1.0, 262144.0);
+  const double shrink = std::max(1.0, std::cbrt(double(L.x / block_length) * double(L.y / block_length) *
+                                                double(L.z / block_length) / most_blocks));
   for (int a = 0; a < 3; ++a) {
-    nb_[a] = std::clamp<int64_t>(int64_t(std::ceil(L[a] / block_length)), 1, 64);
+    nb_[a] = std::clamp<int64_t>(int64_t(std::ceil(double(L[a] / block_length) / shrink)), 1, 64);
     block_[a] = L[a] / float(nb_[a]);
   }
   const int64_t total = nb_[0] * nb_[1] * nb_[2];
