@@ -43,23 +43,22 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
     for (int i = 0; i < 3; ++i) lo[i] = 0, hi[i] = n[i] - 1;
   float vlo = INFINITY, vhi = -INFINITY;
   if (lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2]) {
-    const int64_t K = GridData::kBrick;
+    // The finest level at which the box spans at most 6 bricks per axis (216 at most).
+    size_t level = 0;
+    auto span = [&](const GridData::BrickLevel& L, int a) { return hi[a] / L.cells - lo[a] / L.cells + 1; };
+    while (level + 1 < b.levels.size() &&
+           (span(b.levels[level], 0) > 6 || span(b.levels[level], 1) > 6 || span(b.levels[level], 2) > 6))
+      ++level;
+    const GridData::BrickLevel& L = b.levels[level];
+    const int64_t K = L.cells;
     const int nc = g.components();
-    const int64_t bricks = (hi[0] / K - lo[0] / K + 1) * (hi[1] / K - lo[1] / K + 1) * (hi[2] / K - lo[2] / K + 1);
-    if (bricks > 27) {
-      // A wide box (a long advection chain widens them fast): the grid's own bounds,
-      // so a query never costs more than a few bricks.
-      vlo = b.all_lo[size_t(c)];
-      vhi = b.all_hi[size_t(c)];
-    } else {
-      for (int64_t bk = lo[2] / K; bk <= hi[2] / K; ++bk)
-        for (int64_t bj = lo[1] / K; bj <= hi[1] / K; ++bj)
-          for (int64_t bi = lo[0] / K; bi <= hi[0] / K; ++bi) {
-            const size_t at = size_t(((bk * b.ny + bj) * b.nx + bi) * nc + c);
-            vlo = std::min(vlo, b.lo[at]);
-            vhi = std::max(vhi, b.hi[at]);
-          }
-    }
+    for (int64_t bk = lo[2] / K; bk <= hi[2] / K; ++bk)
+      for (int64_t bj = lo[1] / K; bj <= hi[1] / K; ++bj)
+        for (int64_t bi = lo[0] / K; bi <= hi[0] / K; ++bi) {
+          const size_t at = size_t(((bk * L.ny + bj) * L.nx + bi) * nc + c);
+          vlo = std::min(vlo, L.lo[at]);
+          vhi = std::max(vhi, L.hi[at]);
+        }
     if (interpolation == Interpolation::Cubic && vhi >= vlo) {
       const float over = 0.5f * (vhi - vlo);
       vlo -= over;

@@ -21,32 +21,50 @@ GridData::GridData(const Domain& domain, int components, float background)
 
 const GridData::Bricks& GridData::bricks() const {
   std::call_once(bricks_once_, [this] {
-    Bricks& b = bricks_;
-    b.nx = (nx() + kBrick - 1) / kBrick;
-    b.ny = (ny() + kBrick - 1) / kBrick;
-    b.nz = (nz() + kBrick - 1) / kBrick;
-    const size_t n = size_t(b.nx * b.ny * b.nz * components_);
-    b.lo.assign(n, INFINITY);
-    b.hi.assign(n, -INFINITY);
+    const size_t nc = size_t(components_);
+    BrickLevel fine;
+    fine.cells = kBrick;
+    fine.nx = (nx() + kBrick - 1) / kBrick;
+    fine.ny = (ny() + kBrick - 1) / kBrick;
+    fine.nz = (nz() + kBrick - 1) / kBrick;
+    const size_t n = size_t(fine.nx * fine.ny * fine.nz) * nc;
+    fine.lo.assign(n, INFINITY);
+    fine.hi.assign(n, -INFINITY);
     for (int64_t k = 0; k < nz(); ++k)
       for (int64_t j = 0; j < ny(); ++j) {
-        const int64_t row = ((k / kBrick) * b.ny + j / kBrick) * b.nx;
+        const int64_t row = ((k / kBrick) * fine.ny + j / kBrick) * fine.nx;
         for (int64_t i = 0; i < nx(); ++i) {
-          const size_t brick = size_t((row + i / kBrick) * components_);
+          const size_t brick = size_t(row + i / kBrick) * nc;
           const float* v = values_.data() + offset(i, j, k);
-          for (int c = 0; c < components_; ++c) {
-            if (std::isnan(v[c])) b.has_nan = true;
-            b.lo[brick + size_t(c)] = std::min(b.lo[brick + size_t(c)], v[c]);  // NaN loses
-            b.hi[brick + size_t(c)] = std::max(b.hi[brick + size_t(c)], v[c]);
+          for (size_t c = 0; c < nc; ++c) {
+            if (std::isnan(v[c])) bricks_.has_nan = true;
+            fine.lo[brick + c] = std::min(fine.lo[brick + c], v[c]);  // NaN loses
+            fine.hi[brick + c] = std::max(fine.hi[brick + c], v[c]);
           }
         }
       }
-    b.all_lo.assign(size_t(components_), INFINITY);
-    b.all_hi.assign(size_t(components_), -INFINITY);
-    for (size_t i = 0; i < b.lo.size(); ++i) {
-      const size_t c = i % size_t(components_);
-      b.all_lo[c] = std::min(b.all_lo[c], b.lo[i]);
-      b.all_hi[c] = std::max(b.all_hi[c], b.hi[i]);
+    bricks_.levels.push_back(std::move(fine));
+    while (true) {
+      const BrickLevel& f = bricks_.levels.back();
+      if (f.nx == 1 && f.ny == 1 && f.nz == 1) break;
+      BrickLevel up;
+      up.cells = f.cells * 2;
+      up.nx = (f.nx + 1) / 2;
+      up.ny = (f.ny + 1) / 2;
+      up.nz = (f.nz + 1) / 2;
+      up.lo.assign(size_t(up.nx * up.ny * up.nz) * nc, INFINITY);
+      up.hi.assign(up.lo.size(), -INFINITY);
+      for (int64_t k = 0; k < f.nz; ++k)
+        for (int64_t j = 0; j < f.ny; ++j)
+          for (int64_t i = 0; i < f.nx; ++i) {
+            const size_t from = size_t((k * f.ny + j) * f.nx + i) * nc;
+            const size_t to = size_t(((k / 2) * up.ny + j / 2) * up.nx + i / 2) * nc;
+            for (size_t c = 0; c < nc; ++c) {
+              up.lo[to + c] = std::min(up.lo[to + c], f.lo[from + c]);
+              up.hi[to + c] = std::max(up.hi[to + c], f.hi[from + c]);
+            }
+          }
+      bricks_.levels.push_back(std::move(up));
     }
   });
   return bricks_;

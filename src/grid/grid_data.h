@@ -39,13 +39,17 @@ class GridData {
   void set_periodic(bool periodic) { periodic_ = periodic; }
 
   // Per-component minimum and maximum over bricks of kBrick^3 cells (the last bricks
-  // along an axis may be partial), for bounding reads over boxes. Built on first use,
-  // thread-safely; only for a grid that is no longer written.
+  // along an axis may be partial), and over ever coarser bricks of 2x2x2 of those, up
+  // to one brick: any box is then bounded from a few dozen bricks of a suitable level.
+  // Built on first use, thread-safely; only for a grid that is no longer written.
   static constexpr int64_t kBrick = 8;
-  struct Bricks {
+  struct BrickLevel {
     int64_t nx = 0, ny = 0, nz = 0;  // bricks along each axis
+    int64_t cells = 0;               // cells along an axis per brick
     std::vector<float> lo, hi;       // [((k * ny + j) * nx + i) * components + c]
-    std::vector<float> all_lo, all_hi;  // over the whole grid, per component
+  };
+  struct Bricks {
+    std::vector<BrickLevel> levels;  // finest first; the last has one brick
     bool has_nan = false;            // some cell holds NaN
   };
   const Bricks& bricks() const;
