@@ -43,11 +43,11 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
     for (int i = 0; i < 3; ++i) lo[i] = 0, hi[i] = n[i] - 1;
   float vlo = INFINITY, vhi = -INFINITY;
   if (lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2]) {
-    // The finest level at which the box spans at most 6 bricks per axis (216 at most).
+    // The finest level at which the box spans at most 10 bricks per axis.
     size_t level = 0;
     auto span = [&](const GridData::BrickLevel& L, int a) { return hi[a] / L.cells - lo[a] / L.cells + 1; };
     while (level + 1 < b.levels.size() &&
-           (span(b.levels[level], 0) > 6 || span(b.levels[level], 1) > 6 || span(b.levels[level], 2) > 6))
+           (span(b.levels[level], 0) > 10 || span(b.levels[level], 1) > 10 || span(b.levels[level], 2) > 10))
       ++level;
     const GridData::BrickLevel& L = b.levels[level];
     const int64_t K = L.cells;
