@@ -8,7 +8,9 @@
 
 #include "field/eval_batch.h"
 #include "grid/cache.h"
+#include "math/hash_rng.h"
 #include "noise/noise_fields.h"
+#include "render/empty_space.h"
 #include "render/renderer.h"
 #include "util/error.h"
 #include "util/parallel.h"
@@ -255,6 +257,48 @@ TEST(Render, SkippingEmptySpaceChangesNoBitAndSavesWork) {
     for (size_t i = 3; i < a.rgba.size(); i += 4) alpha += a.rgba[i];
     EXPECT_GT(alpha, 20.0);  // the puffs are in the picture
   }
+}
+
+// The spans a ray gets cover every point of it where the density is positive: inside
+// rotated bounds, from outside them, and for rays that start inside or leave early.
+TEST(Render, OccupiedSpansCoverEveryPointWithDensity) {
+  const Domain bounds({-1.2f, -1.0f, -1.1f}, {2.4f, 2.1f, 2.2f}, {0.3f, 0.2f, -0.4f}, {0.1f, 0.1f, 0.1f});
+  const Field x = identity();
+  // Two puffs inside the bounds, and one across their faces: outside the bounds
+  // nothing is known, so every span there counts as occupied.
+  const Field density = max(max(Field(0.3f) - length(x - Field(Vec3(0.3f, 0.1f, -0.2f))),
+                                Field(0.2f) - length(x + Field(Vec3(0.4f, 0.3f, 0.1f))) + Field(0.1f) * perlin(4)),
+                            Field(0.45f) - length(x - Field(Vec3(-1.2f, -1.0f, -1.1f))));  // at a corner
+  const Program prog = compile({density});
+  const EmptySpace empty(prog, bounds, 0.15f);
+  EXPECT_GT(empty.empty_fraction(), 0.5);
+  BatchEvaluator ev(prog);
+  uint32_t seed = 3;
+  auto u = [&] { return unit_float(hash32(seed++, 0x77u)); };
+  int covered_points = 0;
+  for (int r = 0; r < 200; ++r) {
+    const Vec3 o(4 * u() - 2, 4 * u() - 2, 4 * u() - 2);
+    // Half the rays aim at the corner puff, so they cross its part outside the bounds.
+    const Vec3 aim = Vec3(-1.2f, -1.0f, -1.1f) + Vec3(u() - 0.5f, u() - 0.5f, u() - 0.5f) * 0.6f;
+    const Vec3 d = r % 2 ? normalize(aim - o) : normalize(Vec3(u() - 0.5f, u() - 0.5f, u() - 0.5f));
+    const float t0 = 0, t1 = 4;
+    std::vector<EmptySpace::Span> spans;
+    empty.occupied(o, d, t0, t1, spans);
+    for (size_t k = 1; k < spans.size(); ++k) EXPECT_LT(spans[k - 1].end, spans[k].begin);
+    for (int q = 0; q <= 400; ++q) {
+      const float t = t0 + (t1 - t0) * float(q) / 400;
+      const Vec3 p = o + d * t;
+      float v;
+      float* out = &v;
+      ev.eval(&p.x, &p.y, &p.z, 1, &out);
+      if (!(v > 0)) continue;
+      bool in = false;
+      for (const auto& s : spans) in |= s.begin <= t && t <= s.end;
+      EXPECT_TRUE(in) << "ray " << r << " t " << t;
+      ++covered_points;
+    }
+  }
+  EXPECT_GT(covered_points, 80);  // the rays do cross the puffs
 }
 
 // A hard-edged cube is bounded tightly, so the blocks next to its faces are empty: the
