@@ -13,7 +13,7 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
   const Domain::Affine& t = g.world_to_index();
   const Interval p[3] = {x, y, z};
   const int64_t n[3] = {g.nx(), g.ny(), g.nz()};
-  // The box in index space (u = A p + b, by interval arithmetic), then the cells whose
+  // The box in index space (u = A p + b over the box's corners), then the cells whose
   // values the interpolant can weigh there: trilinear reads floor(u) and floor(u) + 1,
   // Catmull-Rom one more on each side.
   const int64_t reach = interpolation == Interpolation::Cubic ? 2 : 1;
@@ -33,12 +33,12 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
       whole = true;
       continue;
     }
-    if (u.lo < -0.5f || u.hi > float(n[i]) - 0.5f) outside = true;
+    // A periodic grid has no outside: every finite position reads its cells.
+    if (!g.periodic() && (u.lo < -0.5f || u.hi > float(n[i]) - 0.5f)) outside = true;
     lo[i] = std::clamp<int64_t>(int64_t(std::floor(std::max(u.lo, -1.0f))) - reach + 1, 0, n[i] - 1);
     hi[i] = std::clamp<int64_t>(int64_t(std::floor(std::min(u.hi, float(n[i])))) + reach, 0, n[i] - 1);
     if (u.hi < -0.5f || u.lo > float(n[i]) - 0.5f) hi[i] = lo[i] - 1;  // misses the domain on this axis
   }
-  if (g.periodic()) outside = !std::isfinite(x.lo + x.hi + y.lo + y.hi + z.lo + z.hi);
   if (whole)
     for (int i = 0; i < 3; ++i) lo[i] = 0, hi[i] = n[i] - 1;
   float vlo = INFINITY, vhi = -INFINITY;

@@ -20,7 +20,8 @@ class EmptySpace {
     float begin, end;
   };
 
-  // Blocks of about `block_length` (at most 64 per axis), classified in parallel.
+  // Blocks of about `block_length` (at most 64 per axis, and coarser for a long tape, so
+  // that classifying stays cheap), classified in parallel.
   EmptySpace(const Program& density, const Domain& bounds, float block_length);
 
   // Appends to `out` the sorted, disjoint spans of o + t d, t in [t0, t1], that cross
