@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "field/scalar_ops.h"
 #include "util/error.h"
 
 namespace felt {
@@ -65,7 +66,7 @@ Field scale(const Field& s, const Field& a) {
   if (is_one(s)) return a;
   if (s.node()->is_constant() && a.node()->is_constant()) {
     std::array<float, 9> v{};
-    for (int i = 0; i < component_count(a.type()); ++i) v[size_t(i)] = values(s)[0] * values(a)[size_t(i)];
+    for (int i = 0; i < component_count(a.type()); ++i) v[size_t(i)] = scalar_ops::mul(values(s)[0], values(a)[size_t(i)]);
     return constant_of(a.type(), v);
   }
   if (a.type() == T::Scalar && a.node()->is_constant()) return scale(a, s);  // constant first
@@ -99,7 +100,7 @@ Field operator+(const Field& a, const Field& b) {
   if (a.type() != b.type()) type_error("add", a, b);
   if (is_zero(a)) return b;
   if (is_zero(b)) return a;
-  if (both_constant(a, b)) return fold_elementwise(a, b, [](float x, float y) { return x + y; });
+  if (both_constant(a, b)) return fold_elementwise(a, b, scalar_ops::add);
   return Field(make(FieldOp::Add, a.type(), {a.node(), b.node()}));
 }
 
@@ -109,7 +110,7 @@ Field operator-(const Field& a, const Field& b) {
   if (a.type() != b.type()) type_error("subtract", a, b);
   if (is_zero(b)) return a;
   if (is_zero(a)) return -b;
-  if (both_constant(a, b)) return fold_elementwise(a, b, [](float x, float y) { return x - y; });
+  if (both_constant(a, b)) return fold_elementwise(a, b, scalar_ops::sub);
   if (a == b) return zero(a.type());
   return Field(make(FieldOp::Sub, a.type(), {a.node(), b.node()}));
 }
@@ -117,7 +118,7 @@ Field operator-(const Field& a, const Field& b) {
 Field operator-(const Field& a) {
   require_valid(a, "-");
   if (a.node()->op() == FieldOp::Neg) return Field(a.node()->child(0));
-  if (a.node()->is_constant()) return fold_elementwise(a, a, [](float x, float) { return -x; });
+  if (a.node()->is_constant()) return fold_elementwise(a, a, [](float x, float) { return scalar_ops::neg(x); });
   return Field(make(FieldOp::Neg, a.type(), {a.node()}));
 }
 
@@ -142,7 +143,7 @@ Field operator/(const Field& a, const Field& b) {
   if (is_zero(a) && !b.node()->is_constant()) return a;
   if (both_constant(a, b)) {
     std::array<float, 9> v{};
-    for (int i = 0; i < component_count(a.type()); ++i) v[size_t(i)] = values(a)[size_t(i)] / values(b)[0];
+    for (int i = 0; i < component_count(a.type()); ++i) v[size_t(i)] = scalar_ops::div(values(a)[size_t(i)], values(b)[0]);
     return constant_of(a.type(), v);
   }
   return Field(make(FieldOp::Divide, a.type(), {a.node(), b.node()}));
@@ -152,28 +153,28 @@ Field pow(const Field& a, const Field& b) {
   require(a, T::Scalar, "pow");
   require(b, T::Scalar, "pow");
   if (is_one(b)) return a;
-  if (both_constant(a, b)) return Field(std::pow(values(a)[0], values(b)[0]));
+  if (both_constant(a, b)) return Field(scalar_ops::pow(values(a)[0], values(b)[0]));
   return Field(make(FieldOp::Pow, T::Scalar, {a.node(), b.node()}));
 }
 
-Field abs(const Field& a) { return unary_scalar(FieldOp::Abs, a, "abs", [](float x) { return std::fabs(x); }); }
-Field sqrt(const Field& a) { return unary_scalar(FieldOp::Sqrt, a, "sqrt", [](float x) { return std::sqrt(x); }); }
-Field exp(const Field& a) { return unary_scalar(FieldOp::Exp, a, "exp", [](float x) { return std::exp(x); }); }
-Field log(const Field& a) { return unary_scalar(FieldOp::Log, a, "log", [](float x) { return std::log(x); }); }
-Field sin(const Field& a) { return unary_scalar(FieldOp::Sin, a, "sin", [](float x) { return std::sin(x); }); }
-Field cos(const Field& a) { return unary_scalar(FieldOp::Cos, a, "cos", [](float x) { return std::cos(x); }); }
+Field abs(const Field& a) { return unary_scalar(FieldOp::Abs, a, "abs", scalar_ops::abs); }
+Field sqrt(const Field& a) { return unary_scalar(FieldOp::Sqrt, a, "sqrt", scalar_ops::sqrt); }
+Field exp(const Field& a) { return unary_scalar(FieldOp::Exp, a, "exp", scalar_ops::exp); }
+Field log(const Field& a) { return unary_scalar(FieldOp::Log, a, "log", scalar_ops::log); }
+Field sin(const Field& a) { return unary_scalar(FieldOp::Sin, a, "sin", scalar_ops::sin); }
+Field cos(const Field& a) { return unary_scalar(FieldOp::Cos, a, "cos", scalar_ops::cos); }
 Field sign(const Field& a) {
-  return unary_scalar(FieldOp::Sign, a, "sign", [](float x) { return x > 0 ? 1.0f : (x < 0 ? -1.0f : 0.0f); });
+  return unary_scalar(FieldOp::Sign, a, "sign", scalar_ops::sign);
 }
 Field mask(const Field& a) {
-  return unary_scalar(FieldOp::Mask, a, "mask", [](float x) { return x >= 0 ? 1.0f : 0.0f; });
+  return unary_scalar(FieldOp::Mask, a, "mask", scalar_ops::mask);
 }
 
 Field min(const Field& a, const Field& b) {
   require(a, T::Scalar, "min");
   require(b, T::Scalar, "min");
   if (a == b) return a;
-  if (both_constant(a, b)) return Field(values(b)[0] < values(a)[0] ? values(b)[0] : values(a)[0]);
+  if (both_constant(a, b)) return Field(scalar_ops::min(values(a)[0], values(b)[0]));
   return Field(make(FieldOp::Min, T::Scalar, {a.node(), b.node()}));
 }
 
@@ -181,7 +182,7 @@ Field max(const Field& a, const Field& b) {
   require(a, T::Scalar, "max");
   require(b, T::Scalar, "max");
   if (a == b) return a;
-  if (both_constant(a, b)) return Field(values(b)[0] > values(a)[0] ? values(b)[0] : values(a)[0]);
+  if (both_constant(a, b)) return Field(scalar_ops::max(values(a)[0], values(b)[0]));
   return Field(make(FieldOp::Max, T::Scalar, {a.node(), b.node()}));
 }
 
@@ -203,7 +204,7 @@ Field dot(const Field& a, const Field& b) {
   if (is_zero(a) || is_zero(b)) return zero(T::Scalar);
   if (both_constant(a, b)) {
     const auto &x = values(a), &y = values(b);
-    return Field(x[0] * y[0] + x[1] * y[1] + x[2] * y[2]);
+    return Field(dot(Vec3(x[0], x[1], x[2]), Vec3(y[0], y[1], y[2])));  // the tape's order
   }
   // Canonical operand order so a.b and b.a are one node.
   if (b.node().get() < a.node().get()) return Field(make(FieldOp::Dot, T::Scalar, {b.node(), a.node()}));

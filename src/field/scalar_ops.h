@@ -1,5 +1,6 @@
-// The scalar semantics of each elementwise tape instruction, shared by constant folding
-// and the batch evaluator so the two can never disagree.
+// The one arithmetic of FELT: each elementwise op once, in float32. The interpreter on
+// plain numbers, constant folding in the field algebra and in lowering, and every
+// evaluator call these, so an expression gives the same bits however it is computed.
 #pragma once
 
 #include <cmath>

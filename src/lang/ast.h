@@ -37,7 +37,7 @@ struct Expr {
   Loc loc;
   std::string text;    // Name, Call callee, String contents
   int64_t ival = 0;
-  double fval = 0;
+  float fval = 0;
   bool bval = false;
   Tok op = Tok::End;   // Unary, Binary, Assign (= += ...), IncDec (++ --)
   bool prefix = false; // IncDec

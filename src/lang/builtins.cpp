@@ -2,6 +2,7 @@
 #include "lang/builtins.h"
 
 #include <cmath>
+#include <charconv>
 #include <cstdio>
 
 #include "field/evaluate.h"
@@ -34,7 +35,7 @@ Kind plain_of(Kind k) {
 Value plain_value(const Field& f) {
   const FieldValue v = evaluate(f, Vec3(0, 0, 0));
   switch (f.type()) {
-    case FieldType::Scalar: return double(v.scalar());
+    case FieldType::Scalar: return v.scalar();
     case FieldType::Vector: return v.vector();
     case FieldType::Matrix: return v.matrix();
   }
@@ -43,7 +44,7 @@ Value plain_value(const Field& f) {
 
 Field as_field(const Value& v) {
   if (auto* f = std::get_if<Field>(&v.v)) return *f;
-  if (auto* d = std::get_if<double>(&v.v)) return Field(float(*d));
+  if (auto* d = std::get_if<float>(&v.v)) return Field(*d);
   if (auto* n = std::get_if<int64_t>(&v.v)) return Field(float(*n));
   if (auto* x = std::get_if<Vec3>(&v.v)) return Field(*x);
   if (auto* m = std::get_if<Mat3>(&v.v)) return Field(*m);
@@ -145,7 +146,7 @@ Registry make_registry() {
     add_overload(b, {p("v", V), p("i", I)}, F, [](const CallArgs& a) {
       const int64_t i = a.i(1);
       if (i < 0 || i > 2) throw Error("component index " + std::to_string(i) + " is not 0, 1 or 2");
-      return Value(double(a.vec(0)[int(i)]));
+      return Value(a.vec(0)[int(i)]);
     });
     add_overload(b, {p("v", VF), p("i", I)}, SF, [](const CallArgs& a) {
       const int64_t i = a.i(1);
@@ -204,7 +205,7 @@ Registry make_registry() {
   }
   {
     Builtin& b = r.add("evaluate", "the value of a field at a point");
-    add_overload(b, {p("f", SF), p("point", V)}, F, [](const CallArgs& a) { return Value(double(evaluate(a.field(0), a.vec(1)).scalar())); });
+    add_overload(b, {p("f", SF), p("point", V)}, F, [](const CallArgs& a) { return Value(evaluate(a.field(0), a.vec(1)).scalar()); });
     add_overload(b, {p("f", VF), p("point", V)}, V, [](const CallArgs& a) { return Value(evaluate(a.field(0), a.vec(1)).vector()); });
     add_overload(b, {p("f", MF), p("point", V)}, M, [](const CallArgs& a) { return Value(evaluate(a.field(0), a.vec(1)).matrix()); });
   }
@@ -338,7 +339,7 @@ Registry make_registry() {
     b.overloads.push_back(std::move(o));
   }
   {
-    Builtin& b = r.add("print", "print values on one line: floats as %.9g, vectors as (x, y, z)");
+    Builtin& b = r.add("print", "print values on one line: floats as the shortest decimal that reads back as the same float, vectors as (x, y, z)");
     Overload o;
     o.variadic = true;
     o.result = VOID;
@@ -411,10 +412,12 @@ Value convert(const Value& v, const Type& from, const Type& to) {
 }
 
 std::string format_value(const Value& v, const Type& t) {
-  char buf[64];
-  auto num = [&](double x) {
-    std::snprintf(buf, sizeof buf, "%.9g", x == 0 ? 0.0 : x);  // no "-0"
-    return std::string(buf);
+  // The shortest decimal that reads back as the same float32: 0.1 + 0.2 prints 0.3
+  // (it is the float nearest 0.3), sqrt(2.0) prints 1.4142135.
+  auto num = [](float x) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, x == 0 ? 0.0f : x);  // no "-0"
+    return std::string(buf, r.ptr);
   };
   auto vec = [&](const Vec3& x) { return "(" + num(x.x) + ", " + num(x.y) + ", " + num(x.z) + ")"; };
   if (t.array) {

@@ -37,7 +37,7 @@ struct CallArgs {
   const RenderOverrides* render = nullptr;
 
   const Value& operator[](size_t i) const { return values[i]; }
-  double f(size_t i) const { return values[i].as_float(); }
+  float f(size_t i) const { return values[i].as_float(); }
   int64_t i(size_t k) const { return values[k].as_int(); }
   const Field& field(size_t i) const { return values[i].as_field(); }
   const Vec3& vec(size_t i) const { return values[i].as_vector(); }
@@ -85,7 +85,8 @@ void register_shape_builtins(Registry& r);   // builtins_shape.cpp
 // scalarfield, vector -> vectorfield, matrix -> matrixfield).
 Value convert(const Value& v, const Type& from, const Type& to);
 
-// print's formatting: floats as %.9g, vectors as (x, y, z), matrices as
+// print's formatting: floats as the shortest decimal that reads back as the same
+// float32, vectors as (x, y, z), matrices as
 // ((a, b, c), (d, e, f), (g, h, i)), arrays as [a, b].
 std::string format_value(const Value& v, const Type& t);
 

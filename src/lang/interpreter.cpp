@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "field/scalar_ops.h"
 #include "lang/builtins.h"
 #include "lang/checker.h"
 #include "lang/param_value.h"
@@ -189,7 +190,7 @@ class Interpreter {
         }
         if (i < 0 || i > 2) fail(e.loc, "index " + std::to_string(i) + " is not 0, 1 or 2");
         switch (t.kind) {
-          case Kind::Vector: return double(a.as_vector()[int(i)]);
+          case Kind::Vector: return a.as_vector()[int(i)];
           case Kind::Matrix: return a.as_matrix().row(int(i));
           case Kind::VectorField: return component(a.as_field(), int(i));
           default: return row(a.as_field(), int(i));
@@ -254,15 +255,16 @@ class Interpreter {
         default: break;
       }
     }
-    // Plain floats, vectors and matrices.
+    // Plain floats, vectors and matrices: the same float32 operations, in the same order,
+    // as constant folding and the tape (field/scalar_ops.h, math/vec3.h, math/mat3.h).
     if (is_scalar_like(ka) && is_scalar_like(kb)) {
-      const double x = a.as_float(), y = b.as_float();
+      const float x = a.as_float(), y = b.as_float();
       switch (op) {
-        case Tok::Plus: return x + y;
-        case Tok::Minus: return x - y;
-        case Tok::Star: return x * y;
-        case Tok::Slash: return x / y;
-        case Tok::Caret: return std::pow(x, y);
+        case Tok::Plus: return scalar_ops::add(x, y);
+        case Tok::Minus: return scalar_ops::sub(x, y);
+        case Tok::Star: return scalar_ops::mul(x, y);
+        case Tok::Slash: return scalar_ops::div(x, y);
+        case Tok::Caret: return scalar_ops::pow(x, y);
         default: break;
       }
     }
@@ -270,16 +272,16 @@ class Interpreter {
       switch (op) {
         case Tok::Plus: return a.as_vector() + b.as_vector();
         case Tok::Minus: return a.as_vector() - b.as_vector();
-        case Tok::Star: return double(dot(a.as_vector(), b.as_vector()));
+        case Tok::Star: return dot(a.as_vector(), b.as_vector());
         default: break;
       }
     }
-    if (is_scalar_like(ka) && kb == Kind::Vector) return float(a.as_float()) * b.as_vector();
+    if (is_scalar_like(ka) && kb == Kind::Vector) return a.as_float() * b.as_vector();
     if (ka == Kind::Vector && is_scalar_like(kb))
-      return op == Tok::Star ? a.as_vector() * float(b.as_float()) : a.as_vector() / float(b.as_float());
-    if (is_scalar_like(ka) && kb == Kind::Matrix) return float(a.as_float()) * b.as_matrix();
+      return op == Tok::Star ? a.as_vector() * b.as_float() : a.as_vector() / b.as_float();
+    if (is_scalar_like(ka) && kb == Kind::Matrix) return a.as_float() * b.as_matrix();
     if (ka == Kind::Matrix && is_scalar_like(kb))
-      return op == Tok::Star ? float(b.as_float()) * a.as_matrix() : (1.0f / float(b.as_float())) * a.as_matrix();
+      return op == Tok::Star ? b.as_float() * a.as_matrix() : a.as_matrix() / b.as_float();
     if (ka == Kind::Matrix && kb == Kind::Vector) return a.as_matrix() * b.as_vector();
     if (ka == Kind::Vector && kb == Kind::Matrix) return a.as_vector() * b.as_matrix();
     if (ka == Kind::Matrix && kb == Kind::Matrix) {

@@ -21,7 +21,7 @@ bool parse_param_value(const Type& type, const std::string& text, Value& out, st
       return true;
     }
     case Kind::Float: {
-      const double v = std::strtod(text.c_str(), &end);
+      const float v = std::strtof(text.c_str(), &end);
       if (text.empty() || *end || !std::isfinite(v)) {
         why = "not a finite number";
         return false;

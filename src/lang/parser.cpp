@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <set>
 
@@ -454,7 +455,9 @@ class Parser {
       case Tok::Float: {
         advance();
         auto e = std::make_unique<Expr>(Expr::K::Float, t.loc);
-        e->fval = std::strtod(t.text.c_str(), nullptr);
+        // Rounded once, to the float32 every FELT float is.
+        e->fval = std::strtof(t.text.c_str(), nullptr);
+        if (!std::isfinite(e->fval)) fail(t.loc, "number " + t.text + " is too large for a float (at most about 3.4e38)");
         e->text = t.text;
         return e;
       }

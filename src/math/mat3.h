@@ -74,6 +74,14 @@ constexpr Mat3 operator*(float s, const Mat3& a) {
     for (int j = 0; j < 3; ++j) r.m[i][j] = s * a.m[i][j];
   return r;
 }
+// Entry by entry, as a field's Divide is lowered (not a multiply by 1/s, which rounds
+// differently).
+constexpr Mat3 operator/(const Mat3& a, float s) {
+  Mat3 r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r.m[i][j] = a.m[i][j] / s;
+  return r;
+}
 constexpr Mat3 operator*(const Mat3& a, const Mat3& b) {
   Mat3 r;
   for (int i = 0; i < 3; ++i)

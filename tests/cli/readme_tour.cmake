@@ -12,6 +12,6 @@ execute_process(COMMAND ${FELT} run ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE ou
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "README tour failed (${rc}):\n${err}")
 endif()
-if(NOT out MATCHES "^\\(0.600000024, 0.800000012, 0\\)")
+if(NOT out MATCHES "^\\(0.6, 0.8, 0\\)")
   message(FATAL_ERROR "README tour printed:\n${out}")
 endif()
