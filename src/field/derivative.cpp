@@ -145,7 +145,10 @@ class Differentiator {
         return dk(n, 0, axis) / s - (dk(n, 1, axis) / (s * s)) * a;
       }
       case FieldOp::Abs: return sign(kid(n, 0)) * dk(n, 0, axis);
-      case FieldOp::Sqrt: return dk(n, 0, axis) / (Field(2.0f) * f);
+      // At sqrt(0) the slope is infinite or, where the argument is flat (|max(q, 0)| inside
+      // a box), 0/0: take 0, so SDFs built from length() have finite gradients everywhere.
+      // A NaN argument keeps its NaN (select takes its last operand on NaN).
+      case FieldOp::Sqrt: return select(-f, zero(T::Scalar), dk(n, 0, axis) / (Field(2.0f) * f));
       case FieldOp::Exp: return f * dk(n, 0, axis);
       case FieldOp::Log: return dk(n, 0, axis) / kid(n, 0);
       case FieldOp::Sin: return cos(kid(n, 0)) * dk(n, 0, axis);
@@ -155,12 +158,18 @@ class Differentiator {
       case FieldOp::Pow: {
         const Field a = kid(n, 0), b = kid(n, 1);
         const Field da = dk(n, 0, axis), db = dk(n, 1, axis);
-        const Field from_base = b * pow(a, b - Field(1.0f)) * da;
-        if (!b.node()->depends_on_position()) return from_base;
-        return from_base + f * log(a) * db;
+        Field d = b * pow(a, b - Field(1.0f)) * da;
+        if (b.node()->depends_on_position()) d = d + f * log(a) * db;
+        // At a = 0, b a^(b-1) is infinite for b < 1 (0 * inf where a is flat) and
+        // a^b log(a) is 0 * -inf: take 0 there, as for sqrt. A constant b >= 1 needs no care.
+        const Node& nb = *b.node();
+        if (nb.is_constant() && nb.payload().values[0] >= 1.0f) return d;
+        return select(-abs(a), zero(T::Scalar), d);
       }
-      case FieldOp::Min: return select(kid(n, 1) - kid(n, 0), dk(n, 0, axis), dk(n, 1, axis));
-      case FieldOp::Max: return select(kid(n, 0) - kid(n, 1), dk(n, 0, axis), dk(n, 1, axis));
+      // The branch the value takes: min is b < a ? b : a, so a NaN b keeps a and da (select
+      // takes its last operand on NaN). At a tie either one-sided derivative is right.
+      case FieldOp::Min: return select(kid(n, 0) - kid(n, 1), dk(n, 1, axis), dk(n, 0, axis));
+      case FieldOp::Max: return select(kid(n, 1) - kid(n, 0), dk(n, 1, axis), dk(n, 0, axis));
       case FieldOp::Component: {
         const int i = n->payload().index;
         const Field dv = dk(n, 0, axis);
