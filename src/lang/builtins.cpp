@@ -19,8 +19,8 @@ constexpr Kind I = Kind::Int, F = Kind::Float, B = Kind::Bool, S = Kind::String,
                M = Kind::Matrix, SF = Kind::ScalarField, VF = Kind::VectorField, MF = Kind::MatrixField,
                D = Kind::Domain, SC = Kind::ScalarCache, VC = Kind::VectorCache, VOID = Kind::Void;
 
-Param p(const std::string& name, Type t) { return {name, t, false, {}}; }
-Param opt(const std::string& name, Type t, Value def) { return {name, t, true, std::move(def)}; }
+Param p(const std::string& name, Type t) { return {name, t, false, {}, {}}; }
+Param opt(const std::string& name, Type t, Value def) { return {name, t, true, std::move(def), {}}; }
 
 Kind plain_of(Kind k) {
   switch (k) {
@@ -61,7 +61,7 @@ void lifted(Builtin& b, std::vector<Param> params, Kind result, FieldFn fn) {
   on_fields.result = result;
   on_fields.impl = [fn, n = params.size()](const CallArgs& a) {
     std::vector<Field> fs;
-    for (size_t i = 0; i < n; ++i) fs.push_back(as_field(a[i]));
+    for (size_t i = 0; i < n; ++i) fs.push_back(as_field(a.values[i]));
     return Value(fn(fs));
   };
   Overload on_values;
@@ -70,7 +70,7 @@ void lifted(Builtin& b, std::vector<Param> params, Kind result, FieldFn fn) {
   on_values.result = plain_of(result);
   on_values.impl = [fn, n = params.size()](const CallArgs& a) {
     std::vector<Field> fs;
-    for (size_t i = 0; i < n; ++i) fs.push_back(as_field(a[i]));
+    for (size_t i = 0; i < n; ++i) fs.push_back(as_field(a.values[i]));
     return plain_value(fn(fs));
   };
   b.overloads.push_back(std::move(on_values));
@@ -144,18 +144,18 @@ Registry make_registry() {
   {
     Builtin& b = r.add("component", "component i of a vector, or entry (i, j) of a matrix (also v[i], m[i][j])");
     add_overload(b, {p("v", V), p("i", I)}, F, [](const CallArgs& a) {
-      const int64_t i = a.i(1);
+      const int64_t i = a.integer("i");
       if (i < 0 || i > 2) throw Error("component index " + std::to_string(i) + " is not 0, 1 or 2");
-      return Value(a.vec(0)[int(i)]);
+      return Value(a.vector("v")[int(i)]);
     });
     add_overload(b, {p("v", VF), p("i", I)}, SF, [](const CallArgs& a) {
-      const int64_t i = a.i(1);
+      const int64_t i = a.integer("i");
       if (i < 0 || i > 2) throw Error("component index " + std::to_string(i) + " is not 0, 1 or 2");
-      return Value(component(a.field(0), int(i)));
+      return Value(component(a.field("v"), int(i)));
     });
     add_overload(b, {p("m", MF), p("i", I), p("j", I)}, SF, [](const CallArgs& a) {
-      if (a.i(1) < 0 || a.i(1) > 2 || a.i(2) < 0 || a.i(2) > 2) throw Error("matrix indices must be 0, 1 or 2");
-      return Value(component(a.field(0), int(a.i(1)), int(a.i(2))));
+      if (a.integer("i") < 0 || a.integer("i") > 2 || a.integer("j") < 0 || a.integer("j") > 2) throw Error("matrix indices must be 0, 1 or 2");
+      return Value(component(a.field("m"), int(a.integer("i")), int(a.integer("j"))));
     });
   }
 
@@ -163,19 +163,19 @@ Registry make_registry() {
   add_overload(r.add("identity", "the vectorfield whose value is the position x"), {}, VF,
                [](const CallArgs&) { return Value(identity()); });
   add_overload(r.add("scalarfield", "a constant scalarfield (numbers also promote by themselves)"), {p("value", SF)}, SF,
-               [](const CallArgs& a) { return a[0]; });
-  add_overload(r.add("vectorfield", "a constant vectorfield"), {p("value", VF)}, VF, [](const CallArgs& a) { return a[0]; });
+               [](const CallArgs& a) { return a.get("value"); });
+  add_overload(r.add("vectorfield", "a constant vectorfield"), {p("value", VF)}, VF, [](const CallArgs& a) { return a.get("value"); });
   add_overload(r.add("colorfield", "a constant colorfield (a vectorfield holding RGB)"), {p("value", VF)}, VF,
-               [](const CallArgs& a) { return a[0]; });
-  add_overload(r.add("matrixfield", "a constant matrixfield"), {p("value", MF)}, MF, [](const CallArgs& a) { return a[0]; });
+               [](const CallArgs& a) { return a.get("value"); });
+  add_overload(r.add("matrixfield", "a constant matrixfield"), {p("value", MF)}, MF, [](const CallArgs& a) { return a.get("value"); });
   {
     Builtin& b = r.add("float", "convert to float");
-    add_overload(b, {p("x", F)}, F, [](const CallArgs& a) { return Value(a.f(0)); });
+    add_overload(b, {p("x", F)}, F, [](const CallArgs& a) { return Value(a.number("x")); });
   }
   {
     Builtin& b = r.add("int", "convert to int, truncating toward zero");
     add_overload(b, {p("x", F)}, I, [](const CallArgs& a) {
-      const double x = a.f(0);
+      const double x = a.number("x");
       if (!(std::fabs(x) < 9.2e18)) throw Error("int() of a value out of range");
       return Value(int64_t(x));
     });
@@ -183,31 +183,31 @@ Registry make_registry() {
   {
     Builtin& b = r.add("vector", "a vector from three numbers (same as (x, y, z))");
     add_overload(b, {p("x", F), p("y", F), p("z", F)}, V,
-                 [](const CallArgs& a) { return Value(Vec3(float(a.f(0)), float(a.f(1)), float(a.f(2)))); });
+                 [](const CallArgs& a) { return Value(Vec3(a.number("x"), a.number("y"), a.number("z"))); });
   }
   {
     Builtin& b = r.add("grad", "exact gradient: grad(s)[i] = ds/dx_i, grad(v)[i][j] = dv_j/dx_i");
-    add_overload(b, {p("f", SF)}, VF, [](const CallArgs& a) { return Value(grad(a.field(0))); });
-    add_overload(b, {p("f", VF)}, MF, [](const CallArgs& a) { return Value(grad(a.field(0))); });
+    add_overload(b, {p("f", SF)}, VF, [](const CallArgs& a) { return Value(grad(a.field("f"))); });
+    add_overload(b, {p("f", VF)}, MF, [](const CallArgs& a) { return Value(grad(a.field("f"))); });
   }
-  add_overload(r.add("div", "divergence of a vectorfield"), {p("v", VF)}, SF, [](const CallArgs& a) { return Value(div(a.field(0))); });
-  add_overload(r.add("curl", "curl of a vectorfield"), {p("v", VF)}, VF, [](const CallArgs& a) { return Value(curl(a.field(0))); });
+  add_overload(r.add("div", "divergence of a vectorfield"), {p("v", VF)}, SF, [](const CallArgs& a) { return Value(div(a.field("v"))); });
+  add_overload(r.add("curl", "curl of a vectorfield"), {p("v", VF)}, VF, [](const CallArgs& a) { return Value(curl(a.field("v"))); });
   {
     Builtin& b = r.add("compose", "compose(A, X): A evaluated at the positions X(x)");
     for (Kind k : {SF, VF, MF})
-      add_overload(b, {p("a", k), p("x", VF)}, k, [](const CallArgs& a) { return Value(compose(a.field(0), a.field(1))); });
+      add_overload(b, {p("a", k), p("x", VF)}, k, [](const CallArgs& a) { return Value(compose(a.field("a"), a.field("x"))); });
   }
   {
     Builtin& b = r.add("advect", "advect(A, u, dt) = compose(A, identity() - dt * u), eq. 6.4");
     for (Kind k : {SF, VF, MF})
       add_overload(b, {p("a", k), p("u", VF), p("dt", SF)}, k,
-                   [](const CallArgs& a) { return Value(advect(a.field(0), a.field(1), a.field(2))); });
+                   [](const CallArgs& a) { return Value(advect(a.field("a"), a.field("u"), a.field("dt"))); });
   }
   {
     Builtin& b = r.add("evaluate", "the value of a field at a point");
-    add_overload(b, {p("f", SF), p("point", V)}, F, [](const CallArgs& a) { return Value(evaluate(a.field(0), a.vec(1)).scalar()); });
-    add_overload(b, {p("f", VF), p("point", V)}, V, [](const CallArgs& a) { return Value(evaluate(a.field(0), a.vec(1)).vector()); });
-    add_overload(b, {p("f", MF), p("point", V)}, M, [](const CallArgs& a) { return Value(evaluate(a.field(0), a.vec(1)).matrix()); });
+    add_overload(b, {p("f", SF), p("point", V)}, F, [](const CallArgs& a) { return Value(evaluate(a.field("f"), a.vector("point")).scalar()); });
+    add_overload(b, {p("f", VF), p("point", V)}, V, [](const CallArgs& a) { return Value(evaluate(a.field("f"), a.vector("point")).vector()); });
+    add_overload(b, {p("f", MF), p("point", V)}, M, [](const CallArgs& a) { return Value(evaluate(a.field("f"), a.vector("point")).matrix()); });
   }
 
   // Domains and caches
@@ -215,54 +215,54 @@ Registry make_registry() {
     Builtin& b = r.add("domain", "an oriented box: domain d(origin, lengths, orientation, dx, dy, dz)");
     add_overload(b, {p("origin", V), p("lengths", V), p("orientation", V), p("dx", F), p("dy", F), p("dz", F)}, D,
                  [](const CallArgs& a) {
-                   return Value(Domain(a.vec(0), a.vec(1), a.vec(2), Vec3(float(a.f(3)), float(a.f(4)), float(a.f(5)))));
+                   return Value(Domain(a.vector("origin"), a.vector("lengths"), a.vector("orientation"), Vec3(a.number("dx"), a.number("dy"), a.number("dz"))));
                  });
     add_overload(b, {p("origin", V), p("lengths", V), p("orientation", V), p("cellsize", F)}, D, [](const CallArgs& a) {
-      const float h = float(a.f(3));
-      return Value(Domain(a.vec(0), a.vec(1), a.vec(2), Vec3(h, h, h)));
+      const float h = a.number("cellsize");
+      return Value(Domain(a.vector("origin"), a.vector("lengths"), a.vector("orientation"), Vec3(h, h, h)));
     });
   }
   add_overload(r.add("scalarcache", "a grid of scalars over a domain: scalarcache c(d)"),
                {p("domain", D), opt("background", F, 0.0)}, SC, [](const CallArgs& a) {
-                 return Value(std::make_shared<Cache>(a[0].as_domain(), FieldType::Scalar, float(a.f(1))));
+                 return Value(std::make_shared<Cache>(a.domain("domain"), FieldType::Scalar, a.number("background")));
                });
   add_overload(r.add("vectorcache", "a grid of vectors over a domain: vectorcache c(d)"),
                {p("domain", D), opt("background", F, 0.0)}, VC, [](const CallArgs& a) {
-                 return Value(std::make_shared<Cache>(a[0].as_domain(), FieldType::Vector, float(a.f(1))));
+                 return Value(std::make_shared<Cache>(a.domain("domain"), FieldType::Vector, a.number("background")));
                });
   {
     Builtin& b = r.add("cachewrite", "sample a field at every cell centre of the cache, on all cores");
     add_overload(b, {p("cache", SC), p("f", SF)}, VOID, [](const CallArgs& a) {
-      a[0].as_cache()->write(a.field(1));
+      a.cache("cache")->write(a.field("f"));
       return Value();
     });
     add_overload(b, {p("cache", VC), p("f", VF)}, VOID, [](const CallArgs& a) {
-      a[0].as_cache()->write(a.field(1));
+      a.cache("cache")->write(a.field("f"));
       return Value();
     });
   }
   {
     Builtin& b = r.add("cacheread", "the field interpolating a cache (interpolation = \"linear\" or \"cubic\")");
     add_overload(b, {p("cache", SC), opt("interpolation", S, std::string("linear"))}, SF,
-                 [](const CallArgs& a) { return Value(a[0].as_cache()->read(interpolation_named(a.str(1)))); });
+                 [](const CallArgs& a) { return Value(a.cache("cache")->read(interpolation_named(a.string("interpolation")))); });
     add_overload(b, {p("cache", VC), opt("interpolation", S, std::string("linear"))}, VF,
-                 [](const CallArgs& a) { return Value(a[0].as_cache()->read(interpolation_named(a.str(1)))); });
+                 [](const CallArgs& a) { return Value(a.cache("cache")->read(interpolation_named(a.string("interpolation")))); });
   }
   {
     Builtin& b = r.add("writecache", "save a cache as an OpenVDB grid: writecache(c, \"f.vdb\", name = \"density\")");
     for (Kind k : {SC, VC})
       add_overload(b, {p("cache", k), p("path", S), opt("name", S, std::string(k == SC ? "density" : "vel"))}, VOID,
                    [](const CallArgs& a) {
-                     write_vdb(a.output_path(a.str(1)), {{a.str(2), a[0].as_cache()->grid()}});
+                     write_vdb(a.output_path(a.string("path")), {{a.string("name"), a.cache("cache")->grid()}});
                      return Value();
                    });
   }
   {
     auto reader = [](FieldType t) {
       return [t](const CallArgs& a) {
-        GridRef g = read_vdb(a.str(0), a.str(1));
+        GridRef g = read_vdb(a.string("path"), a.string("name"));
         if (g->components() != component_count(t))
-          throw Error("'" + a.str(0) + "': grid '" + a.str(1) + "' is not a " + (t == FieldType::Scalar ? "scalar" : "vector") + " grid");
+          throw Error("'" + a.string("path") + "': grid '" + a.string("name") + "' is not a " + (t == FieldType::Scalar ? "scalar" : "vector") + " grid");
         auto c = std::make_shared<Cache>(g->domain(), t, g->background());
         c->assign(g);
         return Value(c);
@@ -276,36 +276,36 @@ Registry make_registry() {
 
   // Noise
   add_overload(r.add("perlin", "Perlin's improved noise (2002), range about [-1, 1]"), {opt("seed", I, int64_t(0))}, SF,
-               [](const CallArgs& a) { return Value(perlin(seed_of(a.i(0)))); });
+               [](const CallArgs& a) { return Value(perlin(seed_of(a.integer("seed")))); });
   add_overload(r.add("worley", "cellular noise: distance to the nearest feature point"), {opt("seed", I, int64_t(0))}, SF,
-               [](const CallArgs& a) { return Value(worley(seed_of(a.i(0)))); });
+               [](const CallArgs& a) { return Value(worley(seed_of(a.integer("seed")))); });
   add_overload(r.add("fractalsum", "eq. 3.6: sum of rough^i noise(x freq fjump^i), fractional octaves allowed"),
                {p("noise", SF), opt("octaves", F, 4.0), opt("freq", F, 1.0), opt("fjump", F, 2.0), opt("rough", F, 0.5)}, SF,
                [](const CallArgs& a) {
-                 return Value(fractal_sum(a.field(0), float(a.f(1)), float(a.f(2)), float(a.f(3)), float(a.f(4))));
+                 return Value(fractal_sum(a.field("noise"), a.number("octaves"), a.number("freq"), a.number("fjump"), a.number("rough")));
                });
   add_overload(r.add("fftnoise", "Gaussian noise with a Gaussian spectrum (fig. 3.4): zero mean, unit variance, tiling space with the domain as its period"),
                {p("domain", D), opt("length", F, 0.25), opt("seed", I, int64_t(0))}, SF, [](const CallArgs& a) {
-                 return Value(grid_field(fft_noise(a[0].as_domain(), float(a.f(1)), seed_of(a.i(2))), Interpolation::Cubic));
+                 return Value(grid_field(fft_noise(a.domain("domain"), a.number("length"), seed_of(a.integer("seed"))), Interpolation::Cubic));
                });
   add_overload(r.add("noisyvelocity", "eq. 3.9: (N(x), N(x + dx1), N(x + dx2))"),
                {p("noise", SF), opt("dx1", V, Vec3(0.37f, 1.73f, 2.11f)), opt("dx2", V, Vec3(4.19f, 3.07f, 5.71f))}, VF,
-               [](const CallArgs& a) { return Value(noisy_velocity(a.field(0), a.vec(1), a.vec(2))); });
+               [](const CallArgs& a) { return Value(noisy_velocity(a.field("noise"), a.vector("dx1"), a.vector("dx2"))); });
 
   // Level sets, positive inside
   add_overload(r.add("sphere", "level set of a sphere: radius - |x - center|"), {p("center", V), p("radius", F)}, SF,
-               [](const CallArgs& a) { return Value(Field(float(a.f(1))) - length(identity() - Field(a.vec(0)))); });
+               [](const CallArgs& a) { return Value(Field(a.number("radius")) - length(identity() - Field(a.vector("center")))); });
   add_overload(r.add("plane", "level set of a half space: positive on the side the normal points away from"),
                {p("point", V), p("normal", V)}, SF, [](const CallArgs& a) {
-                 const float n = length(a.vec(1));
+                 const float n = length(a.vector("normal"));
                  if (!(n > 0)) throw Error("plane normal must not be zero");
-                 return Value((Field(a.vec(0)) - identity()) * Field(a.vec(1) / n));
+                 return Value((Field(a.vector("point")) - identity()) * Field(a.vector("normal") / n));
                });
   add_overload(r.add("box", "level set of an axis-aligned box (exact signed distance)"), {p("center", V), p("size", V)}, SF,
                [](const CallArgs& a) {
-                 const Field d = identity() - Field(a.vec(0));
+                 const Field d = identity() - Field(a.vector("center"));
                  Field q[3];
-                 for (int i = 0; i < 3; ++i) q[i] = abs(component(d, i)) - Field(0.5f * a.vec(1)[i]);
+                 for (int i = 0; i < 3; ++i) q[i] = abs(component(d, i)) - Field(0.5f * a.vector("size")[i]);
                  const Field zero(0.0f);
                  const Field outside = length(make_vector(max(q[0], zero), max(q[1], zero), max(q[2], zero)));
                  const Field inside = min(max(q[0], max(q[1], q[2])), zero);
@@ -313,17 +313,17 @@ Registry make_registry() {
                });
   add_overload(r.add("torus", "level set of a torus: torus(center, axis, R, r)"),
                {p("center", V), p("axis", V), p("R", F), p("r", F)}, SF, [](const CallArgs& a) {
-                 const Axial c = axial(a.vec(0), a.vec(1), "torus");
-                 const Field radial = c.radius - Field(float(a.f(2)));
-                 return Value(Field(float(a.f(3))) - sqrt(radial * radial + c.height * c.height));
+                 const Axial c = axial(a.vector("center"), a.vector("axis"), "torus");
+                 const Field radial = c.radius - Field(a.number("R"));
+                 return Value(Field(a.number("r")) - sqrt(radial * radial + c.height * c.height));
                });
   add_overload(r.add("cone", "level set of a capped cone: cone(apex, axis, half_angle, height)"),
                {p("apex", V), p("axis", V), p("half_angle", F), p("height", F)}, SF, [](const CallArgs& a) {
-                 const Axial ax = axial(a.vec(0), a.vec(1), "cone");
+                 const Axial ax = axial(a.vector("apex"), a.vector("axis"), "cone");
                  const Field h = ax.height, q = ax.radius;
-                 const float c = float(std::cos(a.f(2))), s = float(std::sin(a.f(2)));
+                 const float c = float(std::cos(a.number("half_angle"))), s = float(std::sin(a.number("half_angle")));
                  const Field side = h * Field(s) - q * Field(c);
-                 return Value(min(side, min(h, Field(float(a.f(3))) - h)));
+                 return Value(min(side, min(h, Field(a.number("height")) - h)));
                });
 
   register_render_builtins(r);
@@ -335,7 +335,7 @@ Registry make_registry() {
     Overload o;
     o.params = {p("array", Type(Kind::Error, true))};  // any array: checked specially
     o.result = I;
-    o.impl = [](const CallArgs& a) { return Value(int64_t(a[0].as_array()->size())); };
+    o.impl = [](const CallArgs& a) { return Value(int64_t(a.get("array").as_array()->size())); };
     b.overloads.push_back(std::move(o));
   }
   {
@@ -353,6 +353,27 @@ Registry make_registry() {
 
 Param param(const std::string& name, Type t) { return p(name, t); }
 Param optional_param(const std::string& name, Type t, Value def) { return opt(name, t, std::move(def)); }
+Param unset_param(const std::string& name, Type t, std::string doc) { return {name, t, true, {}, std::move(doc)}; }
+
+namespace {
+size_t param_index(const std::vector<Param>* params, std::string_view name) {
+  FELT_ASSERT(params != nullptr);
+  for (size_t i = 0; i < params->size(); ++i)
+    if ((*params)[i].name == name) return i;
+  internal_error(__FILE__, __LINE__, ("a builtin reads an argument it does not declare: " + std::string(name)).c_str());
+}
+}  // namespace
+
+bool CallArgs::given(std::string_view name) const {
+  return !std::holds_alternative<std::monostate>(values[param_index(params, name)].v);
+}
+
+const Value& CallArgs::get(std::string_view name) const {
+  const Value& v = values[param_index(params, name)];
+  if (std::holds_alternative<std::monostate>(v.v))
+    internal_error(__FILE__, __LINE__, ("an argument without a default was read unchecked: " + std::string(name)).c_str());
+  return v;
+}
 
 void add_overload(Builtin& b, std::vector<Param> params, Type result, std::function<Value(const CallArgs&)> impl) {
   Overload o;
@@ -375,8 +396,14 @@ std::string Overload::signature(const std::string& name) const {
   for (size_t i = 0; i < params.size(); ++i) {
     if (i) s += ", ";
     s += (params[i].type.kind == Kind::Error ? std::string("T[]") : type_name(params[i].type)) + " " + params[i].name;
-    if (params[i].has_default) {
-      const std::string v = format_value(params[i].default_value, params[i].type);
+    if (params[i].has_default && std::holds_alternative<std::monostate>(params[i].default_value.v)) {
+      s += " = " + params[i].unset_doc;
+    } else if (params[i].has_default) {
+      // A constant field default shows its value: emission = (0, 0, 0).
+      const Value& d = params[i].default_value;
+      const bool constant_field = std::holds_alternative<Field>(d.v) && !d.as_field().node()->depends_on_position();
+      const std::string v = constant_field ? format_value(plain_value(d.as_field()), Type(plain_of(params[i].type.kind)))
+                                           : format_value(d, params[i].type);
       s += " = " + (params[i].type.kind == Kind::String ? "\"" + v + "\"" : v);
     }
   }

@@ -4,8 +4,11 @@
 
 #include <functional>
 #include <map>
+#include <memory>
+#include <set>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "lang/types.h"
@@ -16,8 +19,9 @@ namespace felt::lang {
 struct Param {
   std::string name;
   Type type;
-  bool has_default = false;
-  Value default_value;
+  bool has_default = false;  // may be omitted
+  Value default_value;       // its value then; none (std::monostate) for "not given"
+  std::string unset_doc;     // help text for an omitted argument without a value ("step")
 };
 
 // Command-line overrides of render settings (felt run --width --height --step -o).
@@ -27,21 +31,31 @@ struct RenderOverrides {
   std::string output;
   int frame = -1;  // fills %04d in output names when set
   std::string suffix;  // inserted before the extension of every file written (wedges)
+  // The images a run wrote under -o, so a second render() onto the same file is an error.
+  std::shared_ptr<std::set<std::string>> written = std::make_shared<std::set<std::string>>();
 };
 
 // What an implementation receives: arguments already converted to the parameter types,
-// in parameter order (defaults filled in).
+// read by name (pbrt's ParameterDictionary): `a.number("step")` is the script's value or
+// the registered default. An optional parameter registered without a value is absent
+// unless the script passes it: test `a.given("shadowstep")` rather than a sentinel.
 struct CallArgs {
-  std::vector<Value> values;
+  const std::vector<Param>* params = nullptr;
+  std::vector<Value> values;  // in parameter order; std::monostate where not given
   std::ostream* out = nullptr;  // print's destination
+  std::ostream* err = nullptr;  // the driver's error stream: statistics, warnings
   const RenderOverrides* render = nullptr;
 
-  const Value& operator[](size_t i) const { return values[i]; }
-  float f(size_t i) const { return values[i].as_float(); }
-  int64_t i(size_t k) const { return values[k].as_int(); }
-  const Field& field(size_t i) const { return values[i].as_field(); }
-  const Vec3& vec(size_t i) const { return values[i].as_vector(); }
-  const std::string& str(size_t i) const { return values[i].as_string(); }
+  bool given(std::string_view name) const;
+  const Value& get(std::string_view name) const;  // the value, given or default
+  float number(std::string_view name) const { return get(name).as_float(); }
+  int64_t integer(std::string_view name) const { return get(name).as_int(); }
+  const Field& field(std::string_view name) const { return get(name).as_field(); }
+  const Vec3& vector(std::string_view name) const { return get(name).as_vector(); }
+  const std::string& string(std::string_view name) const { return get(name).as_string(); }
+  const Domain& domain(std::string_view name) const { return get(name).as_domain(); }
+  const std::shared_ptr<Cache>& cache(std::string_view name) const { return get(name).as_cache(); }
+  const Mesh& shape(std::string_view name) const { return get(name).as_shape(); }
   // Where a file a script names is written: with the wedge suffix (if any) inserted
   // before its extension, so each run of a wedge keeps its own images, meshes and grids.
   std::string output_path(const std::string& path) const;
@@ -77,6 +91,9 @@ const Registry& builtins();
 // Registration helpers for builtins defined in other files.
 Param param(const std::string& name, Type t);
 Param optional_param(const std::string& name, Type t, Value def);
+// An optional parameter with no value of its own: absent (CallArgs::given is false) unless
+// passed; `doc` says what omitting it means, for `felt help` ("step", "bounds", "none").
+Param unset_param(const std::string& name, Type t, std::string doc);
 void add_overload(Builtin& b, std::vector<Param> params, Type result, std::function<Value(const CallArgs&)> impl);
 void register_render_builtins(Registry& r);  // builtins_render.cpp
 void register_shape_builtins(Registry& r);   // builtins_shape.cpp

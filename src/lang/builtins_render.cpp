@@ -1,6 +1,7 @@
 // Builtins of the renderer: cameras, lights and render().
 #include <chrono>
 #include <cstdio>
+#include <iostream>
 
 #include "lang/builtins.h"
 #include "util/error.h"
@@ -28,12 +29,17 @@ Shadows shadows_named(const std::string& s) {
   throw Error("shadows must be \"exact\" or \"grid\", got \"" + s + "\"");
 }
 
-Phase phase_named(const std::string& s, double g, double n, double mu, double backscatter) {
+Phase phase_named(const std::string& s, float g, float n, float mu) {
   if (s == "isotropic") return Phase::isotropic();
   if (s == "hg" || s == "henyey-greenstein") return Phase::henyey_greenstein(g);
-  if (s == "ff" || s == "fournier-forand")
-    return backscatter > 0 ? Phase::fournier_forand_backscatter(n, backscatter) : Phase::fournier_forand(n, mu);
+  if (s == "ff" || s == "fournier-forand") return Phase::fournier_forand(n, mu);
   throw Error("phase must be \"isotropic\", \"hg\" or \"ff\", got \"" + s + "\"");
+}
+
+// Fournier-Forand given its backscatter fraction B instead of mu (A.12).
+Phase phase_by_backscatter(const std::string& s, float n, float backscatter) {
+  if (s != "ff" && s != "fournier-forand") throw Error("backscatter = ... is a parameter of phase = \"ff\", not \"" + s + "\"");
+  return Phase::fournier_forand_backscatter(n, backscatter);
 }
 
 int checked_int(int64_t v, const char* what) {
@@ -48,31 +54,31 @@ void register_render_builtins(Registry& r) {
                {param("eye", V), param("lookat", V), optional_param("up", V, Vec3(0, 1, 0)), optional_param("fov", F, 40.0),
                 optional_param("width", I, int64_t(640)), optional_param("height", I, int64_t(480))},
                C, [](const CallArgs& a) {
-                 return Value(Camera::perspective(a.vec(0), a.vec(1), a.vec(2), float(a.f(3)), checked_int(a.i(4), "width"),
-                                                  checked_int(a.i(5), "height")));
+                 return Value(Camera::perspective(a.vector("eye"), a.vector("lookat"), a.vector("up"), a.number("fov"), checked_int(a.integer("width"), "width"),
+                                                  checked_int(a.integer("height"), "height")));
                });
   add_overload(r.add("orthocamera", "an orthographic camera: orthocamera(eye, lookat, up, view_height, width, height)"),
                {param("eye", V), param("lookat", V), optional_param("up", V, Vec3(0, 1, 0)), param("viewheight", F),
                 optional_param("width", I, int64_t(640)), optional_param("height", I, int64_t(480))},
                C, [](const CallArgs& a) {
-                 return Value(Camera::orthographic(a.vec(0), a.vec(1), a.vec(2), float(a.f(3)),
-                                                   checked_int(a.i(4), "width"), checked_int(a.i(5), "height")));
+                 return Value(Camera::orthographic(a.vector("eye"), a.vector("lookat"), a.vector("up"), a.number("viewheight"),
+                                                   checked_int(a.integer("width"), "width"), checked_int(a.integer("height"), "height")));
                });
   add_overload(r.add("pointlight", "a point light: pointlight(position, rgb intensity)"),
                {param("position", V), optional_param("color", V, Vec3(1, 1, 1))}, L, [](const CallArgs& a) {
                  Light l;
                  l.kind = Light::Kind::Point;
-                 l.position = a.vec(0);
-                 l.color = a.vec(1);
+                 l.position = a.vector("position");
+                 l.color = a.vector("color");
                  return Value(l);
                });
   add_overload(r.add("directionallight", "a distant light: directionallight(direction it travels, rgb intensity)"),
                {param("direction", V), optional_param("color", V, Vec3(1, 1, 1))}, L, [](const CallArgs& a) {
-                 if (!(length(a.vec(0)) > 0)) throw Error("directionallight: direction must not be zero");
+                 if (!(length(a.vector("direction")) > 0)) throw Error("directionallight: direction must not be zero");
                  Light l;
                  l.kind = Light::Kind::Directional;
-                 l.direction = normalize(a.vec(0));
-                 l.color = a.vec(1);
+                 l.direction = normalize(a.vector("direction"));
+                 l.color = a.vector("color");
                  return Value(l);
                });
   Builtin& b = r.add("render", "ray-march density and colour fields into an image (.exr or .png), eqs. 1.1-1.4");
@@ -80,67 +86,80 @@ void register_render_builtins(Registry& r) {
       "render(path, camera, density, bounds, emission = (0,0,0), scattering = (1,1,1), lights = light[], light = one light,\n"
       "       kappa = 1, step = 0.01, sampling = \"constant\" | \"linear\" | \"jittered\" | \"subdivide\",\n"
       "       samples = 4, shadows = \"exact\" | \"grid\", shadowstep = step, shadowres = 64, shadowdomain = bounds,\n"
-      "       phase = \"isotropic\" | \"hg\" | \"ff\", g = 0, n = 1.1, mu = 3.5, backscatter = 0 (ff by (n, B)),\n"
-      "       threshold = 0.001, frame = -1 (fills %04d in path), background = (0,0,0) (png only), seed = 0)\n"
+      "       phase = \"isotropic\" | \"hg\" | \"ff\", g = 0, n = 1.1, mu = 3.5, backscatter = B (ff by (n, B) instead of mu),\n"
+      "       threshold = 0.001, frame = F (fills %04d in path), background = (0,0,0) (png only), seed = 0)\n"
       "The march runs where camera rays cross `bounds`. EXR holds premultiplied RGBA (A = 1 - T).\n"
-      "felt run --width W --height H --step S -o PATH override the script.";
+      "felt run --width W --height H --step S -o PATH override the script; -o names one image, so a second\n"
+      "render() onto the same file is an error (give -o a %04d pattern and each render() its own frame).\n"
+      "Statistics of each render go to the error stream.";
   add_overload(
       b,
       {param("path", S), param("camera", C), param("density", SF), param("bounds", D),
        optional_param("emission", VF, Field(Vec3(0, 0, 0))), optional_param("scattering", VF, Field(Vec3(1, 1, 1))),
-       optional_param("lights", Type(L, true), std::make_shared<Array>()), optional_param("kappa", F, 1.0),
-       optional_param("step", F, 0.01), optional_param("sampling", S, std::string("constant")),
-       optional_param("samples", I, int64_t(4)), optional_param("shadows", S, std::string("exact")),
-       optional_param("shadowstep", F, 0.0), optional_param("shadowres", I, int64_t(64)),
-       optional_param("shadowdomain", D, Domain()), optional_param("phase", S, std::string("isotropic")),
-       optional_param("g", F, 0.0), optional_param("n", F, 1.1), optional_param("mu", F, 3.5),
-       optional_param("backscatter", F, 0.0), optional_param("threshold", F, 0.001), optional_param("frame", I, int64_t(-1)),
+       optional_param("lights", Type(L, true), std::make_shared<Array>()),
+       optional_param("kappa", F, 1.0), optional_param("step", F, 0.01),
+       optional_param("sampling", S, std::string("constant")), optional_param("samples", I, int64_t(4)),
+       optional_param("shadows", S, std::string("exact")), unset_param("shadowstep", F, "step"),
+       optional_param("shadowres", I, int64_t(64)), unset_param("shadowdomain", D, "bounds"),
+       optional_param("phase", S, std::string("isotropic")), optional_param("g", F, 0.0), optional_param("n", F, 1.1),
+       optional_param("mu", F, 3.5), unset_param("backscatter", F, "none (ff by n and mu)"),
+       optional_param("threshold", F, 0.001), unset_param("frame", I, "none"),
        optional_param("background", V, Vec3(0, 0, 0)), optional_param("seed", I, int64_t(0)),
-       optional_param("light", L, Light{Light::Kind::Directional, Vec3(), Vec3(0, -1, 0), Vec3(0, 0, 0)})},
+       unset_param("light", L, "none")},
       Kind::Void, [](const CallArgs& a) {
         const RenderOverrides ov = a.render ? *a.render : RenderOverrides{};
-        Camera cam = a[1].as_camera();
+        Camera cam = a.get("camera").as_camera();
         if (ov.width > 0 || ov.height > 0)
           cam = cam.resized(ov.width > 0 ? ov.width : cam.width(), ov.height > 0 ? ov.height : cam.height());
         RenderInputs in;
-        in.density = a.field(2);
-        in.emission = a.field(4);
-        in.scattering = a.field(5);
+        in.density = a.field("density");
+        in.emission = a.field("emission");
+        in.scattering = a.field("scattering");
         std::vector<Light> lights;
-        for (const Value& l : *a[6].as_array()) lights.push_back(l.as_light());
-        if (!(a[24].as_light().color == Vec3(0, 0, 0))) lights.push_back(a[24].as_light());  // light = one light
+        for (const Value& l : *a.get("lights").as_array()) lights.push_back(l.as_light());
+        if (a.given("light")) lights.push_back(a.get("light").as_light());
         RenderSettings s;
-        s.bounds = a[3].as_domain();
-        s.kappa = float(a.f(7));
-        s.step = ov.step > 0 ? ov.step : float(a.f(8));
-        s.sampling = sampling_named(a.str(9));
-        s.samples = int(std::clamp<int64_t>(a.i(10), 0, 1000));
-        s.shadows = shadows_named(a.str(11));
-        s.shadow_step = float(a.f(12));
-        s.shadow_resolution = int(std::clamp<int64_t>(a.i(13), 0, 100000));
-        // The default domain() is the unit cube; an explicit one is used only if given.
-        const Domain& sd = a[14].as_domain();
-        if (sd.cell_count() > 1) s.shadow_domain = sd;
-        s.phase = phase_named(a.str(15), a.f(16), a.f(17), a.f(18), a.f(19));
-        s.threshold = float(a.f(20));
-        s.seed = uint32_t(a.i(23) & 0xffffffff);
+        s.bounds = a.domain("bounds");
+        s.kappa = a.number("kappa");
+        s.step = ov.step > 0 ? ov.step : a.number("step");
+        s.sampling = sampling_named(a.string("sampling"));
+        s.samples = int(std::clamp<int64_t>(a.integer("samples"), 0, 1000));
+        s.shadows = shadows_named(a.string("shadows"));
+        if (a.given("shadowstep")) s.shadow_step = a.number("shadowstep");
+        s.shadow_resolution = int(std::clamp<int64_t>(a.integer("shadowres"), 0, 100000));
+        if (a.given("shadowdomain")) s.shadow_domain = a.domain("shadowdomain");
+        s.phase = a.given("backscatter") ? phase_by_backscatter(a.string("phase"), a.number("n"), a.number("backscatter"))
+                                         : phase_named(a.string("phase"), a.number("g"), a.number("n"), a.number("mu"));
+        s.threshold = a.number("threshold");
+        s.seed = uint32_t(a.integer("seed") & 0xffffffff);
         s.progress = progress_enabled();
-        const int frame = ov.frame >= 0 ? ov.frame : int(a.i(21));
-        const std::string pattern = ov.output.empty() ? a.str(0) : ov.output;
-        const std::string path = a.output_path(frame >= 0 ? frame_path(pattern, frame) : pattern);
+        if (a.given("frame") && a.integer("frame") < 0) throw Error("render: frame must be 0 or more");
+        const bool has_frame = ov.frame >= 0 || a.given("frame");
+        const int frame = ov.frame >= 0 ? ov.frame : has_frame ? int(a.integer("frame")) : 0;
+        const std::string pattern = ov.output.empty() ? a.string("path") : ov.output;
+        const std::string path = a.output_path(has_frame ? frame_path(pattern, frame) : pattern);
+        // -o names one image: a second render() that would land on the same file would
+        // silently replace the first, so it is an error (a %04d pattern with distinct
+        // frames names distinct files).
+        if (!ov.output.empty() && ov.written && !ov.written->insert(path).second)
+          throw Error("-o " + ov.output + " names one image, but this script renders more than one to '" + path +
+                      "': give -o a %04d pattern and each render() its own frame, or leave -o out so each render() "
+                      "writes the path it names");
         RenderStats stats;
         const Image img = render(cam, in, lights, s, &stats);
-        const Vec3 bgv = a.vec(22);
+        const Vec3 bgv = a.vector("background");
         const float bg[3] = {bgv.x, bgv.y, bgv.z};
         write_image(path, img, bg);
         // R2: the share of the threads' time spent evaluating fields.
         const double share = stats.field_seconds / std::max(stats.seconds * thread_count(), 1e-9);
-        std::fprintf(stderr,
-                     "render: wrote %s (%dx%d) in %.2f s, %.2f M samples, %.2f M samples/s, %.0f%% in field evaluation, "
-                     "%.0f%% of the bounds skipped as empty\n",
-                     path.c_str(), img.width, img.height, stats.seconds, double(stats.samples) * 1e-6,
-                     double(stats.samples) * 1e-6 / std::max(stats.seconds, 1e-9), 100.0 * std::min(share, 1.0),
-                     100.0 * stats.empty_fraction);
+        char line[512];
+        std::snprintf(line, sizeof line,
+                      "render: wrote %s (%dx%d) in %.2f s, %.2f M samples, %.2f M samples/s, %.0f%% in field evaluation, "
+                      "%.0f%% of the bounds skipped as empty\n",
+                      path.c_str(), img.width, img.height, stats.seconds, double(stats.samples) * 1e-6,
+                      double(stats.samples) * 1e-6 / std::max(stats.seconds, 1e-9), 100.0 * std::min(share, 1.0),
+                      100.0 * stats.empty_fraction);
+        (a.err ? *a.err : std::cerr) << line << std::flush;
         return Value();
       });
 }

@@ -20,41 +20,41 @@ Value shape(Mesh m) { return Value(std::shared_ptr<const Mesh>(std::make_shared<
 
 void register_shape_builtins(Registry& r) {
   add_overload(r.add("readshape", "load a triangle mesh from an .obj or .ply file"), {param("path", S)}, SH,
-               [](const CallArgs& a) { return shape(read_mesh(a.str(0))); });
+               [](const CallArgs& a) { return shape(read_mesh(a.string("path"))); });
   add_overload(r.add("writeshape", "save a shape as .obj or .ply (ply keeps vertex attributes)"),
                {param("shape", SH), param("path", S)}, VOID, [](const CallArgs& a) {
-                 write_mesh(a.output_path(a.str(1)), a[0].as_shape());
+                 write_mesh(a.output_path(a.string("path")), a.shape("shape"));
                  return Value();
                });
   add_overload(r.add("meshlevelset", "signed distance to a closed shape, positive inside, cached over a domain"),
                {param("shape", SH), param("domain", D), optional_param("bandwidth", F, 3.0)}, SF, [](const CallArgs& a) {
-                 return Value(grid_field(mesh_to_levelset(a[0].as_shape(), a[1].as_domain(), float(a.f(2)))));
+                 return Value(grid_field(mesh_to_levelset(a.shape("shape"), a.domain("domain"), a.number("bandwidth"))));
                });
   add_overload(r.add("ls2shape", "the zero surface of a level set (positive inside) sampled over a domain, as a shape"),
                {param("levelset", SF), param("domain", D)}, SH,
-               [](const CallArgs& a) { return shape(levelset_to_mesh(a.field(0), a[1].as_domain())); });
+               [](const CallArgs& a) { return shape(levelset_to_mesh(a.field("levelset"), a.domain("domain"))); });
   add_overload(r.add("splat", "ch. 3.6: a cached field from a vertex attribute, spheres of `radius` averaged where they overlap"),
                {param("shape", SH), param("attribute", S), param("domain", D), param("radius", F),
                 optional_param("fallback", F, 0.0)},
                SF, [](const CallArgs& a) {
-                 return Value(grid_field(splat_attribute(a[0].as_shape(), a.str(1), a[2].as_domain(), float(a.f(3)), float(a.f(4)))));
+                 return Value(grid_field(splat_attribute(a.shape("shape"), a.string("attribute"), a.domain("domain"), a.number("radius"), a.number("fallback"))));
                });
   add_overload(r.add("setattribute", "a copy of a shape whose vertices carry a field's values as a named attribute"),
                {param("shape", SH), param("attribute", S), param("values", SF)}, SH, [](const CallArgs& a) {
-                 Mesh m = a[0].as_shape();
-                 if (a.str(1).empty()) throw Error("setattribute: the attribute name must not be empty");
-                 const std::vector<float> v = evaluate_points(compile({a.field(2)}), m.vertices);
-                 m.attributes[a.str(1)] = v;
+                 Mesh m = a.shape("shape");
+                 if (a.string("attribute").empty()) throw Error("setattribute: the attribute name must not be empty");
+                 const std::vector<float> v = evaluate_points(compile({a.field("values")}), m.vertices);
+                 m.attributes[a.string("attribute")] = v;
                  return shape(std::move(m));
                });
   add_overload(r.add("area", "surface area of a shape"), {param("shape", SH)}, F,
-               [](const CallArgs& a) { return Value(a[0].as_shape().area()); });
+               [](const CallArgs& a) { return Value(a.shape("shape").area()); });
   add_overload(r.add("volume", "volume enclosed by a closed shape"), {param("shape", SH)}, F,
-               [](const CallArgs& a) { return Value(a[0].as_shape().volume()); });
+               [](const CallArgs& a) { return Value(a.shape("shape").volume()); });
   add_overload(r.add("vertexcount", "number of vertices of a shape"), {param("shape", SH)}, I,
-               [](const CallArgs& a) { return Value(int64_t(a[0].as_shape().vertices.size())); });
+               [](const CallArgs& a) { return Value(int64_t(a.shape("shape").vertices.size())); });
   add_overload(r.add("trianglecount", "number of triangles of a shape"), {param("shape", SH)}, I,
-               [](const CallArgs& a) { return Value(int64_t(a[0].as_shape().triangles.size())); });
+               [](const CallArgs& a) { return Value(int64_t(a.shape("shape").triangles.size())); });
 }
 
 }  // namespace felt::lang

@@ -46,6 +46,7 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   if (options.check_only) return 0;
   RunOptions ro;
   ro.out = &out;
+  ro.err = &err;
   ro.overrides = options.overrides;
   ro.max_steps = options.max_steps;
   ro.render = options.render;

@@ -375,7 +375,9 @@ class Interpreter {
     if (order.empty())
       for (size_t i = 0; i < o.params.size(); ++i) order.push_back(i < raw.size() ? int(i) : -1);
     CallArgs ca;
+    ca.params = &o.params;
     ca.out = opt_.out;
+    ca.err = opt_.err;
     ca.render = &opt_.render;
     for (size_t i = 0; i < o.params.size(); ++i) {
       const int k = order[i];

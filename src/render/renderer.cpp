@@ -97,7 +97,7 @@ class Marcher {
   // Transmissivity toward light `l` from n points, by marching (midpoint rule).
   void light_transmittance(Worker& w, const Light& l, size_t n, const float* x, const float* y, const float* z,
                            float* t_out) {
-    const float ds = s_.shadow_step > 0 ? s_.shadow_step : s_.step;
+    const float ds = s_.shadow_step.value_or(s_.step);
     w.tau.assign(n, 0.0f);
     w.left.resize(n);
     w.lk.assign(n, 0);
@@ -370,14 +370,14 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
   if (!in.scattering.valid() || in.scattering.type() != FieldType::Vector) throw Error("render: scattering must be a colorfield");
   if (!(s.kappa >= 0) || !std::isfinite(s.kappa)) throw Error("render: kappa must be finite and non-negative");
   if (!(s.step > 0) || !std::isfinite(s.step)) throw Error("render: step must be positive");
-  if (!(s.shadow_step >= 0)) throw Error("render: shadow step must be positive");
+  if (s.shadow_step && !(*s.shadow_step > 0 && std::isfinite(*s.shadow_step))) throw Error("render: shadow step must be positive");
   if (s.samples < 1 || s.samples > 256) throw Error("render: samples must be between 1 and 256");
   if (s.shadow_resolution < 2 || s.shadow_resolution > 2048) throw Error("render: shadow resolution must be between 2 and 2048");
   if (!(s.threshold >= 0 && s.threshold < 1)) throw Error("render: threshold must be in [0, 1)");
   // A march longer than 10^7 steps per ray is a mistake, not a render.
   const Vec3 l = s.bounds.lengths();
   if (double(length(l)) / double(s.step) > 1e7) throw Error("render: step is absurdly small for the bounds (more than 10^7 steps per ray)");
-  if (s.shadow_step > 0 && double(length(l)) / double(s.shadow_step) > 1e7)
+  if (s.shadow_step && double(length(l)) / double(*s.shadow_step) > 1e7)
     throw Error("render: shadow step is absurdly small for the bounds (more than 10^7 steps per light ray)");
 }
 

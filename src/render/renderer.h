@@ -39,7 +39,7 @@ struct RenderSettings {
   Sampling sampling = Sampling::Constant;
   int samples = 4;       // for Jittered and Subdivide
   Shadows shadows = Shadows::Exact;
-  float shadow_step = 0;          // 0: the march step
+  std::optional<float> shadow_step;  // default: the march step
   int shadow_resolution = 64;     // cells along the longest side of the shadow grid
   std::optional<Domain> shadow_domain;  // default: the bounds
   Phase phase = Phase::isotropic();

@@ -172,8 +172,8 @@ TEST(Render, ExactShadowsMatchAPerPixelReferenceMarch) {
     if (!intersect(bounds, {p, d}, t0, t1)) return 1.0;
     const float left = std::max(0.0f, t1);
     double tau = 0;
-    for (int k = 0; float(k) * s.shadow_step < left; ++k) {
-      const float start = float(k) * s.shadow_step, len = std::min(s.shadow_step, left - start);
+    for (int k = 0; float(k) * *s.shadow_step < left; ++k) {
+      const float start = float(k) * *s.shadow_step, len = std::min(*s.shadow_step, left - start);
       tau += rho_at(p + d * (start + 0.5f * len)) * len;
     }
     return std::exp(-tau);

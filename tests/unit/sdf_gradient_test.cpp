@@ -21,6 +21,7 @@ Field builtin(const std::string& name, std::vector<lang::Value> args) {
   const lang::Builtin* b = lang::builtins().find(name);
   EXPECT_NE(b, nullptr) << name;
   lang::CallArgs call;
+  call.params = &b->overloads.at(0).params;
   call.values = std::move(args);
   return b->overloads.at(0).impl(call).as_field();
 }
