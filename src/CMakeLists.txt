@@ -4,7 +4,7 @@ add_library(felt STATIC
   math/domain.cpp math/rotation.cpp
   field/node.cpp field/field.cpp field/derivative.cpp field/ssa.cpp field/lower.cpp
   field/eval_batch.cpp field/eval_interval.cpp field/evaluate.cpp
-  grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/cache.cpp grid/vdb_io.cpp
+  grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/cache.cpp grid/grid_leaf.cpp grid/vdb_io.cpp
   noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp noise/fft_noise.cpp
   image/png_io.cpp
   render/phase.cpp render/camera.cpp render/image.cpp render/renderer.cpp render/empty_space.cpp

@@ -5,7 +5,7 @@
 #include <map>
 #include <unordered_map>
 
-#include "grid/grid_data.h"
+#include "field/leaf.h"
 #include "util/error.h"
 
 namespace felt {
@@ -26,9 +26,7 @@ Field rebuild(const Node& n, const std::vector<Field>& c) {
   switch (n.op()) {
     case FieldOp::Constant:
     case FieldOp::Identity:
-    case FieldOp::CacheSample:
-    case FieldOp::CacheGrad:
-    case FieldOp::Noise: return Field(Node::make(n.op(), n.type(), {}, n.payload()));
+    case FieldOp::Leaf: return Field(Node::make(n.op(), n.type(), {}, n.payload()));
     case FieldOp::Add: return c[0] + c[1];
     case FieldOp::Sub: return c[0] - c[1];
     case FieldOp::Neg: return -c[0];
@@ -112,23 +110,14 @@ class Differentiator {
     switch (n->op()) {
       case FieldOp::Constant: return zero(n->type());
       case FieldOp::Identity: return constant(unit(axis));
-      case FieldOp::CacheSample: {
-        Payload p = n->payload();
-        const T gt = n->type() == T::Scalar ? T::Vector : T::Matrix;
-        const Field g(Node::make(FieldOp::CacheGrad, gt, {}, std::move(p)));
-        return gt == T::Vector ? component(g, axis) : row(g, axis);
-      }
-      case FieldOp::CacheGrad: {
-        const Vec3 h = n->payload().grid->domain().cell_size();
-        return central_difference(f, axis, std::min({h.x, h.y, h.z}));
-      }
-      case FieldOp::Noise: {
-        const int order = n->payload().index;
-        if (order >= 2) return central_difference(f, axis, kNoiseDifferenceStep);
-        Payload p = n->payload();
-        p.index = order + 1;
-        const Field higher(Node::make(FieldOp::Noise, order == 0 ? T::Vector : T::Matrix, {}, std::move(p)));
-        return order == 0 ? component(higher, axis) : row(higher, axis);
+      case FieldOp::Leaf: {
+        // The leaf's next derivative order where it has one (d/dx_i of a value is
+        // component i of the gradient; of a gradient, row i of the Hessian or of the
+        // vector leaf's Jacobian), else central differences of its highest.
+        const Payload& p = n->payload();
+        if (p.index >= p.leaf->max_order()) return central_difference(f, axis, p.leaf->difference_step());
+        const Field higher = leaf_field(p.leaf, p.index + 1);
+        return higher.type() == T::Vector ? component(higher, axis) : row(higher, axis);
       }
       case FieldOp::Add: return dk(n, 0, axis) + dk(n, 1, axis);
       case FieldOp::Sub: return dk(n, 0, axis) - dk(n, 1, axis);

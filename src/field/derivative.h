@@ -9,13 +9,9 @@ namespace felt {
 
 // Returns the roots with all Partial nodes replaced by their symbolic derivatives:
 // exact for procedural ops (chain rule through compose), the interpolant's derivative
-// for cache samples, and central differences of the highest exact derivative beyond
-// it (second derivatives of caches, third of noise). Work and memory are linear in the
+// for cache samples, and central differences of a leaf's highest exact derivative beyond
+// it (Leaf::max_order: second derivatives of caches, third of noise). Work and memory are linear in the
 // graph size: each (node, axis) pair is differentiated once.
 std::vector<Field> expand_derivatives(const std::vector<Field>& roots);
-
-// Step of the central differences used for derivatives past the exact order of noise,
-// in noise-lattice units.
-inline constexpr float kNoiseDifferenceStep = 1e-3f;
 
 }  // namespace felt

@@ -4,10 +4,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "field/leaf.h"
 #include "field/scalar_ops.h"
-#include "grid/sampler.h"
-#include "noise/noise_source.h"
-#include "noise/perlin.h"
 
 namespace felt {
 
@@ -22,22 +20,6 @@ inline void unary(float* __restrict d, const float* __restrict a, F f) {
 template <class F>
 inline void binary(float* __restrict d, const float* __restrict a, const float* __restrict b, F f) {
   for (size_t i = 0; i < L; ++i) d[i] = f(a[i], b[i]);
-}
-
-void run_noise(const NoiseSource& src, int order, const float* x, const float* y, const float* z,
-               float* const* outs) {
-  if (order == 0 && src.kind() == NoiseKind::Perlin) {
-    const auto& perm = src.permutation();
-    float* __restrict d = outs[0];
-    for (size_t i = 0; i < L; ++i) d[i] = perlin_noise(perm, x[i], y[i], z[i]);
-    return;
-  }
-  const int n = noise_output_count(order);
-  float tmp[10];
-  for (size_t i = 0; i < L; ++i) {
-    src.eval(x[i], y[i], z[i], order, tmp);
-    for (int s = 0; s < n; ++s) outs[s][i] = tmp[s];
-  }
 }
 
 }  // namespace
@@ -84,15 +66,9 @@ void BatchEvaluator::run(const float* x, const float* y, const float* z) {
         for (size_t i = 0; i < L; ++i) dd[i] = s::select(a[i], b[i], c[i]);
         break;
       }
-      case TapeOp::Noise:
-      case TapeOp::Sample: {
+      case TapeOp::Leaf: {
         for (int j = 0; j < ins.nout; ++j) outs[j] = R + size_t(p.multi_out[ins.dst + size_t(j)]) * L;
-        if (ins.op == TapeOp::Noise) {
-          run_noise(*p.noises[ins.aux], ins.order, a, b, c, outs);
-        } else {
-          const SampleSource& src = p.samples[ins.aux];
-          sample_grid(*src.grid, src.interpolation, ins.order, a, b, c, L, outs);
-        }
+        p.leaves[ins.aux]->eval(ins.order, a, b, c, L, outs);
         break;
       }
     }

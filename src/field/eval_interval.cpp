@@ -7,9 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "grid/grid_bounds.h"
-#include "noise/noise_source.h"
-#include "noise/perlin.h"
+#include "field/leaf.h"
 
 namespace felt {
 
@@ -187,34 +185,14 @@ void IntervalEvaluator::eval(Interval x, Interval y, Interval z, Bound* out) {
       case TapeOp::Min: r = min_bound(a, b); break;
       case TapeOp::Max: r = max_bound(a, b); break;
       case TapeOp::Select: r = select_bound(a, b, c); break;
-      case TapeOp::Noise:
-      case TapeOp::Sample: {
-        // The value (or the cache's components) has known bounds; derivatives are not
-        // bounded here (no consumer needs them yet).
-        Bound values[9];
-        int nvalues = 1;
-        if (ins.op == TapeOp::Noise) {
-          const NoiseSource& src = *p.noises[ins.aux];
-          const bool bad = a.nan || b.nan || c.nan || infinite(a.v) || infinite(b.v) || infinite(c.v);
-          values[0] = {Interval(src.lower_bound(), src.upper_bound()), bad};
-          if (src.kind() == NoiseKind::Perlin && !bad) {
-            // Small boxes get the noise's own bounds over the lattice cells they touch.
-            const float lo[3] = {a.v.lo, b.v.lo, c.v.lo}, hi[3] = {a.v.hi, b.v.hi, c.v.hi};
-            perlin_bounds(src.permutation(), lo, hi, values[0].v.lo, values[0].v.hi);
-          }
-        } else {
-          const SampleSource& src = p.samples[ins.aux];
-          nvalues = src.grid->components();
-          const bool nan_pos = a.nan || b.nan || c.nan;
-          for (int k = 0; k < nvalues; ++k) {
-            bool nan = false;
-            // A NaN position reads the background, which the box bounds then include.
-            const Interval bx = nan_pos ? Interval::everything() : a.v, by = nan_pos ? Interval::everything() : b.v,
-                           bz = nan_pos ? Interval::everything() : c.v;
-            values[k] = {grid_value_bounds(*src.grid, src.interpolation, k, bx, by, bz, nan), nan};
-          }
-        }
-        for (int j = 0; j < ins.nout; ++j) R[p.multi_out[ins.dst + size_t(j)]] = j < nvalues ? values[j] : everything;
+      case TapeOp::Leaf: {
+        // The leaf bounds its values; derivatives are not bounded (no consumer needs
+        // them yet).
+        const Leaf& leaf = *p.leaves[ins.aux];
+        Bound values[3];
+        leaf.bounds(a, b, c, values);
+        for (int j = 0; j < ins.nout; ++j)
+          R[p.multi_out[ins.dst + size_t(j)]] = j < leaf.components() ? values[j] : everything;
         continue;
       }
     }

@@ -9,13 +9,6 @@
 
 namespace felt {
 
-// Bounds of one scalar over a box: every non-NaN value the batch evaluator can return
-// at a point of the box lies in `v`; `nan` is set when some point may give NaN.
-struct Bound {
-  Interval v;
-  bool nan = false;
-};
-
 class IntervalEvaluator {
  public:
   explicit IntervalEvaluator(const Program& program);

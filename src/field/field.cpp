@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "field/leaf.h"
 #include "field/scalar_ops.h"
 #include "util/error.h"
 
@@ -80,6 +81,18 @@ Field::Field(const Vec3& value) : Field(constant(value)) {}
 Field::Field(const Mat3& value) : Field(constant(value)) {}
 
 Field identity() { return Field(make(FieldOp::Identity, T::Vector, {})); }
+
+Field leaf_field(std::shared_ptr<const Leaf> leaf, int order) {
+  FELT_ASSERT(leaf != nullptr);
+  const int c = leaf->components();
+  FELT_ASSERT((c == 1 && order >= 0 && order <= 2) || (c == 3 && order >= 0 && order <= 1));
+  constexpr T kScalarLeaf[3] = {T::Scalar, T::Vector, T::Matrix};
+  const T t = c == 1 ? kScalarLeaf[order] : (order == 0 ? T::Vector : T::Matrix);
+  Payload p;
+  p.leaf = std::move(leaf);
+  p.index = order;
+  return Field(make(FieldOp::Leaf, t, {}, std::move(p)));
+}
 
 Field constant(float v) {
   std::array<float, 9> a{};

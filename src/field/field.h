@@ -29,6 +29,9 @@ class Field {
 
 // Leaves
 Field identity();  // the position x
+// A leaf's value (order 0), or its gradient (1) or Hessian (2): a scalar leaf gives a
+// scalar, vector and matrix field by order, a vector leaf a vector and (order 1) matrix.
+Field leaf_field(std::shared_ptr<const Leaf> leaf, int order = 0);
 Field constant(float v);
 Field constant(const Vec3& v);
 Field constant(const Mat3& m);

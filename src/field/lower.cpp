@@ -9,8 +9,7 @@
 #include "field/derivative.h"
 #include "field/program.h"
 #include "field/ssa.h"
-#include "grid/grid_data.h"
-#include "noise/noise_source.h"
+#include "field/leaf.h"
 #include "util/error.h"
 #include "util/large_stack.h"
 
@@ -82,19 +81,10 @@ class Lowerer {
               op(TapeOp::Mul, a2, b2));
   }
 
-  uint32_t noise_index(const std::shared_ptr<const NoiseSource>& s) {
-    for (size_t i = 0; i < program_.noises.size(); ++i)
-      if (program_.noises[i] == s) return uint32_t(i);
-    program_.noises.push_back(s);
-    return uint32_t(program_.noises.size() - 1);
-  }
-
-  uint32_t sample_index(const Payload& p) {
-    for (size_t i = 0; i < program_.samples.size(); ++i)
-      if (program_.samples[i].grid == p.grid && program_.samples[i].interpolation == p.interpolation)
-        return uint32_t(i);
-    program_.samples.push_back({p.grid, p.interpolation});
-    return uint32_t(program_.samples.size() - 1);
+  uint32_t leaf_index(const std::shared_ptr<const Leaf>& leaf) {
+    auto [it, inserted] = leaf_ids_.emplace(leaf.get(), uint32_t(program_.leaves.size()));
+    if (inserted) program_.leaves.push_back(leaf);
+    return it->second;
   }
 
   Vals lower_uncached(const Node& n, int ctx) {
@@ -109,27 +99,18 @@ class Lowerer {
         const Pos p = ctx_pos_[size_t(ctx)];
         return {p[0], p[1], p[2]};
       }
-      case FieldOp::CacheSample:
-      case FieldOp::CacheGrad: {
-        const int comps = n.payload().grid->components();
-        const int order = n.op() == FieldOp::CacheGrad ? 1 : 0;
+      case FieldOp::Leaf: {
+        // One instruction per (leaf, position), raised in place to the highest order
+        // asked for, so a value and its gradient share one evaluation.
+        const Leaf& leaf = *n.payload().leaf;
+        const int order = n.payload().index, comps = leaf.components();
         const Pos p = ctx_pos_[size_t(ctx)];
-        const uint32_t ins = b_.multi(TapeOp::Sample, p.data(), sample_index(n.payload()), order,
-                                      order == 0 ? comps : 4 * comps);
-        const int first = order == 0 ? 0 : comps;
-        for (int i = 0; i < nc; ++i) r[size_t(i)] = make_value(ins, uint32_t(first + i));
-        return r;
-      }
-      case FieldOp::Noise: {
-        const int order = n.payload().index;
-        const Pos p = ctx_pos_[size_t(ctx)];
-        const uint32_t ins = b_.multi(TapeOp::Noise, p.data(), noise_index(n.payload().noise), order,
-                                      noise_output_count(order));
-        if (order == 0) r[0] = make_value(ins, 0);
-        if (order == 1)
-          for (int i = 0; i < 3; ++i) r[size_t(i)] = make_value(ins, uint32_t(1 + i));
-        if (order == 2)
-          for (int i = 0; i < 9; ++i) r[size_t(i)] = make_value(ins, uint32_t(kHessianSlot[i / 3][i % 3]));
+        const uint32_t ins = b_.multi(TapeOp::Leaf, p.data(), leaf_index(n.payload().leaf), order,
+                                      leaf_output_count(comps, order));
+        for (int i = 0; i < nc; ++i) {
+          const int slot = order == 0 ? i : (order == 1 ? comps + i : kHessianSlot[i / 3][i % 3]);
+          r[size_t(i)] = make_value(ins, uint32_t(slot));
+        }
         return r;
       }
       case FieldOp::Add:
@@ -217,6 +198,7 @@ class Lowerer {
   }
 
   Program& program_;
+  std::unordered_map<const Leaf*, uint32_t> leaf_ids_;
   SsaBuilder b_;
   int root_ctx_ = 0;
   std::map<Pos, int> ctx_ids_;
@@ -396,12 +378,7 @@ std::string Program::dump() const {
       out += buf;
     }
     for (int j = 0; j < tape_op_inputs(ins.op); ++j) out += " r" + std::to_string(ins.in[j]);
-    if (ins.op == TapeOp::Noise) out += "  [" + noises[ins.aux]->describe() + ", order " + std::to_string(ins.order) + "]";
-    if (ins.op == TapeOp::Sample) {
-      out += "  [cache " + samples[ins.aux].grid->domain().describe() +
-             (samples[ins.aux].interpolation == Interpolation::Cubic ? ", cubic" : ", linear") +
-             ", order " + std::to_string(ins.order) + "]";
-    }
+    if (ins.op == TapeOp::Leaf) out += "  [" + leaves[ins.aux]->describe() + ", order " + std::to_string(ins.order) + "]";
     out += '\n';
   }
   out += "  outputs:";
@@ -447,9 +424,7 @@ std::string dump_graph(const std::vector<Field>& roots) {
         }
         case FieldOp::Component:
         case FieldOp::Partial: out += " [" + std::to_string(p.index) + "]"; break;
-        case FieldOp::Noise: out += " [" + p.noise->describe() + ", order " + std::to_string(p.index) + "]"; break;
-        case FieldOp::CacheSample:
-        case FieldOp::CacheGrad: out += " [cache " + p.grid->domain().describe() + "]"; break;
+        case FieldOp::Leaf: out += " [" + p.leaf->describe() + ", order " + std::to_string(p.index) + "]"; break;
         default: break;
       }
       out += std::string(" : ") + field_type_name(node->type()) + "\n";

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <unordered_map>
 
+#include "field/leaf.h"
 #include "util/error.h"
 
 namespace felt {
@@ -60,9 +61,7 @@ size_t hash_of(FieldOp op, FieldType type, const std::vector<NodeRef>& children,
     h = hash_combine(h, bits);
   }
   h = hash_combine(h, size_t(p.index));
-  h = hash_combine(h, size_t(p.interpolation));
-  h = hash_combine(h, std::hash<const void*>()(p.grid.get()));
-  h = hash_combine(h, std::hash<const void*>()(p.noise.get()));
+  if (p.leaf) h = hash_combine(h, p.leaf->hash());
   return h;
 }
 
@@ -102,8 +101,7 @@ InternTable& intern_table() {
 
 bool payload_equal(const Payload& a, const Payload& b) {
   return std::memcmp(a.values.data(), b.values.data(), sizeof a.values) == 0 &&
-         a.index == b.index && a.interpolation == b.interpolation && a.grid == b.grid &&
-         a.noise == b.noise;
+         a.index == b.index && (a.leaf == b.leaf || (a.leaf && b.leaf && a.leaf->same_as(*b.leaf)));
 }
 
 // Children of nodes being destroyed are parked here instead of being released inside
@@ -119,9 +117,7 @@ Node::Node(FieldOp op, FieldType type, std::vector<NodeRef> children, Payload pa
   switch (op_) {
     case FieldOp::Constant: depends_on_position_ = false; break;
     case FieldOp::Identity:
-    case FieldOp::CacheSample:
-    case FieldOp::CacheGrad:
-    case FieldOp::Noise: depends_on_position_ = true; break;
+    case FieldOp::Leaf: depends_on_position_ = true; break;
     default:
       depends_on_position_ = false;
       for (const NodeRef& c : children_) depends_on_position_ |= c->depends_on_position();

@@ -19,20 +19,15 @@ enum class FieldOp : unsigned char {
 const char* field_op_name(FieldOp op);
 int field_op_arity(FieldOp op);
 
-class GridData;
-class NoiseSource;
+class Leaf;
 class Node;
 using NodeRef = std::shared_ptr<const Node>;
 
-enum class Interpolation : unsigned char { Linear, Cubic };
-
 // Everything that distinguishes two leaves (or parameterised ops) besides children.
 struct Payload {
-  std::array<float, 9> values{};                 // Constant
-  int index = 0;                                 // Component, Partial (axis), Noise (order)
-  Interpolation interpolation = Interpolation::Linear;  // CacheSample, CacheGrad
-  std::shared_ptr<const GridData> grid;          // CacheSample, CacheGrad
-  std::shared_ptr<const NoiseSource> noise;      // Noise
+  std::array<float, 9> values{};     // Constant
+  int index = 0;                     // Component, Partial (axis), Leaf (derivative order)
+  std::shared_ptr<const Leaf> leaf;  // Leaf
 };
 
 // A node is created only through Node::make, which returns the existing node when an

@@ -17,24 +17,19 @@ enum class TapeOp : unsigned char {
 };
 
 const char* tape_op_name(TapeOp op);
-// Noise and Sample write a variable number of outputs, listed in Program::multi_out.
-constexpr bool has_multi_out(TapeOp op) { return op == TapeOp::Noise || op == TapeOp::Sample; }
+// A Leaf instruction writes a variable number of outputs, listed in Program::multi_out.
+constexpr bool has_multi_out(TapeOp op) { return op == TapeOp::Leaf; }
 int tape_op_inputs(TapeOp op);
 
 struct Instr {
   TapeOp op;
-  uint8_t order = 0;   // derivative order of Noise and Sample
-  uint16_t nout = 1;   // outputs; more than one only for Noise and Sample
+  uint8_t order = 0;   // derivative order of a Leaf
+  uint16_t nout = 1;   // outputs; more than one only for a Leaf
   uint32_t in[3] = {0, 0, 0};  // input registers
-  uint32_t dst = 0;    // output register, or for Noise and Sample the index of the
-                       // first of their nout registers in Program::multi_out
+  uint32_t dst = 0;    // output register, or for a Leaf the index of the first of its
+                       // nout registers in Program::multi_out
   float imm = 0;       // Const value, Input axis
-  uint32_t aux = 0;    // index into Program::noises or Program::samples
-};
-
-struct SampleSource {
-  std::shared_ptr<const class GridData> grid;
-  Interpolation interpolation;
+  uint32_t aux = 0;    // index into Program::leaves
 };
 
 // Immutable after compile(); evaluators on many threads may share one.
@@ -46,8 +41,7 @@ class Program {
   // Registers holding the result, root by root, component by component.
   std::vector<uint32_t> outputs;
   std::vector<FieldType> root_types;
-  std::vector<std::shared_ptr<const class NoiseSource>> noises;
-  std::vector<SampleSource> samples;
+  std::vector<std::shared_ptr<const Leaf>> leaves;
 
   size_t output_count() const { return outputs.size(); }
   std::string dump() const;

@@ -41,8 +41,7 @@ float fold(TapeOp op, float a, float b, float c) {
     case TapeOp::Select: return s::select(a, b, c);
     case TapeOp::Input:
     case TapeOp::Const:
-    case TapeOp::Noise:
-    case TapeOp::Sample: break;
+    case TapeOp::Leaf: break;
   }
   FELT_ASSERT(false);
 }

@@ -31,9 +31,9 @@ class SsaBuilder {
   Value constant(float v);
   // Elementwise op with 1-3 inputs; folded or simplified where possible.
   Value op(TapeOp op, Value a, Value b = 0, Value c = 0);
-  // Noise or Sample at position p with at least `order`: returns the instruction. An
-  // existing instruction at the same position is reused and raised to `order` in
-  // place, so a value and its gradient share one evaluation.
+  // A Leaf at position p with at least `order`: returns the instruction. An existing
+  // instruction at the same position is reused and raised to `order` in place, so a
+  // value and its gradient share one evaluation. `nout` is the output count at `order`.
   uint32_t multi(TapeOp op, const Value p[3], uint32_t aux, int order, int nout);
 
   const std::vector<SsaInstr>& code() const { return code_; }

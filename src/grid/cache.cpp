@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include "field/eval_batch.h"
+#include "grid/grid_leaf.h"
 #include "util/error.h"
 #include "util/progress.h"
 
@@ -61,11 +62,7 @@ Field grid_field(const GridRef& grid, Interpolation interpolation) {
   FELT_ASSERT(grid != nullptr);
   if (grid->components() != 1 && grid->components() != 3)
     throw Error("only scalar and vector caches can be read as fields");
-  Payload p;
-  p.grid = grid;
-  p.interpolation = interpolation;
-  const FieldType t = grid->components() == 1 ? FieldType::Scalar : FieldType::Vector;
-  return Field(Node::make(FieldOp::CacheSample, t, {}, std::move(p)));
+  return leaf_field(std::make_shared<const GridLeaf>(grid, interpolation));
 }
 
 Cache::Cache(const Domain& domain, FieldType type, float background)

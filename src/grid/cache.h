@@ -4,6 +4,7 @@
 
 #include "field/field.h"
 #include "grid/grid_data.h"
+#include "grid/interpolation.h"
 
 namespace felt {
 

@@ -1,8 +1,8 @@
 // Guaranteed bounds of a grid's interpolated values over a box of world positions.
 #pragma once
 
-#include "field/node.h"
 #include "grid/grid_data.h"
+#include "grid/interpolation.h"
 #include "math/interval.h"
 
 namespace felt {

@@ -3,8 +3,8 @@
 
 #include <cstddef>
 
-#include "field/node.h"
 #include "grid/grid_data.h"
+#include "grid/interpolation.h"
 
 namespace felt {
 

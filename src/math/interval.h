@@ -22,6 +22,13 @@ struct Interval {
   constexpr float width() const { return hi - lo; }
 };
 
+// Bounds of one scalar over a box: every non-NaN value the batch evaluator can return
+// at a point of the box lies in `v`; `nan` is set when some point may give NaN.
+struct Bound {
+  Interval v;
+  bool nan = false;
+};
+
 namespace interval_detail {
 inline float down(float v) { return std::nextafter(v, -std::numeric_limits<float>::infinity()); }
 inline float up(float v) { return std::nextafter(v, std::numeric_limits<float>::infinity()); }

@@ -7,12 +7,7 @@
 
 namespace felt {
 
-Field noise_field(NoiseKind kind, uint32_t seed) {
-  Payload p;
-  p.noise = NoiseSource::get(kind, seed);
-  p.index = 0;  // derivative order
-  return Field(Node::make(FieldOp::Noise, FieldType::Scalar, {}, std::move(p)));
-}
+Field noise_field(NoiseKind kind, uint32_t seed) { return leaf_field(NoiseSource::get(kind, seed)); }
 
 Field fractal_sum(const Field& noise, float octaves, float freq, float fjump, float rough) {
   if (!noise.valid() || noise.type() != FieldType::Scalar)

@@ -1,6 +1,7 @@
 // Shared noise sources: permutation tables by seed, and dispatch to the kernels.
 #include "noise/noise_source.h"
 
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <utility>
@@ -42,6 +43,30 @@ void NoiseSource::eval(float x, float y, float z, int order, float* out) const {
   switch (kind_) {
     case NoiseKind::Perlin: perlin_noise(perm_, x, y, z, order, out); return;
     case NoiseKind::Worley: worley_noise(seed_, x, y, z, order, out); return;
+  }
+}
+
+void NoiseSource::eval(int order, const float* x, const float* y, const float* z, size_t n, float* const* out) const {
+  if (order == 0 && kind_ == NoiseKind::Perlin) {  // the hot path: value only, no scatter
+    float* __restrict d = out[0];
+    for (size_t i = 0; i < n; ++i) d[i] = perlin_noise(perm_, x[i], y[i], z[i]);
+    return;
+  }
+  const int k = leaf_output_count(1, order);
+  float tmp[10];
+  for (size_t i = 0; i < n; ++i) {
+    eval(x[i], y[i], z[i], order, tmp);
+    for (int s = 0; s < k; ++s) out[s][i] = tmp[s];
+  }
+}
+
+void NoiseSource::bounds(const Bound& x, const Bound& y, const Bound& z, Bound* out) const {
+  const auto unbounded = [](const Bound& b) { return b.nan || std::isinf(b.v.lo) || std::isinf(b.v.hi); };
+  const bool bad = unbounded(x) || unbounded(y) || unbounded(z);
+  out[0] = {Interval(lower_bound(), upper_bound()), bad};
+  if (kind_ == NoiseKind::Perlin && !bad) {
+    const float lo[3] = {x.v.lo, y.v.lo, z.v.lo}, hi[3] = {x.v.hi, y.v.hi, z.v.hi};
+    perlin_bounds(perm_, lo, hi, out[0].v.lo, out[0].v.hi);
   }
 }
 

@@ -69,7 +69,7 @@ TEST(Evaluator, ValueAndGradientShareOneNoiseEvaluation) {
   const Field n = perlin();
   const Program p = compile({n, grad(n)});
   int noise_instructions = 0;
-  for (const Instr& i : p.code) noise_instructions += i.op == TapeOp::Noise;
+  for (const Instr& i : p.code) noise_instructions += i.op == TapeOp::Leaf;
   EXPECT_EQ(noise_instructions, 1);
   // The shared instruction gives the same value as a value-only program.
   for (const Vec3& q : test::random_points(50, -4, 4)) {

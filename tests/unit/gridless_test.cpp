@@ -42,7 +42,7 @@ Chain build_chain(int steps, const std::vector<GridRef>& caches, float dt) {
 
 int count_samples(const Program& p) {
   int n = 0;
-  for (const Instr& i : p.code) n += i.op == TapeOp::Sample;
+  for (const Instr& i : p.code) n += i.op == TapeOp::Leaf;
   return n;
 }
 
