@@ -1,20 +1,56 @@
-# libfelt: the field engine, grids, noise and I/O.
-add_library(felt STATIC
-  util/error.cpp util/memory_limit.cpp util/large_stack.cpp util/parallel.cpp util/atomic_file.cpp util/progress.cpp
-  math/domain.cpp math/rotation.cpp
-  field/node.cpp field/field.cpp field/derivative.cpp field/ssa.cpp field/lower.cpp
-  field/eval_batch.cpp field/eval_interval.cpp field/evaluate.cpp
-  grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/cache.cpp grid/grid_leaf.cpp grid/vdb_io.cpp
-  noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp noise/fft_noise.cpp
-  image/png_io.cpp
-  render/phase.cpp render/camera.cpp render/image.cpp render/renderer.cpp render/empty_space.cpp
-  geom/mesh.cpp geom/mesh_io.cpp geom/levelset_mesh.cpp geom/splat.cpp
-  lang/source.cpp lang/lexer.cpp lang/parser.cpp lang/types.cpp lang/checker.cpp lang/builtins.cpp
-  lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp lang/builtins_render.cpp lang/builtins_shape.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp
-)
+# libfelt, one static library per layer (DESIGN.md §2). A layer links only the layers
+# below it, PRIVATE; `felt_layers` (tests/layers.cmake, a ctest) fails if a layer's
+# includes or its undefined symbols reach a layer it does not declare, so a dependency
+# that points back up is an error, not a habit.
 
-# The standard library written in FELT, compiled into the library.
+set(FELT_LAYERS "" CACHE INTERNAL "")
+
+# felt_layer(NAME SOURCES ... LAYERS <felt layers below it> LIBS <external targets>)
+function(felt_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;LAYERS;LIBS" ${ARGN})
+  add_library(felt_${name} STATIC ${L_SOURCES})
+  target_include_directories(felt_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
+  list(TRANSFORM L_LAYERS PREPEND felt_ OUTPUT_VARIABLE layer_targets)
+  target_link_libraries(felt_${name} PRIVATE ${layer_targets} ${L_LIBS} felt_warnings felt_fp felt_sanitize)
+  target_link_libraries(felt_${name} INTERFACE felt_sanitize)
+  string(REPLACE ";" "," below "${L_LAYERS}")
+  set(FELT_LAYERS ${FELT_LAYERS} "${name}:${below}" CACHE INTERNAL "")
+endfunction()
+
+felt_layer(util
+  SOURCES util/error.cpp util/memory_limit.cpp util/large_stack.cpp util/parallel.cpp util/atomic_file.cpp
+          util/progress.cpp
+  LIBS TBB::tbb Threads::Threads)
+felt_layer(math
+  SOURCES math/domain.cpp math/rotation.cpp
+  LAYERS util)
+felt_layer(field
+  SOURCES field/node.cpp field/field.cpp field/derivative.cpp field/ssa.cpp field/lower.cpp field/eval_batch.cpp
+          field/eval_interval.cpp field/evaluate.cpp
+  LAYERS math util
+  LIBS TBB::tbb)
+felt_layer(grid
+  SOURCES grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/cache.cpp grid/grid_leaf.cpp grid/vdb_io.cpp
+  LAYERS field math util
+  LIBS TBB::tbb OpenVDB::openvdb)
+felt_layer(noise
+  SOURCES noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp noise/fft_noise.cpp
+  LAYERS grid field math util
+  LIBS PkgConfig::FFTW3F)
+felt_layer(image
+  SOURCES image/png_io.cpp
+  LAYERS util
+  LIBS PNG::PNG)
+felt_layer(render
+  SOURCES render/phase.cpp render/camera.cpp render/image.cpp render/renderer.cpp render/empty_space.cpp
+  LAYERS image grid field math util
+  LIBS TBB::tbb OpenEXR::OpenEXR)
+felt_layer(geom
+  SOURCES geom/mesh.cpp geom/mesh_io.cpp geom/levelset_mesh.cpp geom/splat.cpp
+  LAYERS grid field math util
+  LIBS TBB::tbb OpenVDB::openvdb)
+
+# The standard library written in FELT, compiled into the language layer.
 file(GLOB FELT_STDLIB_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/felt/*.felt)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp
@@ -22,8 +58,13 @@ add_custom_command(
           -P ${PROJECT_SOURCE_DIR}/cmake/embed_stdlib.cmake
   DEPENDS ${FELT_STDLIB_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_stdlib.cmake
   COMMENT "Embedding the FELT standard library")
-target_include_directories(felt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(felt
-  PUBLIC TBB::tbb Threads::Threads
-  PRIVATE felt_warnings felt_fp felt_sanitize OpenVDB::openvdb PNG::PNG OpenEXR::OpenEXR PkgConfig::FFTW3F)
-target_link_libraries(felt INTERFACE felt_sanitize)
+felt_layer(lang
+  SOURCES lang/source.cpp lang/lexer.cpp lang/parser.cpp lang/types.cpp lang/checker.cpp lang/builtins.cpp
+          lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp lang/builtins_render.cpp lang/builtins_shape.cpp
+          ${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp
+  LAYERS render geom noise image grid field math util)
+
+# `felt`: every layer, for the CLI, the tests and the benchmarks.
+add_library(felt INTERFACE)
+target_link_libraries(felt INTERFACE felt_lang felt_geom felt_render felt_noise felt_image felt_grid felt_field
+  felt_math felt_util TBB::tbb Threads::Threads felt_sanitize)

@@ -85,3 +85,15 @@ add_test(NAME cli.wedge
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/pyroclastic_sphere.felt
           -DFILES_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/wedge_files.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/wedge.cmake)
+
+# The layers of src/ depend only downward (DESIGN.md §2).
+set(layer_archives "")
+foreach(entry IN LISTS FELT_LAYERS)
+  string(REGEX REPLACE ":.*" "" layer "${entry}")
+  list(APPEND layer_archives $<TARGET_FILE:felt_${layer}>)
+endforeach()
+string(REPLACE ";" "|" layer_list "${FELT_LAYERS}")
+string(REPLACE ";" "|" layer_archive_list "${layer_archives}")
+add_test(NAME build.layers
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/src -DNM=${CMAKE_NM} "-DLAYERS=${layer_list}"
+          "-DARCHIVES=${layer_archive_list}" -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
