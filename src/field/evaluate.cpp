@@ -1,11 +1,8 @@
 // Point probes and parallel evaluation of point sets.
 #include "field/evaluate.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-
 #include "field/eval_batch.h"
+#include "util/parallel.h"
 
 namespace felt {
 
@@ -23,22 +20,19 @@ FieldValue evaluate(const Field& f, const Vec3& p) {
 std::vector<float> evaluate_points(const Program& program, const std::vector<Vec3>& points) {
   const size_t n = points.size(), nout = program.output_count();
   std::vector<float> result(n * nout);
-  constexpr size_t kChunk = BatchEvaluator::kLanes * 8;
-  tbb::enumerable_thread_specific<BatchEvaluator> evaluators([&] { return BatchEvaluator(program); });
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, (n + kChunk - 1) / kChunk), [&](const auto& range) {
-    BatchEvaluator& ev = evaluators.local();
-    std::vector<float> xs(kChunk), ys(kChunk), zs(kChunk);
+  constexpr int64_t kChunk = BatchEvaluator::kLanes * 8;
+  PerThread<BatchEvaluator> evaluators([&] { return BatchEvaluator(program); });
+  for_each_batch(int64_t(n), kChunk, evaluators, [&](BatchEvaluator& ev, int64_t begin, int64_t end) {
+    float xs[kChunk], ys[kChunk], zs[kChunk];
     std::vector<float*> outs(nout);
-    for (size_t c = range.begin(); c != range.end(); ++c) {
-      const size_t start = c * kChunk, m = std::min(kChunk, n - start);
-      for (size_t i = 0; i < m; ++i) {
-        xs[i] = points[start + i].x;
-        ys[i] = points[start + i].y;
-        zs[i] = points[start + i].z;
-      }
-      for (size_t k = 0; k < nout; ++k) outs[k] = result.data() + k * n + start;
-      ev.eval(xs.data(), ys.data(), zs.data(), m, outs.data());
+    const size_t start = size_t(begin), m = size_t(end - begin);
+    for (size_t i = 0; i < m; ++i) {
+      xs[i] = points[start + i].x;
+      ys[i] = points[start + i].y;
+      zs[i] = points[start + i].z;
     }
+    for (size_t k = 0; k < nout; ++k) outs[k] = result.data() + k * n + start;
+    ev.eval(xs, ys, zs, m, outs.data());
   });
   return result;
 }

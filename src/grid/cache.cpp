@@ -1,13 +1,10 @@
 // Parallel, deterministic sampling of fields into grids.
 #include "grid/cache.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-
 #include "field/eval_batch.h"
 #include "grid/grid_leaf.h"
 #include "util/error.h"
+#include "util/parallel.h"
 #include "util/progress.h"
 
 namespace felt {
@@ -29,32 +26,25 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
   const Program prog = compile({f});
   const int64_t nx = domain.cells()[0], ny = domain.cells()[1];
   const int64_t total = domain.cell_count();
-  // Batches are fixed slices of the cell order, independent of the thread count.
   constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
-  const int64_t batches = (total + kBatch - 1) / kBatch;
   float* out = grid->mutable_data();
-  tbb::enumerable_thread_specific<BatchEvaluator> evaluators([&] { return BatchEvaluator(prog); });
-  Progress progress("cachewrite", batches);
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, batches, 16), [&](const tbb::blocked_range<int64_t>& r) {
-    BatchEvaluator& ev = evaluators.local();
-    float xs[kBatch], ys[kBatch], zs[kBatch], vals[3][kBatch];
+  PerThread<BatchEvaluator> evaluators([&] { return BatchEvaluator(prog); });
+  Progress progress("cachewrite", (total + kBatch - 1) / kBatch);
+  for_each_batch(total, kBatch, evaluators, [&](BatchEvaluator& ev, int64_t begin, int64_t end) {
+    float xs[kBatch] = {}, ys[kBatch] = {}, zs[kBatch] = {}, vals[3][kBatch];  // = {}: for GCC 12's -Wmaybe-uninitialized
     float* outs[3] = {vals[0], vals[1], vals[2]};
-    for (int64_t b = r.begin(); b != r.end(); ++b) {
-      const int64_t start = b * kBatch, m = std::min(kBatch, total - start);
-      for (int64_t q = 0; q < m; ++q) {
-        const int64_t cell = start + q;
-        const int64_t i = cell % nx, j = (cell / nx) % ny, k = cell / (nx * ny);
-        const Vec3 p = domain.cell_center(i, j, k);
-        xs[q] = p.x;
-        ys[q] = p.y;
-        zs[q] = p.z;
-      }
-      ev.eval(xs, ys, zs, size_t(m), outs);
-      for (int64_t q = 0; q < m; ++q)
-        for (int c = 0; c < nc; ++c) out[(start + q) * nc + c] = vals[c][q];
+    const int64_t m = end - begin;
+    for (int64_t q = 0; q < m; ++q) {
+      const int64_t cell = begin + q;
+      const Vec3 p = domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
+      xs[q] = p.x;
+      ys[q] = p.y;
+      zs[q] = p.z;
     }
-    progress.advance(r.size());
-  });
+    ev.eval(xs, ys, zs, size_t(m), outs);
+    for (int64_t q = 0; q < m; ++q)
+      for (int c = 0; c < nc; ++c) out[(begin + q) * nc + c] = vals[c][q];
+  }, &progress);
   return grid;
 }
 

@@ -1,15 +1,12 @@
 // Block classification by interval bounds, and a 3D DDA over the blocks along rays.
 #include "render/empty_space.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "field/eval_interval.h"
 #include "render/renderer.h"
+#include "util/parallel.h"
 
 namespace felt {
 
@@ -26,10 +23,9 @@ EmptySpace::EmptySpace(const Program& density, const Domain& bounds, float block
   }
   const int64_t total = nb_[0] * nb_[1] * nb_[2];
   occupied_.assign(size_t(total), 1);
-  tbb::enumerable_thread_specific<IntervalEvaluator> evaluators([&] { return IntervalEvaluator(density); });
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, total, 64), [&](const tbb::blocked_range<int64_t>& r) {
-    IntervalEvaluator& ev = evaluators.local();
-    for (int64_t b = r.begin(); b != r.end(); ++b) {
+  PerThread<IntervalEvaluator> evaluators([&] { return IntervalEvaluator(density); });
+  for_each_batch(total, 64, evaluators, [&](IntervalEvaluator& ev, int64_t begin, int64_t end) {
+    for (int64_t b = begin; b != end; ++b) {
       const int64_t i = b % nb_[0], j = (b / nb_[0]) % nb_[1], k = b / (nb_[0] * nb_[1]);
       // The block's world-space bounding box (the bounds may be rotated).
       Vec3 lo(INFINITY, INFINITY, INFINITY), hi(-INFINITY, -INFINITY, -INFINITY);

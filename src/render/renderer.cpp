@@ -1,9 +1,6 @@
 // Packet ray marching: a tile's rays step together so fields are evaluated in batches.
 #include "render/renderer.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -17,6 +14,7 @@
 #include "math/hash_rng.h"
 #include "render/empty_space.h"
 #include "util/error.h"
+#include "util/parallel.h"
 #include "util/progress.h"
 
 namespace felt {
@@ -418,7 +416,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
 
   // T_L grids per light (the production path of ch. 1.1).
   std::vector<GridRef> shadow_grids;
-  tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(programs); });
+  PerThread<Worker> workers([&] { return Worker(programs); });
   if (s.shadows == Shadows::Grid && !lights.empty()) {
     const Domain& sd = s.shadow_domain ? *s.shadow_domain : s.bounds;
     const Vec3 l = sd.lengths();
@@ -434,33 +432,23 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
       const int64_t total = grid_domain.cell_count();
       const int64_t nx = grid_domain.cells()[0], ny = grid_domain.cells()[1];
       float* out = g->mutable_data();
-      tbb::parallel_for(tbb::blocked_range<int64_t>(0, (total + kChunk - 1) / kChunk), [&](const auto& r) {
-        Worker& w = workers.local();
+      for_each_batch(total, kChunk, workers, [&](Worker& w, int64_t begin, int64_t end) {
         std::vector<float> x, y, z, t;
         std::vector<int64_t> cells;
-        for (int64_t c = r.begin(); c != r.end(); ++c) {
-          const int64_t b = c * kChunk, n = std::min(kChunk, total - b);
-          x.clear();
-          y.clear();
-          z.clear();
-          cells.clear();
-          for (int64_t q = 0; q < n; ++q) {
-            const int64_t cell = b + q;
-            const Vec3 p = grid_domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
-            // The grid is read only at lit points, which lie within a step of occupied
-            // blocks, by a kernel one cell wide: other cells keep T = 1, unread.
-            if (skip && !skip->occupied_near(p, read_reach)) continue;
-            cells.push_back(cell);
-            x.push_back(p.x);
-            y.push_back(p.y);
-            z.push_back(p.z);
-          }
-          t.resize(cells.size());
-          m.light_transmittance(w, light, cells.size(), x.data(), y.data(), z.data(), t.data());
-          for (size_t q = 0; q < cells.size(); ++q) out[cells[size_t(q)]] = t[q];
-          progress.advance();
+        for (int64_t cell = begin; cell != end; ++cell) {
+          const Vec3 p = grid_domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
+          // The grid is read only at lit points, which lie within a step of occupied
+          // blocks, by a kernel one cell wide: other cells keep T = 1, unread.
+          if (skip && !skip->occupied_near(p, read_reach)) continue;
+          cells.push_back(cell);
+          x.push_back(p.x);
+          y.push_back(p.y);
+          z.push_back(p.z);
         }
-      });
+        t.resize(cells.size());
+        m.light_transmittance(w, light, cells.size(), x.data(), y.data(), z.data(), t.data());
+        for (size_t q = 0; q < cells.size(); ++q) out[cells[size_t(q)]] = t[q];
+      }, &progress);
       shadow_grids.push_back(g);
     }
   }
@@ -473,13 +461,9 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   const int tiles_x = (img.width + kTile - 1) / kTile, tiles_y = (img.height + kTile - 1) / kTile;
   const int tiles = tiles_x * tiles_y;
   Progress progress("render", tiles, s.progress);
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
-    Worker& w = workers.local();
-    for (int t = r.begin(); t != r.end(); ++t) {
-      marcher.shade_tile(w, t % tiles_x, t / tiles_x, img);
-      progress.advance();
-    }
-  });
+  for_each_batch(tiles, 1, workers, [&](Worker& w, int64_t t, int64_t) {
+    marcher.shade_tile(w, int(t % tiles_x), int(t / tiles_x), img);
+  }, &progress);
   if (stats) {
     stats->empty_fraction = empty ? empty->empty_fraction() : 0.0;
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();
