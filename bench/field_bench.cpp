@@ -77,7 +77,7 @@ void B1_HandWritten(benchmark::State& state) {
 
 void B1_FeltBatch(benchmark::State& state) {
   const Points& p = points();
-  const Program prog = compile({pyroclastic_sphere()});
+  const Tape prog = compile({pyroclastic_sphere()});
   BatchEvaluator ev(prog);
   std::vector<float> out(kPoints);
   float* o = out.data();
@@ -95,7 +95,7 @@ void B1_FeltBatch(benchmark::State& state) {
 
 void B4_FeltGradient(benchmark::State& state) {
   const Points& p = points();
-  const Program prog = compile({grad(pyroclastic_sphere())});
+  const Tape prog = compile({grad(pyroclastic_sphere())});
   BatchEvaluator ev(prog);
   std::vector<float> gx(kPoints), gy(kPoints), gz(kPoints);
   float* o[3] = {gx.data(), gy.data(), gz.data()};

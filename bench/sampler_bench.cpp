@@ -71,7 +71,7 @@ void B2_OpenVdbBoxSampler(benchmark::State& state) {
 
 void B2_FeltCacheRead(benchmark::State& state) {
   const Setup& s = setup();
-  const Program prog = compile({grid_field(s.grid)});
+  const Tape prog = compile({grid_field(s.grid)});
   BatchEvaluator ev(prog);
   std::vector<float> out(kSamples);
   float* o = out.data();

@@ -5,7 +5,7 @@
 #include "field/evaluate.h"
 #include "field/eval_batch.h"
 #include "field/field.h"
-#include "field/program.h"
+#include "field/tape.h"
 #include "grid/cache.h"
 #include "grid/vdb_io.h"
 #include "math/domain.h"

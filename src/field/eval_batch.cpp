@@ -24,16 +24,16 @@ inline void binary(float* __restrict d, const float* __restrict a, const float* 
 
 }  // namespace
 
-BatchEvaluator::BatchEvaluator(const Program& program)
+BatchEvaluator::BatchEvaluator(const Tape& program)
     : program_(&program), regs_(size_t(program.register_count) * L, 0.0f) {}
 
 void BatchEvaluator::run(const float* x, const float* y, const float* z) {
   namespace s = scalar_ops;
   float* R = regs_.data();
-  const Program& p = *program_;
+  const Tape& p = *program_;
   float* outs[64];
   for (const Instr& ins : p.code) {
-    // For multi-output instructions dst indexes Program::multi_out, not a register.
+    // For multi-output instructions dst indexes Tape::multi_out, not a register.
     float* d = R + size_t(has_multi_out(ins.op) ? 0 : ins.dst) * L;
     const float* a = R + size_t(ins.in[0]) * L;
     const float* b = R + size_t(ins.in[1]) * L;
@@ -76,7 +76,7 @@ void BatchEvaluator::run(const float* x, const float* y, const float* z) {
 }
 
 void BatchEvaluator::eval(const float* x, const float* y, const float* z, size_t n, float* const* out) {
-  const Program& p = *program_;
+  const Tape& p = *program_;
   alignas(64) float bx[L], by[L], bz[L];
   for (size_t start = 0; start < n; start += L) {
     const size_t m = std::min(L, n - start);

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "field/program.h"
+#include "field/tape.h"
 
 namespace felt {
 
@@ -15,17 +15,17 @@ class BatchEvaluator {
  public:
   static constexpr size_t kLanes = 128;
 
-  explicit BatchEvaluator(const Program& program);
+  explicit BatchEvaluator(const Tape& program);
 
-  // out[k] receives n floats of output component k (Program::outputs order).
+  // out[k] receives n floats of output component k (Tape::outputs order).
   void eval(const float* x, const float* y, const float* z, size_t n, float* const* out);
 
-  const Program& program() const { return *program_; }
+  const Tape& program() const { return *program_; }
 
  private:
   void run(const float* x, const float* y, const float* z);
 
-  const Program* program_;
+  const Tape* program_;
   std::vector<float> regs_;
 };
 

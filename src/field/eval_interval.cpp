@@ -149,11 +149,11 @@ Bound mask_bound(const Bound& a) {
 
 }  // namespace
 
-IntervalEvaluator::IntervalEvaluator(const Program& program)
+IntervalEvaluator::IntervalEvaluator(const Tape& program)
     : program_(&program), regs_(program.register_count) {}
 
 void IntervalEvaluator::eval(Interval x, Interval y, Interval z, Bound* out) {
-  const Program& p = *program_;
+  const Tape& p = *program_;
   Bound* R = regs_.data();
   const Bound everything{Interval::everything(), true};
   for (const Instr& ins : p.code) {

@@ -4,20 +4,20 @@
 
 #include <vector>
 
-#include "field/program.h"
+#include "field/tape.h"
 #include "math/interval.h"
 
 namespace felt {
 
 class IntervalEvaluator {
  public:
-  explicit IntervalEvaluator(const Program& program);
+  explicit IntervalEvaluator(const Tape& program);
 
-  // out[k] bounds output component k (Program::outputs order) over x * y * z.
+  // out[k] bounds output component k (Tape::outputs order) over x * y * z.
   void eval(Interval x, Interval y, Interval z, Bound* out);
 
  private:
-  const Program* program_;
+  const Tape* program_;
   std::vector<Bound> regs_;
 };
 

@@ -7,7 +7,7 @@
 namespace felt {
 
 FieldValue evaluate(const Field& f, const Vec3& p) {
-  const Program prog = compile({f});
+  const Tape prog = compile({f});
   BatchEvaluator ev(prog);
   FieldValue r;
   r.type = f.type();
@@ -17,7 +17,7 @@ FieldValue evaluate(const Field& f, const Vec3& p) {
   return r;
 }
 
-std::vector<float> evaluate_points(const Program& program, const std::vector<Vec3>& points) {
+std::vector<float> evaluate_points(const Tape& program, const std::vector<Vec3>& points) {
   const size_t n = points.size(), nout = program.output_count();
   std::vector<float> result(n * nout);
   constexpr int64_t kChunk = BatchEvaluator::kLanes * 8;

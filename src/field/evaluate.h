@@ -4,7 +4,7 @@
 #include <array>
 #include <vector>
 
-#include "field/program.h"
+#include "field/tape.h"
 #include "math/mat3.h"
 
 namespace felt {
@@ -27,6 +27,6 @@ FieldValue evaluate(const Field& f, const Vec3& p);
 
 // Evaluates a compiled program at many points in parallel; result[k * n + i] is output
 // component k at point i. Bit-identical for any thread count.
-std::vector<float> evaluate_points(const Program& program, const std::vector<Vec3>& points);
+std::vector<float> evaluate_points(const Tape& program, const std::vector<Vec3>& points);
 
 }  // namespace felt

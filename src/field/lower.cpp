@@ -7,7 +7,7 @@
 #include <unordered_map>
 
 #include "field/derivative.h"
-#include "field/program.h"
+#include "field/tape.h"
 #include "field/ssa.h"
 #include "field/leaf.h"
 #include "util/error.h"
@@ -39,7 +39,7 @@ int tape_op_inputs(TapeOp op) {
 
 namespace {
 
-using Vals = std::array<Value, 9>;
+using Vals = std::array<SsaValue, 9>;
 using T = FieldType;
 
 // Hessian slot of entry (i, j) in the packed noise output (after value and gradient).
@@ -47,7 +47,7 @@ constexpr int kHessianSlot[3][3] = {{4, 5, 6}, {5, 7, 8}, {6, 8, 9}};
 
 class Lowerer {
  public:
-  explicit Lowerer(Program& program) : program_(program) {
+  explicit Lowerer(Tape& program) : program_(program) {
     root_ctx_ = context({b_.input(0), b_.input(1), b_.input(2)});
   }
 
@@ -55,7 +55,7 @@ class Lowerer {
   SsaBuilder& builder() { return b_; }
 
  private:
-  using Pos = std::array<Value, 3>;
+  using Pos = std::array<SsaValue, 3>;
 
   int context(const Pos& p) {
     auto [it, inserted] = ctx_ids_.emplace(p, int(ctx_pos_.size()));
@@ -74,9 +74,9 @@ class Lowerer {
     return v;
   }
 
-  Value op(TapeOp o, Value a, Value b = 0, Value c = 0) { return b_.op(o, a, b, c); }
+  SsaValue op(TapeOp o, SsaValue a, SsaValue b = 0, SsaValue c = 0) { return b_.op(o, a, b, c); }
 
-  Value dot3(Value a0, Value a1, Value a2, Value b0, Value b1, Value b2) {
+  SsaValue dot3(SsaValue a0, SsaValue a1, SsaValue a2, SsaValue b0, SsaValue b1, SsaValue b2) {
     return op(TapeOp::Add, op(TapeOp::Add, op(TapeOp::Mul, a0, b0), op(TapeOp::Mul, a1, b1)),
               op(TapeOp::Mul, a2, b2));
   }
@@ -197,7 +197,7 @@ class Lowerer {
     FELT_ASSERT(false);
   }
 
-  Program& program_;
+  Tape& program_;
   std::unordered_map<const Leaf*, uint32_t> leaf_ids_;
   SsaBuilder b_;
   int root_ctx_ = 0;
@@ -214,7 +214,7 @@ class Lowerer {
 // Dead-code elimination and linear-scan register allocation. Outputs of an instruction
 // get registers before its inputs are released, so an output never aliases an input
 // (the evaluator's loops rely on that to vectorise).
-void allocate(const std::vector<SsaInstr>& ssa, const std::vector<Value>& results, Program& prog) {
+void allocate(const std::vector<SsaInstr>& ssa, const std::vector<SsaValue>& results, Tape& prog) {
   const size_t n = ssa.size();
   std::vector<std::vector<uint32_t>> uses_left(n);
   std::vector<uint8_t> live(n, 0);
@@ -224,7 +224,7 @@ void allocate(const std::vector<SsaInstr>& ssa, const std::vector<Value>& result
     slot_live[i].assign(ssa[i].nout, 0);
   }
   constexpr uint32_t kForever = 1u << 30;
-  for (Value v : results) {
+  for (SsaValue v : results) {
     live[value_instr(v)] = 1;
     slot_live[value_instr(v)][value_slot(v)] = 1;
     uses_left[value_instr(v)][value_slot(v)] = kForever;
@@ -232,7 +232,7 @@ void allocate(const std::vector<SsaInstr>& ssa, const std::vector<Value>& result
   for (size_t k = n; k-- > 0;) {
     if (!live[k]) continue;
     for (int j = 0; j < tape_op_inputs(ssa[k].op); ++j) {
-      const Value v = ssa[k].in[j];
+      const SsaValue v = ssa[k].in[j];
       live[value_instr(v)] = 1;
       slot_live[value_instr(v)][value_slot(v)] = 1;
       if (uses_left[value_instr(v)][value_slot(v)] != kForever) ++uses_left[value_instr(v)][value_slot(v)];
@@ -277,12 +277,12 @@ void allocate(const std::vector<SsaInstr>& ssa, const std::vector<Value>& result
     }
     prog.code.push_back(ins);
     for (int j = 0; j < tape_op_inputs(s.op); ++j) {
-      const Value v = s.in[j];
+      const SsaValue v = s.in[j];
       uint32_t& left = uses_left[value_instr(v)][value_slot(v)];
       if (left != kForever && --left == 0) free_regs.push_back(reg[value_instr(v)][value_slot(v)]);
     }
   }
-  for (Value v : results) prog.outputs.push_back(reg[value_instr(v)][value_slot(v)]);
+  for (SsaValue v : results) prog.outputs.push_back(reg[value_instr(v)][value_slot(v)]);
   prog.register_count = next_reg;
 }
 
@@ -317,8 +317,8 @@ std::string dump_ssa(const std::vector<SsaInstr>& code) {
 
 }  // namespace
 
-Program compile(const std::vector<Field>& roots) {
-  Program prog;
+Tape compile(const std::vector<Field>& roots) {
+  Tape prog;
   for (const Field& r : roots) {
     if (!r.valid()) throw Error("cannot evaluate an undefined field");
     prog.root_types.push_back(r.type());
@@ -336,7 +336,7 @@ Program compile(const std::vector<Field>& roots) {
     if (dump_requested("graph"))
       std::fprintf(stderr, "== graph after derivatives\n%s", dump_graph(expanded).c_str());
     Lowerer lowerer(prog);
-    std::vector<Value> results;
+    std::vector<SsaValue> results;
     for (const Field& r : expanded) {
       const auto v = lowerer.lower_root(r.node());
       for (int i = 0; i < component_count(r.type()); ++i) results.push_back(v[size_t(i)]);
@@ -357,7 +357,7 @@ Program compile(const std::vector<Field>& roots) {
   return prog;
 }
 
-std::string Program::dump() const {
+std::string Tape::dump() const {
   std::string out;
   char buf[200];
   for (const Instr& ins : code) {

@@ -1,4 +1,4 @@
-// Value numbering with folding: the CSE and constant-folding passes of the lowering.
+// SsaValue numbering with folding: the CSE and constant-folding passes of the lowering.
 #include "field/ssa.h"
 
 #include <cstring>
@@ -54,7 +54,7 @@ size_t SsaBuilder::KeyHash::operator()(const Key& k) const {
   return h;
 }
 
-Value SsaBuilder::emit(const Key& key, const SsaInstr& ins) {
+SsaValue SsaBuilder::emit(const Key& key, const SsaInstr& ins) {
   auto [it, inserted] = numbering_.emplace(key, uint32_t(code_.size()));
   if (inserted) {
     FELT_ASSERT(code_.size() < (1u << 26));
@@ -63,26 +63,26 @@ Value SsaBuilder::emit(const Key& key, const SsaInstr& ins) {
   return make_value(it->second, 0);
 }
 
-bool SsaBuilder::is_const(Value v, float* out) const {
+bool SsaBuilder::is_const(SsaValue v, float* out) const {
   const SsaInstr& ins = code_[value_instr(v)];
   if (ins.op != TapeOp::Const) return false;
   if (out) *out = ins.imm;
   return true;
 }
 
-Value SsaBuilder::input(int axis) {
+SsaValue SsaBuilder::input(int axis) {
   SsaInstr ins{TapeOp::Input};
   ins.imm = float(axis);
   return emit({TapeOp::Input, 0, 0, 0, bits(ins.imm), 0}, ins);
 }
 
-Value SsaBuilder::constant(float v) {
+SsaValue SsaBuilder::constant(float v) {
   SsaInstr ins{TapeOp::Const};
   ins.imm = v;
   return emit({TapeOp::Const, 0, 0, 0, bits(v), 0}, ins);
 }
 
-Value SsaBuilder::op(TapeOp op, Value a, Value b, Value c) {
+SsaValue SsaBuilder::op(TapeOp op, SsaValue a, SsaValue b, SsaValue c) {
   const int n = tape_op_inputs(op);
   float ca = 0, cb = 0, cc = 0;
   const bool ka = is_const(a, &ca), kb = n >= 2 && is_const(b, &cb), kc = n >= 3 && is_const(c, &cc);
@@ -131,7 +131,7 @@ Value SsaBuilder::op(TapeOp op, Value a, Value b, Value c) {
   return emit({op, ins.in[0], ins.in[1], ins.in[2], 0, 0}, ins);
 }
 
-uint32_t SsaBuilder::multi(TapeOp op, const Value p[3], uint32_t aux, int order, int nout) {
+uint32_t SsaBuilder::multi(TapeOp op, const SsaValue p[3], uint32_t aux, int order, int nout) {
   const Key key{op, p[0], p[1], p[2], 0, aux};
   auto it = numbering_.find(key);
   if (it != numbering_.end()) {

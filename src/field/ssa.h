@@ -6,50 +6,50 @@
 #include <unordered_map>
 #include <vector>
 
-#include "field/program.h"
+#include "field/tape.h"
 
 namespace felt {
 
 // A value is (instruction, output slot), packed as instr << 6 | slot.
-using Value = uint32_t;
-constexpr Value make_value(uint32_t instr, uint32_t slot) { return instr << 6 | slot; }
-constexpr uint32_t value_instr(Value v) { return v >> 6; }
-constexpr uint32_t value_slot(Value v) { return v & 63; }
+using SsaValue = uint32_t;
+constexpr SsaValue make_value(uint32_t instr, uint32_t slot) { return instr << 6 | slot; }
+constexpr uint32_t value_instr(SsaValue v) { return v >> 6; }
+constexpr uint32_t value_slot(SsaValue v) { return v & 63; }
 
 struct SsaInstr {
   TapeOp op;
   uint8_t order = 0;
   uint16_t nout = 1;
-  Value in[3] = {0, 0, 0};
+  SsaValue in[3] = {0, 0, 0};
   float imm = 0;
   uint32_t aux = 0;
 };
 
 class SsaBuilder {
  public:
-  Value input(int axis);
-  Value constant(float v);
+  SsaValue input(int axis);
+  SsaValue constant(float v);
   // Elementwise op with 1-3 inputs; folded or simplified where possible.
-  Value op(TapeOp op, Value a, Value b = 0, Value c = 0);
+  SsaValue op(TapeOp op, SsaValue a, SsaValue b = 0, SsaValue c = 0);
   // A Leaf at position p with at least `order`: returns the instruction. An existing
   // instruction at the same position is reused and raised to `order` in place, so a
   // value and its gradient share one evaluation. `nout` is the output count at `order`.
-  uint32_t multi(TapeOp op, const Value p[3], uint32_t aux, int order, int nout);
+  uint32_t multi(TapeOp op, const SsaValue p[3], uint32_t aux, int order, int nout);
 
   const std::vector<SsaInstr>& code() const { return code_; }
-  bool is_const(Value v, float* out = nullptr) const;
+  bool is_const(SsaValue v, float* out = nullptr) const;
 
  private:
   struct Key {
     TapeOp op;
-    Value a, b, c;
+    SsaValue a, b, c;
     uint32_t imm_bits, aux;
     bool operator==(const Key&) const = default;
   };
   struct KeyHash {
     size_t operator()(const Key& k) const;
   };
-  Value emit(const Key& key, const SsaInstr& ins);
+  SsaValue emit(const Key& key, const SsaInstr& ins);
 
   std::vector<SsaInstr> code_;
   std::unordered_map<Key, uint32_t, KeyHash> numbering_;

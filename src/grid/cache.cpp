@@ -23,7 +23,7 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
   check_cacheable(f.type(), "cachewrite");
   const int nc = component_count(f.type());
   auto grid = std::make_shared<GridData>(domain, nc, background);
-  const Program prog = compile({f});
+  const Tape prog = compile({f});
   const int64_t nx = domain.cells()[0], ny = domain.cells()[1];
   const int64_t total = domain.cell_count();
   constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);

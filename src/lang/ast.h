@@ -92,7 +92,7 @@ struct FuncDecl {
   int frame_size = 0;  // checker: slots for params and locals
 };
 
-struct Program {
+struct Script {
   std::vector<std::unique_ptr<SourceFile>> files;  // the main script and its includes
   std::vector<std::unique_ptr<FuncDecl>> funcs;
   std::vector<StmtPtr> statements;                  // top level, in order

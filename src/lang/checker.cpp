@@ -103,7 +103,7 @@ Tok compound_op(Tok t) {
 
 class Checker {
  public:
-  Checker(Program& prog, Diagnostics& diags) : prog_(prog), diags_(diags) {}
+  Checker(Script& prog, Diagnostics& diags) : prog_(prog), diags_(diags) {}
 
   void run(const std::map<std::string, std::string>& overrides) {
     for (auto& f : prog_.funcs) declare_function(f.get());
@@ -621,7 +621,7 @@ class Checker {
     return e.overload->result;
   }
 
-  Program& prog_;
+  Script& prog_;
   Diagnostics& diags_;
   std::unordered_map<std::string, std::vector<FuncDecl*>> funcs_;
   std::map<std::string, VarDecl*> params_;
@@ -634,7 +634,7 @@ class Checker {
 
 }  // namespace
 
-void check_program(Program& prog, Diagnostics& diags, const std::map<std::string, std::string>& overrides) {
+void check_script(Script& prog, Diagnostics& diags, const std::map<std::string, std::string>& overrides) {
   Checker(prog, diags).run(overrides);
 }
 

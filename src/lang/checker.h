@@ -12,7 +12,7 @@ namespace felt::lang {
 // Checks `prog`; every error and warning goes to `diags` (all of them, not just the
 // first). `overrides` are the --set name=value pairs, validated against the program's
 // `param` declarations.
-void check_program(Program& prog, Diagnostics& diags, const std::map<std::string, std::string>& overrides = {});
+void check_script(Script& prog, Diagnostics& diags, const std::map<std::string, std::string>& overrides = {});
 
 // Binary operator typing shared with the interpreter; Kind::Error if not allowed.
 Type binary_result(Tok op, const Type& a, const Type& b);

@@ -31,8 +31,8 @@ std::optional<std::string> read_file(const std::string& path) {
 int run_script_text(const std::string& path, const std::string& text, const ScriptOptions& options,
                     std::ostream& out, std::ostream& err) {
   Diagnostics diags;
-  Program prog = parse_program(path, text, diags, read_file);
-  if (!diags.has_errors()) check_program(prog, diags, options.overrides);
+  Script prog = parse_script(path, text, diags, read_file);
+  if (!diags.has_errors()) check_script(prog, diags, options.overrides);
   if (diags.has_errors()) {
     // Errors first: warnings (unused variables and the like) wait until they are fixed.
     for (const Diagnostic& d : diags.all())
@@ -51,7 +51,7 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   ro.max_steps = options.max_steps;
   ro.render = options.render;
   try {
-    run_program(prog, ro);
+    interpret(prog, ro);
   } catch (const ScriptError& e) {
     out.flush();
     err << Diagnostics::format({Severity::Error, e.loc, e.message});

@@ -47,7 +47,7 @@ Field to_field(const Value& v) { return convert(v, Type(Kind::Error), Type(Kind:
 
 class Interpreter {
  public:
-  Interpreter(const Program& prog, const RunOptions& opt) : prog_(prog), opt_(opt), globals_(size_t(prog.global_count)) {}
+  Interpreter(const Script& prog, const RunOptions& opt) : prog_(prog), opt_(opt), globals_(size_t(prog.global_count)) {}
 
   void run() {
     frame_ = &globals_;
@@ -408,7 +408,7 @@ class Interpreter {
     return convert(return_value_, return_type_, f.result);
   }
 
-  const Program& prog_;
+  const Script& prog_;
   const RunOptions& opt_;
   std::vector<Value> globals_;
   std::vector<Value>* frame_ = nullptr;
@@ -420,7 +420,7 @@ class Interpreter {
 
 }  // namespace
 
-void run_program(const Program& prog, const RunOptions& options) {
+void interpret(const Script& prog, const RunOptions& options) {
   // Deep script recursion nests C++ calls; give it room (the depth limit stops it first).
   run_with_stack(size_t(options.max_call_depth) * 64 * 1024 + (64u << 20), [&] { Interpreter(prog, options).run(); });
 }

@@ -24,6 +24,6 @@ struct RunOptions {
 };
 
 // Throws ScriptError (with the failing construct's position) on a runtime error.
-void run_program(const Program& prog, const RunOptions& options);
+void interpret(const Script& prog, const RunOptions& options);
 
 }  // namespace felt::lang

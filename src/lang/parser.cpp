@@ -18,7 +18,7 @@ struct SyntaxError {};  // unwinds to the statement level after a diagnostic
 
 class Parser {
  public:
-  Parser(Program& prog, Diagnostics& diags, const FileReader& reader)
+  Parser(Script& prog, Diagnostics& diags, const FileReader& reader)
       : prog_(prog), diags_(diags), reader_(reader) {}
 
   // file := { include | funcdecl | statement }
@@ -524,7 +524,7 @@ class Parser {
     expect(Tok::RParen, "to close the argument list");
   }
 
-  Program& prog_;
+  Script& prog_;
   Diagnostics& diags_;
   const FileReader& reader_;
   std::vector<Token> toks_;
@@ -536,9 +536,9 @@ class Parser {
 
 }  // namespace
 
-Program parse_program(const std::string& path, const std::string& text, Diagnostics& diags,
+Script parse_script(const std::string& path, const std::string& text, Diagnostics& diags,
                       const FileReader& reader, bool with_prelude) {
-  Program prog;
+  Script prog;
   Parser parser(prog, diags, reader);
   if (with_prelude) {
     for (const auto& [name, source] : stdlib_files()) parser.parse_file("<felt>/" + name, source, Loc{});

@@ -15,7 +15,7 @@ using FileReader = std::function<std::optional<std::string>(const std::string& p
 // Parses `main` (its text given) and everything it includes (paths relative to the
 // including file), then the standard library prelude. Errors are collected; the
 // returned program is complete where parsing succeeded.
-Program parse_program(const std::string& path, const std::string& text, Diagnostics& diags,
+Script parse_script(const std::string& path, const std::string& text, Diagnostics& diags,
                       const FileReader& reader, bool with_prelude = true);
 
 }  // namespace felt::lang

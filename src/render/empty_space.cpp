@@ -10,7 +10,7 @@
 
 namespace felt {
 
-EmptySpace::EmptySpace(const Program& density, const Domain& bounds, float block_length) : bounds_(bounds) {
+EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float block_length) : bounds_(bounds) {
   const Vec3 L = bounds.lengths();
   // Classifying costs one interval evaluation of the whole tape per block: a long tape
   // (a deep advection chain) gets coarser blocks, so that stays under ~5e7 instructions.

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "field/program.h"
+#include "field/tape.h"
 #include "math/domain.h"
 
 namespace felt {
@@ -22,7 +22,7 @@ class EmptySpace {
 
   // Blocks of about `block_length` (at most 64 per axis, and coarser for a long tape, so
   // that classifying stays cheap), classified in parallel.
-  EmptySpace(const Program& density, const Domain& bounds, float block_length);
+  EmptySpace(const Tape& density, const Domain& bounds, float block_length);
 
   // Appends to `out` the sorted, disjoint spans of o + t d, t in [t0, t1], that cross
   // occupied blocks, each widened a little against rounding.

@@ -32,7 +32,7 @@ inline float one_minus_dt_over_kappa(float x, float kappa, float rho_ds) {
 // A field program with a per-thread evaluator that times itself.
 class TimedEval {
  public:
-  explicit TimedEval(const Program& p) : ev_(p) {}
+  explicit TimedEval(const Tape& p) : ev_(p) {}
   void eval(const std::vector<float>& x, const std::vector<float>& y, const std::vector<float>& z, size_t n,
             float* const* out) {
     if (n == 0) return;
@@ -48,8 +48,8 @@ class TimedEval {
   BatchEvaluator ev_;
 };
 
-struct Programs {
-  Program density, colors;
+struct Tapes {
+  Tape density, colors;
 };
 
 // Per-thread state: evaluators and scratch arrays.
@@ -66,7 +66,7 @@ struct Worker {
   std::vector<int> lk;
   std::vector<uint32_t> lspan, lspan_end;
   std::vector<size_t> owner, lit;
-  explicit Worker(const Programs& p) : density(p.density), colors(p.colors) {}
+  explicit Worker(const Tapes& p) : density(p.density), colors(p.colors) {}
 };
 
 // Moves a march to its next step (k, from `start` = t0 + k ds) whose segment meets an
@@ -407,16 +407,16 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
              const RenderSettings& s, RenderStats* stats) {
   check_settings(s, in);
   const auto start = Clock::now();
-  Programs programs{compile({in.density}), compile({in.emission, in.scattering})};
+  Tapes tapes{compile({in.density}), compile({in.emission, in.scattering})};
   // Blocks of about eight march steps: fine enough to hug a cloud, coarse enough that a
   // ray crosses few of them.
   std::optional<EmptySpace> empty;
-  if (s.skip_empty) empty.emplace(programs.density, s.bounds, 8 * s.step);
+  if (s.skip_empty) empty.emplace(tapes.density, s.bounds, 8 * s.step);
   const EmptySpace* skip = empty ? &*empty : nullptr;
 
   // T_L grids per light (the production path of ch. 1.1).
   std::vector<GridRef> shadow_grids;
-  PerThread<Worker> workers([&] { return Worker(programs); });
+  PerThread<Worker> workers([&] { return Worker(tapes); });
   if (s.shadows == Shadows::Grid && !lights.empty()) {
     const Domain& sd = s.shadow_domain ? *s.shadow_domain : s.bounds;
     const Vec3 l = sd.lengths();

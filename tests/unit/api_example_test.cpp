@@ -31,7 +31,7 @@ TEST(ReadmeExample, RunsAndComputesWhatItSays) {
   FieldValue v = evaluate(rho, {0.2f, 0.1f, 0.0f});
   EXPECT_LT(v.scalar(), 1.0f);
   EXPECT_GT(v.scalar(), -1.0f);
-  Program prog = compile({rho, grad(rho)});
+  Tape prog = compile({rho, grad(rho)});
   EXPECT_EQ(prog.output_count(), 4u);
   const std::string path = std::string(FELT_TEST_TMPDIR) + "/rho.vdb";
   write_vdb(path, {{"density", sample_to_grid(rho, d)}});

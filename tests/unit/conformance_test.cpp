@@ -206,7 +206,7 @@ TEST(Conformance, DerivativesOfStepsAndAbsAreDocumented) {
 // degenerate boxes of `points`) contain the batch evaluator's value at points inside.
 void expect_bounds_contain_values(const Field& f, float lo, float hi, const std::vector<Vec3>& points,
                                   const std::string& name) {
-  const Program prog = compile({f});
+  const Tape prog = compile({f});
   IntervalEvaluator iv(prog);
   BatchEvaluator ev(prog);
   auto check_box = [&](const Interval box[3], const std::vector<Vec3>& inside) {
@@ -293,7 +293,7 @@ TEST(Conformance, IntervalBoundsOfNoiseAndCachesContainEveryValue) {
 TEST(Conformance, IntervalBoundsAreTightEnoughToCull) {
   {
     // Perlin over a box a tenth of a cell wide is bounded to within a few tenths.
-    const Program prog = compile({perlin(0)});
+    const Tape prog = compile({perlin(0)});
     IntervalEvaluator iv(prog);
     Bound b;
     iv.eval(Interval(0.31f, 0.41f), Interval(1.52f, 1.62f), Interval(-0.73f, -0.63f), &b);
@@ -301,14 +301,14 @@ TEST(Conformance, IntervalBoundsAreTightEnoughToCull) {
   }
   // A sphere's level set is negative far from it, and its cache says so too.
   const Field ball = Field(0.5f) - length(identity());
-  const Program prog = compile({ball});
+  const Tape prog = compile({ball});
   IntervalEvaluator iv(prog);
   Bound b;
   iv.eval(Interval(0.8f, 0.9f), Interval(-0.05f, 0.05f), Interval(-0.05f, 0.05f), &b);
   EXPECT_LT(b.v.hi, 0.0f);
   EXPECT_FALSE(b.nan);
   const Domain d({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.05f, 0.05f, 0.05f});
-  const Program cached = compile({max(grid_field(sample_to_grid(ball, d, -1.0f)), Field(0.0f))});
+  const Tape cached = compile({max(grid_field(sample_to_grid(ball, d, -1.0f)), Field(0.0f))});
   IntervalEvaluator ic(cached);
   ic.eval(Interval(0.75f, 0.95f), Interval(0.6f, 0.8f), Interval(-0.1f, 0.1f), &b);
   EXPECT_EQ(b.v.hi, 0.0f);  // max(negative values, 0): exactly empty

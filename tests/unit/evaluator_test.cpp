@@ -19,7 +19,7 @@ Field sample_field() {
 
 TEST(Evaluator, AnyBatchingGivesTheSameBits) {
   const Field f = sample_field();
-  const Program prog = compile({f});
+  const Tape prog = compile({f});
   const auto pts = test::random_points(1000, -2, 2);
   std::vector<float> xs, ys, zs;
   for (const Vec3& p : pts) {
@@ -45,7 +45,7 @@ TEST(Evaluator, AnyBatchingGivesTheSameBits) {
 }
 
 TEST(Evaluator, OneAndTwoThreadsGiveTheSameBits) {
-  const Program prog = compile({sample_field(), grad(sample_field())});
+  const Tape prog = compile({sample_field(), grad(sample_field())});
   const auto pts = test::random_points(20000, -2, 2, 3);
   set_thread_count(1);
   const std::vector<float> one = evaluate_points(prog, pts);
@@ -67,7 +67,7 @@ TEST(Evaluator, RootsCompiledTogetherShareWork) {
 
 TEST(Evaluator, ValueAndGradientShareOneNoiseEvaluation) {
   const Field n = perlin();
-  const Program p = compile({n, grad(n)});
+  const Tape p = compile({n, grad(n)});
   int noise_instructions = 0;
   for (const Instr& i : p.code) noise_instructions += i.op == TapeOp::Leaf;
   EXPECT_EQ(noise_instructions, 1);
@@ -82,7 +82,7 @@ TEST(Evaluator, ValueAndGradientShareOneNoiseEvaluation) {
 TEST(Evaluator, CommonSubexpressionsAreComputedOnce) {
   const Field x = identity();
   const Field a = sin(x * x) + cos(x * x);
-  const Program p = compile({a});
+  const Tape p = compile({a});
   int trig = 0, muls = 0;
   for (const Instr& i : p.code) {
     trig += i.op == TapeOp::Sin || i.op == TapeOp::Cos;
@@ -95,7 +95,7 @@ TEST(Evaluator, CommonSubexpressionsAreComputedOnce) {
 TEST(Evaluator, ConstantsFoldAwayInDerivatives) {
   // d/dx of 3x is the constant 3: no arithmetic left in the tape.
   const Field f = Field(3.0f) * component(identity(), 0);
-  const Program p = compile({grad(f)});
+  const Tape p = compile({grad(f)});
   for (const Instr& i : p.code) EXPECT_TRUE(i.op == TapeOp::Const) << tape_op_name(i.op);
   EXPECT_EQ(evaluate(grad(f), {1, 2, 3}).vector(), Vec3(3, 0, 0));
 }
@@ -103,7 +103,7 @@ TEST(Evaluator, ConstantsFoldAwayInDerivatives) {
 TEST(Evaluator, RegisterAllocationReusesRegisters) {
   Field f = component(identity(), 0);
   for (int i = 0; i < 200; ++i) f = sin(f) + Field(float(i));
-  const Program p = compile({f});
+  const Tape p = compile({f});
   EXPECT_GT(p.code.size(), 400u);
   EXPECT_LT(p.register_count, 8u);
   // Against a scalar evaluation of the same recurrence.

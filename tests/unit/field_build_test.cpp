@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "field/field.h"
-#include "field/program.h"
+#include "field/tape.h"
 #include "noise/noise_fields.h"
 #include "test_util.h"
 #include "util/error.h"

@@ -40,7 +40,7 @@ Chain build_chain(int steps, const std::vector<GridRef>& caches, float dt) {
   return c;
 }
 
-int count_samples(const Program& p) {
+int count_samples(const Tape& p) {
   int n = 0;
   for (const Instr& i : p.code) n += i.op == TapeOp::Leaf;
   return n;
@@ -55,7 +55,7 @@ TEST(Gridless, ThousandStepChainIsLinearInSizeAndWork) {
   EXPECT_GE(c1000.nodes_built, 1000u);
   EXPECT_LE(c1000.nodes_built, 1000u + 3 * caches.size() + 2);
   // Work: each step's velocity is sampled exactly once per point ...
-  const Program p100 = compile({c100.density}), p1000 = compile({c1000.density});
+  const Tape p100 = compile({c100.density}), p1000 = compile({c1000.density});
   EXPECT_EQ(count_samples(p100), 100);
   EXPECT_EQ(count_samples(p1000), 1000);
   // ... and the whole program grows by the same factor (cost ratio ~ 10).

@@ -158,7 +158,7 @@ TEST(Render, ExactShadowsMatchAPerPixelReferenceMarch) {
   s.shadow_step = 0.05f;
   const Camera cam = Camera::perspective({0.2f, 0.3f, 3}, {0, 0, 0}, {0, 1, 0}, 40, 20, 20);
   const Image img = render(cam, in, {l}, s);
-  Program density = compile({in.density});
+  Tape density = compile({in.density});
   BatchEvaluator ev(density);
   auto rho_at = [&](const Vec3& p) {
     float v;
@@ -269,7 +269,7 @@ TEST(Render, OccupiedSpansCoverEveryPointWithDensity) {
   const Field density = max(max(Field(0.3f) - length(x - Field(Vec3(0.3f, 0.1f, -0.2f))),
                                 Field(0.2f) - length(x + Field(Vec3(0.4f, 0.3f, 0.1f))) + Field(0.1f) * perlin(4)),
                             Field(0.45f) - length(x - Field(Vec3(-1.2f, -1.0f, -1.1f))));  // at a corner
-  const Program prog = compile({density});
+  const Tape prog = compile({density});
   const EmptySpace empty(prog, bounds, 0.15f);
   EXPECT_GT(empty.empty_fraction(), 0.5);
   BatchEvaluator ev(prog);

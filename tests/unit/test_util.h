@@ -27,10 +27,10 @@ class Probe {
   float s(const Vec3& p) { return (*this)(p).scalar(); }
   Vec3 v(const Vec3& p) { return (*this)(p).vector(); }
   Mat3 m(const Vec3& p) { return (*this)(p).matrix(); }
-  const Program& program() const { return program_; }
+  const Tape& program() const { return program_; }
 
  private:
-  Program program_;
+  Tape program_;
   BatchEvaluator eval_;
   FieldType type_;
 };

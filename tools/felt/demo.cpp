@@ -17,7 +17,7 @@ void run_demo(const DemoOptions& o) {
   const Field fs = fractal_sum(perlin(), 4, 2.0f, 2.1f, 0.5f);
   const Field ls = Field(0.6f) - length(x) + Field(0.35f) * abs(compose(fs, normalize(x)));
   const Field normal = -normalize(grad(ls));
-  const Program prog = compile({ls, normal});
+  const Tape prog = compile({ls, normal});
 
   const float aspect = float(o.width) / float(o.height);
   std::vector<Vec3> points;

@@ -17,7 +17,7 @@ enum class TapeOp : unsigned char {
 };
 
 const char* tape_op_name(TapeOp op);
-// A Leaf instruction writes a variable number of outputs, listed in Program::multi_out.
+// A Leaf instruction writes a variable number of outputs, listed in Tape::multi_out.
 constexpr bool has_multi_out(TapeOp op) { return op == TapeOp::Leaf; }
 int tape_op_inputs(TapeOp op);
 
@@ -27,13 +27,13 @@ struct Instr {
   uint16_t nout = 1;   // outputs; more than one only for a Leaf
   uint32_t in[3] = {0, 0, 0};  // input registers
   uint32_t dst = 0;    // output register, or for a Leaf the index of the first of its
-                       // nout registers in Program::multi_out
+                       // nout registers in Tape::multi_out
   float imm = 0;       // Const value, Input axis
-  uint32_t aux = 0;    // index into Program::leaves
+  uint32_t aux = 0;    // index into Tape::leaves
 };
 
 // Immutable after compile(); evaluators on many threads may share one.
-class Program {
+class Tape {
  public:
   std::vector<Instr> code;
   std::vector<uint32_t> multi_out;  // output registers of multi-output instructions
@@ -52,7 +52,7 @@ class Program {
 // simplification and common-subexpression elimination (value numbering), then dead
 // code elimination and register allocation. FELT_DUMP=graph,tape (any subset) prints
 // each stage to stderr.
-Program compile(const std::vector<Field>& roots);
+Tape compile(const std::vector<Field>& roots);
 
 // Text of a field graph, one node per line in dependency order.
 std::string dump_graph(const std::vector<Field>& roots);
