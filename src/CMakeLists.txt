@@ -25,7 +25,8 @@ felt_layer(math
   SOURCES math/domain.cpp math/rotation.cpp
   LAYERS util)
 felt_layer(field
-  SOURCES field/node.cpp field/field.cpp field/derivative.cpp field/ssa.cpp field/lower.cpp field/eval_batch.cpp
+  SOURCES field/node.cpp field/field.cpp field/derivative.cpp field/ssa.cpp field/lower.cpp field/dead_code.cpp
+          field/register_alloc.cpp field/print.cpp field/compile.cpp field/tape.cpp field/eval_batch.cpp
           field/eval_interval.cpp field/evaluate.cpp
   LAYERS math util
   LIBS TBB::tbb)

@@ -114,14 +114,9 @@ Node::Node(FieldOp op, FieldType type, std::vector<NodeRef> children, Payload pa
            size_t hash)
     : op_(op), type_(type), hash_(hash), children_(std::move(children)),
       payload_(std::move(payload)) {
-  switch (op_) {
-    case FieldOp::Constant: depends_on_position_ = false; break;
-    case FieldOp::Identity:
-    case FieldOp::Leaf: depends_on_position_ = true; break;
-    default:
-      depends_on_position_ = false;
-      for (const NodeRef& c : children_) depends_on_position_ |= c->depends_on_position();
-  }
+  // Leaves other than constants depend on position; other nodes when a child does.
+  depends_on_position_ = op_ == FieldOp::Identity || op_ == FieldOp::Leaf;
+  for (const NodeRef& c : children_) depends_on_position_ |= c->depends_on_position();
   for (const NodeRef& c : children_) depth_ = std::max(depth_, c->depth() + 1);
   ++g_live;
 }

@@ -121,7 +121,18 @@ SsaValue SsaBuilder::op(TapeOp op, SsaValue a, SsaValue b, SsaValue c) {
       if (ka) return ca >= 0 ? b : c;
       if (b == c) return b;
       break;
-    default: break;
+    case TapeOp::Input:
+    case TapeOp::Const:
+    case TapeOp::Abs:
+    case TapeOp::Sqrt:
+    case TapeOp::Exp:
+    case TapeOp::Log:
+    case TapeOp::Sin:
+    case TapeOp::Cos:
+    case TapeOp::Sign:
+    case TapeOp::Mask:
+    case TapeOp::Pow:
+    case TapeOp::Leaf: break;  // no identities
   }
   if (commutative(op) && b < a) std::swap(a, b);
   SsaInstr ins{op};

@@ -25,6 +25,13 @@ struct SsaInstr {
   uint32_t aux = 0;
 };
 
+// What lowering produces and the later passes transform: the instructions, and the
+// values that are the roots' results, root by root, component by component.
+struct SsaProgram {
+  std::vector<SsaInstr> code;
+  std::vector<SsaValue> results;
+};
+
 class SsaBuilder {
  public:
   SsaValue input(int axis);

@@ -47,14 +47,11 @@ class Tape {
   std::string dump() const;
 };
 
-// Lowers a set of fields into one program, so work they share is done once: the
-// derivative pass, then lowering to scalar SSA with constant folding, algebraic
-// simplification and common-subexpression elimination (value numbering), then dead
-// code elimination and register allocation. FELT_DUMP=graph,tape (any subset) prints
-// each stage to stderr.
+// Compiles a set of fields into one tape, so work they share is done once. The passes
+// (field/compile.cpp): derivatives, lowering to scalar SSA (constant folding, algebraic
+// simplification, value numbering), dead code, register allocation. FELT_DUMP names
+// the stages to print to stderr after their pass: graph, derivatives, ssa, dce, tape,
+// or all.
 Tape compile(const std::vector<Field>& roots);
-
-// Text of a field graph, one node per line in dependency order.
-std::string dump_graph(const std::vector<Field>& roots);
 
 }  // namespace felt

@@ -537,7 +537,7 @@ class Parser {
 }  // namespace
 
 Script parse_script(const std::string& path, const std::string& text, Diagnostics& diags,
-                      const FileReader& reader, bool with_prelude) {
+                    const FileReader& reader, bool with_prelude) {
   Script prog;
   Parser parser(prog, diags, reader);
   if (with_prelude) {

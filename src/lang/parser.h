@@ -12,10 +12,11 @@ namespace felt::lang {
 // Reads an included file: returns its text, or nullopt if it cannot be read.
 using FileReader = std::function<std::optional<std::string>(const std::string& path)>;
 
-// Parses `main` (its text given) and everything it includes (paths relative to the
-// including file), then the standard library prelude. Errors are collected; the
-// returned program is complete where parsing succeeded.
+// Parses the standard library prelude first (so a script may replace one of its
+// functions), then `path` (its text given) and everything it includes (paths relative
+// to the including file). Errors are collected; the returned script is complete where
+// parsing succeeded.
 Script parse_script(const std::string& path, const std::string& text, Diagnostics& diags,
-                      const FileReader& reader, bool with_prelude = true);
+                    const FileReader& reader, bool with_prelude = true);
 
 }  // namespace felt::lang

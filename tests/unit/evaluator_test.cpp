@@ -100,6 +100,21 @@ TEST(Evaluator, ConstantsFoldAwayInDerivatives) {
   EXPECT_EQ(evaluate(grad(f), {1, 2, 3}).vector(), Vec3(3, 0, 0));
 }
 
+// x0*x1 and x1*x0 are two graph nodes but one SSA value, so their difference folds to 0
+// after both were emitted: the dead-code pass removes the products and their inputs.
+TEST(Evaluator, DeadCodeLeftByFoldingIsRemoved) {
+  const Field x0 = component(identity(), 0), x1 = component(identity(), 1), x2 = component(identity(), 2);
+  const Field f = sin(x0 * x1) - sin(x1 * x0) + x2;
+  ASSERT_NE((x0 * x1).node(), (x1 * x0).node());
+  const Tape t = compile({f});
+  for (const Instr& i : t.code) {
+    EXPECT_NE(i.op, TapeOp::Mul);
+    EXPECT_NE(i.op, TapeOp::Sin);
+  }
+  ASSERT_EQ(t.code.size(), 1u);  // Input 2
+  EXPECT_EQ(test::Probe(f).s(Vec3(0.3f, 0.7f, 0.25f)), 0.25f);
+}
+
 TEST(Evaluator, RegisterAllocationReusesRegisters) {
   Field f = component(identity(), 0);
   for (int i = 0; i < 200; ++i) f = sin(f) + Field(float(i));

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "field/field.h"
+#include "field/print.h"
 #include "field/tape.h"
 #include "noise/noise_fields.h"
 #include "test_util.h"
