@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "field/eval_interval.h"
-#include "render/renderer.h"
+#include "render/ray_box.h"
 #include "util/parallel.h"
 
 namespace felt {

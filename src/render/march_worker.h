@@ -1,0 +1,55 @@
+// What each render thread keeps between the batches it runs: evaluators of the density
+// and colour tapes (timed, for the statistics) and scratch arrays.
+#pragma once
+
+#include <chrono>
+#include <vector>
+
+#include "field/eval_batch.h"
+#include "render/empty_space.h"
+
+namespace felt {
+
+// A tape's per-thread evaluator that times itself.
+class TimedEval {
+ public:
+  explicit TimedEval(const Tape& t) : ev_(t) {}
+  void eval(const float* x, const float* y, const float* z, size_t n, float* const* out) {
+    if (n == 0) return;
+    const auto start = std::chrono::steady_clock::now();
+    ev_.eval(x, y, z, n, out);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    samples += n;
+  }
+  double seconds = 0;
+  uint64_t samples = 0;
+
+ private:
+  BatchEvaluator ev_;
+};
+
+// The density tape, and the emission and scattering colours compiled together.
+struct Tapes {
+  Tape density, colors;
+};
+
+struct MarchWorker {
+  TimedEval density, colors;
+  // The view march's points, densities, colours (emission 0-2, scattering 3-5) and, at
+  // its lit points, positions, summed colour and T_L.
+  std::vector<float> x, y, z, rho, c[6], px, py, pz, ct, tl;
+  std::vector<size_t> owner, lit;
+  // The light march's own buffers: it runs between the view march's density
+  // evaluation and its accumulation, so it must not touch the ones above.
+  std::vector<float> tau, left, lx, ly, lz, lrho;
+  std::vector<Vec3> ldir;
+  std::vector<size_t> active;
+  std::vector<int> lk;
+  std::vector<uint32_t> lspan, lspan_end;
+  // Occupied spans of each ray (view rays, light rays), for empty-space skipping.
+  std::vector<EmptySpace::Span> spans, lspans;
+
+  explicit MarchWorker(const Tapes& t) : density(t.density), colors(t.colors) {}
+};
+
+}  // namespace felt

@@ -1,0 +1,66 @@
+// What a render is asked to do: lights, sampling, shadows, the settings, the fields,
+// and the statistics it reports.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "field/field.h"
+#include "math/domain.h"
+#include "render/phase.h"
+
+namespace felt {
+
+struct Light {
+  enum class Kind { Point, Directional } kind = Kind::Directional;
+  Vec3 position;   // point lights
+  Vec3 direction;  // directional lights: the direction the light travels (unit)
+  Vec3 color{1, 1, 1};
+};
+
+// How Delta T of a march step is computed (appendix A.0.2).
+enum class Sampling {
+  Constant,   // density at the start of the step (A.26)
+  Linear,     // average of the densities at both ends (A.27)
+  Jittered,   // average of `samples` densities at random points of the step (A.29)
+  Subdivide,  // `samples` sub-steps split at ordered random points (end of A.0.2)
+};
+
+enum class Shadows {
+  Exact,  // march toward each light from every lit sample
+  Grid,   // precompute T_L per light on a grid over `shadow_domain` (the production path)
+};
+
+struct RenderSettings {
+  float kappa = 1;       // extinction coefficient
+  float step = 0.01f;    // march step Delta s
+  Sampling sampling = Sampling::Constant;
+  int samples = 4;       // for Jittered and Subdivide
+  Shadows shadows = Shadows::Exact;
+  std::optional<float> shadow_step;  // default: the march step
+  int shadow_resolution = 64;     // cells along the longest side of the shadow grid
+  std::optional<Domain> shadow_domain;  // default: the bounds
+  Phase phase = Phase::isotropic();
+  float threshold = 1e-3f;        // stop a ray when T falls below this
+  Domain bounds;                  // the march runs where rays cross this box
+  bool progress = false;          // a progress bar on stderr
+  // Skip steps where the interval evaluator proves the density <= 0; the image is
+  // the same bits either way.
+  bool skip_empty = true;
+  uint32_t seed = 0;              // jitter
+};
+
+struct RenderInputs {
+  Field density;                      // scalar, >= 0
+  Field emission = Field(Vec3(0, 0, 0));    // C_E, RGB
+  Field scattering = Field(Vec3(1, 1, 1));  // C_S, RGB
+};
+
+struct RenderStats {
+  double seconds = 0;
+  double field_seconds = 0;  // summed over threads: time inside the field evaluator
+  uint64_t samples = 0;      // density evaluations (primary and shadow)
+  double empty_fraction = 0; // share of the bounds' blocks proven empty (and skipped)
+};
+
+}  // namespace felt
