@@ -44,6 +44,12 @@ class Tape {
   std::vector<std::shared_ptr<const Leaf>> leaves;
 
   size_t output_count() const { return outputs.size(); }
+  // Whether any output depends on the query point (else every point gives the same).
+  bool reads_position() const {
+    for (const Instr& i : code)
+      if (i.op == TapeOp::Input) return true;
+    return false;
+  }
   std::string dump() const;
 };
 

@@ -2,6 +2,8 @@
 // and colour fields are evaluated in batches (eqs. 1.1-1.4, A.22-A.25).
 #pragma once
 
+#include <array>
+#include <optional>
 #include <vector>
 
 #include "grid/grid_data.h"
@@ -21,18 +23,24 @@ class PacketIntegrator {
   // `shadow_grids` holds one T_L grid per light when shadows are gridded; `empty`, if
   // given, lets marches skip empty blocks.
   PacketIntegrator(const Camera& camera, const std::vector<Light>& lights, const RenderSettings& settings,
-                   const std::vector<GridRef>& shadow_grids, const EmptySpace* empty);
+                   const Tapes& tapes, const std::vector<GridRef>& shadow_grids, const EmptySpace* empty);
 
   // Marches the rays of tile (tx, ty) and writes their pixels.
   void shade_tile(MarchWorker& w, int tx, int ty, Image& img) const;
 
  private:
+  // The colour (emission plus lit scattering) at each of the step's lit points.
+  void shade_lit_points(MarchWorker& w) const;
+  // Adds the step's lit points to their rays' L and T.
+  void accumulate(MarchWorker& w) const;
+
   const Camera& cam_;
   const std::vector<Light>& lights_;
   const RenderSettings& s_;
   const std::vector<GridRef>& shadow_grids_;
   const EmptySpace* empty_;
   StepSampler sampler_;
+  std::optional<std::array<float, 6>> constant_colours_;  // emission, scattering
 };
 
 }  // namespace felt

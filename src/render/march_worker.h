@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "field/eval_batch.h"
+#include "render/camera.h"
 #include "render/empty_space.h"
 
 namespace felt {
@@ -33,12 +34,26 @@ struct Tapes {
   Tape density, colors;
 };
 
+// One ray of a tile's packet.
+struct RayState {
+  Ray ray;
+  float t0 = 0, t1 = 0, T = 1;  // the march's extent; transmissivity so far
+  Vec3 L;                       // light gathered so far
+  int px = 0, py = 0;
+  int k = 0;                        // the next step
+  int step = 0;                     // the step being evaluated, its start and length
+  float start = 0, len = 0;
+  uint32_t span = 0, span_end = 0;  // its occupied spans in MarchWorker::spans
+};
+
 struct MarchWorker {
   TimedEval density, colors;
-  // The view march's points, densities, colours (emission 0-2, scattering 3-5) and, at
-  // its lit points, positions, summed colour and T_L.
+  // The tile's rays and the ones still marching; the view march's points, the ray each
+  // belongs to, their densities; the lit points, their positions, colours (emission
+  // 0-2, scattering 3-5), summed colour and T_L.
+  std::vector<RayState> rays;
+  std::vector<uint32_t> live, owner, lit;
   std::vector<float> x, y, z, rho, c[6], px, py, pz, ct, tl;
-  std::vector<size_t> owner, lit;
   // The light march's own buffers: it runs between the view march's density
   // evaluation and its accumulation, so it must not touch the ones above.
   std::vector<float> tau, left, lx, ly, lz, lrho;

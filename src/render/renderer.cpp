@@ -59,7 +59,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   img.width = camera.width();
   img.height = camera.height();
   img.rgba.assign(size_t(img.width) * size_t(img.height) * 4, 0.0f);
-  const PacketIntegrator integrator(camera, lights, s, shadow_grids, skip);
+  const PacketIntegrator integrator(camera, lights, s, tapes, shadow_grids, skip);
   constexpr int kTile = PacketIntegrator::kTile;
   const int tiles_x = (img.width + kTile - 1) / kTile, tiles_y = (img.height + kTile - 1) / kTile;
   const int tiles = tiles_x * tiles_y;

@@ -36,18 +36,4 @@ void StepSampler::offsets(int px, int py, int k, float* off, float* len) const {
   }
 }
 
-bool next_occupied_step(const EmptySpace::Span* spans, uint32_t& span, uint32_t end, float t0, float t1, float ds,
-                        int& k) {
-  for (;;) {
-    const float start = t0 + float(k) * ds;
-    if (start >= t1) return false;
-    if (!spans) return true;
-    const float stop = std::min(start + ds, t1);
-    while (span < end && spans[span].end < start) ++span;
-    if (span == end) return false;
-    if (spans[span].begin <= stop) return true;
-    k = std::max(k + 1, int(std::floor((spans[span].begin - t0) / ds)));
-  }
-}
-
 }  // namespace felt

@@ -2,6 +2,8 @@
 // subdivided sampling), and which step of a ray comes next when empty space is skipped.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "render/empty_space.h"
@@ -36,7 +38,19 @@ class StepSampler {
 // Moves a march to its next step (k, from `start` = t0 + k ds) whose segment meets an
 // occupied span, skipping spans that end before it; false when none is left. The
 // spans [span, end) are sorted; without skipping (`spans` null) every step is next.
-bool next_occupied_step(const EmptySpace::Span* spans, uint32_t& span, uint32_t end, float t0, float t1, float ds,
-                        int& k);
+// (Inline: it runs once per ray and step.)
+inline bool next_occupied_step(const EmptySpace::Span* spans, uint32_t& span, uint32_t end, float t0, float t1, float ds,
+                               int& k) {
+  for (;;) {
+    const float start = t0 + float(k) * ds;
+    if (start >= t1) return false;
+    if (!spans) return true;
+    const float stop = std::min(start + ds, t1);
+    while (span < end && spans[span].end < start) ++span;
+    if (span == end) return false;
+    if (spans[span].begin <= stop) return true;
+    k = std::max(k + 1, int(std::floor((spans[span].begin - t0) / ds)));
+  }
+}
 
 }  // namespace felt
