@@ -164,7 +164,7 @@ const RegisterRatio r3({"R3", "render in loose bounds: marching every step / ski
                         "R3_Render/1/real_time", ">= 2", 2.0, false});
 
 const RegisterRatio r1({"R1", "render of a 128^3 cache, 1 thread / hand-written march (time)", "R1_FeltRender",
-                        "R1_HandWrittenMarch", "<= 1.3", 1.3, true});
+                        "R1_HandWrittenMarch", "<= 1.0", 1.0, true});
 
 }  // namespace
 }  // namespace felt::bench

@@ -86,6 +86,15 @@ void PacketIntegrator::shade_tile(MarchWorker& w, int tx, int ty, Image& img) co
       st.step = st.k++;
       st.start = st.t0 + float(st.step) * s_.step;
       st.len = std::min(s_.step, st.t1 - st.start);
+      if (per_ray == 1) {  // constant sampling: the step's start (offset 0)
+        owner[n] = r;
+        const Vec3 p = st.ray.origin + st.ray.direction * st.start;
+        w.x[n] = p.x;
+        w.y[n] = p.y;
+        w.z[n] = p.z;
+        ++n;
+        continue;
+      }
       if (!fixed_offsets) sampler_.offsets(st.px, st.py, st.step, offsets, lengths);
       for (int j = 0; j < per_ray; ++j, ++n) {
         owner[n] = r;
