@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "field/evaluator.h"
 #include "field/tape.h"
 
 namespace felt {
@@ -11,14 +12,14 @@ namespace felt {
 // Holds the register file for one thread. Evaluates any number of points, kLanes at a
 // time; each instruction is one tight loop over the lanes. Results for a point never
 // depend on the other points in its batch, so any batching gives the same bits.
-class BatchEvaluator {
+class BatchEvaluator final : public PointEvaluator {
  public:
   static constexpr size_t kLanes = 128;
 
   explicit BatchEvaluator(const Tape& program);
 
   // out[k] receives n floats of output component k (Tape::outputs order).
-  void eval(const float* x, const float* y, const float* z, size_t n, float* const* out);
+  void eval(const float* x, const float* y, const float* z, size_t n, float* const* out) override;
 
   const Tape& program() const { return *program_; }
 

@@ -4,17 +4,18 @@
 
 #include <vector>
 
+#include "field/evaluator.h"
 #include "field/tape.h"
 #include "math/interval.h"
 
 namespace felt {
 
-class IntervalEvaluator {
+class IntervalEvaluator final : public BoxEvaluator {
  public:
   explicit IntervalEvaluator(const Tape& program);
 
   // out[k] bounds output component k (Tape::outputs order) over x * y * z.
-  void eval(Interval x, Interval y, Interval z, Bound* out);
+  void eval(Interval x, Interval y, Interval z, Bound* out) override;
 
  private:
   const Tape* program_;

@@ -8,12 +8,12 @@ namespace felt {
 
 FieldValue evaluate(const Field& f, const Vec3& p) {
   const Tape prog = compile({f});
-  BatchEvaluator ev(prog);
+  const auto ev = make_point_evaluator(prog);
   FieldValue r;
   r.type = f.type();
   float* outs[9];
   for (size_t k = 0; k < prog.output_count(); ++k) outs[k] = &r.v[k];
-  ev.eval(&p.x, &p.y, &p.z, 1, outs);
+  ev->eval(&p.x, &p.y, &p.z, 1, outs);
   return r;
 }
 
@@ -21,8 +21,8 @@ std::vector<float> evaluate_points(const Tape& program, const std::vector<Vec3>&
   const size_t n = points.size(), nout = program.output_count();
   std::vector<float> result(n * nout);
   constexpr int64_t kChunk = BatchEvaluator::kLanes * 8;
-  PerThread<BatchEvaluator> evaluators([&] { return BatchEvaluator(program); });
-  for_each_batch(int64_t(n), kChunk, evaluators, [&](BatchEvaluator& ev, int64_t begin, int64_t end) {
+  PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(program); });
+  for_each_batch(int64_t(n), kChunk, evaluators, [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t end) {
     float xs[kChunk], ys[kChunk], zs[kChunk];
     std::vector<float*> outs(nout);
     const size_t start = size_t(begin), m = size_t(end - begin);
@@ -32,7 +32,7 @@ std::vector<float> evaluate_points(const Tape& program, const std::vector<Vec3>&
       zs[i] = points[start + i].z;
     }
     for (size_t k = 0; k < nout; ++k) outs[k] = result.data() + k * n + start;
-    ev.eval(xs, ys, zs, m, outs.data());
+    ev->eval(xs, ys, zs, m, outs.data());
   });
   return result;
 }

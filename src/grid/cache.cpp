@@ -28,9 +28,9 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
   const int64_t total = domain.cell_count();
   constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
   float* out = grid->mutable_data();
-  PerThread<BatchEvaluator> evaluators([&] { return BatchEvaluator(prog); });
+  PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(prog); });
   Progress progress("cachewrite", (total + kBatch - 1) / kBatch);
-  for_each_batch(total, kBatch, evaluators, [&](BatchEvaluator& ev, int64_t begin, int64_t end) {
+  for_each_batch(total, kBatch, evaluators, [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t end) {
     float xs[kBatch] = {}, ys[kBatch] = {}, zs[kBatch] = {}, vals[3][kBatch];  // = {}: for GCC 12's -Wmaybe-uninitialized
     float* outs[3] = {vals[0], vals[1], vals[2]};
     const int64_t m = end - begin;
@@ -41,7 +41,7 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
       ys[q] = p.y;
       zs[q] = p.z;
     }
-    ev.eval(xs, ys, zs, size_t(m), outs);
+    ev->eval(xs, ys, zs, size_t(m), outs);
     for (int64_t q = 0; q < m; ++q)
       for (int c = 0; c < nc; ++c) out[(begin + q) * nc + c] = vals[c][q];
   }, &progress);

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "field/eval_interval.h"
+#include "field/evaluator.h"
 #include "render/ray_box.h"
 #include "util/parallel.h"
 
@@ -23,8 +23,8 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float block_le
   }
   const int64_t total = nb_[0] * nb_[1] * nb_[2];
   occupied_.assign(size_t(total), 1);
-  PerThread<IntervalEvaluator> evaluators([&] { return IntervalEvaluator(density); });
-  for_each_batch(total, 64, evaluators, [&](IntervalEvaluator& ev, int64_t begin, int64_t end) {
+  PerThread<std::unique_ptr<BoxEvaluator>> evaluators([&] { return make_box_evaluator(density); });
+  for_each_batch(total, 64, evaluators, [&](std::unique_ptr<BoxEvaluator>& ev, int64_t begin, int64_t end) {
     for (int64_t b = begin; b != end; ++b) {
       const int64_t i = b % nb_[0], j = (b / nb_[0]) % nb_[1], k = b / (nb_[0] * nb_[1]);
       // The block's world-space bounding box (the bounds may be rotated).
@@ -38,7 +38,7 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float block_le
       // A hair wider than the block, for the rounding of to_world.
       Bound bound;
       const Vec3 pad = (hi - lo) * 1e-4f + Vec3(1e-6f, 1e-6f, 1e-6f);
-      ev.eval(Interval(lo.x - pad.x, hi.x + pad.x), Interval(lo.y - pad.y, hi.y + pad.y),
+      ev->eval(Interval(lo.x - pad.x, hi.x + pad.x), Interval(lo.y - pad.y, hi.y + pad.y),
               Interval(lo.z - pad.z, hi.z + pad.z), &bound);
       occupied_[size_t(b)] = !(bound.v.hi <= 0);
     }

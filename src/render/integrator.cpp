@@ -27,11 +27,11 @@ PacketIntegrator::PacketIntegrator(const Camera& camera, const std::vector<Light
   // Colours that do not vary are evaluated once here, not at every lit point.
   if (!tapes.colors.reads_position()) {
     std::array<float, 6> c{};
-    BatchEvaluator ev(tapes.colors);
+    const auto ev = make_point_evaluator(tapes.colors);
     const float origin = 0;
     float* out[6];
     for (int k = 0; k < 6; ++k) out[k] = &c[size_t(k)];
-    ev.eval(&origin, &origin, &origin, 1, out);
+    ev->eval(&origin, &origin, &origin, 1, out);
     constant_colours_ = c;
   }
 }

@@ -5,7 +5,9 @@
 #include <chrono>
 #include <vector>
 
-#include "field/eval_batch.h"
+#include <memory>
+
+#include "field/evaluator.h"
 #include "render/camera.h"
 #include "render/empty_space.h"
 
@@ -14,11 +16,11 @@ namespace felt {
 // A tape's per-thread evaluator that times itself.
 class TimedEval {
  public:
-  explicit TimedEval(const Tape& t) : ev_(t) {}
+  explicit TimedEval(const Tape& t) : ev_(make_point_evaluator(t)) {}
   void eval(const float* x, const float* y, const float* z, size_t n, float* const* out) {
     if (n == 0) return;
     const auto start = std::chrono::steady_clock::now();
-    ev_.eval(x, y, z, n, out);
+    ev_->eval(x, y, z, n, out);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     samples += n;
   }
@@ -26,7 +28,7 @@ class TimedEval {
   uint64_t samples = 0;
 
  private:
-  BatchEvaluator ev_;
+  std::unique_ptr<PointEvaluator> ev_;
 };
 
 // The density tape, and the emission and scattering colours compiled together.

@@ -1,0 +1,38 @@
+// The evaluator interface: what runs a compiled tape, over points or over boxes. The
+// tape interpreters (eval_batch, eval_interval) implement it today; a JIT can implement
+// it later and be chosen in one place, the factories below, which every consumer
+// (cachewrite, probes, the renderer, empty-space classification) calls.
+//
+// Gradients need no third kind of evaluator: grad() is a graph rewrite before lowering,
+// so the tape of {f, grad(f)} gives values and exact gradients on any point evaluator,
+// sharing the work of leaves (a noise value and its gradient are one evaluation).
+#pragma once
+
+#include <cstddef>
+#include <memory>
+
+#include "field/tape.h"
+#include "math/interval.h"
+
+namespace felt {
+
+class PointEvaluator {
+ public:
+  virtual ~PointEvaluator() = default;
+  // out[k] receives n floats of output component k (Tape::outputs order). A point's
+  // result never depends on the other points, so any batching gives the same bits.
+  virtual void eval(const float* x, const float* y, const float* z, size_t n, float* const* out) = 0;
+};
+
+class BoxEvaluator {
+ public:
+  virtual ~BoxEvaluator() = default;
+  // out[k] bounds output component k over the box x * y * z.
+  virtual void eval(Interval x, Interval y, Interval z, Bound* out) = 0;
+};
+
+// Evaluators of `tape` for one thread each; the tape must outlive them.
+std::unique_ptr<PointEvaluator> make_point_evaluator(const Tape& tape);
+std::unique_ptr<BoxEvaluator> make_box_evaluator(const Tape& tape);
+
+}  // namespace felt
