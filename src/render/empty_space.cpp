@@ -46,6 +46,39 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float block_le
   int64_t empty = 0;
   for (uint8_t o : occupied_) empty += !o;
   empty_fraction_ = double(empty) / double(total);
+  distance_ = chessboard_distances(occupied_, nb_[0], nb_[1], nb_[2]);
+}
+
+// The chessboard (26-neighbour, Chebyshev) distance transform in two raster passes: a
+// forward pass takes each block's 13 neighbours already visited, a backward pass the
+// other 13. With unit steps the two passes are exact for this metric.
+std::vector<uint8_t> chessboard_distances(const std::vector<uint8_t>& occupied, int64_t nx, int64_t ny, int64_t nz) {
+  std::vector<uint8_t> distance(occupied.size());
+  for (size_t b = 0; b < occupied.size(); ++b) distance[b] = occupied[b] ? 0 : 255;
+  auto at = [&](int64_t i, int64_t j, int64_t k) -> uint8_t& { return distance[size_t((k * ny + j) * nx + i)]; };
+  auto pass = [&](int dir) {
+    const int64_t i0 = dir > 0 ? 0 : nx - 1, j0 = dir > 0 ? 0 : ny - 1, k0 = dir > 0 ? 0 : nz - 1;
+    for (int64_t k = k0; k >= 0 && k < nz; k += dir)
+      for (int64_t j = j0; j >= 0 && j < ny; j += dir)
+        for (int64_t i = i0; i >= 0 && i < nx; i += dir) {
+          int best = at(i, j, k);
+          if (best == 0) continue;
+          // Neighbours before (i, j, k) in this pass's order: the previous plane, the
+          // previous row of this plane, the previous block of this row.
+          for (int dk = -1; dk <= 0; ++dk)
+            for (int dj = -1; dj <= 1; ++dj)
+              for (int di = -1; di <= 1; ++di) {
+                if (dk == 0 && (dj > 0 || (dj == 0 && di >= 0))) continue;
+                const int64_t ni = i + di * dir, nj = j + dj * dir, nk = k + dk * dir;
+                if (ni < 0 || ni >= nx || nj < 0 || nj >= ny || nk < 0 || nk >= nz) continue;
+                best = std::min(best, at(ni, nj, nk) + 1);
+              }
+          at(i, j, k) = uint8_t(std::min(best, 255));
+        }
+  };
+  pass(1);
+  pass(-1);
+  return distance;
 }
 
 void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std::vector<Span>& out) const {
@@ -76,11 +109,47 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
     const float q = qo[a] + s0 * qd[a];
     cell[a] = std::clamp<int64_t>(int64_t(std::floor(q)), 0, nb_[a] - 1);
     stepdir[a] = qd[a] > 0 ? 1 : (qd[a] < 0 ? -1 : 0);
-    next[a] = stepdir[a] > 0 ? (float(cell[a] + 1) - qo[a]) / qd[a] : (stepdir[a] < 0 ? (float(cell[a]) - qo[a]) / qd[a] : INFINITY);
     delta[a] = stepdir[a] != 0 ? 1 / std::fabs(qd[a]) : INFINITY;
   }
+  // Where the ray crosses into the next block along each axis.
+  auto next_crossings = [&] {
+    for (int a = 0; a < 3; ++a)
+      next[a] = stepdir[a] > 0 ? (float(cell[a] + 1) - qo[a]) / qd[a] : (stepdir[a] < 0 ? (float(cell[a]) - qo[a]) / qd[a] : INFINITY);
+  };
+  next_crossings();
   float t = s0;
   for (;;) {
+    const uint8_t far = distance_[size_t((cell[2] * nb_[1] + cell[1]) * nb_[0] + cell[0])];
+    if (far >= 2) {
+      // Every block within far - 1 of this one is empty: cross that cube in one jump,
+      // leaving it through the face the ray meets first.
+      const int64_t r = far - 1;
+      float out_t = INFINITY;
+      int out_axis = 0;
+      for (int a = 0; a < 3; ++a) {
+        if (stepdir[a] == 0) continue;
+        const float face = float(stepdir[a] > 0 ? cell[a] + r + 1 : cell[a] - r);
+        const float cross = (face - qo[a]) / qd[a];
+        if (cross < out_t) out_t = cross, out_axis = a;
+      }
+      const float exit = std::min(std::max(out_t, t), s1);
+      if (exit >= s1) break;
+      t = exit;
+      for (int a = 0; a < 3; ++a) {
+        if (a == out_axis) {
+          cell[a] += stepdir[a] * (r + 1);
+        } else {
+          const int64_t q = int64_t(std::floor(qo[a] + t * qd[a]));
+          cell[a] = std::clamp(q, std::max<int64_t>(cell[a] - r, 0), std::min(cell[a] + r, nb_[a] - 1));
+        }
+      }
+      if (cell[out_axis] < 0 || cell[out_axis] >= nb_[out_axis]) {
+        add(t, s1);  // left the blocks early (rounding): the rest counts as occupied
+        break;
+      }
+      next_crossings();
+      continue;
+    }
     const int a = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
     const float exit = std::min(std::max(next[a], t), s1);
     if (is_occupied(cell[0], cell[1], cell[2])) add(t, exit);

@@ -13,6 +13,10 @@
 
 namespace felt {
 
+// For each block of an nx * ny * nz grid (x fastest), the Chebyshev distance in blocks to
+// the nearest occupied one: 0 if occupied, 255 if none is within 254 (or none exists).
+std::vector<uint8_t> chessboard_distances(const std::vector<uint8_t>& occupied, int64_t nx, int64_t ny, int64_t nz);
+
 class EmptySpace {
  public:
   // A part [begin, end] of a ray (in its parameter t) that crosses occupied blocks.
@@ -41,6 +45,9 @@ class EmptySpace {
   int64_t nb_[3];
   Vec3 block_;  // block lengths along the bounds' axes
   std::vector<uint8_t> occupied_;
+  // Chebyshev distance, in blocks, to the nearest occupied block (0: occupied): rays
+  // jump across the empty cube it guarantees instead of stepping block by block.
+  std::vector<uint8_t> distance_;
   double empty_fraction_ = 0;
 };
 

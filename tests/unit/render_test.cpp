@@ -261,6 +261,30 @@ TEST(Render, SkippingEmptySpaceChangesNoBitAndSavesWork) {
 
 // The spans a ray gets cover every point of it where the density is positive: inside
 // rotated bounds, from outside them, and for rays that start inside or leave early.
+// Rays jump across the empty cube a block's distance guarantees, so the distance must
+// never exceed the true one: the two-pass transform against brute force, on sparse and
+// dense random occupancy, odd shapes and an empty grid.
+TEST(EmptySpace, ChessboardDistancesAreExact) {
+  for (uint32_t seed = 0; seed < 6; ++seed) {
+    const int64_t nx = 7 + seed, ny = 5 + 2 * seed, nz = 3 + seed % 4;
+    const uint32_t per_mille = seed == 5 ? 0 : (seed % 2 ? 5 : 80);
+    std::vector<uint8_t> occ(size_t(nx * ny * nz));
+    for (size_t b = 0; b < occ.size(); ++b) occ[b] = hash32(seed, uint32_t(b)) % 1000 < per_mille;
+    const std::vector<uint8_t> d = chessboard_distances(occ, nx, ny, nz);
+    for (int64_t k = 0; k < nz; ++k)
+      for (int64_t j = 0; j < ny; ++j)
+        for (int64_t i = 0; i < nx; ++i) {
+          int64_t best = 255;
+          for (int64_t c = 0; c < nz; ++c)
+            for (int64_t b = 0; b < ny; ++b)
+              for (int64_t a = 0; a < nx; ++a)
+                if (occ[size_t((c * ny + b) * nx + a)])
+                  best = std::min(best, std::max({std::abs(a - i), std::abs(b - j), std::abs(c - k)}));
+          ASSERT_EQ(int64_t(d[size_t((k * ny + j) * nx + i)]), best) << seed << " at " << i << " " << j << " " << k;
+        }
+  }
+}
+
 TEST(Render, OccupiedSpansCoverEveryPointWithDensity) {
   const Domain bounds({-1.2f, -1.0f, -1.1f}, {2.4f, 2.1f, 2.2f}, {0.3f, 0.2f, -0.4f}, {0.1f, 0.1f, 0.1f});
   const Field x = identity();
