@@ -65,8 +65,8 @@ void PacketIntegrator::shade_tile(MarchWorker& w, int tx, int ty, Image& img) co
   const bool subdivide = s_.sampling == Sampling::Subdivide;
   // Constant and linear steps put their points at the same fractions every time.
   const bool fixed_offsets = s_.sampling == Sampling::Constant || s_.sampling == Sampling::Linear;
-  float offsets[257], lengths[257];
-  sampler_.offsets(0, 0, 0, offsets, lengths);
+  float offsets[StepSampler::kMostPoints], lengths[StepSampler::kMostPoints];
+  if (fixed_offsets) sampler_.offsets(0, 0, 0, offsets, lengths);
   const size_t most = rays.size() * size_t(per_ray);
   w.x.resize(most);
   w.y.resize(most);
@@ -188,7 +188,7 @@ void PacketIntegrator::accumulate(MarchWorker& w) const {
   const int per_ray = sampler_.points_per_step();
   const float* rho_at = w.rho.data();
   const float kappa = s_.kappa;
-  float offsets[257], lengths[257];
+  float offsets[StepSampler::kMostPoints], lengths[StepSampler::kMostPoints];
   uint32_t offsets_of = ~0u;  // the ray whose sub-steps `lengths` holds
   for (size_t li = 0; li < w.lit.size(); ++li) {
     const size_t i = w.lit[li];

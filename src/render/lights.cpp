@@ -15,7 +15,7 @@ Vec3 toward_light(const Light& l, const Vec3& p) {
 }
 
 void light_transmittance(MarchWorker& w, const Light& l, const RenderSettings& s, const EmptySpace* empty, size_t n,
-                       const float* x, const float* y, const float* z, float* t_out) {
+                         const float* x, const float* y, const float* z, float* t_out) {
   const float ds = s.shadow_step.value_or(s.step);
   w.tau.assign(n, 0.0f);
   w.left.resize(n);

@@ -13,6 +13,9 @@ namespace felt {
 
 class StepSampler {
  public:
+  // Render settings allow at most 256 samples, so a step has at most 1 + 256 points.
+  static constexpr int kMostPoints = 257;
+
   StepSampler(Sampling mode, int samples, uint32_t seed);
 
   Sampling mode() const { return mode_; }
