@@ -23,25 +23,38 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float block_le
   }
   const int64_t total = nb_[0] * nb_[1] * nb_[2];
   occupied_.assign(size_t(total), 1);
-  PerThread<std::unique_ptr<BoxEvaluator>> evaluators([&] { return make_box_evaluator(density); });
-  for_each_batch(total, 64, evaluators, [&](std::unique_ptr<BoxEvaluator>& ev, int64_t begin, int64_t end) {
-    for (int64_t b = begin; b != end; ++b) {
-      const int64_t i = b % nb_[0], j = (b / nb_[0]) % nb_[1], k = b / (nb_[0] * nb_[1]);
-      // The block's world-space bounding box (the bounds may be rotated).
-      Vec3 lo(INFINITY, INFINITY, INFINITY), hi(-INFINITY, -INFINITY, -INFINITY);
-      for (int c = 0; c < 8; ++c) {
-        const Vec3 local(float(i + (c & 1)) * block_.x, float(j + ((c >> 1) & 1)) * block_.y,
-                         float(k + ((c >> 2) & 1)) * block_.z);
-        const Vec3 w = bounds_.to_world(local);
-        for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], w[a]), hi[a] = std::max(hi[a], w[a]);
-      }
-      // A hair wider than the block, for the rounding of to_world.
-      Bound bound;
-      const Vec3 pad = (hi - lo) * 1e-4f + Vec3(1e-6f, 1e-6f, 1e-6f);
-      ev->eval(Interval(lo.x - pad.x, hi.x + pad.x), Interval(lo.y - pad.y, hi.y + pad.y),
-              Interval(lo.z - pad.z, hi.z + pad.z), &bound);
-      occupied_[size_t(b)] = !(bound.v.hi <= 0);
+  // Whether the density may be > 0 in the blocks [i0, i1) x [j0, j1) x [k0, k1).
+  auto may_be_occupied = [&](BoxEvaluator& ev, int64_t i0, int64_t j0, int64_t k0, int64_t i1, int64_t j1, int64_t k1) {
+    // The world-space bounding box of the blocks (the bounds may be rotated).
+    Vec3 lo(INFINITY, INFINITY, INFINITY), hi(-INFINITY, -INFINITY, -INFINITY);
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 local(float(c & 1 ? i1 : i0) * block_.x, float((c >> 1) & 1 ? j1 : j0) * block_.y,
+                       float((c >> 2) & 1 ? k1 : k0) * block_.z);
+      const Vec3 w = bounds_.to_world(local);
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], w[a]), hi[a] = std::max(hi[a], w[a]);
     }
+    // A hair wider than the box, for the rounding of to_world.
+    Bound bound;
+    const Vec3 pad = (hi - lo) * 1e-4f + Vec3(1e-6f, 1e-6f, 1e-6f);
+    ev.eval(Interval(lo.x - pad.x, hi.x + pad.x), Interval(lo.y - pad.y, hi.y + pad.y),
+            Interval(lo.z - pad.z, hi.z + pad.z), &bound);
+    return !(bound.v.hi <= 0);
+  };
+  // Groups of kGroup^3 blocks first: a group proven empty empties all its blocks with one
+  // evaluation (bounds over a box hold over every box inside it), so loose bounds
+  // around a small cloud cost a few hundred evaluations, not one per block.
+  constexpr int64_t kGroup = 4;
+  const int64_t gx = (nb_[0] + kGroup - 1) / kGroup, gy = (nb_[1] + kGroup - 1) / kGroup,
+                gz = (nb_[2] + kGroup - 1) / kGroup;
+  PerThread<std::unique_ptr<BoxEvaluator>> evaluators([&] { return make_box_evaluator(density); });
+  for_each_batch(gx * gy * gz, 1, evaluators, [&](std::unique_ptr<BoxEvaluator>& ev, int64_t g, int64_t) {
+    const int64_t i0 = g % gx * kGroup, j0 = g / gx % gy * kGroup, k0 = g / (gx * gy) * kGroup;
+    const int64_t i1 = std::min(i0 + kGroup, nb_[0]), j1 = std::min(j0 + kGroup, nb_[1]), k1 = std::min(k0 + kGroup, nb_[2]);
+    const bool group = may_be_occupied(*ev, i0, j0, k0, i1, j1, k1);
+    for (int64_t k = k0; k < k1; ++k)
+      for (int64_t j = j0; j < j1; ++j)
+        for (int64_t i = i0; i < i1; ++i)
+          occupied_[size_t((k * nb_[1] + j) * nb_[0] + i)] = group && may_be_occupied(*ev, i, j, k, i + 1, j + 1, k + 1);
   });
   int64_t empty = 0;
   for (uint8_t o : occupied_) empty += !o;
@@ -53,32 +66,41 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float block_le
 // forward pass takes each block's 13 neighbours already visited, a backward pass the
 // other 13. With unit steps the two passes are exact for this metric.
 std::vector<uint8_t> chessboard_distances(const std::vector<uint8_t>& occupied, int64_t nx, int64_t ny, int64_t nz) {
-  std::vector<uint8_t> distance(occupied.size());
-  for (size_t b = 0; b < occupied.size(); ++b) distance[b] = occupied[b] ? 0 : 255;
-  auto at = [&](int64_t i, int64_t j, int64_t k) -> uint8_t& { return distance[size_t((k * ny + j) * nx + i)]; };
-  auto pass = [&](int dir) {
-    const int64_t i0 = dir > 0 ? 0 : nx - 1, j0 = dir > 0 ? 0 : ny - 1, k0 = dir > 0 ? 0 : nz - 1;
-    for (int64_t k = k0; k >= 0 && k < nz; k += dir)
-      for (int64_t j = j0; j >= 0 && j < ny; j += dir)
-        for (int64_t i = i0; i >= 0 && i < nx; i += dir) {
-          int best = at(i, j, k);
+  // On a grid padded by one far block on every side, so no neighbour is out of range.
+  const int64_t px = nx + 2, py = ny + 2, pz = nz + 2;
+  std::vector<uint8_t> d(size_t(px * py * pz), 255);
+  for (int64_t k = 0; k < nz; ++k)
+    for (int64_t j = 0; j < ny; ++j)
+      for (int64_t i = 0; i < nx; ++i)
+        if (occupied[size_t((k * ny + j) * nx + i)]) d[size_t(((k + 1) * py + j + 1) * px + i + 1)] = 0;
+  // The 13 neighbours before a block in raster order (the previous plane, the previous
+  // row of this plane, the previous block of this row), as offsets.
+  int64_t before[13];
+  int m = 0;
+  for (int dk = -1; dk <= 0; ++dk)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di)
+        if (dk < 0 || dj < 0 || (dj == 0 && di < 0)) before[m++] = (dk * py + dj) * px + di;
+  auto pass = [&](int64_t dir) {
+    const int64_t first = ((dir > 0 ? 1 : nz) * py + (dir > 0 ? 1 : ny)) * px + (dir > 0 ? 1 : nx);
+    for (int64_t k = 0; k < nz; ++k)
+      for (int64_t j = 0; j < ny; ++j) {
+        int64_t at = first + dir * ((k * py + j) * px);
+        for (int64_t i = 0; i < nx; ++i, at += dir) {
+          int best = d[size_t(at)];
           if (best == 0) continue;
-          // Neighbours before (i, j, k) in this pass's order: the previous plane, the
-          // previous row of this plane, the previous block of this row.
-          for (int dk = -1; dk <= 0; ++dk)
-            for (int dj = -1; dj <= 1; ++dj)
-              for (int di = -1; di <= 1; ++di) {
-                if (dk == 0 && (dj > 0 || (dj == 0 && di >= 0))) continue;
-                const int64_t ni = i + di * dir, nj = j + dj * dir, nk = k + dk * dir;
-                if (ni < 0 || ni >= nx || nj < 0 || nj >= ny || nk < 0 || nk >= nz) continue;
-                best = std::min(best, at(ni, nj, nk) + 1);
-              }
-          at(i, j, k) = uint8_t(std::min(best, 255));
+          for (const int64_t o : before) best = std::min(best, d[size_t(at + dir * o)] + 1);
+          d[size_t(at)] = uint8_t(std::min(best, 255));
         }
+      }
   };
   pass(1);
   pass(-1);
-  return distance;
+  std::vector<uint8_t> out(occupied.size());
+  for (int64_t k = 0; k < nz; ++k)
+    for (int64_t j = 0; j < ny; ++j)
+      for (int64_t i = 0; i < nx; ++i) out[size_t((k * ny + j) * nx + i)] = d[size_t(((k + 1) * py + j + 1) * px + i + 1)];
+  return out;
 }
 
 void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std::vector<Span>& out) const {
