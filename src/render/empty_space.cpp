@@ -174,7 +174,7 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
     }
     const int a = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
     const float exit = std::min(std::max(next[a], t), s1);
-    if (is_occupied(cell[0], cell[1], cell[2])) add(t, exit);
+    if (far == 0) add(t, exit);  // occupied
     if (exit >= s1) break;
     t = exit;
     cell[a] += stepdir[a];
