@@ -82,6 +82,9 @@ add_test(NAME examples.bunny_cloud
           --set meshout=${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud.ply -o ${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud.png
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(examples.bunny_cloud PROPERTIES LABELS examples)
+add_test(NAME cli.bad_args
+  COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/pyroclastic_sphere.felt
+          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_args.cmake)
 add_test(NAME cli.wedge
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/pyroclastic_sphere.felt
           -DFILES_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/wedge_files.felt

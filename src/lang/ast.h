@@ -80,6 +80,9 @@ struct Stmt {
   ExprPtr step;          // For
   std::vector<StmtPtr> body;  // Block statements
   StmtPtr then_branch, else_branch;  // If; loop body in then_branch
+  // If: the `else if` arms between then_branch and else_branch, in order. A chain is
+  // one statement, not a nest, so a long chain costs no depth.
+  std::vector<std::pair<ExprPtr, StmtPtr>> else_ifs;
   Stmt(K kind, Loc l) : k(kind), loc(l) {}
 };
 

@@ -238,6 +238,10 @@ class Checker {
       case Stmt::K::If:
         check_condition(*s.expr, "'if'");
         check_branch(*s.then_branch);
+        for (const auto& [condition, branch] : s.else_ifs) {
+          check_condition(*condition, "'if'");
+          check_branch(*branch);
+        }
         if (s.else_branch) check_branch(*s.else_branch);
         return;
       case Stmt::K::While:

@@ -60,6 +60,10 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
     out.flush();
     err << "felt: error: " << e.what() << "\n";
     return 1;
+  } catch (const std::bad_alloc&) {
+    out.flush();
+    err << "felt: error: out of memory\n";
+    return 1;
   }
   return 0;
 }

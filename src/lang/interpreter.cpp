@@ -83,6 +83,8 @@ class Interpreter {
       case Stmt::K::Block: return exec_body(s.body);
       case Stmt::K::If:
         if (truth(*s.expr)) return exec(*s.then_branch);
+        for (const auto& [condition, branch] : s.else_ifs)
+          if (truth(*condition)) return exec(*branch);
         if (s.else_branch) return exec(*s.else_branch);
         return Flow::Normal;
       case Stmt::K::While:
@@ -122,7 +124,7 @@ class Interpreter {
       std::vector<Type> types;
       for (const auto& a : d.ctor_args) types.push_back(a->type);
       for (const auto& n : d.ctor_named) types.push_back(n.value->type);
-      v = call_builtin(*d.ctor, d.ctor_args, d.ctor_named, d.ctor_order, types, d.loc);
+      v = call_builtin(type_name(d.type), *d.ctor, d.ctor_args, d.ctor_named, d.ctor_order, types, d.loc);
     } else {
       v = default_value(d.type);
     }
@@ -357,11 +359,12 @@ class Interpreter {
     std::vector<Type> types;
     for (const auto& a : e.args) types.push_back(a->type);
     for (const auto& n : e.named) types.push_back(n.value->type);
-    return call_builtin(*e.overload, e.args, e.named, e.arg_order, types, e.loc);
+    return call_builtin(e.text, *e.overload, e.args, e.named, e.arg_order, types, e.loc);
   }
 
-  Value call_builtin(const Overload& o, const std::vector<ExprPtr>& args, const std::vector<NamedArg>& named,
-                     std::vector<int> order, const std::vector<Type>& types, const Loc& loc) {
+  Value call_builtin(const std::string& name, const Overload& o, const std::vector<ExprPtr>& args,
+                     const std::vector<NamedArg>& named, std::vector<int> order, const std::vector<Type>& types,
+                     const Loc& loc) {
     std::vector<Value> raw;
     for (const auto& a : args) raw.push_back(eval(*a));
     for (const auto& n : named) raw.push_back(eval(*n.value));
@@ -384,10 +387,15 @@ class Interpreter {
       if (k < 0) ca.values.push_back(o.params[i].default_value);
       else ca.values.push_back(convert(raw[size_t(k)], types[size_t(k)], o.params[i].type));
     }
+    // Whatever a builtin (or a library under it) throws becomes an error at the call.
     try {
       return o.impl(ca);
     } catch (const Error& err) {
       fail(loc, err.what());
+    } catch (const std::bad_alloc&) {
+      fail(loc, name + ": out of memory (FELT_MEMORY_LIMIT bounds what FELT allocates; coarser domains need less)");
+    } catch (const std::exception& err) {
+      fail(loc, name + ": " + err.what());
     }
   }
 

@@ -246,13 +246,22 @@ class Parser {
     if (at(Tok::LBrace)) return parse_block();
     if (at_declaration()) return parse_declaration();
     if (accept(Tok::KwIf)) {
-      // if := 'if' '(' expr ')' statement [ 'else' statement ]
+      // if := 'if' '(' expr ')' statement { 'else' 'if' '(' expr ')' statement } [ 'else' statement ]
       auto s = std::make_unique<Stmt>(Stmt::K::If, loc);
       expect(Tok::LParen, "after 'if'");
       s->expr = parse_expr();
       expect(Tok::RParen, "after the condition");
       s->then_branch = parse_statement();
-      if (accept(Tok::KwElse)) s->else_branch = parse_statement();
+      while (accept(Tok::KwElse)) {
+        if (!accept(Tok::KwIf)) {
+          s->else_branch = parse_statement();
+          break;
+        }
+        expect(Tok::LParen, "after 'if'");
+        ExprPtr condition = parse_expr();
+        expect(Tok::RParen, "after the condition");
+        s->else_ifs.emplace_back(std::move(condition), parse_statement());
+      }
       return s;
     }
     if (accept(Tok::KwWhile)) {

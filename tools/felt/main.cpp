@@ -1,7 +1,10 @@
 // The felt command line: argument parsing only; all work is in the library.
 #include <CLI/CLI.hpp>
 
+#include <cctype>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -31,9 +34,25 @@ bool parse_sets(const std::vector<std::string>& sets, std::map<std::string, std:
   return true;
 }
 
-}  // namespace
+// A finite number > 0 (CLI11's PositiveNumber lets NaN through).
+const CLI::Validator kFinitePositive(
+    [](std::string& s) {
+      char* end = nullptr;
+      const float v = std::strtof(s.c_str(), &end);
+      return !s.empty() && *end == 0 && std::isfinite(v) && v > 0 ? std::string() : "must be a finite number > 0, got " + s;
+    },
+    "POSITIVE");
 
-int main(int argc, char** argv) {
+// Wedge values become parts of file names: letters, digits and . _ + - only, and not
+// "." or "..", so no value can point a file elsewhere.
+bool safe_file_part(const std::string& v) {
+  if (v.empty() || v == "." || v == "..") return false;
+  for (const char c : v)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '+' && c != '-') return false;
+  return true;
+}
+
+int run(int argc, char** argv) {
   CLI::App app{"FELT: the Field Expression Language Toolkit for resolution-independent volumes"};
   app.set_version_flag("--version", std::string("felt ") + FELT_VERSION);
   int threads = 0;
@@ -48,7 +67,7 @@ int main(int argc, char** argv) {
     a->add_option("-o,--output", overrides.output, "image path (.png or .exr) for render()");
     a->add_option("--width", overrides.width, "image width")->check(CLI::Range(1, 65536));
     a->add_option("--height", overrides.height, "image height")->check(CLI::Range(1, 65536));
-    a->add_option("--step", overrides.step, "ray-march step")->check(CLI::PositiveNumber);
+    a->add_option("--step", overrides.step, "ray-march step")->check(kFinitePositive);
     a->add_option("--frame", overrides.frame, "frame number for %04d in image names")->check(CLI::NonNegativeNumber);
     a->add_option("--set", sets, "override a param: --set name=value (repeatable)");
   };
@@ -100,7 +119,16 @@ int main(int argc, char** argv) {
     }
     const std::string name = wedge.substr(0, eq);
     std::stringstream values(wedge.substr(eq + 1));
+    std::vector<std::string> all;
     for (std::string v; std::getline(values, v, ',');) {
+      if (!safe_file_part(v)) {
+        std::fprintf(stderr, "felt: error: --wedge value '%s' cannot be part of a file name (letters, digits, . _ + - only)\n",
+                     v.c_str());
+        return 2;
+      }
+      all.push_back(v);
+    }
+    for (const std::string& v : all) {
       felt::lang::ScriptOptions one = options;
       one.overrides[name] = v;
       one.render.suffix = "." + name + v;
@@ -124,4 +152,22 @@ int main(int argc, char** argv) {
   }
   return felt::lang::run_script_text("<default scene: examples/pyroclastic_sphere.felt>", felt::default_scene_source(),
                                      options, std::cout, std::cerr);
+}
+
+}  // namespace
+
+// The last resort: nothing thrown may end the program in std::terminate.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "felt: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "felt: internal error: %s\n", e.what());
+    return 3;
+  } catch (...) {
+    std::fprintf(stderr, "felt: internal error: an unknown exception\n");
+    return 3;
+  }
 }

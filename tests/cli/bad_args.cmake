@@ -1,0 +1,25 @@
+# Bad command-line values are refused before any work, with one clear line and exit 2:
+# a non-finite --step (CLI11's own check lets NaN through), and --wedge values that are
+# not safe file-name parts (they would point outputs outside the working directory).
+file(REMOVE_RECURSE ${DIR}/bad_args)
+file(MAKE_DIRECTORY ${DIR}/bad_args/work)
+function(expect_refused what expect)
+  execute_process(COMMAND ${FELT} ${ARGN} WORKING_DIRECTORY ${DIR}/bad_args/work RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2)
+    message(FATAL_ERROR "${what}: exit ${rc}, not 2:\n${err}")
+  endif()
+  string(FIND "${err}" "${expect}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "${what}: the message does not say '${expect}':\n${err}")
+  endif()
+endfunction()
+expect_refused("--step nan" "must be a finite number > 0, got nan" --step nan --width 8 --height 6 -o out.png)
+expect_refused("--step inf" "must be a finite number > 0, got inf" run ${SCRIPT} --step inf -o out.png)
+expect_refused("--wedge with a path" "--wedge value 'x/../../escaped' cannot be part of a file name"
+               run ${SCRIPT} --wedge tag=x/../../escaped -o out.png)
+expect_refused("--wedge with .." "--wedge value '..' cannot be part of a file name" run ${SCRIPT} --wedge amplitude=0.2,.. -o out.png)
+file(GLOB_RECURSE written ${DIR}/bad_args/*)
+if(written)
+  message(FATAL_ERROR "refused runs wrote files: ${written}")
+endif()
+file(REMOVE_RECURSE ${DIR}/bad_args)
