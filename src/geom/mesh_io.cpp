@@ -3,6 +3,7 @@
 
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -10,11 +11,15 @@
 
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/input_file.h"
 #include "util/memory_limit.h"
 
 namespace felt {
 
 namespace {
+
+// NaN or infinite positions would give NaN areas and an all-outside level set.
+bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 bool has_extension(const std::string& path, const char* ext) {
   const size_t n = std::strlen(ext);
@@ -47,7 +52,10 @@ Mesh read_obj(const std::string& path, std::istream& in) {
     if (tag == "v") {
       double x, y, z;
       if (!(s >> x >> y >> z)) bad(path, n, "a vertex needs three numbers");
-      m.vertices.push_back(Vec3(float(x), float(y), float(z)));
+      const Vec3 v{float(x), float(y), float(z)};
+      if (!finite(v))
+        bad(path, n, "vertex " + std::to_string(m.vertices.size() + 1) + " has a coordinate that is not a finite float");
+      m.vertices.push_back(v);
     } else if (tag == "f") {
       idx.clear();
       std::string item;
@@ -194,6 +202,8 @@ Mesh read_ply(const std::string& path, std::istream& in) {
         else if (p.name == "z") v.z = float(x);
         else m.attributes[p.name].push_back(float(x));
       }
+      if (is_vertex && !finite(v))
+        throw Error(path + ": vertex " + std::to_string(i) + " has a coordinate that is not a finite float");
       if (is_vertex) m.vertices.push_back(v);
     }
   }
@@ -203,6 +213,7 @@ Mesh read_ply(const std::string& path, std::istream& in) {
 }  // namespace
 
 Mesh read_mesh(const std::string& path) {
+  require_readable(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read '" + path + "': " + std::strerror(errno));
   if (has_extension(path, ".obj")) return read_obj(path, in);

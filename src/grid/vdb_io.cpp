@@ -11,6 +11,7 @@
 #include "math/rotation.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/input_file.h"
 
 namespace felt {
 
@@ -90,6 +91,7 @@ Domain domain_of(const openvdb::GridBase& grid, openvdb::Coord& first, const std
 }
 
 openvdb::GridPtrVecPtr open_grids(const std::string& path, openvdb::io::File& file) {
+  require_readable(path);
   init_vdb();
   try {
     file.open();

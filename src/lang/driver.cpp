@@ -12,12 +12,17 @@
 #include "lang/parser.h"
 #include "lang/stdlib.h"
 #include "util/error.h"
+#include "util/input_file.h"
 
 namespace felt::lang {
 
 namespace {
 
+// Scripts and includes: regular files of at most 64 MiB.
+constexpr uint64_t kMostScriptBytes = uint64_t(64) << 20;
+
 std::optional<std::string> read_file(const std::string& path) {
+  if (!unreadable_reason(path, kMostScriptBytes).empty()) return std::nullopt;
   std::ifstream f(path, std::ios::binary);
   if (!f) return std::nullopt;
   std::ostringstream s;
@@ -71,7 +76,8 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
 int run_script(const std::string& path, const ScriptOptions& options, std::ostream& out, std::ostream& err) {
   const auto text = read_file(path);
   if (!text) {
-    err << "felt: error: cannot read script '" << path << "'\n";
+    const std::string why = unreadable_reason(path, kMostScriptBytes);
+    err << "felt: error: cannot read script '" << path << "'" << (why.empty() ? "" : ": " + why) << "\n";
     return 2;
   }
   return run_script_text(path, *text, options, out, err);

@@ -9,6 +9,7 @@
 
 #include "lang/lexer.h"
 #include "lang/stdlib.h"
+#include "util/input_file.h"
 
 namespace felt::lang {
 
@@ -151,7 +152,8 @@ class Parser {
     }
     const auto text = reader_(path);
     if (!text) {
-      diags_.error(name.loc, "cannot read included file '" + path + "'");
+      const std::string why = unreadable_reason(path, uint64_t(64) << 20);
+      diags_.error(name.loc, "cannot read included file '" + path + "'" + (why.empty() ? "" : ": " + why));
       return;
     }
     parse_file(path, *text, name.loc);

@@ -1,6 +1,8 @@
 // geom/: meshes, OBJ/PLY files, mesh <-> level set.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -120,6 +122,34 @@ TEST(MeshIo, BadFilesNameTheFileAndLine) {
   EXPECT_THROW(read_mesh(tmp("trunc.ply")), Error);
   EXPECT_THROW(read_mesh(tmp("missing.obj")), Error);
   EXPECT_THROW(read_mesh(tmp("mesh.stl")), Error);
+}
+
+// A coordinate beyond float range (OBJ text) or NaN/infinite (binary PLY) is refused,
+// naming the vertex: it would give NaN areas and an all-outside level set.
+TEST(MeshIo, NonFiniteVerticesAreRefusedByName) {
+  auto message = [](const std::string& path) {
+    try {
+      read_mesh(path);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  {
+    std::ofstream f(tmp("huge.obj"));
+    f << "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n";
+  }
+  EXPECT_NE(message(tmp("huge.obj")).find("huge.obj:2: vertex 2 has a coordinate that is not a finite float"), std::string::npos)
+      << message(tmp("huge.obj"));
+  {
+    std::ofstream f(tmp("nan.ply"), std::ios::binary);
+    f << "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+         "property float z\nend_header\n";
+    const float v[6] = {0, 0, 0, 1, std::numeric_limits<float>::quiet_NaN(), 0};
+    f.write(reinterpret_cast<const char*>(v), sizeof v);
+  }
+  EXPECT_NE(message(tmp("nan.ply")).find("nan.ply: vertex 1 has a coordinate that is not a finite float"), std::string::npos)
+      << message(tmp("nan.ply"));
 }
 
 TEST(LevelsetMesh, SphereMeshGivesTheSignedDistance) {
