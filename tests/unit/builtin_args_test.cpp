@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "lang/driver.h"
+#include "test_util.h"
 
 namespace felt {
 namespace {
@@ -33,17 +34,7 @@ Outcome run(const std::string& script, const std::string& output = "") {
   return {rc, out.str(), err.str()};
 }
 
-class BuiltinArgs : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::path(FELT_TEST_TMPDIR) / ("builtin_args_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string at(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
-};
+using BuiltinArgs = test::ScratchTest;
 
 TEST_F(BuiltinArgs, EachRenderWritesItsOwnPathAndStatisticsGoToTheErrorStream) {
   const Outcome r = run("render(\"" + at("a.png") + "\", cam, d, box);\nrender(\"" + at("b.png") + "\", cam, d, box, step = 0.05);\n");

@@ -11,6 +11,7 @@
 #include "geom/mesh_io.h"
 #include "grid/vdb_io.h"
 #include "lang/driver.h"
+#include "test_util.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/input_file.h"
@@ -20,17 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Files : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::path(FELT_TEST_TMPDIR) / ("files_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string at(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
-};
+using Files = test::ScratchTest;
 
 std::string error_of(const std::function<void()>& f) {
   try {

@@ -1,9 +1,12 @@
-// Shared helpers for unit tests: compiled probes, random points, finite differences.
+// Shared helpers for unit tests: compiled probes, random points, finite differences,
+// scratch directories.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "field/eval_batch.h"
@@ -69,5 +72,21 @@ inline ::testing::AssertionResult near_rel(float a, float b, float rel, float ab
   if (std::fabs(a - b) <= tol || (std::isnan(a) && std::isnan(b))) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << a << " vs " << b << " (difference " << a - b << ", tolerance " << tol << ")";
 }
+
+// A test with a fresh directory of its own under the build's tmp/, removed afterwards,
+// so tests never write into the checkout or into each other's files.
+class ScratchTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::path(FELT_TEST_TMPDIR) /
+           (std::string(::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string at(const std::string& name) const { return (dir_ / name).string(); }
+  std::filesystem::path dir_;
+};
 
 }  // namespace felt::test
