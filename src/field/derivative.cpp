@@ -1,7 +1,6 @@
 // Symbolic differentiation of field graphs, one partial derivative at a time.
 #include "field/derivative.h"
 
-#include <algorithm>
 #include <map>
 #include <unordered_map>
 
