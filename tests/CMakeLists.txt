@@ -22,6 +22,7 @@ add_executable(felt_unit_tests
   unit/builtin_args_test.cpp
   unit/parallel_test.cpp
   unit/files_test.cpp
+  unit/script_limits_test.cpp
 )
 target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main OpenEXR::OpenEXR)
 target_compile_definitions(felt_unit_tests PRIVATE FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"

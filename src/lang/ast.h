@@ -52,7 +52,14 @@ struct Expr {
   std::vector<int> arg_order;      // builtin call: for each parameter, the argument index or -1
 
   Expr(K kind, Loc l) : k(kind), loc(l) {}
+  ~Expr();  // iterative: a 10^5-term chain must not recurse 10^5 destructors deep
+  Expr(const Expr&) = delete;
+  Expr& operator=(const Expr&) = delete;
 };
+
+// The binary nodes down the left operands of `top`, `top` first: a chain `a + b - c`
+// parses left-deep, and passes walk this spine with a loop instead of recursing.
+std::vector<Expr*> left_spine(Expr& top);
 
 struct VarDecl {
   Type type;

@@ -394,19 +394,7 @@ class Checker {
         }
         return t;
       }
-      case Expr::K::Binary: {
-        const Type a = check_expr(*e.args[0]), b = check_expr(*e.args[1]);
-        if (a.is_error() || b.is_error()) return Kind::Error;
-        const Type r = binary_result(e.op, a, b);
-        if (r.is_error()) {
-          if (e.op == Tok::Caret)
-            diags_.error(e.loc, "'^' raises a number or scalarfield to a power; cannot raise " + type_name(a) + " to " + type_name(b));
-          else
-            diags_.error(e.loc, std::string("cannot ") + op_verb(e.op) + " " + type_name(a) + " and " + type_name(b) +
-                                    " with " + tok_name(e.op));
-        }
-        return r;
-      }
+      case Expr::K::Binary: return check_binary_chain(e);
       case Expr::K::Assign: return check_assign(e);
       case Expr::K::IncDec: {
         Expr& target = *e.args[0];
@@ -461,6 +449,32 @@ class Checker {
       }
     }
     return Kind::Error;
+  }
+
+  // `a + b - c ...` parses left-deep; its left spine is walked with a loop, so a chain
+  // of 10^5 terms is checked without recursion proportional to its length.
+  Type check_binary_chain(Expr& top) {
+    const std::vector<Expr*> spine = left_spine(top);
+    Type a = check_expr(*spine.back()->args[0]);
+    for (auto it = spine.rbegin(); it != spine.rend(); ++it) {
+      Expr& e = **it;
+      const Type b = check_expr(*e.args[1]);
+      e.type = a.is_error() || b.is_error() ? Type(Kind::Error) : binary_type(e, a, b);
+      a = e.type;
+    }
+    return a;
+  }
+
+  Type binary_type(const Expr& e, const Type& a, const Type& b) {
+    const Type r = binary_result(e.op, a, b);
+    if (r.is_error()) {
+      if (e.op == Tok::Caret)
+        diags_.error(e.loc, "'^' raises a number or scalarfield to a power; cannot raise " + type_name(a) + " to " + type_name(b));
+      else
+        diags_.error(e.loc, std::string("cannot ") + op_verb(e.op) + " " + type_name(a) + " and " + type_name(b) +
+                                " with " + tok_name(e.op));
+    }
+    return r;
   }
 
   Type check_assign(Expr& e) {

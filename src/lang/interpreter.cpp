@@ -68,8 +68,8 @@ class Interpreter {
     return Flow::Normal;
   }
 
-  bool truth(const Expr& e) {
-    const Value v = eval(e);
+  bool truth(const Expr& e) { return truth(eval(e)); }
+  static bool truth(const Value& v) {
     if (auto* b = std::get_if<bool>(&v.v)) return *b;
     return v.as_float() != 0;
   }
@@ -162,14 +162,7 @@ class Interpreter {
           default: return -v.as_field();
         }
       }
-      case Expr::K::Binary: {
-        if (e.op == Tok::AndAnd || e.op == Tok::OrOr) {
-          const bool a = truth(*e.args[0]);
-          if (e.op == Tok::AndAnd ? !a : a) return a;
-          return truth(*e.args[1]);
-        }
-        return binary(e.op, eval(*e.args[0]), e.args[0]->type, eval(*e.args[1]), e.args[1]->type, e.type, e.loc);
-      }
+      case Expr::K::Binary: return eval_binary_chain(e);
       case Expr::K::Assign: return assign(e);
       case Expr::K::IncDec: {
         Value& v = slot(e.args[0]->var);
@@ -210,6 +203,23 @@ class Interpreter {
       }
     }
     return {};
+  }
+
+  // The left spine of a chain runs in a loop (see check_binary_chain); && and || still
+  // short-circuit: a decided prefix skips the remaining operands' evaluation.
+  Value eval_binary_chain(const Expr& top) {
+    const std::vector<Expr*> spine = left_spine(const_cast<Expr&>(top));
+    Value a = eval(*spine.back()->args[0]);
+    for (auto it = spine.rbegin(); it != spine.rend(); ++it) {
+      const Expr& e = **it;
+      if (e.op == Tok::AndAnd || e.op == Tok::OrOr) {
+        const bool t = truth(a);
+        a = (e.op == Tok::AndAnd ? !t : t) ? t : truth(*e.args[1]);
+      } else {
+        a = binary(e.op, a, e.args[0]->type, eval(*e.args[1]), e.args[1]->type, e.type, e.loc);
+      }
+    }
+    return a;
   }
 
   Value binary(Tok op, const Value& a, const Type& ta, const Value& b, const Type& tb, const Type& r, const Loc& loc) {

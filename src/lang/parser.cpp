@@ -336,20 +336,31 @@ class Parser {
   }
 
   // assignment := logic_or [ ('=' | '+=' | '-=' | '*=' | '/=') assignment ]
+  // Right-associative: `a = b = c` is a = (b = c). Targets are gathered in a loop and the
+  // nodes built innermost first, so a long chain needs no recursion.
   ExprPtr parse_assignment() {
-    ExprPtr lhs = parse_binary(0);
-    if (at(Tok::Assign) || at(Tok::PlusAssign) || at(Tok::MinusAssign) || at(Tok::StarAssign) ||
-        at(Tok::SlashAssign)) {
+    std::vector<std::pair<ExprPtr, Token>> targets;
+    ExprPtr rhs = parse_binary(0);
+    while (at(Tok::Assign) || at(Tok::PlusAssign) || at(Tok::MinusAssign) || at(Tok::StarAssign) ||
+           at(Tok::SlashAssign)) {
       const Token op = advance();
-      if (lhs->k != Expr::K::Name && lhs->k != Expr::K::Index)
+      if (rhs->k != Expr::K::Name && rhs->k != Expr::K::Index)
         fail(op.loc, "the left side of " + std::string(tok_name(op.kind)) + " must be a variable or an array element");
+      if (targets.size() == size_t(kMaxNesting))
+        fail(op.loc, "too many chained assignments (more than " + std::to_string(kMaxNesting) + ")");
+      targets.emplace_back(std::move(rhs), op);
+      rhs = parse_binary(0);
+    }
+    while (!targets.empty()) {
+      auto [target, op] = std::move(targets.back());
+      targets.pop_back();
       auto e = std::make_unique<Expr>(Expr::K::Assign, op.loc);
       e->op = op.kind;
-      e->args.push_back(std::move(lhs));
-      e->args.push_back(parse_assignment());
-      return e;
+      e->args.push_back(std::move(target));
+      e->args.push_back(std::move(rhs));
+      rhs = std::move(e);
     }
-    return lhs;
+    return rhs;
   }
 
   static int precedence(Tok t) {

@@ -1,6 +1,8 @@
 // Source files and diagnostic formatting.
 #include "lang/source.h"
 
+#include <algorithm>
+
 namespace felt::lang {
 
 SourceFile::SourceFile(std::string p, std::string t) : path(std::move(p)), text(std::move(t)) {
@@ -36,9 +38,20 @@ std::string Diagnostics::format(const Diagnostic& d) {
   out += d.severity == Severity::Error ? "error: " : "warning: ";
   out += d.message + "\n";
   if (d.loc.file && d.loc.line > 0) {
-    const std::string src = d.loc.file->line_text(d.loc.line);
+    // A long line (a generated script) is shown as a window around the column.
+    constexpr size_t kWidth = 120;
+    const std::string line = d.loc.file->line_text(d.loc.line);
+    const size_t col = size_t(std::max(d.loc.col, 1) - 1);
+    size_t begin = 0, end = line.size();
+    if (line.size() > kWidth) {
+      begin = col > kWidth / 2 ? std::min(col - kWidth / 2, line.size() - kWidth) : 0;
+      end = begin + kWidth;
+    }
+    const std::string before = begin > 0 ? "..." : "", after = end < line.size() ? "..." : "";
+    const std::string src = before + line.substr(begin, end - begin) + after;
+    const size_t caret = std::min(before.size() + col - std::min(col, begin), src.size());
     out += "  " + src + "\n  ";
-    for (int i = 1; i < d.loc.col && size_t(i - 1) < src.size(); ++i) out += src[size_t(i - 1)] == '\t' ? '\t' : ' ';
+    for (size_t i = 0; i < caret; ++i) out += src[i] == '\t' ? '\t' : ' ';
     out += "^\n";
   }
   return out;
