@@ -23,6 +23,7 @@ add_executable(felt_unit_tests
   unit/parallel_test.cpp
   unit/files_test.cpp
   unit/script_limits_test.cpp
+  unit/memory_limit_test.cpp
 )
 target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main OpenEXR::OpenEXR)
 target_compile_definitions(felt_unit_tests PRIVATE FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
@@ -87,6 +88,13 @@ set_tests_properties(examples.bunny_cloud PROPERTIES LABELS examples)
 add_test(NAME cli.bad_args
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/pyroclastic_sphere.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_args.cmake)
+# AddressSanitizer reserves terabytes of shadow address space, so a process under an
+# address-space rlimit cannot start in that build; the release build runs this test.
+if(NOT FELT_SANITIZE)
+  add_test(NAME cli.rlimit
+    COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/rlimit.cmake)
+endif()
 add_test(NAME cli.wedge
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/pyroclastic_sphere.felt
           -DFILES_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/wedge_files.felt

@@ -6,12 +6,14 @@
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 
 #include "grid/cache.h"
 #include "grid/vdb_transform.h"
 #include "util/error.h"
+#include "util/memory_limit.h"
 
 namespace felt {
 
@@ -27,6 +29,32 @@ openvdb::math::Transform::Ptr transform_of(const Domain& d) {
   return openvdb::math::Transform::createLinearTransform(index_to_world_matrix(d));
 }
 
+// What OpenVDB's mesh-to-volume conversion holds at once: about 12 bytes per voxel of
+// the band (distance, closest-triangle index, and their trees), over the lesser of the
+// band around the mesh's bounds and the shell the band makes around its surface.
+double narrow_band_bytes(const Mesh& mesh, float h, float band) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (const Vec3& v : mesh.vertices)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], double(v[a]));
+      hi[a] = std::max(hi[a], double(v[a]));
+    }
+  double box = 1, area = 0;
+  for (int a = 0; a < 3; ++a) box *= (hi[a] - lo[a]) / double(h) + 2.0 * double(band) + 1;
+  for (const auto& t : mesh.triangles) {
+    const Vec3 &p = mesh.vertices[t[0]], &q = mesh.vertices[t[1]], &r = mesh.vertices[t[2]];
+    double e1[3], e2[3];
+    for (int a = 0; a < 3; ++a) {
+      e1[a] = double(q[a]) - double(p[a]);
+      e2[a] = double(r[a]) - double(p[a]);
+    }
+    const double cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2], cz = e1[0] * e2[1] - e1[1] * e2[0];
+    area += 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
+  }
+  const double shell = (area / (double(h) * double(h)) + 1) * (2.0 * double(band) + 1);
+  return 12.0 * std::min(box, shell);
+}
+
 }  // namespace
 
 GridRef mesh_to_levelset(const Mesh& mesh, const Domain& domain, float bandwidth) {
@@ -37,6 +65,15 @@ GridRef mesh_to_levelset(const Mesh& mesh, const Domain& domain, float bandwidth
   const float h = std::min({cells.x, cells.y, cells.z});
   if (!(bandwidth >= 1 && bandwidth <= 1000)) throw Error("meshlevelset bandwidth must be between 1 and 1000 cells");
   if (mesh.triangles.empty()) throw Error("meshlevelset: the shape has no triangles");
+  // Only distances the domain can read are needed: none of its cells is farther from the
+  // surface than from one vertex plus the domain's half diagonal, so a band wider than
+  // that adds voxels no cell reads.
+  const Vec3 centre = domain.to_world(0.5f * domain.lengths());
+  double nearest = INFINITY;
+  for (const Vec3& v : mesh.vertices) nearest = std::min(nearest, double(length(v - centre)));
+  const double reach = nearest + 0.5 * double(length(domain.lengths()));
+  const float band = float(std::min(double(bandwidth), std::ceil(reach / double(h)) + 2));
+  check_allocation(narrow_band_bytes(mesh, h, band), "meshlevelset's narrow band of " + std::to_string(int(band)) + " cells");
   std::vector<openvdb::Vec3s> points;
   points.reserve(mesh.vertices.size());
   for (const Vec3& v : mesh.vertices) points.emplace_back(v.x, v.y, v.z);
@@ -46,7 +83,7 @@ GridRef mesh_to_levelset(const Mesh& mesh, const Domain& domain, float bandwidth
   const Domain cubic(domain.origin(), domain.lengths(), domain.orientation(), Vec3(h, h, h));
   const bool same = cubic.cells() == domain.cells();
   auto xform = transform_of(same ? domain : cubic);
-  openvdb::FloatGrid::Ptr vdb = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*xform, points, tris, bandwidth);
+  openvdb::FloatGrid::Ptr vdb = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*xform, points, tris, band);
   const float outside = -bandwidth * h;
   auto grid = std::make_shared<GridData>(domain, 1, outside);
   auto acc = vdb->getConstAccessor();

@@ -1,6 +1,7 @@
 // OBJ and PLY: the two mesh formats every DCC tool reads and writes.
 #include "geom/mesh_io.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -166,8 +167,28 @@ Mesh read_ply(const std::string& path, std::istream& in) {
     if (!(in >> v)) throw Error(path + ": bad or missing number in " + what + " " + std::to_string(index));
     return v;
   };
+  // Counts come from the header, so they are believed only as far as the file's bytes
+  // can hold them: every property of an element takes at least one byte in binary and
+  // two ("0 ") in ASCII.
+  const std::streamoff body_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const double body_bytes = double(in.tellg() - body_start);
+  in.seekg(body_start);
+  double bytes_needed = 0;
+  for (const PlyElement& e : elements) {
+    if (e.name == "vertex")
+      for (const char* axis : {"x", "y", "z"})
+        if (std::none_of(e.props.begin(), e.props.end(), [&](const PlyProperty& p) { return p.name == axis; }))
+          throw Error(path + ": the vertex element has no property '" + axis + "'");
+    for (const PlyProperty& p : e.props)
+      bytes_needed += double(e.count) * double(binary ? ply_size(p.list_count_type.empty() ? p.type : p.list_count_type) : 2);
+  }
+  if (bytes_needed > body_bytes + 1)
+    throw Error(path + ": the header promises " + std::to_string(int64_t(bytes_needed)) + " bytes or more of elements, but " +
+                std::to_string(int64_t(body_bytes)) + " follow it (a truncated file, or counts that are wrong)");
   for (const PlyElement& e : elements) {
     const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
+    if (e.props.empty()) continue;  // nothing to read, however many the count says
     if (is_vertex) {
       check_allocation(double(e.count) * 16, "a mesh of " + std::to_string(e.count) + " vertices");
       m.vertices.reserve(e.count);

@@ -222,11 +222,19 @@ class Interpreter {
     return a;
   }
 
+  // Strings name files and label output; one this long is a runaway loop, stopped before
+  // its doublings exhaust memory.
+  static constexpr size_t kMostStringBytes = size_t(64) << 20;
+
   Value binary(Tok op, const Value& a, const Type& ta, const Value& b, const Type& tb, const Type& r, const Loc& loc) {
     const Kind ka = ta.kind, kb = tb.kind;
     if (r.kind == Kind::String) {
-      if (kb == Kind::String) return a.as_string() + b.as_string();
-      return a.as_string() + (kb == Kind::Int ? std::to_string(b.as_int()) : format_value(b, tb));
+      const std::string tail = kb == Kind::String ? std::string() : kb == Kind::Int ? std::to_string(b.as_int()) : format_value(b, tb);
+      const std::string& rest = kb == Kind::String ? b.as_string() : tail;
+      if (a.as_string().size() + rest.size() > kMostStringBytes)
+        fail(loc, "a string of " + std::to_string(a.as_string().size() + rest.size()) + " characters is longer than strings may be (" +
+                      format_bytes(double(kMostStringBytes)) + ")");
+      return a.as_string() + rest;
     }
     if (r.kind == Kind::Bool) {
       if (ka == Kind::Bool || ka == Kind::String || ka == Kind::Vector) {

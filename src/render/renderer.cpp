@@ -2,6 +2,8 @@
 // shadow grids, and marches the tiles in parallel.
 #include "render/renderer.h"
 
+#include "util/memory_limit.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -42,6 +44,9 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
 Image render(const Camera& camera, const RenderInputs& in, const std::vector<Light>& lights,
              const RenderSettings& s, RenderStats* stats) {
   check_settings(s, in);
+  // The float image, and the 8-bit copy a PNG is written from.
+  check_allocation(double(camera.width()) * double(camera.height()) * (4 * sizeof(float) + 4),
+                   "a " + std::to_string(camera.width()) + "x" + std::to_string(camera.height()) + " image");
   const auto start = Clock::now();
   Tapes tapes{compile({in.density}), compile({in.emission, in.scattering})};
   // Blocks of about eight march steps: fine enough to hug a cloud, coarse enough that a

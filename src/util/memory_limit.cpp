@@ -1,7 +1,12 @@
 // Memory limit lookup and the pre-allocation check.
 #include "util/memory_limit.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include <atomic>
 #include <cstdio>
@@ -30,15 +35,63 @@ uint64_t parse_size(const char* s) {
   return uint64_t(v * mult);
 }
 
+std::string read_small_file(const std::string& path) {
+  std::ifstream f(path);
+  std::string text, line;
+  while (text.size() < 65536 && std::getline(f, line)) text += line + "\n";
+  return text;
+}
+
+// A limit file's value: "max" or a sentinel of 2^60 and above (cgroup v1's "none") is 0.
+uint64_t parse_limit(const std::string& text) {
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (end == text.c_str() || v >= (1ull << 60)) return 0;
+  return v;
+}
+
+uint64_t tighter(uint64_t a, uint64_t b) { return a == 0 ? b : b == 0 ? a : std::min(a, b); }
+
 uint64_t default_limit() {
   if (const char* env = std::getenv("FELT_MEMORY_LIMIT"))
     if (uint64_t v = parse_size(env)) return v;
+  uint64_t limit = 0;
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-  if (pages > 0 && page > 0) return uint64_t(double(pages) * double(page) * 0.8);
-  return uint64_t(4) << 30;
+  if (pages > 0 && page > 0) limit = uint64_t(pages) * uint64_t(page);
+  for (int resource : {RLIMIT_AS, RLIMIT_DATA}) {
+    rlimit r{};
+    if (getrlimit(resource, &r) == 0 && r.rlim_cur != RLIM_INFINITY) limit = tighter(limit, uint64_t(r.rlim_cur));
+  }
+  limit = tighter(limit, cgroup_memory_limit("/sys/fs/cgroup", read_small_file("/proc/self/cgroup")));
+  return limit ? uint64_t(double(limit) * 0.8) : uint64_t(4) << 30;
 }
 
 }  // namespace
+
+uint64_t cgroup_memory_limit(const std::string& root, const std::string& proc_self_cgroup) {
+  uint64_t limit = 0;
+  std::istringstream lines(proc_self_cgroup);
+  std::string line;
+  while (std::getline(lines, line)) {
+    // "0::/path" (v2, memory.max) or "N:a,memory,b:/path" (v1, memory/memory.limit_in_bytes).
+    const size_t c1 = line.find(':'), c2 = c1 == std::string::npos ? c1 : line.find(':', c1 + 1);
+    if (c2 == std::string::npos) continue;
+    const std::string controllers = "," + line.substr(c1 + 1, c2 - c1 - 1) + ",";
+    std::string dir = line.substr(c2 + 1);
+    const bool v2 = controllers == ",,";
+    if (!v2 && controllers.find(",memory,") == std::string::npos) continue;
+    const std::string base = v2 ? root : root + "/memory";
+    const std::string file = v2 ? "/memory.max" : "/memory.limit_in_bytes";
+    // A group is bounded by each of its ancestors; in a container the path may not exist
+    // below the mount (namespaced), so the mount's own root is read too.
+    for (;;) {
+      limit = tighter(limit, parse_limit(read_small_file(base + dir + file)));
+      if (dir.empty() || dir == "/") break;
+      dir = dir.substr(0, dir.rfind('/'));
+    }
+  }
+  return limit;
+}
 
 uint64_t memory_limit_bytes() {
   const uint64_t o = g_override.load();
@@ -57,7 +110,8 @@ std::string format_bytes(double bytes) {
     ++u;
   }
   char buf[64];
-  std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.2f %s", bytes, units[u]);
+  if (bytes >= 1024) std::snprintf(buf, sizeof buf, "%.1e %s", bytes, units[u]);  // beyond any machine
+  else std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.2f %s", bytes, units[u]);
   return buf;
 }
 

@@ -7,9 +7,14 @@
 namespace felt {
 
 // Bytes a single allocation may take: FELT_MEMORY_LIMIT (e.g. "8G", "512M") if set,
-// else 80% of physical memory.
+// else 80% of the memory the process may really use: the least of physical memory, the
+// address-space and data rlimits, and the memory limits of its cgroup and its ancestors.
 uint64_t memory_limit_bytes();
 void set_memory_limit_bytes(uint64_t bytes);  // 0 restores the default
+
+// The tightest cgroup (v1 or v2) memory limit along the groups `proc_self_cgroup` (the
+// text of /proc/self/cgroup) names under the mount `root`; 0 if none is set.
+uint64_t cgroup_memory_limit(const std::string& root, const std::string& proc_self_cgroup);
 
 // "1.50 GiB", "12.0 MiB", ...
 std::string format_bytes(double bytes);
