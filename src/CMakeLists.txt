@@ -18,7 +18,7 @@ function(felt_layer name)
 endfunction()
 
 felt_layer(util
-  SOURCES util/error.cpp util/memory_limit.cpp util/large_stack.cpp util/parallel.cpp util/atomic_file.cpp
+  SOURCES util/error.cpp util/memory_limit.cpp util/large_stack.cpp util/parallel.cpp util/atomic_file.cpp util/allocation_budget.cpp util/output_path.cpp
           util/progress.cpp util/input_file.cpp
   LIBS TBB::tbb Threads::Threads)
 felt_layer(math
@@ -31,7 +31,7 @@ felt_layer(field
   LAYERS math util
   LIBS TBB::tbb)
 felt_layer(grid
-  SOURCES grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/cache.cpp grid/grid_leaf.cpp grid/vdb_io.cpp
+  SOURCES grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/cache.cpp grid/grid_leaf.cpp grid/vdb_io.cpp grid/vdb_check.cpp grid/vdb_chunk_guard.cpp
   LAYERS field math util
   LIBS TBB::tbb OpenVDB::openvdb)
 felt_layer(noise
@@ -70,3 +70,11 @@ felt_layer(lang
 add_library(felt INTERFACE)
 target_link_libraries(felt INTERFACE felt_lang felt_geom felt_render felt_noise felt_image felt_grid felt_field
   felt_math felt_util TBB::tbb Threads::Threads felt_sanitize)
+
+# OpenVDB's tree readers (header templates, instantiated here) load bools straight from
+# the file's bytes; from a corrupt file those are neither 0 nor 1. That is the
+# dependency's deserialisation, not FELT's arithmetic, so UBSan's bool check is off for
+# the one file that reads VDB trees (FELT validates what it takes from them).
+if(FELT_SANITIZE)
+  set_source_files_properties(grid/vdb_io.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=bool")
+endif()

@@ -24,6 +24,7 @@ add_executable(felt_unit_tests
   unit/files_test.cpp
   unit/script_limits_test.cpp
   unit/memory_limit_test.cpp
+  unit/vdb_corrupt_test.cpp
 )
 target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main OpenEXR::OpenEXR)
 target_compile_definitions(felt_unit_tests PRIVATE FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
@@ -95,6 +96,10 @@ if(NOT FELT_SANITIZE)
     COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/rlimit.cmake)
 endif()
+add_test(NAME cli.sandbox
+  COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/sandbox.cmake)
+set_tests_properties(cli.sandbox PROPERTIES TIMEOUT 120)
 add_test(NAME cli.wedge
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/pyroclastic_sphere.felt
           -DFILES_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/wedge_files.felt

@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <unordered_map>
 
 #include "field/leaf.h"
 #include "util/error.h"
+#include "util/memory_limit.h"
 
 namespace felt {
 
@@ -140,6 +142,24 @@ Node::~Node() {
 
 size_t Node::live_count() { return g_live.load(); }
 
+namespace {
+std::atomic<size_t> g_max_live{0};
+}
+
+// Nodes and what the passes build from them take about 1-2 KiB each, so by default the
+// graph may hold one node per 2 KiB of the memory limit.
+size_t Node::max_live_nodes() {
+  if (const size_t m = g_max_live.load()) return m;
+  static const size_t from_env = [] {
+    const char* env = std::getenv("FELT_MAX_NODES");
+    const long long v = env ? std::atoll(env) : 0;
+    return v > 0 ? size_t(v) : size_t(0);
+  }();
+  return from_env ? from_env : size_t(memory_limit_bytes() / 2048);
+}
+
+void Node::set_max_live_nodes(size_t n) { g_max_live.store(n); }
+
 bool Node::same_as(FieldOp op, FieldType type, const std::vector<NodeRef>& children,
                    const Payload& payload) const {
   return op_ == op && type_ == type && children_ == children && payload_equal(payload_, payload);
@@ -162,6 +182,11 @@ NodeRef Node::make(FieldOp op, FieldType type, std::vector<NodeRef> children, Pa
     return n.same_as(op, type, children, payload);
   });
   if (found) return found;
+  if (g_live.load() >= max_live_nodes()) {
+    throw Error("field expressions hold " + std::to_string(g_live.load()) +
+                " nodes, the most allowed (FELT_MAX_NODES, or 1 per 2 KiB of the memory limit): "
+                "an expression that grows exponentially, such as a field composed with itself in a loop?");
+  }
   NodeRef n(new Node(op, type, std::move(children), std::move(payload), h));
   table.insert(h, n);
   return n;

@@ -60,6 +60,11 @@ class Node {
 
   // Number of nodes currently alive (for tests of memory growth).
   static size_t live_count();
+  // Building a node beyond this many alive throws felt::Error: an exponentially growing
+  // expression is stopped with a message instead of exhausting memory. 0 restores the
+  // default (FELT_MAX_NODES, else one per 2 KiB of the memory limit).
+  static size_t max_live_nodes();
+  static void set_max_live_nodes(size_t n);
 
  private:
   Node(FieldOp op, FieldType type, std::vector<NodeRef> children, Payload payload, size_t hash);

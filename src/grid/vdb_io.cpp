@@ -1,17 +1,25 @@
 // OpenVDB reading and writing of dense FELT grids.
 #include "grid/vdb_io.h"
 
+#include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <mutex>
+#include <sstream>
 
+#include "grid/vdb_check.h"
 #include "grid/vdb_transform.h"
 #include "math/rotation.h"
+#include "util/allocation_budget.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/input_file.h"
+#include "util/memory_limit.h"
 
 namespace felt {
 
@@ -90,14 +98,48 @@ Domain domain_of(const openvdb::GridBase& grid, openvdb::Coord& first, const std
   return Domain::with_cells(corner, len, rotation_vector(rot), {dim[0], dim[1], dim[2]});
 }
 
-openvdb::GridPtrVecPtr open_grids(const std::string& path, openvdb::io::File& file) {
+// OpenVDB's messages quote what it read; from a corrupt file that is binary junk, up
+// to megabytes of it. Keep a line of printable text.
+std::string clean_message(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (out.size() >= 200) return out + "...";
+    out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  }
+  return out;
+}
+
+// The bytes a valid file can need in memory: leaf data compresses (zip, blosc, active
+// masks), so allow generously more than the file, within the memory limit.
+size_t read_budget(const std::string& path) {
+  std::error_code ec;
+  const double size = double(std::filesystem::file_size(path, ec));
+  return size_t(std::min(double(memory_limit_bytes()), 256.0 * (1 << 20) + 256.0 * size));
+}
+
+// Grids follow their descriptors, so OpenVDB's stream reader reads a checked copy
+// front to back: no delayed loading (which first copies the whole file into a
+// temporary directory, left behind if interrupted) and no seeks to trusted offsets.
+openvdb::GridPtrVecPtr open_grids(const std::string& path) {
   require_readable(path);
+  std::istringstream bytes(checked_vdb_bytes(path), std::ios::binary);
+  // OpenVDB's loops over counts read from the file do not stop at its end (a corrupt
+  // tile count spins through billions of failed reads): a short read throws instead.
+  bytes.exceptions(std::ios::failbit | std::ios::badbit);
   init_vdb();
+  AllocationBudget budget(read_budget(path));
   try {
-    file.open();
-    return file.getGrids();
+    openvdb::io::Stream stream(bytes, /*delayLoad=*/false);
+    return stream.getGrids();
+  } catch (const std::bad_alloc&) {
+    if (!budget.exceeded()) throw;
+    throw Error("cannot read '" + path + "': it is corrupt (reading it asked for more memory than a file of its size can explain)");
+  } catch (const std::ios_base::failure&) {
+    throw Error("cannot read '" + path + "': it is corrupt (its grid data ends before its counts say)");
   } catch (const openvdb::Exception& e) {
-    throw Error("cannot read '" + path + "': " + e.what());
+    throw Error("cannot read '" + path + "': " + clean_message(e.what()));
+  } catch (const std::exception& e) {
+    throw Error("cannot read '" + path + "': it is corrupt (" + clean_message(e.what()) + ")");
   }
 }
 
@@ -140,16 +182,14 @@ void write_vdb(const std::string& path, const std::vector<std::pair<std::string,
 }
 
 std::vector<std::string> vdb_grid_names(const std::string& path) {
-  openvdb::io::File file(path);
-  const auto grids = open_grids(path, file);
+  const auto grids = open_grids(path);
   std::vector<std::string> names;
   for (const auto& g : *grids) names.push_back(g->getName());
   return names;
 }
 
 GridRef read_vdb(const std::string& path, const std::string& name) {
-  openvdb::io::File file(path);
-  const auto grids = open_grids(path, file);
+  const auto grids = open_grids(path);
   openvdb::GridBase::Ptr base;
   std::string present;
   for (const auto& g : *grids) {

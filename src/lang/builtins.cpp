@@ -10,6 +10,7 @@
 #include "noise/fft_noise.h"
 #include "noise/noise_fields.h"
 #include "util/error.h"
+#include "util/output_path.h"
 
 namespace felt::lang {
 
@@ -384,10 +385,15 @@ void add_overload(Builtin& b, std::vector<Param> params, Type result, std::funct
 }
 
 std::string CallArgs::output_path(const std::string& path) const {
-  if (!render || render->suffix.empty()) return path;
+  if (!render || render->suffix.empty()) {
+    check_output_path(path);
+    return path;
+  }
   const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
   const size_t at = dot != std::string::npos && (slash == std::string::npos || dot > slash) ? dot : path.size();
-  return path.substr(0, at) + render->suffix + path.substr(at);
+  const std::string tagged = path.substr(0, at) + render->suffix + path.substr(at);
+  check_output_path(tagged);
+  return tagged;
 }
 
 std::string Overload::signature(const std::string& name) const {

@@ -145,6 +145,7 @@ void register_render_builtins(Registry& r) {
           throw Error("-o " + ov.output + " names one image, but this script renders more than one to '" + path +
                       "': give -o a %04d pattern and each render() its own frame, or leave -o out so each render() "
                       "writes the path it names");
+        check_image_path(path);
         RenderStats stats;
         const Image img = render(cam, in, lights, s, &stats);
         const Vec3 bgv = a.vector("background");

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -13,6 +14,8 @@
 #include "lang/stdlib.h"
 #include "util/error.h"
 #include "util/input_file.h"
+#include "util/memory_limit.h"
+#include "util/output_path.h"
 
 namespace felt::lang {
 
@@ -50,10 +53,20 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   err << diags.format();
   if (options.check_only) return 0;
   RunOptions ro;
+  ro.max_steps = options.max_steps;
+  if (!options.sandbox.empty()) {
+    try {
+      confine_writes_to(options.sandbox);
+    } catch (const Error& e) {
+      err << "felt: error: " << e.what() << "\n";
+      return 2;
+    }
+    if (!ro.max_steps) ro.max_steps = kSandboxSteps;
+    if (!std::getenv("FELT_MEMORY_LIMIT")) set_memory_limit_bytes(kSandboxMemory);
+  }
   ro.out = &out;
   ro.err = &err;
   ro.overrides = options.overrides;
-  ro.max_steps = options.max_steps;
   ro.render = options.render;
   try {
     interpret(prog, ro);

@@ -15,7 +15,13 @@ struct ScriptOptions {
   bool check_only = false;                       // parse and check, run nothing
   uint64_t max_steps = 0;                        // see RunOptions::max_steps
   RenderOverrides render;                        // felt run --width --height --step -o
+  // felt run --sandbox DIR: writes outside DIR are refused, and unless set otherwise
+  // the run stops after kSandboxSteps statements and within a 1 GiB memory limit
+  // (FELT_MEMORY_LIMIT still applies). For untrusted scripts and the fuzzers.
+  std::string sandbox;
 };
+constexpr uint64_t kSandboxSteps = 10000000;
+constexpr uint64_t kSandboxMemory = uint64_t(1) << 30;
 
 // Exit status: 0 success, 1 a script error (syntax, type or runtime; reported as
 // file:line:col: error: ... with the source line), 2 a usage error (a bad --set, a

@@ -74,7 +74,19 @@ class Interpreter {
     return v.as_float() != 0;
   }
 
+  // Errors of the engine under an operator (a field built past the node budget, say)
+  // point at their statement; builtins' errors already point at their call.
   Flow exec(const Stmt& s) {
+    try {
+      return exec_unguarded(s);
+    } catch (const Error& err) {
+      fail(s.loc, err.what());
+    } catch (const std::bad_alloc&) {
+      fail(s.loc, "out of memory (FELT_MEMORY_LIMIT bounds what FELT allocates)");
+    }
+  }
+
+  Flow exec_unguarded(const Stmt& s) {
     if (opt_.max_steps && ++steps_ > opt_.max_steps)
       fail(s.loc, "stopped after " + std::to_string(opt_.max_steps) + " statements (the step limit)");
     switch (s.k) {

@@ -12,6 +12,7 @@
 #include "image/png_io.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/output_path.h"
 
 namespace felt {
 
@@ -45,12 +46,18 @@ void write_exr(const std::string& path, const Image& img) {
 
 }  // namespace
 
+void check_image_path(const std::string& path) {
+  if (!ends_with(path, ".exr") && !ends_with(path, ".png"))
+    throw Error("cannot write '" + path + "': the image name must end in .exr or .png");
+  check_output_path(path);
+}
+
 void write_image(const std::string& path, const Image& img, const float background[3]) {
+  check_image_path(path);
   if (ends_with(path, ".exr")) {
     write_exr(path, img);
     return;
   }
-  if (!ends_with(path, ".png")) throw Error("cannot write '" + path + "': the image name must end in .exr or .png");
   std::vector<uint8_t> rgba(size_t(img.width) * size_t(img.height) * 4);
   for (size_t i = 0; i < size_t(img.width) * size_t(img.height); ++i) {
     const float* p = &img.rgba[4 * i];

@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "util/error.h"
+#include "util/output_path.h"
 
 namespace felt {
 
@@ -34,6 +35,7 @@ std::string resolved_target(const std::string& path) {
 }  // namespace
 
 void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
+  check_output_path(path);
   const std::string target = resolved_target(path);
   const std::string temp = target + ".tmp" + std::to_string(::getpid());
   try {

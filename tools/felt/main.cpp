@@ -85,6 +85,11 @@ int run(int argc, char** argv) {
   render_options(run_cmd);
   run_cmd->add_option("--wedge", wedge, "run once per value of a param: --wedge billow=0.33,0.5,1 (output files get .billow0.33 etc.)");
   run_cmd->add_option("--threads", threads, "worker threads")->check(CLI::NonNegativeNumber);
+  std::string sandbox;
+  uint64_t max_steps = 0;
+  run_cmd->add_option("--sandbox", sandbox,
+                      "confine every write to DIR; stop after 10^7 statements and within 1 GiB unless set otherwise");
+  run_cmd->add_option("--max-steps", max_steps, "stop the script after this many statements (0: no limit)");
   auto* check_cmd = app.add_subcommand("check", "parse and type-check a script without running it");
   check_cmd->add_option("script", script, "the .felt file")->required();
   check_cmd->add_option("--set", sets, "check params overrides too");
@@ -109,6 +114,8 @@ int run(int argc, char** argv) {
   }
   felt::lang::ScriptOptions options;
   options.render = overrides;
+  options.sandbox = sandbox;
+  options.max_steps = max_steps;
   if (!parse_sets(sets, options.overrides)) return 2;
   if (*run_cmd && !wedge.empty()) {
     // One run per value; every image it writes is tagged with the value.
