@@ -8,6 +8,7 @@
 
 #include "field/leaf.h"
 #include "util/error.h"
+#include "util/memory_limit.h"
 
 namespace felt {
 
@@ -31,6 +32,12 @@ class Lowerer {
  private:
   using Pos = std::array<SsaValue, 3>;
 
+  // The graph is a DAG but lowering instantiates each node once per position it is
+  // read at, so nested compose() can make the program exponentially larger than the
+  // graph: a budget turns that into an error instead of exhausted memory.
+  static size_t kMostWork() { return size_t(memory_limit_bytes() / 512); }
+  size_t work_ = 0;
+
   int context(const Pos& p) {
     auto [it, inserted] = ctx_ids_.emplace(p, int(ctx_pos_.size()));
     if (inserted) ctx_pos_.push_back(p);
@@ -43,6 +50,11 @@ class Lowerer {
     const auto key = std::make_pair(n.get(), key_ctx);
     auto it = memo_.find(key);
     if (it != memo_.end()) return it->second;
+    if (++work_ > kMostWork()) {
+      throw Error("the field is too large to compile: it lowers to more than " + std::to_string(kMostWork()) +
+                  " operations (1 per 512 bytes of the memory limit). compose() of a field with itself in a "
+                  "loop doubles it each time; cache an intermediate result with cachewrite");
+    }
     const Vals v = lower_uncached(*n, ctx);
     memo_.emplace(key, v);
     return v;

@@ -4,7 +4,11 @@
 #include <sstream>
 #include <string>
 
+#include "field/node.h"
 #include "lang/driver.h"
+#include "test_util.h"
+#include "util/memory_limit.h"
+#include "util/output_path.h"
 
 namespace felt::lang {
 namespace {
@@ -80,6 +84,55 @@ TEST(ScriptLimits, ChainedAssignmentsHaveALimit) {
   const Outcome r = run("float a = 0.0;\n" + chain("a", " = ", "a", 100000) + " = 1.0;\n");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("too many chained assignments"), std::string::npos) << r.err;
+}
+
+// f(x) = f(x + f(x)) doubles the lowered program each time round: exponential work
+// from a linear graph. The compiler's budget stops it with the line of the evaluate.
+TEST(ScriptLimits, SelfComposedFieldStopsAtTheCompileBudget) {
+  set_memory_limit_bytes(uint64_t(64) << 20);
+  const Outcome r = run("vectorfield f = identity();\nfor (int i = 0; i < 30; i++) {\n"
+                        "  f = compose(f, identity() + (f[0], f[1], f[2]));\n}\nprint(evaluate(f, (0.1, 0.2, 0.3)));\n");
+  set_memory_limit_bytes(0);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("limits.felt:5:7: error: the field is too large to compile: it lowers to more than 131072 operations"),
+            std::string::npos) << r.err;
+}
+
+TEST(ScriptLimits, GraphNodeBudgetStopsAtTheStatement) {
+  Node::set_max_live_nodes(Node::live_count() + 500);
+  const Outcome r = run("scalarfield f = identity()[0];\nfor (int i = 0; i < 100000; i++) {\n  f = f * f + float(i);\n}\n");
+  Node::set_max_live_nodes(0);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("limits.felt:3:3: error: field expressions hold"), std::string::npos) << r.err;
+}
+
+class Sandbox : public test::ScratchTest {};
+
+TEST_F(Sandbox, RunawayLoopStopsAtTheDefaultStepBudget) {
+  ScriptOptions options;
+  options.sandbox = dir_.string();
+  const Outcome r = run("while (true) {\n}\n", options);
+  confine_writes_to("");
+  set_memory_limit_bytes(0);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("stopped after " + std::to_string(kSandboxSteps) + " statements (the step limit)"), std::string::npos)
+      << r.err;
+}
+
+TEST_F(Sandbox, WritesStayInside) {
+  ScriptOptions options;
+  options.sandbox = dir_.string();
+  const std::string ball = "domain d((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.2);\nshape s = ls2shape(sphere((0, 0, 0), 0.5), d);\n";
+  const Outcome in = run(ball + "writeshape(s, \"" + at("in.obj") + "\");\n", options);
+  const Outcome out = run(ball + "writeshape(s, \"" + at("../out.obj") + "\");\n", options);
+  confine_writes_to("");
+  set_memory_limit_bytes(0);
+  EXPECT_EQ(in.status, 0) << in.err;
+  EXPECT_TRUE(std::filesystem::exists(at("in.obj")));
+  EXPECT_EQ(out.status, 1);
+  EXPECT_NE(out.err.find("limits.felt:3:1: error: cannot write"), std::string::npos) << out.err;
+  EXPECT_NE(out.err.find("it is outside the sandbox"), std::string::npos) << out.err;
+  EXPECT_FALSE(std::filesystem::exists(at("../out.obj")));
 }
 
 }  // namespace
