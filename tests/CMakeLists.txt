@@ -62,6 +62,13 @@ target_compile_definitions(felt_fuzz_tests PRIVATE
 add_test(NAME fuzz.language COMMAND felt_fuzz_tests)
 set_tests_properties(fuzz.language PROPERTIES LABELS fuzz TIMEOUT 600)
 
+# The random-graph differential fuzzer: folding, interval bounds and exact gradients
+# checked against the batch evaluator on 10^4 seeded expressions.
+add_executable(felt_graph_fuzz fuzz/graph_fuzz_main.cpp fuzz/random_graph.cpp)
+target_link_libraries(felt_graph_fuzz PRIVATE felt felt_warnings felt_fp)
+add_test(NAME fuzz.graphs COMMAND felt_graph_fuzz 10000 1)
+set_tests_properties(fuzz.graphs PROPERTIES LABELS fuzz TIMEOUT 900)
+
 # The CLI's subcommands and exit statuses.
 add_test(NAME cli.help COMMAND felt_cli help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "cacheread +the field interpolating a cache")

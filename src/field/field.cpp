@@ -153,7 +153,8 @@ Field operator/(const Field& a, const Field& b) {
   require_valid(b, "/");
   if (b.type() != T::Scalar) type_error("divide", a, b);
   if (is_one(b)) return a;
-  if (is_zero(a) && !b.node()->is_constant()) return a;
+  // No 0/b = 0: b may be 0 where it is evaluated, and 0/0 is NaN (found by the
+  // random-graph fuzzer: a quotient of derivatives folded to 0 where it is NaN).
   if (both_constant(a, b)) {
     std::array<float, 9> v{};
     for (int i = 0; i < component_count(a.type()); ++i) v[size_t(i)] = scalar_ops::div(values(a)[size_t(i)], values(b)[0]);

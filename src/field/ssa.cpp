@@ -87,8 +87,9 @@ SsaValue SsaBuilder::op(TapeOp op, SsaValue a, SsaValue b, SsaValue c) {
   float ca = 0, cb = 0, cc = 0;
   const bool ka = is_const(a, &ca), kb = n >= 2 && is_const(b, &cb), kc = n >= 3 && is_const(c, &cc);
   if (ka && (n < 2 || kb) && (n < 3 || kc)) return constant(fold(op, ca, cb, cc));
-  // Algebraic identities. x*0 = 0 and 0/x = 0 assume finite operands, as compilers do
-  // under -ffinite-math; they are what makes symbolic derivatives of constants vanish.
+  // Algebraic identities. x*0 = 0 and x-x = 0 assume a finite x, as compilers do under
+  // -ffinite-math; they are what makes symbolic derivatives of constants vanish. There
+  // is no 0/x = 0: that is wrong for finite x too (0/0 is NaN).
   switch (op) {
     case TapeOp::Add:
       if (ka && ca == 0) return b;
@@ -108,7 +109,6 @@ SsaValue SsaBuilder::op(TapeOp op, SsaValue a, SsaValue b, SsaValue c) {
       break;
     case TapeOp::Div:
       if (kb && cb == 1) return a;
-      if (ka && ca == 0) return constant(0);
       break;
     case TapeOp::Neg:
       if (code_[value_instr(a)].op == TapeOp::Neg) return code_[value_instr(a)].in[0];

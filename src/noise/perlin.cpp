@@ -194,7 +194,9 @@ void perlin_bounds(const std::array<uint8_t, 512>& p, const float box_lo[3], con
     first[a] = std::floor(box_lo[a]);
     cells[a] = int(std::floor(box_hi[a]) - first[a]) + 1;
   }
-  if (cells[0] * cells[1] * cells[2] > 8) return;
+  // In 64 bits: a box a million cells wide per axis overflowed the int product (the
+  // random-graph fuzzer found the hang that made).
+  if (int64_t(cells[0]) * cells[1] * cells[2] > 8) return;
   float blo = INFINITY, bhi = -INFINITY;
   for (int k = 0; k < cells[2]; ++k)
     for (int j = 0; j < cells[1]; ++j)

@@ -1,0 +1,41 @@
+// felt_graph_fuzz [count] [seed]: the random-graph differential fuzzer. Prints the
+// tally, and each failure minimised to a FELT script; exits 1 if any check failed.
+// ctest runs 10^4 expressions; docs/reliability.md records a 10^6 run.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "random_graph.h"
+#include "util/parallel.h"
+
+int main(int argc, char** argv) {
+  const uint64_t count = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 10000;
+  const uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+  const auto start = std::chrono::steady_clock::now();
+  // Expressions are independent: chunks of them run on all cores, each chunk its own
+  // seed, so the result does not depend on the thread count.
+  constexpr uint64_t kChunk = 1000;
+  const uint64_t chunks = (count + kChunk - 1) / kChunk;
+  std::vector<felt::fuzz::Tally> tallies(chunks);
+  std::vector<std::string> reports(chunks);
+  struct None {};
+  felt::PerThread<None> state;
+  felt::for_each_batch(int64_t(chunks), 1, state, [&](None&, int64_t c, int64_t) {
+    const uint64_t n = std::min(kChunk, count - uint64_t(c) * kChunk);
+    tallies[size_t(c)] = felt::fuzz::run_fuzz(seed * 7919 + uint64_t(c), n, reports[size_t(c)], 2);
+  });
+  uint64_t expressions = 0, failures = 0;
+  std::string report;
+  for (size_t c = 0; c < chunks; ++c) {
+    expressions += tallies[c].expressions;
+    failures += tallies[c].failures;
+    if (report.size() < 20000) report += reports[c];
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("%s", report.c_str());
+  std::printf("felt_graph_fuzz: %llu expressions (seed %llu), 3 checks each, %llu failures, %.1f s\n",
+              (unsigned long long)expressions, (unsigned long long)seed, (unsigned long long)failures, seconds);
+  return failures ? 1 : 0;
+}
