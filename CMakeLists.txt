@@ -12,6 +12,8 @@ endif()
 
 option(FELT_WERROR "Treat warnings as errors" OFF)
 option(FELT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(FELT_TSAN "Build with ThreadSanitizer" OFF)
+option(FELT_LIBFUZZER "Build the fuzz targets as libFuzzer binaries (clang), with ASan and UBSan" OFF)
 option(FELT_BUILD_TESTS "Build the test suite" ON)
 option(FELT_BUILD_BENCH "Build the benchmarks" ON)
 
@@ -34,14 +36,27 @@ find_package(OpenVDB REQUIRED)
 add_library(felt_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports false positives for std::string concatenation at -O3
 # (GCC bug 105651).
-target_compile_options(felt_warnings INTERFACE -Wall -Wextra -Wshadow -Werror=switch -Wno-restrict
-  $<$<BOOL:${FELT_WERROR}>:-Werror>)
+target_compile_options(felt_warnings INTERFACE -Wall -Wextra -Wshadow -Werror=switch
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${FELT_WERROR}>:-Werror>)
 
 add_library(felt_sanitize INTERFACE)
 if(FELT_SANITIZE)
   target_compile_options(felt_sanitize INTERFACE -fsanitize=address,undefined
     -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(felt_sanitize INTERFACE -fsanitize=address,undefined)
+endif()
+if(FELT_TSAN)
+  target_compile_options(felt_sanitize INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(felt_sanitize INTERFACE -fsanitize=thread)
+endif()
+if(FELT_LIBFUZZER)
+  # Coverage for libFuzzer everywhere; the fuzz targets add -fsanitize=fuzzer (its main).
+  # No alignment check: clang flags oneTBB's concurrent_hash_map, whose iterators carry
+  # small-integer sentinels in pointer fields (OpenVDB's accessor registry uses one);
+  # the g++ ASan/UBSan build keeps the check for FELT's own code.
+  target_compile_options(felt_sanitize INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize=alignment -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(felt_sanitize INTERFACE -fsanitize=fuzzer-no-link,address,undefined)
 endif()
 
 # Results must be bit-identical across machines and thread counts: never let the

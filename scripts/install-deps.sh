@@ -4,6 +4,8 @@ set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config
   libopenvdb-dev libtbb-dev libblosc-dev libboost-iostreams-dev libfftw3-dev
   libopenexr-dev libimath-dev libpng-dev libcli11-dev libgtest-dev libbenchmark-dev)
+# scripts/fuzz.sh builds the libFuzzer targets with clang: FELT_DEPS_FUZZ=1 adds it.
+if [ "${FELT_DEPS_FUZZ:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

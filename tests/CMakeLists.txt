@@ -69,6 +69,32 @@ target_link_libraries(felt_graph_fuzz PRIVATE felt felt_warnings felt_fp)
 add_test(NAME fuzz.graphs COMMAND felt_graph_fuzz 10000 1)
 set_tests_properties(fuzz.graphs PROPERTIES LABELS fuzz TIMEOUT 900)
 
+# Coverage-guided fuzz targets (tests/fuzz/libfuzzer). With FELT_LIBFUZZER (the `fuzz`
+# preset, clang) they are libFuzzer binaries; otherwise a replay driver runs them once
+# over their corpus: the seeds, the cases that once failed, and the script suites.
+set(fuzz_corpora
+  "script|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/script ${CMAKE_CURRENT_SOURCE_DIR}/lang ${CMAKE_CURRENT_SOURCE_DIR}/errors ${PROJECT_SOURCE_DIR}/examples"
+  "obj|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/obj"
+  "ply|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/ply"
+  "vdb|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/vdb")
+add_library(felt_fuzz_support STATIC fuzz/libfuzzer/fuzz_support.cpp)
+target_link_libraries(felt_fuzz_support PUBLIC felt felt_warnings)
+foreach(entry IN LISTS fuzz_corpora)
+  string(REGEX REPLACE "\\|.*" "" target "${entry}")
+  string(REGEX REPLACE "^[^|]*\\|" "" dirs "${entry}")
+  separate_arguments(dirs)
+  if(FELT_LIBFUZZER)
+    add_executable(felt_fuzz_${target} fuzz/libfuzzer/fuzz_${target}.cpp)
+    target_link_options(felt_fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    add_test(NAME fuzz.corpus.${target} COMMAND felt_fuzz_${target} -runs=0 ${dirs})
+  else()
+    add_executable(felt_fuzz_${target} fuzz/libfuzzer/fuzz_${target}.cpp fuzz/libfuzzer/replay_main.cpp)
+    add_test(NAME fuzz.corpus.${target} COMMAND felt_fuzz_${target} ${dirs})
+  endif()
+  target_link_libraries(felt_fuzz_${target} PRIVATE felt_fuzz_support)
+  set_tests_properties(fuzz.corpus.${target} PROPERTIES LABELS fuzz TIMEOUT 600)
+endforeach()
+
 # The CLI's subcommands and exit statuses.
 add_test(NAME cli.help COMMAND felt_cli help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "cacheread +the field interpolating a cache")

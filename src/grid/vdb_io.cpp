@@ -148,7 +148,10 @@ openvdb::GridPtrVecPtr open_grids(const std::string& path) {
 void write_vdb(const std::string& path, const std::vector<std::pair<std::string, GridRef>>& grids) {
   init_vdb();
   openvdb::GridPtrVec out;
-  for (const auto& [name, g] : grids) {
+  for (const auto& entry : grids) {
+    // Named, not a structured binding: lambdas below capture it (clang 14 cannot).
+    const std::string& name = entry.first;
+    const GridRef& g = entry.second;
     openvdb::GridBase::Ptr base;
     if (g->components() == 1) {
       const float bg = g->background();

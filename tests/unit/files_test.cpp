@@ -3,6 +3,10 @@
 // through symlinks.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include <filesystem>
 #include <fstream>
@@ -79,6 +83,40 @@ TEST_F(Files, ReplacingKeepsPermissionsAndWritesThroughLinks) {
   int entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++entries;
   EXPECT_EQ(entries, 2);
+}
+
+}  // namespace
+}  // namespace felt
+
+namespace felt {
+namespace {
+
+// A signal in the middle of a write removes the temporary (and leaves an older file
+// intact); the process still ends by the signal.
+TEST_F(Files, SignalDuringAWriteRemovesTheTemporary) {
+  const std::string path = at("out.bin");
+  std::ofstream(path) << "old";
+  for (const int sig : {SIGTERM, SIGINT}) {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      write_atomically(path, [&](const std::string& temp) {
+        std::ofstream(temp) << "half-written";
+        ::raise(sig);
+      });
+      ::_exit(0);  // not reached: the signal ends the child
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status;
+    std::vector<std::string> left;
+    for (const auto& e : std::filesystem::directory_iterator(dir_)) left.push_back(e.path().filename().string());
+    EXPECT_EQ(left, std::vector<std::string>{"out.bin"}) << "signal " << sig;
+    std::ifstream in(path);
+    std::string text;
+    in >> text;
+    EXPECT_EQ(text, "old");
+  }
 }
 
 }  // namespace
