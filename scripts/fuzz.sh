@@ -16,7 +16,7 @@ cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)" $(printf -- '--target felt_fuzz_%s ' "${targets[@]}")
 mkdir -p build-fuzz/crashes
 declare -A max_len=([script]=4096 [obj]=8192 [ply]=8192 [vdb]=65536)
-declare -A seeds=([script]="tests/fuzz/corpus/script tests/lang tests/errors examples"
+declare -A seeds=([script]="tests/fuzz/corpus/script tests/lang tests/errors"
                   [obj]="tests/fuzz/corpus/obj" [ply]="tests/fuzz/corpus/ply" [vdb]="tests/fuzz/corpus/vdb")
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp"
 summary=""

@@ -75,6 +75,6 @@ target_link_libraries(felt INTERFACE felt_lang felt_geom felt_render felt_noise 
 # the file's bytes; from a corrupt file those are neither 0 nor 1. That is the
 # dependency's deserialisation, not FELT's arithmetic, so UBSan's bool check is off for
 # the one file that reads VDB trees (FELT validates what it takes from them).
-if(FELT_SANITIZE)
+if(FELT_SANITIZE OR FELT_LIBFUZZER)
   set_source_files_properties(grid/vdb_io.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=bool")
 endif()

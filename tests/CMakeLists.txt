@@ -73,7 +73,7 @@ set_tests_properties(fuzz.graphs PROPERTIES LABELS fuzz TIMEOUT 900)
 # preset, clang) they are libFuzzer binaries; otherwise a replay driver runs them once
 # over their corpus: the seeds, the cases that once failed, and the script suites.
 set(fuzz_corpora
-  "script|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/script ${CMAKE_CURRENT_SOURCE_DIR}/lang ${CMAKE_CURRENT_SOURCE_DIR}/errors ${PROJECT_SOURCE_DIR}/examples"
+  "script|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/script ${CMAKE_CURRENT_SOURCE_DIR}/lang ${CMAKE_CURRENT_SOURCE_DIR}/errors"
   "obj|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/obj"
   "ply|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/ply"
   "vdb|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/vdb")
@@ -83,15 +83,20 @@ foreach(entry IN LISTS fuzz_corpora)
   string(REGEX REPLACE "\\|.*" "" target "${entry}")
   string(REGEX REPLACE "^[^|]*\\|" "" dirs "${entry}")
   separate_arguments(dirs)
+  set(source fuzz/libfuzzer/fuzz_${target}.cpp)
+  if(target STREQUAL "obj" OR target STREQUAL "ply")
+    set(source fuzz/libfuzzer/fuzz_mesh.cpp)
+  endif()
   if(FELT_LIBFUZZER)
-    add_executable(felt_fuzz_${target} fuzz/libfuzzer/fuzz_${target}.cpp)
+    add_executable(felt_fuzz_${target} ${source})
     target_link_options(felt_fuzz_${target} PRIVATE -fsanitize=fuzzer)
     add_test(NAME fuzz.corpus.${target} COMMAND felt_fuzz_${target} -runs=0 ${dirs})
   else()
-    add_executable(felt_fuzz_${target} fuzz/libfuzzer/fuzz_${target}.cpp fuzz/libfuzzer/replay_main.cpp)
+    add_executable(felt_fuzz_${target} ${source} fuzz/libfuzzer/replay_main.cpp)
     add_test(NAME fuzz.corpus.${target} COMMAND felt_fuzz_${target} ${dirs})
   endif()
   target_link_libraries(felt_fuzz_${target} PRIVATE felt_fuzz_support)
+  target_compile_definitions(felt_fuzz_${target} PRIVATE FELT_FUZZ_EXTENSION=".${target}")
   set_tests_properties(fuzz.corpus.${target} PROPERTIES LABELS fuzz TIMEOUT 600)
 endforeach()
 

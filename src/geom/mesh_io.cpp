@@ -204,9 +204,14 @@ Mesh read_ply(const std::string& path, std::istream& in) {
           std::vector<int64_t> idx;
           for (int k = 0; k < int(cnt); ++k) {
             const double x = read_value(p.type, e.name, i);
-            if (is_face && !(x >= 0 && x < double(m.vertices.size())))
-              throw Error(path + ": face " + std::to_string(i) + " names vertex " + std::to_string(int64_t(x)) + " of " +
+            if (!is_face) continue;  // lists of other elements are read past, not kept
+            if (!(x >= 0 && x < double(m.vertices.size()))) {
+              // Printed as read: a corrupt index may be far outside any integer type.
+              char shown[32];
+              std::snprintf(shown, sizeof shown, "%.17g", x);
+              throw Error(path + ": face " + std::to_string(i) + " names vertex " + shown + " of " +
                           std::to_string(m.vertices.size()));
+            }
             idx.push_back(int64_t(x));
           }
           if (is_face && (p.name == "vertex_indices" || p.name == "vertex_index")) {

@@ -8,6 +8,17 @@
 #include <algorithm>
 #include <cstdint>
 
+#ifdef FELT_TSAN
+#include <atomic>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
+#endif
+
 #include "util/progress.h"
 
 namespace felt {
@@ -15,6 +26,8 @@ namespace felt {
 // 0 restores the default (all cores). Results never depend on the count.
 void set_thread_count(int threads);
 int thread_count();
+
+#ifndef FELT_TSAN
 
 // State each thread keeps across the batches it runs (an evaluator, scratch buffers),
 // built on first use by the thread; iterate it afterwards to gather statistics.
@@ -37,5 +50,65 @@ void for_each_batch(int64_t count, int64_t size, PerThread<T>& state, Body&& bod
     }
   });
 }
+
+#else  // The ThreadSanitizer build (preset tsan).
+
+// Debian's libtbb is not built with ThreadSanitizer, so the synchronisation inside it
+// (spawning, stealing, joining tasks) is invisible and every parallel loop reports
+// races that are not there. The tsan build therefore runs the same batches on plain
+// std::threads, which TSan understands: what it checks is FELT's code, the bodies and
+// the state they share, under the same contract (fixed batches, per-thread state).
+template <class T>
+class PerThread {
+ public:
+  template <class Make>
+  explicit PerThread(Make make) : make_(std::move(make)) {}
+  PerThread() : make_([] { return T(); }) {}
+  T& local() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto [it, inserted] = index_.try_emplace(std::this_thread::get_id(), items_.size());
+    if (inserted) items_.push_back(make_());
+    return items_[it->second];
+  }
+  auto begin() { return items_.begin(); }
+  auto end() { return items_.end(); }
+  auto begin() const { return items_.begin(); }
+  auto end() const { return items_.end(); }
+
+ private:
+  std::function<T()> make_;
+  std::mutex mutex_;
+  std::map<std::thread::id, size_t> index_;
+  std::deque<T> items_;  // stable addresses as threads arrive
+};
+
+template <class T, class Body>
+void for_each_batch(int64_t count, int64_t size, PerThread<T>& state, Body&& body, Progress* progress = nullptr) {
+  if (count <= 0) return;
+  const int64_t batches = (count + size - 1) / size;
+  std::atomic<int64_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    try {
+      T& local = state.local();
+      for (int64_t b; (b = next.fetch_add(1)) < batches;) {
+        body(local, b * size, std::min(count, (b + 1) * size));
+        if (progress) progress->advance();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next.store(batches);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < thread_count(); ++t) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+#endif
 
 }  // namespace felt
