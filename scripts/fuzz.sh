@@ -25,10 +25,16 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus"
   log=build-fuzz/fuzz-$t.log
   # -malloc_limit_mb: one allocation over 1 GiB is a finding, as is an RSS over 2 GiB.
-  build-fuzz/tests/felt_fuzz_$t "$corpus" ${seeds[$t]} -max_total_time="$seconds" -max_len="${max_len[$t]}" \
+  # OpenVDB 10 leaks about 0.5 MiB each time a corrupt tree makes it throw (see
+  # tests/lsan.supp), so over thousands of corrupt inputs the .vdb target's RSS grows
+  # without any one input being at fault: it runs in fork mode, restarted when it does.
+  extra=()
+  [ "$t" = vdb ] && extra=(-fork=1 -ignore_ooms=1)
+  build-fuzz/tests/felt_fuzz_$t "$corpus" ${seeds[$t]} "${extra[@]}" -max_total_time="$seconds" -max_len="${max_len[$t]}" \
     -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 -close_fd_mask=3 \
     -artifact_prefix=build-fuzz/crashes/$t- >"$log" 2>&1 || echo "felt_fuzz_$t stopped: see $log" >&2
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+  # The last status line's "#N" is the executions so far (in fork mode too).
+  runs=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#' || true)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 || true)
   summary+="$t: $runs executions in ${seconds} s, $cov, corpus $(ls "$corpus" | wc -l) inputs"$'\n'
 done
