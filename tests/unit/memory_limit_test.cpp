@@ -32,6 +32,17 @@ class MemoryLimit : public test::ScratchTest {
   }
 };
 
+// The message of the felt::Error `f` throws, or "" if it throws none.
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST_F(MemoryLimit, CgroupV2TakesTheTightestAncestor) {
   write("cg/memory.max", "max\n");
   write("cg/jobs/memory.max", "2147483648\n");
@@ -88,12 +99,8 @@ TEST_F(MemoryLimit, PlyCountsAreBelievedOnlyAsFarAsTheFileHoldsThem) {
   EXPECT_THROW(read_mesh(at("faces.ply")), Error);
   // A vertex element without coordinates made zero vertices silently.
   write("nocoords.ply", "ply\nformat ascii 1.0\nelement vertex 400000000\nend_header\n");
-  try {
-    read_mesh(at("nocoords.ply"));
-    FAIL() << "vertices without coordinates";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("the vertex element has no property 'x'"), std::string::npos) << e.what();
-  }
+  const std::string nocoords = error_of([&] { read_mesh(at("nocoords.ply")); });
+  EXPECT_NE(nocoords.find("the vertex element has no property 'x'"), std::string::npos) << nocoords;
 }
 
 TEST_F(MemoryLimit, LevelSetBandOfAVastTriangleIsRefusedAtOnce) {
@@ -101,12 +108,8 @@ TEST_F(MemoryLimit, LevelSetBandOfAVastTriangleIsRefusedAtOnce) {
   tet.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 3e38f}, {0, 0, 1}};
   tet.triangles = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
   const Domain d({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.01f, 0.01f, 0.01f});
-  try {
-    mesh_to_levelset(tet, d, 3);
-    FAIL() << "a triangle 3e38 long was banded";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("meshlevelset's narrow band of 3 cells needs"), std::string::npos) << e.what();
-  }
+  const std::string why = error_of([&] { mesh_to_levelset(tet, d, 3); });
+  EXPECT_NE(why.find("meshlevelset's narrow band of 3 cells needs"), std::string::npos) << why;
 }
 
 TEST_F(MemoryLimit, WideBandIsClippedToWhatTheDomainReads) {
