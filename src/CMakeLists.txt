@@ -38,6 +38,10 @@ felt_layer(noise
   SOURCES noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp noise/fft_noise.cpp
   LAYERS grid field math util
   LIBS PkgConfig::FFTW3F)
+felt_layer(fluid
+  SOURCES fluid/fftdivfree.cpp
+  LAYERS grid field math util
+  LIBS TBB::tbb PkgConfig::FFTW3F)
 felt_layer(image
   SOURCES image/png_io.cpp
   LAYERS util
@@ -64,11 +68,11 @@ felt_layer(lang
   SOURCES lang/ast.cpp lang/source.cpp lang/lexer.cpp lang/parser.cpp lang/types.cpp lang/checker.cpp lang/builtins.cpp
           lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp lang/builtins_render.cpp lang/builtins_shape.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp
-  LAYERS render geom noise image grid field math util)
+  LAYERS render geom fluid noise image grid field math util)
 
 # `felt`: every layer, for the CLI, the tests and the benchmarks.
 add_library(felt INTERFACE)
-target_link_libraries(felt INTERFACE felt_lang felt_geom felt_render felt_noise felt_image felt_grid felt_field
+target_link_libraries(felt INTERFACE felt_lang felt_geom felt_render felt_fluid felt_noise felt_image felt_grid felt_field
   felt_math felt_util TBB::tbb Threads::Threads felt_sanitize)
 
 # OpenVDB's tree readers (header templates, instantiated here) load bools straight from

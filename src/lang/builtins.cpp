@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "field/evaluate.h"
+#include "fluid/fftdivfree.h"
 #include "grid/vdb_io.h"
 #include "noise/fft_noise.h"
 #include "noise/noise_fields.h"
@@ -203,6 +204,21 @@ Registry make_registry() {
     for (Kind k : {SF, VF, MF})
       add_overload(b, {p("a", k), p("u", VF), p("dt", SF)}, k,
                    [](const CallArgs& a) { return Value(advect(a.field("a"), a.field("u"), a.field("dt"))); });
+  }
+  {
+    Builtin& b = r.add("fftdivfree", "the divergence-free part of u, sampled on the region's cells and projected by FFT (ch. 6.1)");
+    b.details =
+        "fftdivfree(u, region, boundary = \"periodic\" | \"closed\")\n"
+        "Samples u at the cell centres of region, removes its gradient part and returns the result as a cached\n"
+        "vectorfield (trilinear, like cacheread). \"periodic\": space tiles with the region (the notes); the mean\n"
+        "velocity is kept. \"closed\": the region's faces are walls with zero normal velocity (smoke in a box).\n"
+        "The divergence of the spectral series is zero to round-off; bit-identical on any thread count.";
+    add_overload(b, {p("u", VF), p("region", D), opt("boundary", S, std::string("periodic"))}, VF, [](const CallArgs& a) {
+      const std::string& s = a.string("boundary");
+      if (s != "periodic" && s != "closed") throw Error("fftdivfree: boundary must be \"periodic\" or \"closed\", got \"" + s + "\"");
+      const FlowBoundary boundary = s == "closed" ? FlowBoundary::Closed : FlowBoundary::Periodic;
+      return Value(grid_field(fft_divergence_free(a.field("u"), a.domain("region"), boundary)));
+    });
   }
   {
     Builtin& b = r.add("evaluate", "the value of a field at a point");

@@ -10,6 +10,7 @@
 
 #include "math/hash_rng.h"
 #include "util/error.h"
+#include "util/fftw_planner.h"
 #include "util/memory_limit.h"
 
 namespace felt {
@@ -22,8 +23,6 @@ GridRef fft_noise(const Domain& domain, float l, uint32_t seed) {
   const int64_t nzc = nz / 2 + 1;  // r2c keeps half of the last axis
   check_allocation(double(n) * 4 + double(nx * ny * nzc) * 8, "fftnoise over " + domain.describe());
   auto grid = std::make_shared<GridData>(domain, 1, 0.0f);
-  // FFTW's planner is not thread-safe; execution of distinct plans is.
-  static std::mutex planner;
   float* real = fftwf_alloc_real(size_t(n));
   fftwf_complex* spec = fftwf_alloc_complex(size_t(nx * ny * nzc));
   if (!real || !spec) {
@@ -33,7 +32,7 @@ GridRef fft_noise(const Domain& domain, float l, uint32_t seed) {
   }
   fftwf_plan forward, backward;
   {
-    std::lock_guard<std::mutex> lock(planner);
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
     // FFTW is row-major: index (i, j, k) of an nx x ny x nz array is ((i ny) + j) nz + k.
     // FELT stores x fastest, so FFTW's first axis is our z.
     forward = fftwf_plan_dft_r2c_3d(int(nz), int(ny), int(nx), real, spec, FFTW_ESTIMATE);
@@ -73,7 +72,7 @@ GridRef fft_noise(const Domain& domain, float l, uint32_t seed) {
   for (int64_t c = 0; c < n; ++c) out[c] = real[c] * scale;
   grid->set_periodic(true);
   {
-    std::lock_guard<std::mutex> lock(planner);
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
     fftwf_destroy_plan(forward);
     fftwf_destroy_plan(backward);
   }

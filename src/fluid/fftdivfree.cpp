@@ -1,0 +1,335 @@
+// FFT projection onto divergence-free velocities: periodic (r2c/c2r) and closed walls
+// (sine/cosine r2r), each 3D transform run as plane and column transforms on all cores.
+#include "fluid/fftdivfree.h"
+
+#include <fftw3.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <tuple>
+
+#include "field/eval_batch.h"
+#include "field/evaluator.h"
+#include "field/tape.h"
+#include "util/error.h"
+#include "util/fftw_planner.h"
+#include "util/memory_limit.h"
+#include "util/parallel.h"
+#include "util/progress.h"
+
+namespace felt {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct FftwFree {
+  void operator()(float* p) const { fftwf_free(p); }
+};
+// FFTW's allocator aligns every buffer alike, which its new-array execute functions need.
+using FloatBuffer = std::unique_ptr<float[], FftwFree>;
+
+FloatBuffer alloc_floats(int64_t n) {
+  float* p = fftwf_alloc_real(size_t(std::max<int64_t>(n, 1)));
+  if (!p) throw Error("fftdivfree: out of memory");
+  return FloatBuffer(p);
+}
+
+// Where the spectra live. Periodic rows hold nx/2 + 1 complex numbers (r2c keeps half
+// of the x axis), closed rows nx reals. Planes are padded to 64 bytes so that every
+// plane has the alignment its plan was made for.
+struct Layout {
+  int64_t nx, ny, nz;
+  bool periodic;
+  int64_t row() const { return periodic ? 2 * (nx / 2 + 1) : nx; }  // floats
+  int64_t plane() const { return (ny * row() + 15) / 16 * 16; }      // floats
+  int64_t slab() const { return nz * row(); }                       // floats: one y row of every plane
+};
+
+// The transforms of one layout, planned once. FFTW_ESTIMATE plans depend only on the
+// sizes, so every run computes the same bits; each runs on one thread, many at once.
+struct Plans {
+  // Per velocity component: closed walls take a sine series along the component's own
+  // axis and cosines along the others; periodic components share one set.
+  fftwf_plan plane_forward[3] = {}, plane_inverse[3] = {}, column_forward[3] = {}, column_inverse[3] = {};
+  std::vector<fftwf_plan> owned;
+
+  explicit Plans(const Layout& l) {
+    const int nx = int(l.nx), ny = int(l.ny), nz = int(l.nz);
+    FloatBuffer real = alloc_floats(l.nx * l.ny), spec = alloc_floats(l.plane()), slab = alloc_floats(l.slab());
+    auto keep = [&](fftwf_plan p) {
+      if (!p) throw Error("fftdivfree: FFTW could not plan a transform of " + std::to_string(nx) + "x" + std::to_string(ny) + "x" + std::to_string(nz));
+      owned.push_back(p);
+      return p;
+    };
+    constexpr unsigned kFlags = FFTW_ESTIMATE | FFTW_DESTROY_INPUT;
+    // FFTW is row-major and FELT stores x fastest, so a plane is ny rows of nx.
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    if (l.periodic) {
+      auto* cspec = reinterpret_cast<fftwf_complex*>(spec.get());
+      auto* cslab = reinterpret_cast<fftwf_complex*>(slab.get());
+      const int nxc = nx / 2 + 1;
+      fftwf_plan pf = keep(fftwf_plan_dft_r2c_2d(ny, nx, real.get(), cspec, kFlags));
+      fftwf_plan pi = keep(fftwf_plan_dft_c2r_2d(ny, nx, cspec, real.get(), kFlags));
+      fftwf_plan cf = keep(fftwf_plan_many_dft(1, &nz, nxc, cslab, nullptr, nxc, 1, cslab, nullptr, nxc, 1, FFTW_FORWARD, kFlags));
+      fftwf_plan ci = keep(fftwf_plan_many_dft(1, &nz, nxc, cslab, nullptr, nxc, 1, cslab, nullptr, nxc, 1, FFTW_BACKWARD, kFlags));
+      for (int c = 0; c < 3; ++c) {
+        plane_forward[c] = pf;
+        plane_inverse[c] = pi;
+        column_forward[c] = cf;
+        column_inverse[c] = ci;
+      }
+      return;
+    }
+    // DST-II / DCT-II forward (RODFT10 / REDFT10), their inverses DST-III / DCT-III.
+    auto forward_kind = [](bool normal) { return normal ? FFTW_RODFT10 : FFTW_REDFT10; };
+    auto inverse_kind = [](bool normal) { return normal ? FFTW_RODFT01 : FFTW_REDFT01; };
+    for (int c = 0; c < 3; ++c) {
+      plane_forward[c] = keep(fftwf_plan_r2r_2d(ny, nx, real.get(), spec.get(), forward_kind(c == 1), forward_kind(c == 0), kFlags));
+      plane_inverse[c] = keep(fftwf_plan_r2r_2d(ny, nx, spec.get(), real.get(), inverse_kind(c == 1), inverse_kind(c == 0), kFlags));
+      const fftw_r2r_kind zf = forward_kind(c == 2), zi = inverse_kind(c == 2);
+      column_forward[c] = keep(fftwf_plan_many_r2r(1, &nz, nx, slab.get(), nullptr, nx, 1, slab.get(), nullptr, nx, 1, &zf, kFlags));
+      column_inverse[c] = keep(fftwf_plan_many_r2r(1, &nz, nx, slab.get(), nullptr, nx, 1, slab.get(), nullptr, nx, 1, &zi, kFlags));
+    }
+  }
+  ~Plans() {
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    for (fftwf_plan p : owned) fftwf_destroy_plan(p);
+  }
+  Plans(const Plans&) = delete;
+  Plans& operator=(const Plans&) = delete;
+};
+
+// A simulation projects the same shape every frame: plans are made once and kept (the
+// few most recent shapes).
+std::shared_ptr<const Plans> plans_for(const Layout& l) {
+  static std::mutex mutex;
+  static std::map<std::tuple<bool, int64_t, int64_t, int64_t>, std::shared_ptr<const Plans>> cache;
+  const auto key = std::make_tuple(l.periodic, l.nx, l.ny, l.nz);
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  if (cache.size() >= 8) cache.erase(cache.begin());
+  auto plans = std::make_shared<const Plans>(l);
+  cache.emplace(key, plans);
+  return plans;
+}
+
+// Periodic wavenumber of spectral index s along an axis of n cells and length L; the
+// Nyquist wave (s = n / 2, n even) is flagged: its derivative is invisible at samples.
+struct Wave {
+  float k;
+  bool nyquist;
+};
+Wave periodic_wave(int64_t s, int64_t n, float length) {
+  if (n % 2 == 0 && s == n / 2) return {0.0f, true};
+  const int64_t signed_s = s <= n / 2 ? s : s - n;
+  return {float(2 * kPi * double(signed_s) / double(length)), false};
+}
+
+// P = I - k k^T / |k|^2 on each (kx, ky, kz) of one y row of every plane (the slab
+// holds the three components' column-transformed rows), scaled by 1/n for the inverse.
+void project_periodic_slab(const Layout& l, const Vec3& lengths, int64_t y, float* const slab[3]) {
+  const int64_t nxc = l.nx / 2 + 1;
+  const float scale = float(1.0 / (double(l.nx) * double(l.ny) * double(l.nz)));
+  const Wave wy = periodic_wave(y, l.ny, lengths.y);
+  for (int64_t z = 0; z < l.nz; ++z) {
+    const Wave wz = periodic_wave(z, l.nz, lengths.z);
+    for (int64_t x = 0; x < nxc; ++x) {
+      const Wave wx = periodic_wave(x, l.nx, lengths.x);
+      float* a = slab[0] + 2 * (z * nxc + x);
+      float* b = slab[1] + 2 * (z * nxc + x);
+      float* c = slab[2] + 2 * (z * nxc + x);
+      if (wx.nyquist) a[0] = a[1] = 0;
+      if (wy.nyquist) b[0] = b[1] = 0;
+      if (wz.nyquist) c[0] = c[1] = 0;
+      const float k2 = wx.k * wx.k + wy.k * wy.k + wz.k * wz.k;
+      if (k2 > 0) {
+        for (int part = 0; part < 2; ++part) {  // real, imaginary
+          const float d = (wx.k * a[part] + wy.k * b[part] + wz.k * c[part]) / k2;
+          a[part] -= wx.k * d;
+          b[part] -= wy.k * d;
+          c[part] -= wz.k * d;
+        }
+      }
+      for (int part = 0; part < 2; ++part) {
+        a[part] *= scale;
+        b[part] *= scale;
+        c[part] *= scale;
+      }
+    }
+  }
+}
+
+// The closed box: pressure modes cos(kx x) cos(ky y) cos(kz z) with k = pi (m, p, q) / L.
+// Component x of mode (m, p, q) is the sine coefficient m of x (stored at m - 1), so
+// the three components of one mode sit at shifted places: x at (m - 1, p, q), y at
+// (m, p - 1, q), z at (m, p, q - 1). The slab holds row p of the x and z spectra and row
+// p - 1 of the y spectrum. The sine Nyquist entries (index n, stored at n - 1) have no
+// pressure mode and are zeroed.
+void project_closed_slab(const Layout& l, const Vec3& lengths, int64_t y, float* const slab[3]) {
+  const int64_t nx = l.nx, nz = l.nz;
+  const float scale = float(1.0 / (8.0 * double(l.nx) * double(l.ny) * double(l.nz)));
+  const float ky = float(kPi * double(y) / double(lengths.y));
+  float* sx = slab[0];
+  float* sy = y >= 1 ? slab[1] : nullptr;
+  float* sz = slab[2];
+  for (int64_t q = 0; q < nz; ++q) {
+    const float kz = float(kPi * double(q) / double(lengths.z));
+    for (int64_t m = 0; m < nx; ++m) {
+      const float kx = float(kPi * double(m) / double(lengths.x));
+      float* a = m >= 1 ? &sx[q * nx + m - 1] : nullptr;
+      float* b = sy ? &sy[q * nx + m] : nullptr;
+      float* c = q >= 1 ? &sz[(q - 1) * nx + m] : nullptr;
+      const float av = a ? *a : 0.0f, bv = b ? *b : 0.0f, cv = c ? *c : 0.0f;
+      const float k2 = kx * kx + ky * ky + kz * kz;
+      if (!(k2 > 0)) continue;
+      const float d = (kx * av + ky * bv + kz * cv) / k2;
+      if (a) *a = av - kx * d;
+      if (b) *b = bv - ky * d;
+      if (c) *c = cv - kz * d;
+    }
+  }
+  for (int64_t q = 0; q < nz; ++q) sx[q * nx + nx - 1] = 0;
+  for (int64_t m = 0; m < nx; ++m) sz[(nz - 1) * nx + m] = 0;
+  for (float* s : {sx, sy, sz})
+    if (s)
+      for (int64_t i = 0; i < l.slab(); ++i) s[i] *= scale;
+}
+
+struct PlaneState {
+  std::unique_ptr<PointEvaluator> evaluator;
+  FloatBuffer real[3];
+};
+
+}  // namespace
+
+GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary boundary) {
+  if (!u.valid() || u.type() != FieldType::Vector) throw Error("fftdivfree: the velocity must be a vectorfield");
+  const Layout l{region.cells()[0], region.cells()[1], region.cells()[2], boundary == FlowBoundary::Periodic};
+  if (l.nx > (1 << 20) || l.ny > (1 << 20) || l.nz > (1 << 20))
+    throw Error("fftdivfree: at most 1048576 cells per axis, got " + region.describe());
+  // Three spectra, the result and the planes' scratch.
+  check_allocation(3.0 * double(l.nz) * double(l.plane()) * 4 + 3.0 * double(region.cell_count()) * 4,
+                   "fftdivfree over " + region.describe());
+  auto result = std::make_shared<GridData>(region, 3, 0.0f);
+  const std::shared_ptr<const Plans> plans = plans_for(l);
+  FloatBuffer spectrum[3] = {alloc_floats(l.nz * l.plane()), alloc_floats(l.nz * l.plane()), alloc_floats(l.nz * l.plane())};
+  const Mat3& axes = region.rotation();
+  const Vec3 lengths = region.lengths();
+  const int64_t plane_cells = l.nx * l.ny;
+  Progress progress("fftdivfree", 2 * l.nz + l.ny);
+
+  // 1. Sample each xy plane (in the region's own axes) and transform it.
+  const Tape tape = compile({u});
+  PerThread<PlaneState> plane_state([&] {
+    PlaneState s;
+    s.evaluator = make_point_evaluator(tape);
+    for (FloatBuffer& r : s.real) r = alloc_floats(plane_cells);
+    return s;
+  });
+  for_each_batch(l.nz, 1, plane_state, [&](PlaneState& s, int64_t z, int64_t) {
+    constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
+    float xs[kBatch] = {}, ys[kBatch] = {}, zs[kBatch] = {}, vals[3][kBatch];
+    float* outs[3] = {vals[0], vals[1], vals[2]};
+    for (int64_t begin = 0; begin < plane_cells; begin += kBatch) {
+      const int64_t m = std::min(kBatch, plane_cells - begin);
+      for (int64_t q = 0; q < m; ++q) {
+        const Vec3 p = region.cell_center((begin + q) % l.nx, (begin + q) / l.nx, z);
+        xs[q] = p.x;
+        ys[q] = p.y;
+        zs[q] = p.z;
+      }
+      s.evaluator->eval(xs, ys, zs, size_t(m), outs);
+      for (int64_t q = 0; q < m; ++q) {
+        const Vec3 w(vals[0][q], vals[1][q], vals[2][q]);
+        if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z)) {
+          char at[96];
+          std::snprintf(at, sizeof at, "(%g, %g, %g)", double(xs[q]), double(ys[q]), double(zs[q]));
+          throw Error(std::string("fftdivfree: the velocity is not finite at ") + at);
+        }
+        const Vec3 local = w * axes;  // components along the region's axes
+        for (int c = 0; c < 3; ++c) s.real[c][begin + q] = local[c];
+      }
+    }
+    for (int c = 0; c < 3; ++c) {
+      float* out = spectrum[c].get() + z * l.plane();
+      if (l.periodic)
+        fftwf_execute_dft_r2c(plans->plane_forward[c], s.real[c].get(), reinterpret_cast<fftwf_complex*>(out));
+      else
+        fftwf_execute_r2r(plans->plane_forward[c], s.real[c].get(), out);
+    }
+  }, &progress);
+
+  // 2. For each y row: transform the z columns, project, transform back.
+  struct Slabs {
+    FloatBuffer s[3];
+  };
+  PerThread<Slabs> slab_state([&] {
+    Slabs b;
+    for (FloatBuffer& s : b.s) s = alloc_floats(l.slab());
+    return b;
+  });
+  const int64_t row = l.row();
+  for_each_batch(l.ny, 1, slab_state, [&](Slabs& b, int64_t y, int64_t) {
+    // The closed y spectrum contributes its row y - 1 (see project_closed_slab).
+    const int64_t source_row[3] = {y, l.periodic ? y : y - 1, y};
+    float* slab[3] = {b.s[0].get(), b.s[1].get(), b.s[2].get()};
+    for (int c = 0; c < 3; ++c) {
+      if (source_row[c] < 0) continue;
+      for (int64_t z = 0; z < l.nz; ++z)
+        std::memcpy(slab[c] + z * row, spectrum[c].get() + z * l.plane() + source_row[c] * row, size_t(row) * sizeof(float));
+      if (l.periodic) {
+        auto* cs = reinterpret_cast<fftwf_complex*>(slab[c]);
+        fftwf_execute_dft(plans->column_forward[c], cs, cs);
+      } else {
+        fftwf_execute_r2r(plans->column_forward[c], slab[c], slab[c]);
+      }
+    }
+    if (l.periodic)
+      project_periodic_slab(l, lengths, y, slab);
+    else
+      project_closed_slab(l, lengths, y, slab);
+    for (int c = 0; c < 3; ++c) {
+      if (source_row[c] < 0) continue;
+      if (l.periodic) {
+        auto* cs = reinterpret_cast<fftwf_complex*>(slab[c]);
+        fftwf_execute_dft(plans->column_inverse[c], cs, cs);
+      } else {
+        fftwf_execute_r2r(plans->column_inverse[c], slab[c], slab[c]);
+      }
+      for (int64_t z = 0; z < l.nz; ++z)
+        std::memcpy(spectrum[c].get() + z * l.plane() + source_row[c] * row, slab[c] + z * row, size_t(row) * sizeof(float));
+    }
+    // The y spectrum's sine Nyquist row (ny - 1) has no pressure mode: the last task,
+    // the only one that owns it, clears it.
+    if (!l.periodic && y == l.ny - 1)
+      for (int64_t z = 0; z < l.nz; ++z) std::memset(spectrum[1].get() + z * l.plane() + (l.ny - 1) * row, 0, size_t(row) * sizeof(float));
+  }, &progress);
+
+  // 3. Transform each plane back and store world-space vectors.
+  float* out = result->mutable_data();
+  for_each_batch(l.nz, 1, plane_state, [&](PlaneState& s, int64_t z, int64_t) {
+    for (int c = 0; c < 3; ++c) {
+      float* in = spectrum[c].get() + z * l.plane();
+      if (l.periodic)
+        fftwf_execute_dft_c2r(plans->plane_inverse[c], reinterpret_cast<fftwf_complex*>(in), s.real[c].get());
+      else
+        fftwf_execute_r2r(plans->plane_inverse[c], in, s.real[c].get());
+    }
+    float* o = out + z * plane_cells * 3;
+    for (int64_t q = 0; q < plane_cells; ++q) {
+      const Vec3 w = axes * Vec3(s.real[0][q], s.real[1][q], s.real[2][q]);
+      o[3 * q] = w.x;
+      o[3 * q + 1] = w.y;
+      o[3 * q + 2] = w.z;
+    }
+  }, &progress);
+  result->set_periodic(l.periodic);
+  return result;
+}
+
+}  // namespace felt
