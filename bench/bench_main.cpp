@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 
 #include "ratio.h"
@@ -51,9 +52,15 @@ int main(int argc, char** argv) {
   const auto t = reporter.seconds();
   std::printf("\n%-4s %-62s %8s  %-8s %s\n", "id", "ratio", "value", "goal", "met");
   for (const auto& s : felt::bench::ratio_specs()) {
-    auto n = t.find(s.numerator), d = t.find(s.denominator);
-    if (n == t.end() || d == t.end()) continue;  // filtered out
-    const double ratio = n->second / d->second;
+    // "=0.271": a peer's measured figure in seconds, not a benchmark of this run.
+    auto seconds_of = [&](const std::string& name) -> double {
+      if (!name.empty() && name[0] == '=') return std::strtod(name.c_str() + 1, nullptr);
+      auto it = t.find(name);
+      return it == t.end() ? -1.0 : it->second;
+    };
+    const double n = seconds_of(s.numerator), d = seconds_of(s.denominator);
+    if (n < 0 || d < 0) continue;  // filtered out
+    const double ratio = n / d;
     const bool met = s.lower_is_better ? ratio <= s.goal_value : ratio >= s.goal_value;
     std::printf("%-4s %-62s %8.3f  %-8s %s\n", s.id.c_str(), s.what.c_str(), ratio, s.goal.c_str(), met ? "yes" : "NO");
   }

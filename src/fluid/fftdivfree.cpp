@@ -10,10 +10,12 @@
 #include <map>
 #include <memory>
 #include <tuple>
+#include <vector>
 
 #include "field/eval_batch.h"
 #include "field/evaluator.h"
 #include "field/tape.h"
+#include "grid/grid_leaf.h"
 #include "util/error.h"
 #include "util/fftw_planner.h"
 #include "util/memory_limit.h"
@@ -103,19 +105,26 @@ struct Plans {
   Plans& operator=(const Plans&) = delete;
 };
 
-// A simulation projects the same shape every frame: plans are made once and kept (the
-// few most recent shapes).
-std::shared_ptr<const Plans> plans_for(const Layout& l) {
+// A simulation projects the same shape every frame: its plans are made once, and its
+// spectra stay allocated for the next frame (fresh ones cost a page fault per 4 KiB).
+struct Shape {
+  explicit Shape(const Layout& l) : plans(l) {}
+  const Plans plans;
+  std::mutex busy;        // held by the projection using the spectra
+  FloatBuffer spectra[3];  // allocated on first use
+};
+
+std::shared_ptr<Shape> shape_for(const Layout& l) {
   static std::mutex mutex;
-  static std::map<std::tuple<bool, int64_t, int64_t, int64_t>, std::shared_ptr<const Plans>> cache;
+  static std::map<std::tuple<bool, int64_t, int64_t, int64_t>, std::shared_ptr<Shape>> cache;
   const auto key = std::make_tuple(l.periodic, l.nx, l.ny, l.nz);
   std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
-  if (cache.size() >= 8) cache.erase(cache.begin());
-  auto plans = std::make_shared<const Plans>(l);
-  cache.emplace(key, plans);
-  return plans;
+  if (cache.size() >= 4) cache.erase(cache.begin());
+  auto shape = std::make_shared<Shape>(l);
+  cache.emplace(key, shape);
+  return shape;
 }
 
 // Periodic wavenumber of spectral index s along an axis of n cells and length L; the
@@ -132,14 +141,14 @@ Wave periodic_wave(int64_t s, int64_t n, float length) {
 
 // P = I - k k^T / |k|^2 on each (kx, ky, kz) of one y row of every plane (the slab
 // holds the three components' column-transformed rows), scaled by 1/n for the inverse.
-void project_periodic_slab(const Layout& l, const Vec3& lengths, int64_t y, float* const slab[3]) {
+void project_periodic_slab(const Layout& l, const std::vector<Wave> waves[3], int64_t y, float* const slab[3]) {
   const int64_t nxc = l.nx / 2 + 1;
   const float scale = float(1.0 / (double(l.nx) * double(l.ny) * double(l.nz)));
-  const Wave wy = periodic_wave(y, l.ny, lengths.y);
+  const Wave wy = waves[1][size_t(y)];
   for (int64_t z = 0; z < l.nz; ++z) {
-    const Wave wz = periodic_wave(z, l.nz, lengths.z);
+    const Wave wz = waves[2][size_t(z)];
     for (int64_t x = 0; x < nxc; ++x) {
-      const Wave wx = periodic_wave(x, l.nx, lengths.x);
+      const Wave wx = waves[0][size_t(x)];
       float* a = slab[0] + 2 * (z * nxc + x);
       float* b = slab[1] + 2 * (z * nxc + x);
       float* c = slab[2] + 2 * (z * nxc + x);
@@ -147,18 +156,13 @@ void project_periodic_slab(const Layout& l, const Vec3& lengths, int64_t y, floa
       if (wy.nyquist) b[0] = b[1] = 0;
       if (wz.nyquist) c[0] = c[1] = 0;
       const float k2 = wx.k * wx.k + wy.k * wy.k + wz.k * wz.k;
-      if (k2 > 0) {
-        for (int part = 0; part < 2; ++part) {  // real, imaginary
-          const float d = (wx.k * a[part] + wy.k * b[part] + wz.k * c[part]) / k2;
-          a[part] -= wx.k * d;
-          b[part] -= wy.k * d;
-          c[part] -= wz.k * d;
-        }
-      }
-      for (int part = 0; part < 2; ++part) {
-        a[part] *= scale;
-        b[part] *= scale;
-        c[part] *= scale;
+      // d = (k . u) / |k|^2, removed along k; the 1/n of the inverse transforms rides along.
+      const float over = k2 > 0 ? 1.0f / k2 : 0.0f;
+      for (int part = 0; part < 2; ++part) {  // real, imaginary
+        const float d = (wx.k * a[part] + wy.k * b[part] + wz.k * c[part]) * over;
+        a[part] = (a[part] - wx.k * d) * scale;
+        b[part] = (b[part] - wy.k * d) * scale;
+        c[part] = (c[part] - wz.k * d) * scale;
       }
     }
   }
@@ -200,6 +204,19 @@ void project_closed_slab(const Layout& l, const Vec3& lengths, int64_t y, float*
       for (int64_t i = 0; i < l.slab(); ++i) s[i] *= scale;
 }
 
+// A velocity cached on the region's own cells (the previous frame's projection, a
+// cacheread): its samples at the cell centres are its stored values, copied as they are.
+const GridData* grid_on_same_cells(const Field& u, const Domain& region) {
+  const NodeRef& n = u.node();
+  if (n->op() != FieldOp::Leaf || n->payload().index != 0) return nullptr;
+  const auto* leaf = dynamic_cast<const GridLeaf*>(n->payload().leaf.get());
+  if (!leaf || leaf->grid()->components() != 3) return nullptr;
+  const Domain& d = leaf->grid()->domain();
+  const bool same = d.cells() == region.cells() && d.origin() == region.origin() && d.lengths() == region.lengths() &&
+                    d.orientation() == region.orientation();
+  return same ? leaf->grid().get() : nullptr;
+}
+
 struct PlaneState {
   std::unique_ptr<PointEvaluator> evaluator;
   FloatBuffer real[3];
@@ -216,22 +233,41 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
   check_allocation(3.0 * double(l.nz) * double(l.plane()) * 4 + 3.0 * double(region.cell_count()) * 4,
                    "fftdivfree over " + region.describe());
   auto result = std::make_shared<GridData>(region, 3, 0.0f);
-  const std::shared_ptr<const Plans> plans = plans_for(l);
-  FloatBuffer spectrum[3] = {alloc_floats(l.nz * l.plane()), alloc_floats(l.nz * l.plane()), alloc_floats(l.nz * l.plane())};
+  const std::shared_ptr<Shape> shape = shape_for(l);
+  const Plans* plans = &shape->plans;
+  // The shape's spectra, unless another projection of the same shape holds them now.
+  std::unique_lock<std::mutex> own(shape->busy, std::try_to_lock);
+  FloatBuffer own_spectra[3];
+  FloatBuffer* spectrum = own.owns_lock() ? shape->spectra : own_spectra;
+  for (int c = 0; c < 3; ++c)
+    if (!spectrum[c]) spectrum[c] = alloc_floats(l.nz * l.plane());
   const Mat3& axes = region.rotation();
+  const bool rotated = !(axes == Mat3::identity());
   const Vec3 lengths = region.lengths();
   const int64_t plane_cells = l.nx * l.ny;
   Progress progress("fftdivfree", 2 * l.nz + l.ny);
 
   // 1. Sample each xy plane (in the region's own axes) and transform it.
-  const Tape tape = compile({u});
+  const GridData* cached = grid_on_same_cells(u, region);
+  const Tape tape = compile({cached ? Field(Vec3(0, 0, 0)) : u});
   PerThread<PlaneState> plane_state([&] {
     PlaneState s;
     s.evaluator = make_point_evaluator(tape);
     for (FloatBuffer& r : s.real) r = alloc_floats(plane_cells);
     return s;
   });
-  for_each_batch(l.nz, 1, plane_state, [&](PlaneState& s, int64_t z, int64_t) {
+  // `at` gives the cell's position, wanted only for the message.
+  auto store = [&](PlaneState& s, int64_t q, const Vec3& w, auto at) {
+    if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z)) {
+      char where[96];
+      const Vec3 p = at();
+      std::snprintf(where, sizeof where, "(%g, %g, %g)", double(p.x), double(p.y), double(p.z));
+      throw Error(std::string("fftdivfree: the velocity is not finite at ") + where);
+    }
+    const Vec3 along = rotated ? w * axes : w;  // components along the region's axes
+    for (int c = 0; c < 3; ++c) s.real[c][q] = along[c];
+  };
+  auto sample_plane = [&](PlaneState& s, int64_t z) {
     constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
     float xs[kBatch] = {}, ys[kBatch] = {}, zs[kBatch] = {}, vals[3][kBatch];
     float* outs[3] = {vals[0], vals[1], vals[2]};
@@ -244,16 +280,16 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
         zs[q] = p.z;
       }
       s.evaluator->eval(xs, ys, zs, size_t(m), outs);
-      for (int64_t q = 0; q < m; ++q) {
-        const Vec3 w(vals[0][q], vals[1][q], vals[2][q]);
-        if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z)) {
-          char at[96];
-          std::snprintf(at, sizeof at, "(%g, %g, %g)", double(xs[q]), double(ys[q]), double(zs[q]));
-          throw Error(std::string("fftdivfree: the velocity is not finite at ") + at);
-        }
-        const Vec3 local = w * axes;  // components along the region's axes
-        for (int c = 0; c < 3; ++c) s.real[c][begin + q] = local[c];
-      }
+      for (int64_t q = 0; q < m; ++q) store(s, begin + q, Vec3(vals[0][q], vals[1][q], vals[2][q]), [&] { return Vec3(xs[q], ys[q], zs[q]); });
+    }
+  };
+  for_each_batch(l.nz, 1, plane_state, [&](PlaneState& s, int64_t z, int64_t) {
+    if (cached) {
+      const float* v = cached->data() + z * plane_cells * 3;
+      for (int64_t q = 0; q < plane_cells; ++q)
+        store(s, q, Vec3(v[3 * q], v[3 * q + 1], v[3 * q + 2]), [&] { return region.cell_center(q % l.nx, q / l.nx, z); });
+    } else {
+      sample_plane(s, z);
     }
     for (int c = 0; c < 3; ++c) {
       float* out = spectrum[c].get() + z * l.plane();
@@ -274,6 +310,11 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
     return b;
   });
   const int64_t row = l.row();
+  std::vector<Wave> waves[3];
+  if (l.periodic)
+    for (int a = 0; a < 3; ++a)
+      for (int64_t i = 0; i < (a == 0 ? l.nx / 2 + 1 : region.cells()[size_t(a)]); ++i)
+        waves[a].push_back(periodic_wave(i, region.cells()[size_t(a)], lengths[a]));
   for_each_batch(l.ny, 1, slab_state, [&](Slabs& b, int64_t y, int64_t) {
     // The closed y spectrum contributes its row y - 1 (see project_closed_slab).
     const int64_t source_row[3] = {y, l.periodic ? y : y - 1, y};
@@ -290,7 +331,7 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
       }
     }
     if (l.periodic)
-      project_periodic_slab(l, lengths, y, slab);
+      project_periodic_slab(l, waves, y, slab);
     else
       project_closed_slab(l, lengths, y, slab);
     for (int c = 0; c < 3; ++c) {
@@ -322,7 +363,8 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
     }
     float* o = out + z * plane_cells * 3;
     for (int64_t q = 0; q < plane_cells; ++q) {
-      const Vec3 w = axes * Vec3(s.real[0][q], s.real[1][q], s.real[2][q]);
+      const Vec3 along(s.real[0][q], s.real[1][q], s.real[2][q]);
+      const Vec3 w = rotated ? axes * along : along;
       o[3 * q] = w.x;
       o[3 * q + 1] = w.y;
       o[3 * q + 2] = w.z;
