@@ -66,7 +66,7 @@ add_custom_command(
   COMMENT "Embedding the FELT standard library")
 felt_layer(lang
   SOURCES lang/ast.cpp lang/source.cpp lang/lexer.cpp lang/parser.cpp lang/types.cpp lang/checker.cpp lang/builtins.cpp
-          lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp lang/builtins_render.cpp lang/builtins_shape.cpp
+          lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp lang/builtins_render.cpp lang/builtins_shape.cpp lang/builtins_fluid.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp
   LAYERS render geom fluid noise image grid field math util)
 

@@ -1,6 +1,8 @@
 // Parallel, deterministic sampling of fields into grids.
 #include "grid/cache.h"
 
+#include <vector>
+
 #include "field/eval_batch.h"
 #include "grid/grid_leaf.h"
 #include "util/error.h"
@@ -46,6 +48,36 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
       for (int c = 0; c < nc; ++c) out[(begin + q) * nc + c] = vals[c][q];
   }, &progress);
   return grid;
+}
+
+double integrate(const Field& f, const Domain& domain) {
+  if (!f.valid() || f.type() != FieldType::Scalar) throw Error("integral: the field must be a scalarfield");
+  const Tape prog = compile({f});
+  const int64_t nx = domain.cells()[0], ny = domain.cells()[1];
+  const int64_t total = domain.cell_count();
+  constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
+  std::vector<double> partial(size_t((total + kBatch - 1) / kBatch), 0.0);
+  PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(prog); });
+  for_each_batch(total, kBatch, evaluators, [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t end) {
+    float xs[kBatch] = {}, ys[kBatch] = {}, zs[kBatch] = {}, vals[kBatch] = {};
+    float* outs[1] = {vals};
+    const int64_t m = end - begin;
+    for (int64_t q = 0; q < m; ++q) {
+      const int64_t cell = begin + q;
+      const Vec3 p = domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
+      xs[q] = p.x;
+      ys[q] = p.y;
+      zs[q] = p.z;
+    }
+    ev->eval(xs, ys, zs, size_t(m), outs);
+    double sum = 0;
+    for (int64_t q = 0; q < m; ++q) sum += double(vals[q]);
+    partial[size_t(begin / kBatch)] = sum;
+  });
+  double sum = 0;
+  for (double s : partial) sum += s;
+  const Vec3 h = domain.cell_size();
+  return sum * double(h.x) * double(h.y) * double(h.z);
 }
 
 Field grid_field(const GridRef& grid, Interpolation interpolation) {

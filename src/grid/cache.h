@@ -13,6 +13,12 @@ namespace felt {
 // grid reads as outside its domain.
 GridRef sample_to_grid(const Field& f, const Domain& domain, float background = 0.0f);
 
+// The integral of a scalar field over a domain by the midpoint rule: the sum of its
+// values at the cell centres times the cell volume (so a field cached on the same
+// cells integrates to exactly the sum of its samples). Summed in double per fixed
+// batch, batches added in order: bit-identical for any thread count.
+double integrate(const Field& f, const Domain& domain);
+
 // The field that interpolates a grid (trilinear by default).
 Field grid_field(const GridRef& grid, Interpolation interpolation = Interpolation::Linear);
 

@@ -167,9 +167,15 @@ void write_vdb(const std::string& path, const std::vector<std::pair<std::string,
         differs = !same_bits(v[0], bg) || !same_bits(v[1], bg) || !same_bits(v[2], bg);
         return v;
       });
+      // Velocities as Houdini writes them, so its solvers and Blender read them as such.
+      base->setVectorType(openvdb::VEC_CONTRAVARIANT_RELATIVE);
     } else {
       throw Error("only scalar and vector caches can be written to .vdb");
     }
+    // A scalar with background 0 is a density (a fog volume, as Houdini and Blender
+    // expect of density grids); one with another background (a level set positive inside)
+    // is not OpenVDB's level set (negative inside), so it stays of unknown class.
+    if (g->components() == 1 && g->background() == 0.0f) base->setGridClass(openvdb::GRID_FOG_VOLUME);
     base->setName(name);
     out.push_back(base);
   }

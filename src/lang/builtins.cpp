@@ -6,10 +6,10 @@
 #include <cstdio>
 
 #include "field/evaluate.h"
-#include "fluid/fftdivfree.h"
 #include "grid/vdb_io.h"
 #include "noise/fft_noise.h"
 #include "noise/noise_fields.h"
+#include "render/image.h"
 #include "util/error.h"
 #include "util/output_path.h"
 
@@ -206,21 +206,6 @@ Registry make_registry() {
                    [](const CallArgs& a) { return Value(advect(a.field("a"), a.field("u"), a.field("dt"))); });
   }
   {
-    Builtin& b = r.add("fftdivfree", "the divergence-free part of u, sampled on the region's cells and projected by FFT (ch. 6.1)");
-    b.details =
-        "fftdivfree(u, region, boundary = \"periodic\" | \"closed\")\n"
-        "Samples u at the cell centres of region, removes its gradient part and returns the result as a cached\n"
-        "vectorfield (trilinear, like cacheread). \"periodic\": space tiles with the region (the notes); the mean\n"
-        "velocity is kept. \"closed\": the region's faces are walls with zero normal velocity (smoke in a box).\n"
-        "The divergence of the spectral series is zero to round-off; bit-identical on any thread count.";
-    add_overload(b, {p("u", VF), p("region", D), opt("boundary", S, std::string("periodic"))}, VF, [](const CallArgs& a) {
-      const std::string& s = a.string("boundary");
-      if (s != "periodic" && s != "closed") throw Error("fftdivfree: boundary must be \"periodic\" or \"closed\", got \"" + s + "\"");
-      const FlowBoundary boundary = s == "closed" ? FlowBoundary::Closed : FlowBoundary::Periodic;
-      return Value(grid_field(fft_divergence_free(a.field("u"), a.domain("region"), boundary)));
-    });
-  }
-  {
     Builtin& b = r.add("evaluate", "the value of a field at a point");
     add_overload(b, {p("f", SF), p("point", V)}, F, [](const CallArgs& a) { return Value(evaluate(a.field("f"), a.vector("point")).scalar()); });
     add_overload(b, {p("f", VF), p("point", V)}, V, [](const CallArgs& a) { return Value(evaluate(a.field("f"), a.vector("point")).vector()); });
@@ -266,29 +251,53 @@ Registry make_registry() {
                  [](const CallArgs& a) { return Value(a.cache("cache")->read(interpolation_named(a.string("interpolation")))); });
   }
   {
-    Builtin& b = r.add("writecache", "save a cache as an OpenVDB grid: writecache(c, \"f.vdb\", name = \"density\")");
+    Builtin& b = r.add("writecache", "save a cache as an OpenVDB grid: writecache(c, \"f.%04d.vdb\", name = \"density\", frame = 12)");
+    b.details =
+        "writecache(cache, path, name = \"density\" | \"vel\", frame = F (fills %04d in path), append = false)\n"
+        "Scalar caches are written as FloatGrids of class fog volume, vector caches as Vec3SGrids of\n"
+        "contravariant-relative vectors (Houdini's and Blender's conventions for density and vel).\n"
+        "append = true adds the grid to the file this run last wrote at that path (a frame's grids in one\n"
+        "file: density, then vel); without it, or for a file of an earlier run, the file is replaced.";
     for (Kind k : {SC, VC})
-      add_overload(b, {p("cache", k), p("path", S), opt("name", S, std::string(k == SC ? "density" : "vel"))}, VOID,
-                   [](const CallArgs& a) {
-                     write_vdb(a.output_path(a.string("path")), {{a.string("name"), a.cache("cache")->grid()}});
+      add_overload(b, {p("cache", k), p("path", S), opt("name", S, std::string(k == SC ? "density" : "vel")),
+                       unset_param("frame", I, "none"), opt("append", B, false)},
+                   VOID, [](const CallArgs& a) {
+                     std::string pattern = a.string("path");
+                     if (a.given("frame")) {
+                       if (a.integer("frame") < 0 || a.integer("frame") > 999999999) throw Error("writecache: frame must be between 0 and 999999999");
+                       pattern = frame_path(pattern, int(a.integer("frame")));
+                     }
+                     const std::string path = a.output_path(pattern);
+                     std::vector<std::pair<std::string, GridRef>> grids;
+                     RunLog* log = a.render ? a.render->log.get() : nullptr;
+                     if (a.get("append").as_bool() && log && log->vdb_files.count(path)) grids = log->vdb_files[path];
+                     std::erase_if(grids, [&](const auto& g) { return g.first == a.string("name"); });
+                     grids.emplace_back(a.string("name"), a.cache("cache")->grid());
+                     write_vdb(path, grids);
+                     if (log) log->vdb_files[path] = std::move(grids);
                      return Value();
                    });
   }
   {
     auto reader = [](FieldType t) {
       return [t](const CallArgs& a) {
-        GridRef g = read_vdb(a.string("path"), a.string("name"));
+        std::string path = a.string("path");
+        if (a.given("frame")) {
+          if (a.integer("frame") < 0 || a.integer("frame") > 999999999) throw Error("readcache: frame must be between 0 and 999999999");
+          path = frame_path(path, int(a.integer("frame")));
+        }
+        GridRef g = read_vdb(path, a.string("name"));
         if (g->components() != component_count(t))
-          throw Error("'" + a.string("path") + "': grid '" + a.string("name") + "' is not a " + (t == FieldType::Scalar ? "scalar" : "vector") + " grid");
+          throw Error("'" + path + "': grid '" + a.string("name") + "' is not a " + (t == FieldType::Scalar ? "scalar" : "vector") + " grid");
         auto c = std::make_shared<Cache>(g->domain(), t, g->background());
         c->assign(g);
         return Value(c);
       };
     };
-    add_overload(r.add("readcache", "load a scalar grid from a .vdb file: readcache(\"f.vdb\", \"gridname\")"),
-                 {p("path", S), opt("name", S, std::string(""))}, SC, reader(FieldType::Scalar));
-    add_overload(r.add("readvectorcache", "load a vector grid from a .vdb file"), {p("path", S), opt("name", S, std::string(""))},
-                 VC, reader(FieldType::Vector));
+    add_overload(r.add("readcache", "load a scalar grid from a .vdb file: readcache(\"f.%04d.vdb\", \"gridname\", frame = 12)"),
+                 {p("path", S), opt("name", S, std::string("")), unset_param("frame", I, "none")}, SC, reader(FieldType::Scalar));
+    add_overload(r.add("readvectorcache", "load a vector grid from a .vdb file (frame = F fills %04d)"),
+                 {p("path", S), opt("name", S, std::string("")), unset_param("frame", I, "none")}, VC, reader(FieldType::Vector));
   }
 
   // Noise
@@ -345,6 +354,7 @@ Registry make_registry() {
 
   register_render_builtins(r);
   register_shape_builtins(r);
+  register_fluid_builtins(r);
 
   // Arrays, strings, output
   {
@@ -403,12 +413,14 @@ void add_overload(Builtin& b, std::vector<Param> params, Type result, std::funct
 std::string CallArgs::output_path(const std::string& path) const {
   if (!render || render->suffix.empty()) {
     check_output_path(path);
+    if (render && render->log) render->log->frame_files.push_back(path);
     return path;
   }
   const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
   const size_t at = dot != std::string::npos && (slash == std::string::npos || dot > slash) ? dot : path.size();
   const std::string tagged = path.substr(0, at) + render->suffix + path.substr(at);
   check_output_path(tagged);
+  if (render->log) render->log->frame_files.push_back(tagged);
   return tagged;
 }
 

@@ -2,6 +2,7 @@
 // arguments and defaults, a one-line doc and its implementation.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -24,6 +25,16 @@ struct Param {
   std::string unset_doc;     // help text for an omitted argument without a value ("step")
 };
 
+// What a run has written: endframe's summary lists a frame's files, and writecache's
+// `append` adds grids to a .vdb file this run wrote (so a frame's grids share a file).
+struct RunLog {
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point start = Clock::now(), frame_start = Clock::now();
+  int frames_done = 0;
+  std::vector<std::string> frame_files;  // written since the last endframe
+  std::map<std::string, std::vector<std::pair<std::string, GridRef>>> vdb_files;  // path -> its grids
+};
+
 // Command-line overrides of render settings (felt run --width --height --step -o).
 struct RenderOverrides {
   int width = 0, height = 0;
@@ -33,6 +44,7 @@ struct RenderOverrides {
   std::string suffix;  // inserted before the extension of every file written (wedges)
   // The images a run wrote under -o, so a second render() onto the same file is an error.
   std::shared_ptr<std::set<std::string>> written = std::make_shared<std::set<std::string>>();
+  std::shared_ptr<RunLog> log = std::make_shared<RunLog>();
 };
 
 // What an implementation receives: arguments already converted to the parameter types,
@@ -97,6 +109,7 @@ Param unset_param(const std::string& name, Type t, std::string doc);
 void add_overload(Builtin& b, std::vector<Param> params, Type result, std::function<Value(const CallArgs&)> impl);
 void register_render_builtins(Registry& r);  // builtins_render.cpp
 void register_shape_builtins(Registry& r);   // builtins_shape.cpp
+void register_fluid_builtins(Registry& r);   // builtins_fluid.cpp
 
 // Converts a value of type `from` to `to` along the promotion ladder (int -> float ->
 // scalarfield, vector -> vectorfield, matrix -> matrixfield).

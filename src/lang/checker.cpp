@@ -120,7 +120,10 @@ class Checker {
         std::string known;
         for (const auto& [n, d] : params_) known += (known.empty() ? "" : ", ") + n;
         diags_.error(Loc{}, "--set " + name + "=" + value + ": the script has no param '" + name + "'" +
-                                (known.empty() ? std::string(" (it declares none)") : " (its params: " + known + ")"));
+                                (known.empty() ? std::string(" (it declares none)") : " (its params: " + known + ")") +
+                                (name == "firstframe" || name == "lastframe"
+                                     ? "; --frames A-B sets params firstframe and lastframe: declare them, e.g. param int firstframe = 1;"
+                                     : ""));
         continue;
       }
       Value v;

@@ -85,6 +85,8 @@ int run(int argc, char** argv) {
   render_options(run_cmd);
   run_cmd->add_option("--wedge", wedge, "run once per value of a param: --wedge billow=0.33,0.5,1 (output files get .billow0.33 etc.)");
   run_cmd->add_option("--threads", threads, "worker threads")->check(CLI::NonNegativeNumber);
+  std::string frames;
+  run_cmd->add_option("--frames", frames, "frames A-B (or A) of a frame loop: sets params firstframe=A and lastframe=B");
   std::string sandbox;
   uint64_t max_steps = 0;
   run_cmd->add_option("--sandbox", sandbox,
@@ -117,6 +119,20 @@ int run(int argc, char** argv) {
   options.sandbox = sandbox;
   options.max_steps = max_steps;
   if (!parse_sets(sets, options.overrides)) return 2;
+  if (!frames.empty()) {
+    // A or A-B, frame numbers 0 or more.
+    const size_t dash = frames.find('-');
+    const std::string a = frames.substr(0, dash), b = dash == std::string::npos ? a : frames.substr(dash + 1);
+    auto number = [](const std::string& t) {
+      return !t.empty() && t.size() < 10 && t.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (!number(a) || !number(b) || std::stol(a) > std::stol(b)) {
+      std::fprintf(stderr, "felt: error: --frames needs A-B with 0 <= A <= B (or one frame A), got '%s'\n", frames.c_str());
+      return 2;
+    }
+    options.overrides["firstframe"] = a;
+    options.overrides["lastframe"] = b;
+  }
   if (*run_cmd && !wedge.empty()) {
     // One run per value; every image it writes is tagged with the value.
     const size_t eq = wedge.find('=');
