@@ -29,6 +29,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 find_library(FFTW3F_THREADS_LIB fftw3f_threads REQUIRED)
+# Blosc, under OpenVDB: the .vdb chunk guard validates compressed chunks with it.
+find_library(BLOSC_LIB blosc REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
 

@@ -33,7 +33,7 @@ felt_layer(field
 felt_layer(grid
   SOURCES grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/cache.cpp grid/grid_leaf.cpp grid/vdb_io.cpp grid/vdb_check.cpp grid/vdb_chunk_guard.cpp
   LAYERS field math util
-  LIBS TBB::tbb OpenVDB::openvdb)
+  LIBS TBB::tbb OpenVDB::openvdb ${BLOSC_LIB})
 felt_layer(noise
   SOURCES noise/perlin.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp noise/fft_noise.cpp
   LAYERS grid field math util

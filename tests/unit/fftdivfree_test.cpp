@@ -180,6 +180,7 @@ struct Case {
   const Domain* domain;
   FlowBoundary boundary;
 };
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 class Projection : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Projection, GradientProjectsToZero) {
@@ -231,18 +232,31 @@ TEST(FftDivFree, PeriodicKeepsTheMeanFlow) {
   EXPECT_LT(relative_difference(*fft_divergence_free(u, kBox, FlowBoundary::Periodic), u), 1e-6);
 }
 
-TEST(FftDivFree, ClosedWallsStopAUniformFlow) {
-  // A uniform flow through a closed box is all gradient (of a linear pressure) except
-  // for what the sine series of a constant cannot represent; its flux through every
-  // cross-section must vanish.
-  const GridRef p = fft_divergence_free(Field(Vec3(1, 0, 0)), kBox, FlowBoundary::Closed);
-  const auto n = kBox.cells();
-  for (int64_t i = 0; i < n[0]; ++i) {
-    double flux = 0;
-    for (int64_t k = 0; k < n[2]; ++k)
-      for (int64_t j = 0; j < n[1]; ++j) flux += p->at(i, j, k, 0);
-    EXPECT_NEAR(flux / double(n[1] * n[2]), 0.0, 1e-6) << i;
-  }
+// No flux through closed walls: the flow through every cross-section of the box
+// (the sum of the normal component over a layer of cells) vanishes, since what enters
+// through one face of the slab between the wall and the layer must leave through the
+// other; for any velocity, on both kinds of box.
+TEST(FftDivFree, ClosedWallsHaveNoFluxThroughAnyCrossSection) {
+  for (const Domain* d : {&kBox, &kTilted})
+    for (const Field& u : {Field(Vec3(1, 0.5f, -2)), noisy_velocity(perlin(2), Vec3(0.37f, 1.73f, 2.11f), Vec3(4.19f, 3.07f, 5.71f))}) {
+      const GridRef p = fft_divergence_free(u, *d, FlowBoundary::Closed);
+      const auto n = d->cells();
+      for (int axis = 0; axis < 3; ++axis)
+        for (int64_t layer = 0; layer < n[size_t(axis)]; ++layer) {
+          double flux = 0, cells = 0;
+          for (int64_t k = 0; k < n[2]; ++k)
+            for (int64_t j = 0; j < n[1]; ++j)
+              for (int64_t i = 0; i < n[0]; ++i) {
+                const int64_t at[3] = {i, j, k};
+                if (at[axis] != layer) continue;
+                const double v = local_value(*p, i, j, k)[axis];
+                flux += v;
+                cells += 1;
+              }
+          // Round-off of velocities of size about 1 (an unprojected layer carries ~cells).
+          EXPECT_LT(std::fabs(flux), 2e-6 * cells) << "axis " << axis << " layer " << layer;
+        }
+    }
 }
 
 TEST(FftDivFree, SameBitsOnAnyThreadCount) {

@@ -166,5 +166,73 @@ TEST(NotesScripts, GridlessAdvectionEqualsItsMapAndSelmaIsClose) {
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(got[size_t(a)], p[a], 1e-5);
 }
 
+// ch. 6.1: a blob of light gas rises, monotonically, and semi-Lagrangian advection
+// (which does not conserve mass exactly: trilinear samples of a stretched field) keeps
+// its mass within a few percent.
+TEST(NotesScripts, BuoyantBlobRisesMonotonically) {
+  const auto out = run_notes("buoyant.felt");
+  ASSERT_EQ(out.size(), 12u);
+  double previous = -1e9;
+  const double first_mass = numbers(out[0])[0];
+  EXPECT_NEAR(first_mass, 0.9375, 1e-6);  // 480 cells of 0.125^3 inside the sphere of radius 0.6
+  for (const std::string& line : out) {
+    const auto v = numbers(line);
+    ASSERT_EQ(v.size(), 2u) << line;
+    EXPECT_GT(v[1], previous) << line;
+    previous = v[1];
+    EXPECT_NEAR(v[0], first_mass, 0.06 * first_mass) << line;
+  }
+  EXPECT_GT(previous, -0.75);  // it rose by more than two cells
+}
+
+// ch. 6.1.1 as printed: the set-up is mirror symmetric (x -> -x) and hot/cold
+// antisymmetric (y -> -y swaps them); after 24 frames both hold to float round-off.
+// The masses match what the injections put in, less semi-Lagrangian's loss.
+TEST(NotesScripts, HotColdKeepsItsSymmetriesAndMass) {
+  const auto out = run_notes("hot_cold.felt");
+  ASSERT_EQ(out.size(), 2u);
+  const auto mass = numbers(out[0]);
+  ASSERT_EQ(mass.size(), 3u);
+  EXPECT_NEAR(mass[0], mass[1], 1e-5 * mass[0]);  // hot and cold alike
+  EXPECT_NEAR(mass[0], mass[2], 0.08 * mass[2]);
+  EXPECT_LE(mass[0], mass[2]);
+  const auto asym = numbers(out[1]);
+  ASSERT_EQ(asym.size(), 2u);
+  EXPECT_LT(asym[0], 1e-5);
+  EXPECT_LT(asym[1], 1e-5);
+}
+
+// ch. 6.2: the gridless densities, four lines as printed, agree with the gridded run
+// while the flow is smooth (mass and centre of mass), and stay exactly symmetric.
+TEST(NotesScripts, GridlessHotColdAgreesWithGridded) {
+  const auto out = run_notes("gridless_hot_cold.felt");
+  ASSERT_EQ(out.size(), 3u);
+  const auto m = numbers(out[0]);
+  ASSERT_EQ(m.size(), 4u);
+  EXPECT_NEAR(m[0], m[2], 0.03 * m[0]);
+  EXPECT_NEAR(m[1], m[3], 0.03 * m[1]);
+  const auto c = numbers(out[1]);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_LT(c[0], -1.3);  // the hot gas has moved up from its source at -1.5 ...
+  EXPECT_NEAR(c[0], c[1], 0.02);  // ... alike in both, to a tenth of a cell
+  EXPECT_LT(numbers(out[2])[0], 1e-5);
+}
+
+// ch. 6.3: with reflect (eq. 6.6) or sticky (6.7) no gas gets into the slab or past it,
+// where without the slab half of it rises above the slab's underside.
+TEST(NotesScripts, SlabObstacleStopsTheFlow) {
+  const auto out = run_notes("slab_obstacle.felt");
+  ASSERT_EQ(out.size(), 3u);
+  const auto none = numbers(out[0]), reflected = numbers(out[1]), sticky = numbers(out[2]);
+  EXPECT_GT(none[2], 0.05);
+  EXPECT_GT(none[3], 0.3);
+  for (const auto& v : {reflected, sticky}) {
+    ASSERT_EQ(v.size(), 4u);
+    EXPECT_GT(v[0], 0.2 * v[1]);  // the gas is there, below the slab
+    EXPECT_LT(v[2], 1e-6);
+    EXPECT_LT(v[3], 1e-6);
+  }
+}
+
 }  // namespace
 }  // namespace felt
