@@ -204,19 +204,6 @@ void project_closed_slab(const Layout& l, const Vec3& lengths, int64_t y, float*
       for (int64_t i = 0; i < l.slab(); ++i) s[i] *= scale;
 }
 
-// A velocity cached on the region's own cells (the previous frame's projection, a
-// cacheread): its samples at the cell centres are its stored values, copied as they are.
-const GridData* grid_on_same_cells(const Field& u, const Domain& region) {
-  const NodeRef& n = u.node();
-  if (n->op() != FieldOp::Leaf || n->payload().index != 0) return nullptr;
-  const auto* leaf = dynamic_cast<const GridLeaf*>(n->payload().leaf.get());
-  if (!leaf || leaf->grid()->components() != 3) return nullptr;
-  const Domain& d = leaf->grid()->domain();
-  const bool same = d.cells() == region.cells() && d.origin() == region.origin() && d.lengths() == region.lengths() &&
-                    d.orientation() == region.orientation();
-  return same ? leaf->grid().get() : nullptr;
-}
-
 struct PlaneState {
   std::unique_ptr<PointEvaluator> evaluator;
   FloatBuffer real[3];
@@ -248,7 +235,10 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
   Progress progress("fftdivfree", 2 * l.nz + l.ny);
 
   // 1. Sample each xy plane (in the region's own axes) and transform it.
-  const GridData* cached = grid_on_same_cells(u, region);
+  // A velocity cached on the region's own cells (the previous frame's projection, a
+  // cacheread): its values are copied as they are.
+  const GridRef* same_cells = grid_on_cells(u, region);
+  const GridData* cached = same_cells && (*same_cells)->components() == 3 ? same_cells->get() : nullptr;
   const Tape tape = compile({cached ? Field(Vec3(0, 0, 0)) : u});
   PerThread<PlaneState> plane_state([&] {
     PlaneState s;

@@ -23,6 +23,10 @@ void check_cacheable(FieldType t, const char* what) {
 GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
   if (!f.valid()) throw Error("cachewrite: undefined field");
   check_cacheable(f.type(), "cachewrite");
+  // A field that is a grid on these very cells, with this background: its samples are
+  // its values, so the grid itself (immutable, shared; periodic if it is) is the result.
+  // Caching fftdivfree's velocity for a file then keeps it exactly, tiling included.
+  if (const GridRef* same = grid_on_cells(f, domain); same && (*same)->background() == background) return *same;
   const int nc = component_count(f.type());
   auto grid = std::make_shared<GridData>(domain, nc, background);
   const Tape prog = compile({f});

@@ -45,4 +45,14 @@ bool GridLeaf::same_as(const Leaf& other) const {
 
 size_t GridLeaf::hash() const { return std::hash<const void*>()(grid_.get()) * 3 + size_t(interpolation_); }
 
+const GridRef* grid_on_cells(const Field& f, const Domain& domain) {
+  if (!f.valid() || f.node()->op() != FieldOp::Leaf || f.node()->payload().index != 0) return nullptr;
+  const auto* leaf = dynamic_cast<const GridLeaf*>(f.node()->payload().leaf.get());
+  if (!leaf) return nullptr;
+  const Domain& d = leaf->grid()->domain();
+  const bool same = d.cells() == domain.cells() && d.origin() == domain.origin() && d.lengths() == domain.lengths() &&
+                    d.orientation() == domain.orientation();
+  return same ? &leaf->grid() : nullptr;
+}
+
 }  // namespace felt

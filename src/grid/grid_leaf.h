@@ -2,6 +2,7 @@
 // meshlevelset, ...).
 #pragma once
 
+#include "field/field.h"
 #include "field/leaf.h"
 #include "grid/grid_data.h"
 #include "grid/interpolation.h"
@@ -30,5 +31,10 @@ class GridLeaf final : public Leaf {
   GridRef grid_;
   Interpolation interpolation_;
 };
+
+// The grid that `f` reads, if `f` is a grid leaf (its value, not a derivative) on exactly
+// the cells of `domain`: sampled at those cell centres it gives the grid's values, so
+// consumers (cachewrite, fftdivfree) take them as they are. Null otherwise.
+const GridRef* grid_on_cells(const Field& f, const Domain& domain);
 
 }  // namespace felt

@@ -51,6 +51,8 @@ typename GridT::Ptr to_vdb(const GridData& g, typename GridT::ValueType backgrou
                    openvdb::Vec3DMetadata(openvdb::Vec3d(d.orientation().x, d.orientation().y, d.orientation().z)));
   grid->insertMeta("felt_cells", openvdb::Vec3IMetadata(openvdb::Vec3i(int(d.cells()[0]), int(d.cells()[1]),
                                                                         int(d.cells()[2]))));
+  // A grid that tiles space (fftdivfree's periodic velocities, fftnoise) reads back tiling.
+  if (g.periodic()) grid->insertMeta("felt_periodic", openvdb::BoolMetadata(true));
   return grid;
 }
 
@@ -220,6 +222,8 @@ GridRef read_vdb(const std::string& path, const std::string& name) {
         for (int64_t i = 0; i < data->nx(); ++i)
           put(out + data->offset(i, j, k),
               acc.getValue(first.offsetBy(int(i), int(j), int(k))));
+    const auto periodic = grid.template getMetadata<openvdb::BoolMetadata>("felt_periodic");
+    data->set_periodic(periodic && periodic->value());
     return GridRef(data);
   };
   if (auto fg = openvdb::gridPtrCast<openvdb::FloatGrid>(base))
