@@ -125,6 +125,13 @@ add_test(NAME examples.bunny_cloud
           --set meshout=${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud.ply -o ${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud.png
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(examples.bunny_cloud PROPERTIES LABELS examples)
+add_test(NAME examples.hotcold
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/hotcold.felt --frames 1-2 --set cellsize=0.5 --set size=24 --set renderevery=2
+          --set save=false --set gridless=true --set name=${CMAKE_CURRENT_BINARY_DIR}/tmp/hotcold_example)
+add_test(NAME examples.slab
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/slab.felt --frames 1-11 --set cellsize=0.25 --set size=30
+          --set name=${CMAKE_CURRENT_BINARY_DIR}/tmp/slab_example)
+set_tests_properties(examples.hotcold examples.slab PROPERTIES LABELS examples)
 add_test(NAME cli.bad_args
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/pyroclastic_sphere.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_args.cmake)

@@ -115,15 +115,17 @@ struct Shape {
 };
 
 std::shared_ptr<Shape> shape_for(const Layout& l) {
+  // Never destroyed: plans outlive every caller, and destroying them at exit would need
+  // the planner's lock after it may be gone.
   static std::mutex mutex;
-  static std::map<std::tuple<bool, int64_t, int64_t, int64_t>, std::shared_ptr<Shape>> cache;
+  static auto* cache = new std::map<std::tuple<bool, int64_t, int64_t, int64_t>, std::shared_ptr<Shape>>;
   const auto key = std::make_tuple(l.periodic, l.nx, l.ny, l.nz);
   std::lock_guard<std::mutex> lock(mutex);
-  auto it = cache.find(key);
-  if (it != cache.end()) return it->second;
-  if (cache.size() >= 4) cache.erase(cache.begin());
+  auto it = cache->find(key);
+  if (it != cache->end()) return it->second;
+  if (cache->size() >= 4) cache->erase(cache->begin());
   auto shape = std::make_shared<Shape>(l);
-  cache.emplace(key, shape);
+  cache->emplace(key, shape);
   return shape;
 }
 

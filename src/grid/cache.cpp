@@ -18,6 +18,31 @@ void check_cacheable(FieldType t, const char* what) {
     throw Error(std::string(what) + ": matrix fields cannot be cached yet; cache their rows as vectorfields");
 }
 
+constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
+
+// Evaluates `f` at every cell centre of `domain` in fixed batches of kBatch cells on all
+// cores, handing each batch to consume(first cell, count, values of each component).
+template <class Consume>
+void evaluate_cells(const Field& f, const Domain& domain, Progress* progress, Consume&& consume) {
+  const Tape prog = compile({f});
+  const int64_t nx = domain.cells()[0], ny = domain.cells()[1];
+  PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(prog); });
+  for_each_batch(domain.cell_count(), kBatch, evaluators, [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t end) {
+    float xs[kBatch] = {}, ys[kBatch] = {}, zs[kBatch] = {}, vals[3][kBatch] = {};  // = {}: for GCC 12's -Wmaybe-uninitialized
+    float* outs[3] = {vals[0], vals[1], vals[2]};
+    const int64_t m = end - begin;
+    for (int64_t q = 0; q < m; ++q) {
+      const int64_t cell = begin + q;
+      const Vec3 p = domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
+      xs[q] = p.x;
+      ys[q] = p.y;
+      zs[q] = p.z;
+    }
+    ev->eval(xs, ys, zs, size_t(m), outs);
+    consume(begin, m, outs);
+  }, progress);
+}
+
 }  // namespace
 
 GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
@@ -29,56 +54,24 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
   if (const GridRef* same = grid_on_cells(f, domain); same && (*same)->background() == background) return *same;
   const int nc = component_count(f.type());
   auto grid = std::make_shared<GridData>(domain, nc, background);
-  const Tape prog = compile({f});
-  const int64_t nx = domain.cells()[0], ny = domain.cells()[1];
-  const int64_t total = domain.cell_count();
-  constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
   float* out = grid->mutable_data();
-  PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(prog); });
-  Progress progress("cachewrite", (total + kBatch - 1) / kBatch);
-  for_each_batch(total, kBatch, evaluators, [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t end) {
-    float xs[kBatch] = {}, ys[kBatch] = {}, zs[kBatch] = {}, vals[3][kBatch];  // = {}: for GCC 12's -Wmaybe-uninitialized
-    float* outs[3] = {vals[0], vals[1], vals[2]};
-    const int64_t m = end - begin;
-    for (int64_t q = 0; q < m; ++q) {
-      const int64_t cell = begin + q;
-      const Vec3 p = domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
-      xs[q] = p.x;
-      ys[q] = p.y;
-      zs[q] = p.z;
-    }
-    ev->eval(xs, ys, zs, size_t(m), outs);
+  Progress progress("cachewrite", (domain.cell_count() + kBatch - 1) / kBatch);
+  evaluate_cells(f, domain, &progress, [&](int64_t begin, int64_t m, float* const* vals) {
     for (int64_t q = 0; q < m; ++q)
       for (int c = 0; c < nc; ++c) out[(begin + q) * nc + c] = vals[c][q];
-  }, &progress);
+  });
   return grid;
 }
 
 double integrate(const Field& f, const Domain& domain) {
   if (!f.valid() || f.type() != FieldType::Scalar) throw Error("integral: the field must be a scalarfield");
-  const Tape prog = compile({f});
-  const int64_t nx = domain.cells()[0], ny = domain.cells()[1];
-  const int64_t total = domain.cell_count();
-  constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
-  std::vector<double> partial(size_t((total + kBatch - 1) / kBatch), 0.0);
-  PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(prog); });
-  for_each_batch(total, kBatch, evaluators, [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t end) {
-    float xs[kBatch] = {}, ys[kBatch] = {}, zs[kBatch] = {}, vals[kBatch] = {};
-    float* outs[1] = {vals};
-    const int64_t m = end - begin;
-    for (int64_t q = 0; q < m; ++q) {
-      const int64_t cell = begin + q;
-      const Vec3 p = domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
-      xs[q] = p.x;
-      ys[q] = p.y;
-      zs[q] = p.z;
-    }
-    ev->eval(xs, ys, zs, size_t(m), outs);
+  std::vector<double> partial(size_t((domain.cell_count() + kBatch - 1) / kBatch), 0.0);
+  evaluate_cells(f, domain, nullptr, [&](int64_t begin, int64_t m, float* const* vals) {
     double sum = 0;
-    for (int64_t q = 0; q < m; ++q) sum += double(vals[q]);
+    for (int64_t q = 0; q < m; ++q) sum += double(vals[0][q]);
     partial[size_t(begin / kBatch)] = sum;
   });
-  double sum = 0;
+  double sum = 0;  // in batch order: the same bits on any thread count
   for (double s : partial) sum += s;
   const Vec3 h = domain.cell_size();
   return sum * double(h.x) * double(h.y) * double(h.z);

@@ -79,7 +79,7 @@ void register_fluid_builtins(Registry& r) {
     Builtin& b = r.add("endframe", "end a frame of a frame loop: one summary line (time, memory, files written)");
     b.details =
         "endframe(frame, first, last)\n"
-        "Prints to the error stream: frame F (n of N, P%): its time, the run's time and an estimate of what is\n"
+        "Prints to the error stream: frame F [bar] (n of N, P%): its time, the run's time and an estimate of what is\n"
         "left, resident and peak memory, and the files written since the previous endframe. Typical loop:\n"
         "  param int firstframe = 1;  param int lastframe = 200;   // felt run --frames A-B sets both\n"
         "  for (int frame = firstframe; frame <= lastframe; frame++) { ...; endframe(frame, firstframe, lastframe); }";
@@ -94,8 +94,11 @@ void register_fluid_builtins(Registry& r) {
       ++log.frames_done;
       const int64_t total = last - first + 1;
       const int64_t done = std::clamp<int64_t>(frame - first + 1, 0, total);
-      std::string line = "frame " + std::to_string(frame) + " (" + std::to_string(done) + " of " + std::to_string(total) + ", " +
-                         std::to_string(int(100.0 * double(done) / double(total))) + "%): " + seconds_text(frame_s) + ", " +
+      // A bar of 20 marks over the run's frames, so the lines read as progress too.
+      const int marks = int(20 * done / total);
+      const std::string bar = "[" + std::string(size_t(marks), '#') + std::string(size_t(20 - marks), '.') + "]";
+      std::string line = "frame " + std::to_string(frame) + " " + bar + " (" + std::to_string(done) + " of " + std::to_string(total) +
+                         ", " + std::to_string(int(100.0 * double(done) / double(total))) + "%): " + seconds_text(frame_s) + ", " +
                          seconds_text(run_s) + " in all";
       if (done < total) line += ", about " + seconds_text(run_s / log.frames_done * double(total - done)) + " to go";
       line += "; " + bytes_text(resident_bytes()) + " resident, peak " + bytes_text(peak_resident_bytes());
