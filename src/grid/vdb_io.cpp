@@ -199,6 +199,15 @@ std::vector<std::string> vdb_grid_names(const std::string& path) {
   return names;
 }
 
+std::vector<VdbGridInfo> vdb_grid_info(const std::string& path) {
+  const auto grids = open_grids(path);
+  std::vector<VdbGridInfo> info;
+  for (const auto& g : *grids)
+    info.push_back({g->getName(), g->valueType(), openvdb::GridBase::gridClassToString(g->getGridClass()),
+                    openvdb::GridBase::vecTypeToString(g->getVectorType())});
+  return info;
+}
+
 GridRef read_vdb(const std::string& path, const std::string& name) {
   const auto grids = open_grids(path);
   openvdb::GridBase::Ptr base;

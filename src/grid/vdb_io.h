@@ -24,4 +24,12 @@ GridRef read_vdb(const std::string& path, const std::string& name = "");
 
 std::vector<std::string> vdb_grid_names(const std::string& path);
 
+// What other tools see of each grid: OpenVDB's names for its value type ("float",
+// "vec3s"), class ("fog volume", "unknown", ...) and vector type ("contravariant
+// relative", "invariant", ...).
+struct VdbGridInfo {
+  std::string name, value_type, grid_class, vector_type;
+};
+std::vector<VdbGridInfo> vdb_grid_info(const std::string& path);
+
 }  // namespace felt

@@ -254,7 +254,7 @@ Registry make_registry() {
     Builtin& b = r.add("writecache", "save a cache as an OpenVDB grid: writecache(c, \"f.%04d.vdb\", name = \"density\", frame = 12)");
     b.details =
         "writecache(cache, path, name = \"density\" | \"vel\", frame = F (fills %04d in path), append = false)\n"
-        "Scalar caches are written as FloatGrids of class fog volume, vector caches as Vec3SGrids of\n"
+        "Scalar caches are FloatGrids (of class fog volume when their background is 0), vector caches Vec3SGrids of\n"
         "contravariant-relative vectors (Houdini's and Blender's conventions for density and vel).\n"
         "append = true adds the grid to the file this run last wrote at that path (a frame's grids in one\n"
         "file: density, then vel); without it, or for a file of an earlier run, the file is replaced.";

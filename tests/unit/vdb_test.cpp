@@ -42,6 +42,27 @@ TEST(Vdb, ScalarAndVectorRoundTripBitExact) {
   expect_same_grid(*gv, *read_vdb(path, "vel"));
 }
 
+// Houdini and Blender read a density as a fog volume and a velocity as contravariant
+// vectors; a level set of FELT's sign (positive inside) is not OpenVDB's, so no class.
+// A periodic grid (fftdivfree's) reads back periodic.
+TEST(Vdb, GridClassesFollowHoudiniAndPeriodicitySurvives) {
+  const Domain d({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.25f, 0.25f, 0.25f});
+  const GridRef density = sample_to_grid(mask(Field(0.3f) - length(identity())), d);
+  const GridRef level = sample_to_grid(Field(0.3f) - length(identity()), d, -1.0f);
+  auto vel = std::make_shared<GridData>(d, 3, 0.0f);
+  vel->set_periodic(true);
+  const std::string path = tmp("classes.vdb");
+  write_vdb(path, {{"density", density}, {"sdf", level}, {"vel", vel}});
+  const auto info = vdb_grid_info(path);
+  ASSERT_EQ(info.size(), 3u);
+  EXPECT_EQ(info[0].grid_class, "fog volume");
+  EXPECT_EQ(info[1].grid_class, "unknown");
+  EXPECT_EQ(info[2].value_type, "vec3s");
+  EXPECT_EQ(info[2].vector_type, "contravariant relative");
+  EXPECT_TRUE(read_vdb(path, "vel")->periodic());
+  EXPECT_FALSE(read_vdb(path, "density")->periodic());
+}
+
 TEST(Vdb, ForeignGridsUseTheirTransformAndActiveBox) {
   // Strip FELT's metadata by writing a grid, then reading it back through a file whose
   // grid lacks it: emulate with a constant-background grid written and re-read.
