@@ -221,7 +221,7 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
   // Three spectra, the result and the planes' scratch.
   check_allocation(3.0 * double(l.nz) * double(l.plane()) * 4 + 3.0 * double(region.cell_count()) * 4,
                    "fftdivfree over " + region.describe());
-  auto result = std::make_shared<GridData>(region, 3, 0.0f);
+  auto result = std::make_shared<GridData>(region, 3, 0.0f, GridData::Unset{});  // step 3 writes every cell
   const std::shared_ptr<Shape> shape = shape_for(l);
   const Plans* plans = &shape->plans;
   // The shape's spectra, unless another projection of the same shape holds them now.

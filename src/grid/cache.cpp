@@ -53,7 +53,7 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
   // Caching fftdivfree's velocity for a file then keeps it exactly, tiling included.
   if (const GridRef* same = grid_on_cells(f, domain); same && (*same)->background() == background) return *same;
   const int nc = component_count(f.type());
-  auto grid = std::make_shared<GridData>(domain, nc, background);
+  auto grid = std::make_shared<GridData>(domain, nc, background, GridData::Unset{});  // every cell is written below
   float* out = grid->mutable_data();
   Progress progress("cachewrite", (domain.cell_count() + kBatch - 1) / kBatch);
   evaluate_cells(f, domain, &progress, [&](int64_t begin, int64_t m, float* const* vals) {

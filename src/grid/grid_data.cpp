@@ -9,14 +9,20 @@
 
 namespace felt {
 
-GridData::GridData(const Domain& domain, int components, float background)
+GridData::GridData(const Domain& domain, int components, float background, Unset)
     : domain_(domain), components_(components), background_(background),
       to_index_(domain.world_to_index()) {
   FELT_ASSERT(components == 1 || components == 3 || components == 9);
   const double count = double(domain.cell_count()) * components;
   const char* kind = components == 1 ? "scalarcache" : (components == 3 ? "vectorcache" : "matrixcache");
   check_allocation(count * sizeof(float), std::string("a ") + kind + " over " + domain.describe());
-  values_.assign(size_t(count), background);
+  count_ = size_t(count);
+  values_.reset(new float[count_]);  // default-initialised: unset
+}
+
+GridData::GridData(const Domain& domain, int components, float background)
+    : GridData(domain, components, background, Unset{}) {
+  std::fill(values_.get(), values_.get() + count_, background);
 }
 
 const GridData::Bricks& GridData::bricks() const {
@@ -35,7 +41,7 @@ const GridData::Bricks& GridData::bricks() const {
         const int64_t row = ((k / kBrick) * fine.ny + j / kBrick) * fine.nx;
         for (int64_t i = 0; i < nx(); ++i) {
           const size_t brick = size_t(row + i / kBrick) * nc;
-          const float* v = values_.data() + offset(i, j, k);
+          const float* v = values_.get() + offset(i, j, k);
           for (size_t c = 0; c < nc; ++c) {
             if (std::isnan(v[c])) bricks_.has_nan = true;
             fine.lo[brick + c] = std::min(fine.lo[brick + c], v[c]);  // NaN loses

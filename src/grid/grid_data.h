@@ -17,6 +17,10 @@ class GridData {
  public:
   // Checks the memory limit before allocating; throws felt::Error if over it.
   GridData(const Domain& domain, int components, float background);
+  // The same, values left unset: for a producer that writes every one of them before
+  // the grid is read (saves a pass over memory that is about to be overwritten).
+  struct Unset {};
+  GridData(const Domain& domain, int components, float background, Unset);
 
   const Domain& domain() const { return domain_; }
   int components() const { return components_; }
@@ -26,16 +30,16 @@ class GridData {
   int64_t nx() const { return domain_.cells()[0]; }
   int64_t ny() const { return domain_.cells()[1]; }
   int64_t nz() const { return domain_.cells()[2]; }
-  size_t value_count() const { return values_.size(); }
+  size_t value_count() const { return count_; }
 
   size_t offset(int64_t i, int64_t j, int64_t k) const {
     return size_t(((k * ny() + j) * nx() + i) * components_);
   }
   float at(int64_t i, int64_t j, int64_t k, int c = 0) const { return values_[offset(i, j, k) + size_t(c)]; }
-  const float* data() const { return values_.data(); }
+  const float* data() const { return values_.get(); }
   // Mutable access is for the producer (cachewrite, file readers) before the grid is
   // shared; once inside a field graph a GridData is never written again.
-  float* mutable_data() { return values_.data(); }
+  float* mutable_data() { return values_.get(); }
   void set_periodic(bool periodic) { periodic_ = periodic; }
 
   // Per-component minimum and maximum over bricks of kBrick^3 cells (the last bricks
@@ -60,7 +64,8 @@ class GridData {
   float background_;
   bool periodic_ = false;
   Domain::Affine to_index_;
-  std::vector<float> values_;
+  size_t count_ = 0;
+  std::unique_ptr<float[]> values_;
   mutable std::once_flag bricks_once_;
   mutable Bricks bricks_;
 };
