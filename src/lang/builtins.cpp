@@ -1,6 +1,7 @@
 // Every builtin of the language, registered once.
 #include "lang/builtins.h"
 
+#include <algorithm>
 #include <cmath>
 #include <charconv>
 #include <cstdio>
@@ -103,6 +104,14 @@ Axial axial(const Vec3& origin, const Vec3& axis_vector, const char* what) {
   const Field d = identity() - Field(origin);
   const Field h = d * axis;
   return {h, length(d - h * axis)};
+}
+
+// The `path` argument with `frame` (if given) filled into its %04d.
+std::string framed_path(const CallArgs& a, const char* what) {
+  if (!a.given("frame")) return a.string("path");
+  const int64_t frame = a.integer("frame");
+  if (frame < 0 || frame > 999999999) throw Error(std::string(what) + ": frame must be between 0 and 999999999");
+  return frame_path(a.string("path"), int(frame));
 }
 
 Registry make_registry() {
@@ -262,30 +271,31 @@ Registry make_registry() {
       add_overload(b, {p("cache", k), p("path", S), opt("name", S, std::string(k == SC ? "density" : "vel")),
                        unset_param("frame", I, "none"), opt("append", B, false)},
                    VOID, [](const CallArgs& a) {
-                     std::string pattern = a.string("path");
-                     if (a.given("frame")) {
-                       if (a.integer("frame") < 0 || a.integer("frame") > 999999999) throw Error("writecache: frame must be between 0 and 999999999");
-                       pattern = frame_path(pattern, int(a.integer("frame")));
-                     }
-                     const std::string path = a.output_path(pattern);
-                     std::vector<std::pair<std::string, GridRef>> grids;
+                     const std::string path = a.output_path(framed_path(a, "writecache"));
                      RunLog* log = a.render ? a.render->log.get() : nullptr;
-                     if (a.get("append").as_bool() && log && log->vdb_files.count(path)) grids = log->vdb_files[path];
+                     std::vector<std::pair<std::string, GridRef>> grids;
+                     if (log) {
+                       auto& recent = log->vdb_files;
+                       auto it = std::find_if(recent.begin(), recent.end(), [&](const auto& f) { return f.first == path; });
+                       if (it != recent.end()) {
+                         if (a.get("append").as_bool()) grids = std::move(it->second);
+                         recent.erase(it);
+                       }
+                     }
                      std::erase_if(grids, [&](const auto& g) { return g.first == a.string("name"); });
                      grids.emplace_back(a.string("name"), a.cache("cache")->grid());
                      write_vdb(path, grids);
-                     if (log) log->vdb_files[path] = std::move(grids);
+                     if (log) {
+                       log->vdb_files.emplace_back(path, std::move(grids));
+                       if (log->vdb_files.size() > RunLog::kRecentVdbFiles) log->vdb_files.erase(log->vdb_files.begin());
+                     }
                      return Value();
                    });
   }
   {
     auto reader = [](FieldType t) {
       return [t](const CallArgs& a) {
-        std::string path = a.string("path");
-        if (a.given("frame")) {
-          if (a.integer("frame") < 0 || a.integer("frame") > 999999999) throw Error("readcache: frame must be between 0 and 999999999");
-          path = frame_path(path, int(a.integer("frame")));
-        }
+        const std::string path = framed_path(a, "readcache");
         GridRef g = read_vdb(path, a.string("name"));
         if (g->components() != component_count(t))
           throw Error("'" + path + "': grid '" + a.string("name") + "' is not a " + (t == FieldType::Scalar ? "scalar" : "vector") + " grid");

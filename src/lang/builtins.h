@@ -32,7 +32,10 @@ struct RunLog {
   Clock::time_point start = Clock::now(), frame_start = Clock::now();
   int frames_done = 0;
   std::vector<std::string> frame_files;  // written since the last endframe
-  std::map<std::string, std::vector<std::pair<std::string, GridRef>>> vdb_files;  // path -> its grids
+  // The grids of the .vdb files written lately (this frame's; at most kRecentVdbFiles,
+  // the most recent last, so a script without endframe does not hold every frame).
+  static constexpr size_t kRecentVdbFiles = 8;
+  std::vector<std::pair<std::string, std::vector<std::pair<std::string, GridRef>>>> vdb_files;
 };
 
 // Command-line overrides of render settings (felt run --width --height --step -o).
