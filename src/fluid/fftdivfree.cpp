@@ -107,6 +107,7 @@ struct Plans {
 
 // A simulation projects the same shape every frame: its plans are made once, and its
 // spectra stay allocated for the next frame (fresh ones cost a page fault per 4 KiB).
+// Four shapes are kept; a fifth evicts one (the first in key order).
 struct Shape {
   explicit Shape(const Layout& l) : plans(l) {}
   const Plans plans;
