@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Renders docs/gallery.md's pictures: the figures of chapter 3 as wedges of the examples.
+# Renders the chapter-3 pictures of docs/gallery.md, as wedges of the examples (chapter 6:
+# scripts/gallery_fluids.sh).
 #   scripts/gallery.sh [WIDTH HEIGHT]     (default 320 240; takes a few minutes on 2 cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."

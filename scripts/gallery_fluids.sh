@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Renders docs/gallery_fluids.md's pictures, the figures of chapter 6: the hot and cold
+# Renders the chapter-6 pictures of docs/gallery.md: the hot and cold
 # gases gridded and gridless (figs 6.1-6.5, with an animated side-by-side preview) and
 # the buoyant flow around a slab (fig. 6.6). About 20 minutes on 2 cores.
 #   scripts/gallery_fluids.sh
