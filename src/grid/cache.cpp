@@ -1,6 +1,8 @@
 // Parallel, deterministic sampling of fields into grids.
 #include "grid/cache.h"
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "field/eval_batch.h"
@@ -75,6 +77,19 @@ double integrate(const Field& f, const Domain& domain) {
   for (double s : partial) sum += s;
   const Vec3 h = domain.cell_size();
   return sum * double(h.x) * double(h.y) * double(h.z);
+}
+
+double maximum_over_cells(const Field& f, const Domain& domain) {
+  if (!f.valid() || f.type() != FieldType::Scalar) throw Error("maximum: the field must be a scalarfield");
+  std::vector<float> partial(size_t((domain.cell_count() + kBatch - 1) / kBatch), 0.0f);
+  evaluate_cells(f, domain, nullptr, [&](int64_t begin, int64_t m, float* const* vals) {
+    float most = vals[0][0];
+    for (int64_t q = 0; q < m; ++q) most = std::isnan(vals[0][q]) || std::isnan(most) ? NAN : std::max(most, vals[0][q]);
+    partial[size_t(begin / kBatch)] = most;
+  });
+  float most = partial[0];
+  for (float v : partial) most = std::isnan(v) || std::isnan(most) ? NAN : std::max(most, v);
+  return most;
 }
 
 Field grid_field(const GridRef& grid, Interpolation interpolation) {

@@ -19,6 +19,9 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background = 
 // batch, batches added in order: bit-identical for any thread count.
 double integrate(const Field& f, const Domain& domain);
 
+// The largest value of a scalar field at the domain's cell centres; NaN if any is NaN.
+double maximum_over_cells(const Field& f, const Domain& domain);
+
 // The field that interpolates a grid (trilinear by default).
 Field grid_field(const GridRef& grid, Interpolation interpolation = Interpolation::Linear);
 

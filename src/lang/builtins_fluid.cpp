@@ -75,6 +75,9 @@ void register_fluid_builtins(Registry& r) {
   add_overload(r.add("integral", "the integral of a scalarfield over a domain (midpoint rule on its cells): mass, centroids"),
                {param("f", SF), param("domain", D)}, F,
                [](const CallArgs& a) { return Value(float(integrate(a.field("f"), a.domain("domain")))); });
+  add_overload(r.add("maximum", "the largest value of a scalarfield at a domain's cell centres (NaN if any is NaN)"),
+               {param("f", SF), param("domain", D)}, F,
+               [](const CallArgs& a) { return Value(float(maximum_over_cells(a.field("f"), a.domain("domain")))); });
   {
     Builtin& b = r.add("endframe", "end a frame of a frame loop: one summary line (time, memory, files written)");
     b.details =

@@ -234,5 +234,25 @@ TEST(NotesScripts, SlabObstacleStopsTheFlow) {
   }
 }
 
+// ch. 8: the library's selma caches the map's displacement, so next to the boundary,
+// where points are traced out of the region, the density stays near the truth; the
+// notes' loop body (the map itself cached, background (0, 0, 0)) puts rho0's peak there.
+// Inside, a uniform wind's linear map is cached exactly. mapdistortion measures
+// det grad X - 1 (analytic for a linear compression), and a reset keeps the density.
+TEST(NotesScripts, SelmaMapStaysRightAtTheBoundaryAndResets) {
+  const auto out = run_notes("selma_boundary.felt");
+  ASSERT_EQ(out.size(), 4u);
+  const auto edge = numbers(out[0]), inside = numbers(out[1]), distortion = numbers(out[2]), reset = numbers(out[3]);
+  ASSERT_EQ(edge.size(), 3u);
+  EXPECT_LT(edge[0], 1e-3);                 // ours: the density outside stayed at rest (rho0(-1.05))
+  EXPECT_NEAR(edge[1], 1.0, 1e-6);          // the notes': X collapsed to the origin, rho0's peak
+  EXPECT_LT(edge[2], 1e-6);                 // the truth
+  EXPECT_NEAR(inside[0], inside[1], 1e-5);
+  EXPECT_NEAR(distortion[0], std::pow(1.05, 6) - 1, 1e-5);
+  EXPECT_EQ(distortion[2], 0.0);
+  EXPECT_LT(reset[0], 1e-6);
+  EXPECT_NEAR(reset[1], 0.45, 1e-6);         // maximum(x) over the inner domain: its last cell centre
+}
+
 }  // namespace
 }  // namespace felt
