@@ -12,9 +12,9 @@
 #include <tuple>
 #include <vector>
 
-#include "field/eval_batch.h"
 #include "field/evaluator.h"
 #include "field/tape.h"
+#include "grid/cell_centres.h"
 #include "grid/grid_leaf.h"
 #include "util/error.h"
 #include "util/fftw_planner.h"
@@ -58,8 +58,33 @@ struct Plans {
   // axis and cosines along the others; periodic components share one set.
   fftwf_plan plane_forward[3] = {}, plane_inverse[3] = {}, column_forward[3] = {}, column_inverse[3] = {};
   std::vector<fftwf_plan> owned;
+  bool periodic;
 
-  explicit Plans(const Layout& l) {
+  // Component c's xy plane: samples `real` to its spectrum `spec`, and back.
+  void forward_plane(int c, float* real, float* spec) const {
+    if (periodic)
+      fftwf_execute_dft_r2c(plane_forward[c], real, reinterpret_cast<fftwf_complex*>(spec));
+    else
+      fftwf_execute_r2r(plane_forward[c], real, spec);
+  }
+  void inverse_plane(int c, float* spec, float* real) const {
+    if (periodic)
+      fftwf_execute_dft_c2r(plane_inverse[c], reinterpret_cast<fftwf_complex*>(spec), real);
+    else
+      fftwf_execute_r2r(plane_inverse[c], spec, real);
+  }
+  // Component c's z columns of one slab, in place.
+  void columns(int c, bool forward, float* slab) const {
+    const fftwf_plan p = forward ? column_forward[c] : column_inverse[c];
+    if (periodic) {
+      auto* cs = reinterpret_cast<fftwf_complex*>(slab);
+      fftwf_execute_dft(p, cs, cs);
+    } else {
+      fftwf_execute_r2r(p, slab, slab);
+    }
+  }
+
+  explicit Plans(const Layout& l) : periodic(l.periodic) {
     const int nx = int(l.nx), ny = int(l.ny), nz = int(l.nz);
     FloatBuffer real = alloc_floats(l.nx * l.ny), spec = alloc_floats(l.plane()), slab = alloc_floats(l.slab());
     auto keep = [&](fftwf_plan p) {
@@ -261,20 +286,12 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
     for (int c = 0; c < 3; ++c) s.real[c][q] = along[c];
   };
   auto sample_plane = [&](PlaneState& s, int64_t z) {
-    constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
-    float xs[kBatch] = {}, ys[kBatch] = {}, zs[kBatch] = {}, vals[3][kBatch];
-    float* outs[3] = {vals[0], vals[1], vals[2]};
-    for (int64_t begin = 0; begin < plane_cells; begin += kBatch) {
-      const int64_t m = std::min(kBatch, plane_cells - begin);
-      for (int64_t q = 0; q < m; ++q) {
-        const Vec3 p = region.cell_center((begin + q) % l.nx, (begin + q) / l.nx, z);
-        xs[q] = p.x;
-        ys[q] = p.y;
-        zs[q] = p.z;
-      }
-      s.evaluator->eval(xs, ys, zs, size_t(m), outs);
-      for (int64_t q = 0; q < m; ++q) store(s, begin + q, Vec3(vals[0][q], vals[1][q], vals[2][q]), [&] { return Vec3(xs[q], ys[q], zs[q]); });
-    }
+    eval_cell_centres(*s.evaluator, region, z * plane_cells, plane_cells,
+                      [&](int64_t first, int64_t m, float* const* vals, const float* xs, const float* ys, const float* zs) {
+                        for (int64_t q = 0; q < m; ++q)
+                          store(s, first - z * plane_cells + q, Vec3(vals[0][q], vals[1][q], vals[2][q]),
+                                [&] { return Vec3(xs[q], ys[q], zs[q]); });
+                      });
   };
   for_each_batch(l.nz, 1, plane_state, [&](PlaneState& s, int64_t z, int64_t) {
     if (cached) {
@@ -284,13 +301,7 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
     } else {
       sample_plane(s, z);
     }
-    for (int c = 0; c < 3; ++c) {
-      float* out = spectrum[c].get() + z * l.plane();
-      if (l.periodic)
-        fftwf_execute_dft_r2c(plans->plane_forward[c], s.real[c].get(), reinterpret_cast<fftwf_complex*>(out));
-      else
-        fftwf_execute_r2r(plans->plane_forward[c], s.real[c].get(), out);
-    }
+    for (int c = 0; c < 3; ++c) plans->forward_plane(c, s.real[c].get(), spectrum[c].get() + z * l.plane());
   }, &progress);
 
   // 2. For each y row: transform the z columns, project, transform back.
@@ -316,12 +327,7 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
       if (source_row[c] < 0) continue;
       for (int64_t z = 0; z < l.nz; ++z)
         std::memcpy(slab[c] + z * row, spectrum[c].get() + z * l.plane() + source_row[c] * row, size_t(row) * sizeof(float));
-      if (l.periodic) {
-        auto* cs = reinterpret_cast<fftwf_complex*>(slab[c]);
-        fftwf_execute_dft(plans->column_forward[c], cs, cs);
-      } else {
-        fftwf_execute_r2r(plans->column_forward[c], slab[c], slab[c]);
-      }
+      plans->columns(c, true, slab[c]);
     }
     if (l.periodic)
       project_periodic_slab(l, waves, y, slab);
@@ -329,12 +335,7 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
       project_closed_slab(l, lengths, y, slab);
     for (int c = 0; c < 3; ++c) {
       if (source_row[c] < 0) continue;
-      if (l.periodic) {
-        auto* cs = reinterpret_cast<fftwf_complex*>(slab[c]);
-        fftwf_execute_dft(plans->column_inverse[c], cs, cs);
-      } else {
-        fftwf_execute_r2r(plans->column_inverse[c], slab[c], slab[c]);
-      }
+      plans->columns(c, false, slab[c]);
       for (int64_t z = 0; z < l.nz; ++z)
         std::memcpy(spectrum[c].get() + z * l.plane() + source_row[c] * row, slab[c] + z * row, size_t(row) * sizeof(float));
     }
@@ -347,13 +348,7 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
   // 3. Transform each plane back and store world-space vectors.
   float* out = result->mutable_data();
   for_each_batch(l.nz, 1, plane_state, [&](PlaneState& s, int64_t z, int64_t) {
-    for (int c = 0; c < 3; ++c) {
-      float* in = spectrum[c].get() + z * l.plane();
-      if (l.periodic)
-        fftwf_execute_dft_c2r(plans->plane_inverse[c], reinterpret_cast<fftwf_complex*>(in), s.real[c].get());
-      else
-        fftwf_execute_r2r(plans->plane_inverse[c], in, s.real[c].get());
-    }
+    for (int c = 0; c < 3; ++c) plans->inverse_plane(c, spectrum[c].get() + z * l.plane(), s.real[c].get());
     float* o = out + z * plane_cells * 3;
     for (int64_t q = 0; q < plane_cells; ++q) {
       const Vec3 along(s.real[0][q], s.real[1][q], s.real[2][q]);

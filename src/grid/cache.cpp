@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "field/eval_batch.h"
+#include "grid/cell_centres.h"
 #include "grid/grid_leaf.h"
 #include "util/error.h"
 #include "util/parallel.h"
@@ -27,21 +28,10 @@ constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
 template <class Consume>
 void evaluate_cells(const Field& f, const Domain& domain, Progress* progress, Consume&& consume) {
   const Tape prog = compile({f});
-  const int64_t nx = domain.cells()[0], ny = domain.cells()[1];
   PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(prog); });
   for_each_batch(domain.cell_count(), kBatch, evaluators, [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t end) {
-    float xs[kBatch] = {}, ys[kBatch] = {}, zs[kBatch] = {}, vals[3][kBatch] = {};  // = {}: for GCC 12's -Wmaybe-uninitialized
-    float* outs[3] = {vals[0], vals[1], vals[2]};
-    const int64_t m = end - begin;
-    for (int64_t q = 0; q < m; ++q) {
-      const int64_t cell = begin + q;
-      const Vec3 p = domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
-      xs[q] = p.x;
-      ys[q] = p.y;
-      zs[q] = p.z;
-    }
-    ev->eval(xs, ys, zs, size_t(m), outs);
-    consume(begin, m, outs);
+    eval_cell_centres(*ev, domain, begin, end - begin,
+                      [&](int64_t first, int64_t m, float* const* vals, const float*, const float*, const float*) { consume(first, m, vals); });
   }, progress);
 }
 
