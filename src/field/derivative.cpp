@@ -41,6 +41,7 @@ Field rebuild(const Node& n, const std::vector<Field>& c) {
     case FieldOp::Exp: return exp(c[0]);
     case FieldOp::Log: return log(c[0]);
     case FieldOp::Sin: return sin(c[0]);
+    case FieldOp::Acos: return acos(c[0]);
     case FieldOp::Cos: return cos(c[0]);
     case FieldOp::Sign: return sign(c[0]);
     case FieldOp::Mask: return mask(c[0]);
@@ -141,6 +142,8 @@ class Differentiator {
       case FieldOp::Log: return dk(n, 0, axis) / kid(n, 0);
       case FieldOp::Sin: return cos(kid(n, 0)) * dk(n, 0, axis);
       case FieldOp::Cos: return -(sin(kid(n, 0)) * dk(n, 0, axis));
+      // Infinite at +-1, as the slope is; NaN beyond, as the value is.
+      case FieldOp::Acos: return -(dk(n, 0, axis) / sqrt(Field(1.0f) - kid(n, 0) * kid(n, 0)));
       case FieldOp::Sign:
       case FieldOp::Mask: return zero(T::Scalar);
       case FieldOp::Pow: {

@@ -55,6 +55,7 @@ void BatchEvaluator::run(const float* x, const float* y, const float* z) {
       case TapeOp::Exp: unary(d, a, [](float u) { return s::exp(u); }); break;
       case TapeOp::Log: unary(d, a, [](float u) { return s::log(u); }); break;
       case TapeOp::Sin: unary(d, a, [](float u) { return s::sin(u); }); break;
+      case TapeOp::Acos: unary(d, a, [](float u) { return s::acos(u); }); break;
       case TapeOp::Cos: unary(d, a, [](float u) { return s::cos(u); }); break;
       case TapeOp::Sign: unary(d, a, [](float u) { return s::sign(u); }); break;
       case TapeOp::Mask: unary(d, a, [](float u) { return s::mask(u); }); break;

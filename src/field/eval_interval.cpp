@@ -64,6 +64,12 @@ Bound sqrt_bound(const Bound& a) {
   if (a.v.hi < 0) return {Interval(0), true};
   return {widened(std::sqrt(std::max(double(a.v.lo), 0.0)), std::sqrt(double(a.v.hi))), nan};
 }
+// acos decreases on [-1, 1]; beyond it is NaN.
+Bound acos_bound(const Bound& a) {
+  const bool nan = a.nan || a.v.lo < -1 || a.v.hi > 1;
+  if (a.v.lo > 1 || a.v.hi < -1) return {Interval(0), true};
+  return {widened(std::acos(std::min(double(a.v.hi), 1.0)), std::acos(std::max(double(a.v.lo), -1.0))), nan};
+}
 Bound exp_bound(const Bound& a) {
   return {widened(std::exp(double(a.v.lo)), std::exp(double(a.v.hi))), a.nan};
 }
@@ -175,6 +181,7 @@ void IntervalEvaluator::eval(Interval x, Interval y, Interval z, Bound* out) {
       case TapeOp::Neg: r = {-a.v, a.nan}; break;
       case TapeOp::Abs: r = {abs(a.v), a.nan}; break;
       case TapeOp::Sqrt: r = sqrt_bound(a); break;
+      case TapeOp::Acos: r = acos_bound(a); break;
       case TapeOp::Exp: r = exp_bound(a); break;
       case TapeOp::Log: r = log_bound(a); break;
       case TapeOp::Sin: r = sin_bound(a, 0); break;

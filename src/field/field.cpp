@@ -177,6 +177,7 @@ Field exp(const Field& a) { return unary_scalar(FieldOp::Exp, a, "exp", scalar_o
 Field log(const Field& a) { return unary_scalar(FieldOp::Log, a, "log", scalar_ops::log); }
 Field sin(const Field& a) { return unary_scalar(FieldOp::Sin, a, "sin", scalar_ops::sin); }
 Field cos(const Field& a) { return unary_scalar(FieldOp::Cos, a, "cos", scalar_ops::cos); }
+Field acos(const Field& a) { return unary_scalar(FieldOp::Acos, a, "acos", scalar_ops::acos); }
 Field sign(const Field& a) {
   return unary_scalar(FieldOp::Sign, a, "sign", scalar_ops::sign);
 }

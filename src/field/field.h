@@ -50,6 +50,7 @@ Field pow(const Field& a, const Field& b);
 // Scalar functions (scalar fields only)
 Field abs(const Field& a);
 Field sqrt(const Field& a);
+Field acos(const Field& a);
 Field exp(const Field& a);
 Field log(const Field& a);
 Field sin(const Field& a);

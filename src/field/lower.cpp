@@ -156,6 +156,7 @@ class Lowerer {
       case FieldOp::Exp: r[0] = op(TapeOp::Exp, kid(0)[0]); return r;
       case FieldOp::Log: r[0] = op(TapeOp::Log, kid(0)[0]); return r;
       case FieldOp::Sin: r[0] = op(TapeOp::Sin, kid(0)[0]); return r;
+      case FieldOp::Acos: r[0] = op(TapeOp::Acos, kid(0)[0]); return r;
       case FieldOp::Cos: r[0] = op(TapeOp::Cos, kid(0)[0]); return r;
       case FieldOp::Sign: r[0] = op(TapeOp::Sign, kid(0)[0]); return r;
       case FieldOp::Mask: r[0] = op(TapeOp::Mask, kid(0)[0]); return r;

@@ -18,6 +18,7 @@ inline float exp(float a) { return std::exp(a); }
 inline float log(float a) { return std::log(a); }
 inline float sin(float a) { return std::sin(a); }
 inline float cos(float a) { return std::cos(a); }
+inline float acos(float a) { return std::acos(a); }
 inline float sign(float a) { return a > 0 ? 1.0f : (a < 0 ? -1.0f : 0.0f); }
 inline float mask(float a) { return a >= 0 ? 1.0f : 0.0f; }
 inline float pow(float a, float b) { return std::pow(a, b); }

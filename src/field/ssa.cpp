@@ -32,6 +32,7 @@ float fold(TapeOp op, float a, float b, float c) {
     case TapeOp::Exp: return s::exp(a);
     case TapeOp::Log: return s::log(a);
     case TapeOp::Sin: return s::sin(a);
+    case TapeOp::Acos: return s::acos(a);
     case TapeOp::Cos: return s::cos(a);
     case TapeOp::Sign: return s::sign(a);
     case TapeOp::Mask: return s::mask(a);
@@ -129,6 +130,7 @@ SsaValue SsaBuilder::op(TapeOp op, SsaValue a, SsaValue b, SsaValue c) {
     case TapeOp::Log:
     case TapeOp::Sin:
     case TapeOp::Cos:
+    case TapeOp::Acos:
     case TapeOp::Sign:
     case TapeOp::Mask:
     case TapeOp::Pow:

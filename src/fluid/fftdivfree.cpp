@@ -358,7 +358,7 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
       o[3 * q + 2] = w.z;
     }
   }, &progress);
-  result->set_periodic(l.periodic);
+  if (l.periodic) result->set_outside(Outside::Periodic);
   return result;
 }
 

@@ -37,13 +37,17 @@ void evaluate_cells(const Field& f, const Domain& domain, Progress* progress, Co
 
 }  // namespace
 
-GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
+GridRef sample_to_grid(const Field& f, const Domain& domain, float background, Outside outside) {
   if (!f.valid()) throw Error("cachewrite: undefined field");
   check_cacheable(f.type(), "cachewrite");
   // A field that is a grid on these very cells, with this background: its samples are
-  // its values, so the grid itself (immutable, shared; periodic if it is) is the result.
-  // Caching fftdivfree's velocity for a file then keeps it exactly, tiling included.
-  if (const GridRef* same = grid_on_cells(f, domain); same && (*same)->background() == background) return *same;
+  // its values, so the grid itself (immutable, shared) is the result. Caching
+  // fftdivfree's periodic velocity for a file then keeps it exactly, tiling included; a
+  // cache that asks for an outside of its own says so.
+  if (const GridRef* same = grid_on_cells(f, domain);
+      same && (*same)->background() == background &&
+      (outside == Outside::Background || (*same)->outside() == outside))
+    return *same;
   const int nc = component_count(f.type());
   auto grid = std::make_shared<GridData>(domain, nc, background, GridData::Unset{});  // every cell is written below
   float* out = grid->mutable_data();
@@ -52,6 +56,7 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background) {
     for (int64_t q = 0; q < m; ++q)
       for (int c = 0; c < nc; ++c) out[(begin + q) * nc + c] = vals[c][q];
   });
+  grid->set_outside(outside);
   return grid;
 }
 
@@ -89,10 +94,12 @@ Field grid_field(const GridRef& grid, Interpolation interpolation) {
   return leaf_field(std::make_shared<const GridLeaf>(grid, interpolation));
 }
 
-Cache::Cache(const Domain& domain, FieldType type, float background)
-    : domain_(domain), type_(type), background_(background) {
+Cache::Cache(const Domain& domain, FieldType type, float background, Outside outside)
+    : domain_(domain), type_(type), background_(background), outside_(outside) {
   check_cacheable(type, "cache");
-  grid_ = std::make_shared<GridData>(domain, component_count(type), background);
+  auto grid = std::make_shared<GridData>(domain, component_count(type), background);
+  grid->set_outside(outside);
+  grid_ = std::move(grid);
 }
 
 void Cache::write(const Field& f) {
@@ -101,7 +108,7 @@ void Cache::write(const Field& f) {
     throw Error(std::string("cachewrite: cannot write a ") + field_type_name(f.type()) + " into a " +
                 (type_ == FieldType::Scalar ? "scalarcache" : "vectorcache"));
   // The old contents stay until the new ones exist, so a failed write loses nothing.
-  grid_ = sample_to_grid(f, domain_, background_);
+  grid_ = sample_to_grid(f, domain_, background_, outside_);
 }
 
 Field Cache::read(Interpolation interpolation) const { return grid_field(grid_, interpolation); }
@@ -112,6 +119,7 @@ void Cache::assign(GridRef grid) {
     throw Error("cache assignment: grid has the wrong number of components");
   domain_ = grid->domain();
   background_ = grid->background();
+  outside_ = grid->outside();
   grid_ = std::move(grid);
 }
 

@@ -9,9 +9,10 @@
 namespace felt {
 
 // Samples `f` at every cell centre of `domain` in parallel; bit-identical for any
-// thread count. `f` must be a scalar or vector field; `background` is the value the
-// grid reads as outside its domain.
-GridRef sample_to_grid(const Field& f, const Domain& domain, float background = 0.0f);
+// thread count. `f` must be a scalar or vector field; `background` and `outside` say
+// what the grid reads beyond its cells (grid/grid_data.h).
+GridRef sample_to_grid(const Field& f, const Domain& domain, float background = 0.0f,
+                       Outside outside = Outside::Background);
 
 // The integral of a scalar field over a domain by the midpoint rule: the sum of its
 // values at the cell centres times the cell volume (so a field cached on the same
@@ -32,11 +33,12 @@ class Cache {
  public:
   // Allocates (and checks the memory limit) now, so a too-large domain fails at the
   // declaration. Contents start as the background value.
-  Cache(const Domain& domain, FieldType type, float background = 0.0f);
+  Cache(const Domain& domain, FieldType type, float background = 0.0f, Outside outside = Outside::Background);
 
   const Domain& domain() const { return domain_; }
   FieldType type() const { return type_; }
   float background() const { return background_; }
+  Outside outside() const { return outside_; }
   const GridRef& grid() const { return grid_; }
 
   void write(const Field& f);  // cachewrite
@@ -48,6 +50,7 @@ class Cache {
   Domain domain_;
   FieldType type_;
   float background_;
+  Outside outside_;
   GridRef grid_;
 };
 

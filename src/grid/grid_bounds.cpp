@@ -19,6 +19,8 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
   const int64_t reach = interpolation == Interpolation::Cubic ? 2 : 1;
   int64_t lo[3], hi[3];
   bool outside = false, whole = g.periodic();
+  const bool extrapolates = g.outside() == Outside::Extrapolate;
+  float beyond = 0;  // extrapolating: how many cells the box reaches beyond the hull, summed over axes
   for (int i = 0; i < 3; ++i) {
     // Plain float arithmetic, then a thousandth of a cell each way for its rounding.
     float ulo = t.b[i], uhi = t.b[i];
@@ -33,12 +35,21 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
       whole = true;
       continue;
     }
+    if (extrapolates) {
+      // Beyond the hull of the centres the value is v(q) + sum d_a slope_a(q), q in the
+      // hull: the cells read are those of the box clamped to it.
+      beyond += n[i] == 1 ? 0.0f : std::max({0.0f, -u.lo, u.hi - float(n[i] - 1)});
+      lo[i] = std::clamp<int64_t>(int64_t(std::floor(std::max(u.lo, -1.0f))) - reach + 1, 0, n[i] - 1);
+      hi[i] = std::clamp<int64_t>(int64_t(std::floor(std::min(u.hi, float(n[i])))) + reach, 0, n[i] - 1);
+      continue;
+    }
     // A periodic grid has no outside: every finite position reads its cells.
     if (!g.periodic() && (u.lo < -0.5f || u.hi > float(n[i]) - 0.5f)) outside = true;
     lo[i] = std::clamp<int64_t>(int64_t(std::floor(std::max(u.lo, -1.0f))) - reach + 1, 0, n[i] - 1);
     hi[i] = std::clamp<int64_t>(int64_t(std::floor(std::min(u.hi, float(n[i])))) + reach, 0, n[i] - 1);
     if (u.hi < -0.5f || u.lo > float(n[i]) - 0.5f) hi[i] = lo[i] - 1;  // misses the domain on this axis
   }
+  if (extrapolates && whole) return Interval::everything();  // an infinite box reaches every value
   if (whole)
     for (int i = 0; i < 3; ++i) lo[i] = 0, hi[i] = n[i] - 1;
   float vlo = INFINITY, vhi = -INFINITY;
@@ -59,10 +70,19 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
           vlo = std::min(vlo, L.lo[at]);
           vhi = std::max(vhi, L.hi[at]);
         }
+    const float range = vhi - vlo;
     if (interpolation == Interpolation::Cubic && vhi >= vlo) {
-      const float over = 0.5f * (vhi - vlo);
-      vlo -= over;
-      vhi += over;
+      vlo -= 0.5f * range;
+      vhi += 0.5f * range;
+    }
+    if (extrapolates && beyond > 0) {
+      // A trilinear slope per cell is a difference of two values in [vlo, vhi]. A
+      // Catmull-Rom one has derivative weights summing to 0 whose magnitudes (ghosts
+      // folded in) sum to at most 3, times other axes' weights of magnitude sum <= 1.25
+      // each: at most 2.35 times the range; 4 leaves room for rounding.
+      const float slope = (interpolation == Interpolation::Cubic ? 4.0f : 1.0f) * range;
+      vlo -= beyond * slope;
+      vhi += beyond * slope;
     }
   }
   if (outside || !(vhi >= vlo)) {

@@ -9,10 +9,20 @@
 
 namespace felt {
 
+// What a grid reads beyond its outermost cell centres.
+enum class Outside : unsigned char {
+  Background,   // held at the outermost centres' values to the domain's faces, then the
+                // background value (all components)
+  Periodic,     // tiles space, the cell after the last along an axis being the first
+                // (spectral noise and fftdivfree's periodic velocities are built that way)
+  Extrapolate,  // continued linearly from the outermost centres (the interpolant's value
+                // and slope at the nearest point of their hull) to all of space: exact for
+                // affine fields, so a cached map (SELMA) stays right where points are
+                // traced out of the domain
+};
+
 // Values are stored x-fastest, components interleaved: value (i,j,k,c) is at
-// ((k * ny + j) * nx + i) * components + c. Outside its domain a grid reads as its
-// background value (all components), unless it is periodic: then it tiles space, the
-// cell after the last along an axis being the first (spectral noise is built that way).
+// ((k * ny + j) * nx + i) * components + c.
 class GridData {
  public:
   // Checks the memory limit before allocating; throws felt::Error if over it.
@@ -25,7 +35,8 @@ class GridData {
   const Domain& domain() const { return domain_; }
   int components() const { return components_; }
   float background() const { return background_; }
-  bool periodic() const { return periodic_; }
+  Outside outside() const { return outside_; }
+  bool periodic() const { return outside_ == Outside::Periodic; }
   const Domain::Affine& world_to_index() const { return to_index_; }
   int64_t nx() const { return domain_.cells()[0]; }
   int64_t ny() const { return domain_.cells()[1]; }
@@ -40,7 +51,7 @@ class GridData {
   // Mutable access is for the producer (cachewrite, file readers) before the grid is
   // shared; once inside a field graph a GridData is never written again.
   float* mutable_data() { return values_.get(); }
-  void set_periodic(bool periodic) { periodic_ = periodic; }
+  void set_outside(Outside outside) { outside_ = outside; }
 
   // Per-component minimum and maximum over bricks of kBrick^3 cells (the last bricks
   // along an axis may be partial), and over ever coarser bricks of 2x2x2 of those, up
@@ -62,7 +73,7 @@ class GridData {
   Domain domain_;
   int components_;
   float background_;
-  bool periodic_ = false;
+  Outside outside_ = Outside::Background;
   Domain::Affine to_index_;
   size_t count_ = 0;
   std::unique_ptr<float[]> values_;

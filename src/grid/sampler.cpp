@@ -92,6 +92,35 @@ inline void periodic_axis(float u, int64_t n, Axis<4>& a) {
   a.dw[3] = 0.5f * (3 * t2 - 2 * t);
 }
 
+// An extrapolating grid's axis: the interpolant's taps at u clamped to the outermost
+// centres, and how far u lies beyond them (d, in cells). Catmull-Rom takes the line's
+// ghost values beyond the ends (p[-1] = 2 p[0] - p[1], p[n] = 2 p[n-1] - p[n-2]), folded
+// into the weights of the cells they are made of: it then reproduces affine fields and
+// leaves the outermost centre with the line's slope.
+inline float extrapolating_axis(float u, int64_t n, Axis<2>& a) {
+  const float c = std::clamp(u, 0.0f, float(std::max<int64_t>(n - 1, 0)));
+  linear_axis(c, n, a);
+  return n == 1 ? 0.0f : u - c;
+}
+
+inline float extrapolating_axis(float u, int64_t n, Axis<4>& a) {
+  const float c = std::clamp(u, 0.0f, float(std::max<int64_t>(n - 1, 0)));
+  cubic_axis(c, n, a);
+  if (n == 1) return 0.0f;
+  const int64_t i0 = std::min(int64_t(c), n - 2);
+  if (i0 == 0) {
+    a.idx[0] = 0;
+    a.w[1] += 2 * a.w[0], a.w[2] -= a.w[0], a.w[0] = 0;
+    a.dw[1] += 2 * a.dw[0], a.dw[2] -= a.dw[0], a.dw[0] = 0;
+  }
+  if (i0 + 2 == n) {
+    a.idx[3] = n - 1;
+    a.w[2] += 2 * a.w[3], a.w[1] -= a.w[3], a.w[3] = 0;
+    a.dw[2] += 2 * a.dw[3], a.dw[1] -= a.dw[3], a.dw[3] = 0;
+  }
+  return u - c;
+}
+
 template <int Taps>
 inline void make_axis(float u, int64_t n, bool periodic, Axis<Taps>& a) {
   if (periodic) periodic_axis(u, n, a);
@@ -116,8 +145,8 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
     // Written so NaN (and, for a periodic grid, infinity) fails the test and reads as
     // background.
     const bool inside = periodic ? std::isfinite(u) && std::isfinite(v) && std::isfinite(w)
-                                 : u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f &&
-                                       v <= float(ny) - 0.5f && w >= -0.5f && w <= float(nz) - 0.5f;
+                            : u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f && v <= float(ny) - 0.5f &&
+                                  w >= -0.5f && w <= float(nz) - 0.5f;
     if (!inside) {
       for (int c = 0; c < NC; ++c) out[c][p] = bg;
       if (order > 0)
@@ -160,6 +189,68 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
   }
 }
 
+// An extrapolating grid: beyond its outermost centres the value is the interpolant's
+// first-order Taylor expansion about the nearest point q of their hull,
+// v(q) + sum over axes a of d_a dv/du_a(q). That is continuous, exact for affine fields,
+// and amplifies the samples' rounding only in proportion to d (the interpolant itself
+// continued out, with products of d's along several axes, would amplify it by their
+// product). Its gradient: along an axis beyond the hull the slope at q; along one
+// inside, the interpolant's derivative plus the d-weighted mixed derivatives.
+template <int Taps, int NC>
+void sample_extrapolating(const GridData& g, int order, const float* x, const float* y, const float* z,
+                          size_t n, float* const* out) {
+  const Domain::Affine& t = g.world_to_index();
+  const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const float* data = g.data();
+  constexpr int kOut = NC * 4;
+  for (size_t p = 0; p < n; ++p) {
+    const float px = x[p], py = y[p], pz = z[p];
+    const float u = t.a.m[0][0] * px + t.a.m[0][1] * py + t.a.m[0][2] * pz + t.b.x;
+    const float v = t.a.m[1][0] * px + t.a.m[1][1] * py + t.a.m[1][2] * pz + t.b.y;
+    const float w = t.a.m[2][0] * px + t.a.m[2][1] * py + t.a.m[2][2] * pz + t.b.z;
+    if (!(std::isfinite(u) && std::isfinite(v) && std::isfinite(w))) {  // NaN reads the background
+      for (int c = 0; c < NC; ++c) out[c][p] = g.background();
+      if (order > 0)
+        for (int c = NC; c < kOut; ++c) out[c][p] = 0;
+      continue;
+    }
+    Axis<Taps> ax, ay, az;
+    const float dx = extrapolating_axis(u, nx, ax), dy = extrapolating_axis(v, ny, ay), dz = extrapolating_axis(w, nz, az);
+    // val accumulates v(q) + sum d_a dv/du_a(q); g[a] the gradient along index axis a.
+    float val[NC] = {}, gu[NC] = {}, gv[NC] = {}, gw[NC] = {};
+    for (int k = 0; k < Taps; ++k) {
+      for (int j = 0; j < Taps; ++j) {
+        const float* row = data + ((az.idx[k] * ny + ay.idx[j]) * nx) * NC;
+        for (int i = 0; i < Taps; ++i) {
+          const float* cell = row + ax.idx[i] * NC;
+          const float wx = ax.w[i], wy = ay.w[j], wz = az.w[k];
+          const float sx = ax.dw[i] * wy * wz, sy = wx * ay.dw[j] * wz, sz = wx * wy * az.dw[k];
+          const float wt = wx * wy * wz + dx * sx + dy * sy + dz * sz;
+          for (int c = 0; c < NC; ++c) val[c] += wt * cell[c];
+          if (order > 0) {
+            // Mixed terms only along axes inside the hull (d = 0 there, so an axis
+            // beyond it adds nothing to its own slope).
+            const float mx = dy * ax.dw[i] * ay.dw[j] * wz + dz * ax.dw[i] * wy * az.dw[k];
+            const float my = dx * ax.dw[i] * ay.dw[j] * wz + dz * wx * ay.dw[j] * az.dw[k];
+            const float mz = dx * ax.dw[i] * wy * az.dw[k] + dy * wx * ay.dw[j] * az.dw[k];
+            const float tx = sx + (dx == 0 ? mx : 0), ty = sy + (dy == 0 ? my : 0), tz = sz + (dz == 0 ? mz : 0);
+            for (int c = 0; c < NC; ++c) {
+              gu[c] += tx * cell[c];
+              gv[c] += ty * cell[c];
+              gw[c] += tz * cell[c];
+            }
+          }
+        }
+      }
+    }
+    for (int c = 0; c < NC; ++c) out[c][p] = val[c];
+    if (order > 0)
+      for (int c = 0; c < NC; ++c)
+        for (int i = 0; i < 3; ++i)
+          out[NC + i * NC + c][p] = t.a.m[0][i] * gu[c] + t.a.m[1][i] * gv[c] + t.a.m[2][i] * gw[c];
+  }
+}
+
 // The hot path of cacheread: trilinear values of a scalar grid, no derivatives.
 void sample_linear_scalar(const GridData& g, const float* x, const float* y, const float* z, size_t n, float* out) {
   const Domain::Affine& t = g.world_to_index();
@@ -197,6 +288,14 @@ void sample_linear_scalar(const GridData& g, const float* x, const float* y, con
 template <int Taps>
 void sample_taps(const GridData& g, int order, const float* x, const float* y, const float* z,
                  size_t n, float* const* out) {
+  if (g.outside() == Outside::Extrapolate) {
+    switch (g.components()) {
+      case 1: sample_extrapolating<Taps, 1>(g, order, x, y, z, n, out); return;
+      case 3: sample_extrapolating<Taps, 3>(g, order, x, y, z, n, out); return;
+      case 9: sample_extrapolating<Taps, 9>(g, order, x, y, z, n, out); return;
+      default: return;
+    }
+  }
   switch (g.components()) {
     case 1: sample_points<Taps, 1>(g, order, x, y, z, n, out); return;
     case 3: sample_points<Taps, 3>(g, order, x, y, z, n, out); return;
@@ -211,7 +310,7 @@ void sample_grid(const GridData& grid, Interpolation interpolation, int order, c
                  const float* y, const float* z, size_t n, float* const* out) {
   switch (interpolation) {
     case Interpolation::Linear:
-      if (order == 0 && grid.components() == 1 && !grid.periodic()) {
+      if (order == 0 && grid.components() == 1 && grid.outside() == Outside::Background) {
         sample_linear_scalar(grid, x, y, z, n, out[0]);
         return;
       }

@@ -16,7 +16,10 @@ namespace felt {
 // Inside the half cell between the outermost centres and the domain boundary the value
 // is held constant (zero derivative across it); outside the domain it is the
 // background, as it is for NaN positions. A periodic grid has neither: it wraps, and
-// interpolates across the seam between its last and first cells.
+// interpolates across the seam between its last and first cells. An extrapolating grid
+// continues beyond its outermost centres as the interpolant's first-order expansion
+// about the nearest point of their hull (Catmull-Rom with linear ghost cells), so an
+// affine field cached reads back exactly everywhere.
 void sample_grid(const GridData& grid, Interpolation interpolation, int order, const float* x,
                  const float* y, const float* z, size_t n, float* const* out);
 

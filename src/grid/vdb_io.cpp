@@ -51,8 +51,10 @@ typename GridT::Ptr to_vdb(const GridData& g, typename GridT::ValueType backgrou
                    openvdb::Vec3DMetadata(openvdb::Vec3d(d.orientation().x, d.orientation().y, d.orientation().z)));
   grid->insertMeta("felt_cells", openvdb::Vec3IMetadata(openvdb::Vec3i(int(d.cells()[0]), int(d.cells()[1]),
                                                                         int(d.cells()[2]))));
-  // A grid that tiles space (fftdivfree's periodic velocities, fftnoise) reads back tiling.
+  // A grid that tiles space (fftdivfree's periodic velocities, fftnoise) reads back
+  // tiling, an extrapolating one (a SELMA map) extrapolating.
   if (g.periodic()) grid->insertMeta("felt_periodic", openvdb::BoolMetadata(true));
+  if (g.outside() == Outside::Extrapolate) grid->insertMeta("felt_extrapolate", openvdb::BoolMetadata(true));
   return grid;
 }
 
@@ -232,7 +234,9 @@ GridRef read_vdb(const std::string& path, const std::string& name) {
           put(out + data->offset(i, j, k),
               acc.getValue(first.offsetBy(int(i), int(j), int(k))));
     const auto periodic = grid.template getMetadata<openvdb::BoolMetadata>("felt_periodic");
-    data->set_periodic(periodic && periodic->value());
+    const auto extrapolate = grid.template getMetadata<openvdb::BoolMetadata>("felt_extrapolate");
+    if (periodic && periodic->value()) data->set_outside(Outside::Periodic);
+    else if (extrapolate && extrapolate->value()) data->set_outside(Outside::Extrapolate);
     return GridRef(data);
   };
   if (auto fg = openvdb::gridPtrCast<openvdb::FloatGrid>(base))

@@ -87,6 +87,13 @@ Interpolation interpolation_named(const std::string& s) {
   throw Error("interpolation must be \"linear\" or \"cubic\", got \"" + s + "\"");
 }
 
+Outside outside_named(const std::string& s) {
+  if (s == "background") return Outside::Background;
+  if (s == "extrapolate") return Outside::Extrapolate;
+  if (s == "periodic") return Outside::Periodic;
+  throw Error("outside must be \"background\", \"extrapolate\" or \"periodic\", got \"" + s + "\"");
+}
+
 uint32_t seed_of(int64_t s) {
   if (s < 0 || s > int64_t(0xffffffffu)) throw Error("noise seed must be between 0 and 4294967295");
   return uint32_t(s);
@@ -125,6 +132,7 @@ Registry make_registry() {
   unary_scalar("log", "natural logarithm", log);
   unary_scalar("sin", "sine (radians)", sin);
   unary_scalar("cos", "cosine (radians)", cos);
+  unary_scalar("acos", "arc cosine in radians, [0, pi] (NaN outside [-1, 1])", acos);
   unary_scalar("sign", "-1, 0 or 1", sign);
   unary_scalar("mask", "1 where x >= 0, else 0 (eq. 5.3)", mask);
   lifted(r.add("pow", "x to the power y (also written x ^ y)"), {p("x", SF), p("y", SF)}, SF,
@@ -233,14 +241,27 @@ Registry make_registry() {
       return Value(Domain(a.vector("origin"), a.vector("lengths"), a.vector("orientation"), Vec3(h, h, h)));
     });
   }
-  add_overload(r.add("scalarcache", "a grid of scalars over a domain: scalarcache c(d)"),
-               {p("domain", D), opt("background", F, 0.0)}, SC, [](const CallArgs& a) {
-                 return Value(std::make_shared<Cache>(a.domain("domain"), FieldType::Scalar, a.number("background")));
-               });
-  add_overload(r.add("vectorcache", "a grid of vectors over a domain: vectorcache c(d)"),
-               {p("domain", D), opt("background", F, 0.0)}, VC, [](const CallArgs& a) {
-                 return Value(std::make_shared<Cache>(a.domain("domain"), FieldType::Vector, a.number("background")));
-               });
+  {
+    const char* outside_details =
+        "outside = \"background\": beyond the outermost cell centres the value is held to the domain's faces,\n"
+        "    then it is `background` (every component)\n"
+        "outside = \"extrapolate\": the line through the two outermost centres continued along each axis, to all\n"
+        "    of space (an affine field reads back exactly: SELMA's maps and displacements)\n"
+        "outside = \"periodic\": the cache tiles space, its period the domain";
+    auto cache_of = [](FieldType t) {
+      return [t](const CallArgs& a) {
+        return Value(std::make_shared<Cache>(a.domain("domain"), t, a.number("background"), outside_named(a.string("outside"))));
+      };
+    };
+    Builtin& s = r.add("scalarcache", "a grid of scalars over a domain: scalarcache c(d, background = 0, outside = \"background\")");
+    s.details = outside_details;
+    add_overload(s, {p("domain", D), opt("background", F, 0.0), opt("outside", S, std::string("background"))}, SC,
+                 cache_of(FieldType::Scalar));
+    Builtin& v = r.add("vectorcache", "a grid of vectors over a domain: vectorcache c(d, background = 0, outside = \"background\")");
+    v.details = outside_details;
+    add_overload(v, {p("domain", D), opt("background", F, 0.0), opt("outside", S, std::string("background"))}, VC,
+                 cache_of(FieldType::Vector));
+  }
   {
     Builtin& b = r.add("cachewrite", "sample a field at every cell centre of the cache, on all cores");
     add_overload(b, {p("cache", SC), p("f", SF)}, VOID, [](const CallArgs& a) {

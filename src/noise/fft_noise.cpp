@@ -70,7 +70,7 @@ GridRef fft_noise(const Domain& domain, float l, uint32_t seed) {
   const float scale = flat ? 0.0f : float(1.0 / std::sqrt(sum2 / double(n)));
   float* out = grid->mutable_data();
   for (int64_t c = 0; c < n; ++c) out[c] = real[c] * scale;
-  grid->set_periodic(true);
+  grid->set_outside(Outside::Periodic);
   {
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
     fftwf_destroy_plan(forward);

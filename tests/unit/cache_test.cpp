@@ -129,7 +129,7 @@ TEST(Cache, PeriodicGridsTileSpaceAndInterpolateAcrossTheSeam) {
         const Vec3 c = d.cell_center(i, j, k);
         grid->mutable_data()[grid->offset(i, j, k)] = std::sin(twopi * c.x / 2) + std::cos(twopi * c.y) * std::sin(twopi * c.z);
       }
-  grid->set_periodic(true);
+  grid->set_outside(Outside::Periodic);
   for (Interpolation interp : {Interpolation::Linear, Interpolation::Cubic}) {
     const Field f = grid_field(grid, interp);
     Probe v(f), g(grad(f));
@@ -153,6 +153,58 @@ TEST(Cache, PeriodicGridsTileSpaceAndInterpolateAcrossTheSeam) {
     EXPECT_GT(std::fabs(fdx), 1.0f);  // sin(pi x) has slope pi at 0
     EXPECT_EQ(v.s({std::nanf(""), 0.5f, 0.5f}), -5.0f);
     EXPECT_EQ(v.s({INFINITY, 0.5f, 0.5f}), -5.0f);
+  }
+}
+
+// An extrapolating cache continues its outermost cells' interpolant linearly, so an
+// affine map (a rotation and a shift, as SELMA's maps are for rigid motion) reads back
+// exactly everywhere, far outside the domain included, with its exact gradient, for
+// both interpolations; a background cache holds, then drops to the background there.
+TEST(Cache, ExtrapolatingCachesReproduceAffineMapsEverywhere) {
+  const Domain d({-1, -0.5f, 0}, {2, 1.5f, 1}, {0.2f, -0.4f, 0.3f}, {0.1f, 0.125f, 0.1f});
+  const Mat3 m = Mat3::from_rows({0.8f, -0.6f, 0.1f}, {0.6f, 0.8f, -0.2f}, {0.05f, 0.1f, 1.1f});
+  const Vec3 b(0.3f, -1.2f, 0.7f);
+  const Field affine = make_vector(Field(m.row(0).x) * x0() + Field(m.row(0).y) * x1() + Field(m.row(0).z) * x2() + Field(b.x),
+                                   Field(m.row(1).x) * x0() + Field(m.row(1).y) * x1() + Field(m.row(1).z) * x2() + Field(b.y),
+                                   Field(m.row(2).x) * x0() + Field(m.row(2).y) * x1() + Field(m.row(2).z) * x2() + Field(b.z));
+  const GridRef grid = sample_to_grid(affine, d, 0.0f, Outside::Extrapolate);
+  EXPECT_EQ(grid->outside(), Outside::Extrapolate);
+  for (Interpolation interp : {Interpolation::Linear, Interpolation::Cubic}) {
+    const Field f = grid_field(grid, interp);
+    Probe v(f), g(grad(f));
+    // Up to float rounding of the samples, which extrapolation amplifies in proportion
+    // to the distance (here up to 30 cells).
+    for (const Vec3& p : test::random_points(300, -4, 4, 21)) {
+      const Vec3 want = m * p + b;
+      const Vec3 got = v.v(p);
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 2e-5f * (1 + std::fabs(want[c]))) << p.x << "," << p.y << "," << p.z << " " << int(interp);
+      const Mat3 j = g.m(p);  // grad(v)[i][c] = d v_c / d x_i = m[c][i]
+      for (int i = 0; i < 3; ++i)
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(j.m[i][c], m.m[c][i], 1e-3f);  // mixed terms: rounding times d
+    }
+  }
+  Probe held(grid_field(sample_to_grid(affine, d)));
+  EXPECT_EQ(held.v({5, 5, 5}), Vec3(0, 0, 0));
+  // A curved field: outside, the gradient is the derivative of the extrapolated values
+  // (central differences), mixed terms included; across the hull's faces it is
+  // continuous.
+  const Field wavy = sin(Field(3.0f) * x0()) * cos(Field(2.0f) * x1()) + x2() * x0();
+  for (Interpolation interp : {Interpolation::Linear, Interpolation::Cubic}) {
+    const Field f = grid_field(sample_to_grid(wavy, d, 0.0f, Outside::Extrapolate), interp);
+    Probe v(f), g(grad(f));
+    const float h = 1e-3f;
+    for (const Vec3& p : test::random_points(200, -3, 3, 5)) {
+      const Vec3 gr = g.v(p);
+      for (int i = 0; i < 3; ++i) {
+        Vec3 e(0, 0, 0);
+        e[i] = h;
+        EXPECT_NEAR(gr[i], (v.s(p + e) - v.s(p - e)) / (2 * h), 0.05f * (1 + std::fabs(gr[i])));
+      }
+    }
+    // The face x = last centre, approached from both sides.
+    const Vec3 centre = d.cell_center(d.cells()[0] - 1, 4, 3);
+    const Vec3 across = d.world_to_index().a.row(0) / dot(d.world_to_index().a.row(0), d.world_to_index().a.row(0));
+    EXPECT_NEAR(v.s(centre + 1e-4f * across), v.s(centre - 1e-4f * across), 1e-3f);
   }
 }
 

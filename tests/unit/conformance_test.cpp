@@ -63,6 +63,8 @@ const std::vector<OpCase>& table() {
        {{0, 0, 0, 0}}},
       {"cos", [](auto& a, auto&, auto&) { return cos(a); }, [](double a, double, double) { return std::cos(a); }, -6, 6,
        {{0, 0, 0, 1}}},
+      {"acos", [](auto& a, auto&, auto&) { return acos(a); }, [](double a, double, double) { return std::acos(a); }, -0.95,
+       0.95, {{1, 0, 0, 0}, {-1, 0, 0, 3.14159274}, {1.5, 0, 0, kNaN}, {-kInf, 0, 0, kNaN}}},
       {"sign", [](auto& a, auto&, auto&) { return sign(a); },
        [](double a, double, double) { return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0); }, -9, 9,
        {{0, 0, 0, 0}, {kNaN, 0, 0, 0}, {-1e-30, 0, 0, -1}}},
@@ -284,8 +286,14 @@ TEST(Conformance, IntervalBoundsOfNoiseAndCachesContainEveryValue) {
   expect_bounds_contain_values(component(grid_field(v), 0) + component(grid_field(v), 1), -1.6f, 1.6f, {}, "vector cache");
   auto periodic = std::make_shared<GridData>(d, 1, 0.0f);
   std::copy(g->data(), g->data() + g->value_count(), periodic->mutable_data());
-  periodic->set_periodic(true);
+  periodic->set_outside(Outside::Periodic);
   expect_bounds_contain_values(grid_field(periodic, Interpolation::Cubic), -5, 5, {}, "periodic cache");
+  // Extrapolating caches: boxes inside, across and far beyond the cells.
+  for (Interpolation interp : {Interpolation::Linear, Interpolation::Cubic}) {
+    const GridRef e = sample_to_grid(wavy, d, 0.0f, Outside::Extrapolate);
+    expect_bounds_contain_values(grid_field(e, interp), -1.6f, 1.6f, {}, "extrapolating cache");
+    expect_bounds_contain_values(grid_field(e, interp), -6, 6, {}, "extrapolating cache (wide)");
+  }
   // Composition: a cache read at positions moved by another cache.
   expect_bounds_contain_values(compose(grid_field(g), x - Field(0.3f) * grid_field(v)), -1.6f, 1.6f, {}, "advected cache");
 }

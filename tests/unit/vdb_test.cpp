@@ -50,7 +50,7 @@ TEST(Vdb, GridClassesFollowHoudiniAndPeriodicitySurvives) {
   const GridRef density = sample_to_grid(mask(Field(0.3f) - length(identity())), d);
   const GridRef level = sample_to_grid(Field(0.3f) - length(identity()), d, -1.0f);
   auto vel = std::make_shared<GridData>(d, 3, 0.0f);
-  vel->set_periodic(true);
+  vel->set_outside(Outside::Periodic);
   const std::string path = tmp("classes.vdb");
   write_vdb(path, {{"density", density}, {"sdf", level}, {"vel", vel}});
   const auto info = vdb_grid_info(path);
