@@ -404,6 +404,8 @@ Registry make_registry() {
     o.impl = [](const CallArgs&) { return Value(); };  // formatted by the interpreter, which knows the types
     b.overloads.push_back(std::move(o));
   }
+  add_overload(r.add("error", "stop the script with an error at this line: error(\"scheme must be ...\")"), {p("message", S)}, VOID,
+               [](const CallArgs& a) -> Value { throw Error(a.string("message")); });
   return r;
 }
 

@@ -1,0 +1,124 @@
+// The advection study (examples/enright.felt): Enright's deformation test and Zalesak's
+// rotating notched sphere, run through the library's schemes and measured by the script
+// itself (volume kept, symmetric difference, density L2), and the reversibility of a
+// gridless chain. Release builds run the sizes quoted in docs/fluids.md; sanitizer
+// builds, ~20x slower, run small sizes and check what holds there.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "lang/driver.h"
+
+namespace felt {
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kFull = false;
+#else
+constexpr bool kFull = true;
+#endif
+
+struct Measures {
+  double volume = NAN, symdiff = NAN, l2 = NAN;
+};
+
+std::string source(const std::string& rel) {
+  std::ifstream f(std::string(FELT_SOURCE_DIR) + "/" + rel);
+  std::stringstream text;
+  text << f.rdbuf();
+  return text.str();
+}
+
+// Runs the study with --set overrides; returns its three measures.
+Measures study(const std::map<std::string, std::string>& set) {
+  lang::ScriptOptions o;
+  o.overrides = set;
+  std::ostringstream out, err;
+  EXPECT_EQ(lang::run_script_text("examples/enright.felt", source("examples/enright.felt"), o, out, err), 0) << err.str();
+  Measures m;
+  std::stringstream s(out.str());
+  for (std::string name; s >> name;) {
+    if (name == "volume") s >> m.volume;
+    else if (name == "symdiff") s >> m.symdiff;
+    else if (name == "l2") s >> m.l2;
+  }
+  return m;
+}
+
+TEST(AdvectionStudy, Selma2KeepsEnrightsSphereWhereSelmaLosesIt) {
+  const std::string cells = kFull ? "100" : "32", steps = kFull ? "150" : "48";
+  const Measures s2 = study({{"method", "selma2"}, {"cells", cells}, {"steps", steps}});
+  const Measures s1 = study({{"method", "selma"}, {"cells", cells}, {"steps", steps}});
+  if (kFull) {
+    // Measured: selma2 0.966 / 0.118 / 0.294; selma 1.04 / 1.37 / 1.16 (docs/fluids.md).
+    EXPECT_GE(s2.volume, 0.96);
+    EXPECT_LE(s2.volume, 1.03);
+    EXPECT_LE(s2.symdiff, 0.15);
+    EXPECT_LE(s2.l2, 0.35);
+    EXPECT_GT(s1.symdiff, 1.0);
+  }
+  // At any size the error-compensated map misplaces several times less.
+  EXPECT_LT(s2.symdiff * 2, s1.symdiff);
+  EXPECT_LT(s2.l2, s1.l2);
+}
+
+TEST(AdvectionStudy, ZalesaksSphereTurnsOnceExactlyWithExtrapolatedMaps) {
+  const std::string cells = kFull ? "64" : "24";
+  for (const char* method : {"selma", "selma2"}) {
+    const Measures m = study({{"flow", "rotation"}, {"method", method}, {"cells", cells}});
+    // The map of a rotation is affine, cached exactly: only the time step's error is
+    // left, under a hundredth of a cell.
+    EXPECT_NEAR(m.volume, 1.0, 3e-3) << method;
+    EXPECT_LE(m.symdiff, 3e-3) << method;
+    EXPECT_LE(m.l2, 0.03) << method;
+  }
+  // Semi-Lagrangian advection of the level set itself rounds the notch away.
+  if (kFull) {
+    const Measures sl = study({{"flow", "rotation"}, {"method", "sl"}, {"cells", cells}});
+    EXPECT_GT(sl.symdiff, 0.2);
+  }
+}
+
+// Time reversal: the deformation flow runs backwards in its second half, so the exact
+// map at T is the identity; a gridless chain of midpoint steps returns to x with an
+// error of at least second order in the step (the chain composes the flow exactly; only
+// the time stepping errs). Measured: halving the step divides the error by 8.4 (the
+// flow's symmetry in time cancels the leading term).
+TEST(AdvectionStudy, GridlessChainsReturnWithSecondOrderError) {
+  const std::string script = R"(
+param int n = 24;
+float pi = 3.14159265;
+scalarfield x = identity()[0];
+scalarfield y = identity()[1];
+scalarfield z = identity()[2];
+vectorfield shape = (2 * sin(pi*x)^2 * sin(2*pi*y) * sin(2*pi*z),
+                     -sin(2*pi*x) * sin(pi*y)^2 * sin(2*pi*z),
+                     -sin(2*pi*x) * sin(2*pi*y) * sin(pi*z)^2);
+float dt = 3.0 / n;
+vectorfield X = identity();
+for (int step = 0; step < n; step++)
+    X = compose(X, footpoint(cos(pi * (step + 0.5) * dt / 3) * shape, dt));
+domain probe((0.2, 0.2, 0.2), (0.3, 0.3, 0.3), (0, 0, 0), 0.05);
+print("error", maximum(length(X - identity()), probe));
+)";
+  auto error = [&](int n) {
+    lang::ScriptOptions o;
+    o.overrides["n"] = std::to_string(n);
+    std::ostringstream out, err;
+    EXPECT_EQ(lang::run_script_text("reverse.felt", script, o, out, err), 0) << err.str();
+    std::stringstream s(out.str());
+    std::string name;
+    double e = NAN;
+    s >> name >> e;
+    return e;
+  };
+  const double e1 = error(kFull ? 60 : 30), e2 = error(kFull ? 120 : 60);
+  EXPECT_LT(e2, 2e-3);
+  EXPECT_GT(e1 / e2, 3.5);
+}
+
+}  // namespace
+}  // namespace felt
