@@ -118,6 +118,8 @@ void register_fluid_builtins(Registry& r) {
       return Value();
     });
   }
+  add_overload(r.add("residentmemory", "the memory this run holds now, in MiB (Linux; 0 where unknown)"), {}, F,
+               [](const CallArgs&) { return Value(resident_bytes() / (1024.0 * 1024.0)); });
 }
 
 }  // namespace felt::lang

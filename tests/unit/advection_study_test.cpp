@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "lang/driver.h"
+#include "test_util.h"
 
 namespace felt {
 namespace {
@@ -49,12 +50,14 @@ Measures study(const std::map<std::string, std::string>& set) {
 }
 
 TEST(AdvectionStudy, Selma2KeepsEnrightsSphereWhereSelmaLosesIt) {
-  const std::string cells = kFull ? "100" : "32", steps = kFull ? "150" : "48";
-  const Measures s2 = study({{"method", "selma2"}, {"cells", cells}, {"steps", steps}});
-  const Measures s1 = study({{"method", "selma"}, {"cells", cells}, {"steps", steps}});
+  // Release: the issue's set-up, 100^3 cells and 600 steps (a cell per step at the top
+  // speed), in about three minutes; sanitizers: 32^3.
+  const std::string cells = kFull ? "100" : "32";
+  const Measures s2 = study({{"method", "selma2"}, {"cells", cells}});
+  const Measures s1 = study({{"method", "selma"}, {"cells", cells}});
   if (kFull) {
-    // Measured: selma2 0.966 / 0.118 / 0.294; selma 1.04 / 1.37 / 1.16 (docs/fluids.md).
-    EXPECT_GE(s2.volume, 0.96);
+    // Measured: selma2 0.974 / 0.144 / 0.331; selma 1.138 / 1.690 / 1.294 (docs/fluids.md).
+    EXPECT_GE(s2.volume, 0.97);
     EXPECT_LE(s2.volume, 1.03);
     EXPECT_LE(s2.symdiff, 0.15);
     EXPECT_LE(s2.l2, 0.35);
@@ -66,9 +69,9 @@ TEST(AdvectionStudy, Selma2KeepsEnrightsSphereWhereSelmaLosesIt) {
 }
 
 TEST(AdvectionStudy, ZalesaksSphereTurnsOnceExactlyWithExtrapolatedMaps) {
-  const std::string cells = kFull ? "64" : "24";
+  const std::string cells = kFull ? "64" : "24", steps = kFull ? "192" : "72";
   for (const char* method : {"selma", "selma2"}) {
-    const Measures m = study({{"flow", "rotation"}, {"method", method}, {"cells", cells}});
+    const Measures m = study({{"flow", "rotation"}, {"method", method}, {"cells", cells}, {"steps", steps}});
     // The map of a rotation is affine, cached exactly: only the time step's error is
     // left, under a hundredth of a cell.
     EXPECT_NEAR(m.volume, 1.0, 3e-3) << method;
@@ -77,7 +80,7 @@ TEST(AdvectionStudy, ZalesaksSphereTurnsOnceExactlyWithExtrapolatedMaps) {
   }
   // Semi-Lagrangian advection of the level set itself rounds the notch away.
   if (kFull) {
-    const Measures sl = study({{"flow", "rotation"}, {"method", "sl"}, {"cells", cells}});
+    const Measures sl = study({{"flow", "rotation"}, {"method", "sl"}, {"cells", cells}, {"steps", steps}});
     EXPECT_GT(sl.symdiff, 0.2);
   }
 }
@@ -118,6 +121,56 @@ print("error", maximum(length(X - identity()), probe));
   const double e1 = error(kFull ? 60 : 30), e2 = error(kFull ? 120 : 60);
   EXPECT_LT(e2, 2e-3);
   EXPECT_GT(e1 / e2, 3.5);
+}
+
+// Eq. 7.4 through a simulation's saved frames: a gridless chain over 60 velocity files
+// holds each frame's grid once (memory grows by the grids' size, nothing more) and
+// gives the same bits as the chain over the grids that were written.
+class VelocitySequence : public test::ScratchTest {};
+
+TEST_F(VelocitySequence, GridlessChainsOverVdbFramesHoldOnlyTheGrids) {
+  const std::string script = R"(
+param string dir = ".";
+domain region((-1, -1, -1), (2, 2, 2), (0, 0, 0), 2.0 / 48);
+int frames = 60;
+float dt = 0.02;
+vector p = (0.1, 0.2, 0.3);
+for (int f = 1; f <= frames; f++) {
+    vectorcache v(region);
+    cachewrite( v, 2 * noisyvelocity(perlin(seed = f)) );
+    writecache( v, dir + "/vel.%04d.vdb", frame = f );
+}
+float before = residentmemory();
+scalarfield density = sphere((0, 0, 0), 0.5);
+for (int f = 1; f <= frames; f++)
+    density = advect( density, cacheread(readvectorcache(dir + "/vel.%04d.vdb", "vel", frame = f)), dt );
+float moved = evaluate(density, p);
+print("grown", residentmemory() - before);
+scalarfield direct = sphere((0, 0, 0), 0.5);
+for (int f = 1; f <= frames; f++) {
+    vectorcache v(region);
+    cachewrite( v, 2 * noisyvelocity(perlin(seed = f)) );
+    direct = advect( direct, cacheread(v), dt );
+}
+print("same", moved == evaluate(direct, p), moved != evaluate(sphere((0, 0, 0), 0.5), p));
+)";
+  lang::ScriptOptions o;
+  o.overrides["dir"] = dir_.string();
+  std::ostringstream out, err;
+  ASSERT_EQ(lang::run_script_text("sequence.felt", script, o, out, err), 0) << err.str();
+  std::stringstream s(out.str());
+  std::string word, same, moved;
+  double grown = NAN;
+  s >> word >> grown >> word >> same >> moved;
+  EXPECT_EQ(same, "true");
+  EXPECT_EQ(moved, "true");
+  const double grids = 60.0 * 48 * 48 * 48 * 3 * 4 / (1024.0 * 1024.0);  // MiB
+  // Measured: 76.0 MiB for 75.9 MiB of grids. Sanitizers keep freed memory in
+  // quarantine, so resident memory says nothing there.
+  if (kFull) {
+    EXPECT_GT(grown, 0.9 * grids) << out.str();
+    EXPECT_LT(grown, 1.1 * grids + 8) << out.str();
+  }
 }
 
 }  // namespace
