@@ -1,16 +1,21 @@
 // G1: gridless advection (eq. 7.4) through a sequence of cached velocity frames, as FELT
 // builds and evaluates it, against a hand-written chain of trilinear lookups over the
 // same grids. Items are samples times steps, so the rate reads as ns per step per sample.
+// S1: a frame of SELMA-2 (lib/felt/selma.felt, BFECC) against a frame of SELMA at 100^3
+// on Enright's flow, both run as FELT scripts.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "field/eval_batch.h"
 #include "grid/cache.h"
+#include "lang/driver.h"
 #include "math/hash_rng.h"
 #include "noise/noise_fields.h"
 #include "ratio.h"
@@ -128,6 +133,50 @@ BENCHMARK(G1_FeltGridless)->Unit(benchmark::kMillisecond);
 
 const RegisterRatio g1({"G1", "gridless 60-frame chain on cached velocities / hand-written trilinear chain (time)",
                         "G1_FeltGridless", "G1_HandWrittenChain", "<= 1.2", 1.2, true});
+
+// ---- S1 -------------------------------------------------------------------------------
+
+// Ten frames of a map through Enright's (cached) deformation flow at 100^3, a cell per
+// step at its top speed; the velocity's caching and the script's start are outside the
+// measure only approximately (about 0.1 s of 1-3 s).
+std::string selma_frames(const std::string& call) {
+  return R"(
+domain region((0, 0, 0), (1, 1, 1), (0, 0, 0), 0.01);
+float pi = 3.14159265;
+scalarfield x = identity()[0];
+scalarfield y = identity()[1];
+scalarfield z = identity()[2];
+vectorcache shapeCache(region);
+cachewrite( shapeCache, (2 * sin(pi*x)^2 * sin(2*pi*y) * sin(2*pi*z), -sin(2*pi*x) * sin(pi*y)^2 * sin(2*pi*z),
+                         -sin(2*pi*x) * sin(2*pi*y) * sin(pi*z)^2) );
+vectorfield u = cacheread(shapeCache);
+float dt = 0.005;
+vectorfield X = identity();
+for (int step = 0; step < 10; step++) X = )" + call + R"(;
+print(evaluate(X, (0.35, 0.35, 0.35)));
+)";
+}
+
+void run_frames(benchmark::State& state, const std::string& call) {
+  const std::string text = selma_frames(call);
+  for (auto _ : state) {
+    std::ostringstream out, err;
+    if (lang::run_script_text("selma_bench.felt", text, {}, out, err) != 0) {
+      std::fprintf(stderr, "benchmark self-check failed: %s\n", err.str().c_str());
+      std::exit(1);
+    }
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * 10 * 1000000);
+}
+
+void S1_Selma(benchmark::State& state) { run_frames(state, "selma(X, advect(u, u, 0.5 * dt), dt, region)"); }
+void S1_Selma2(benchmark::State& state) { run_frames(state, "selma2(X, u, dt, region)"); }
+
+BENCHMARK(S1_Selma)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(S1_Selma2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+const RegisterRatio s1({"S1", "10 frames of selma2 (BFECC) / 10 of selma, 100^3 (time)", "S1_Selma2/iterations:3/real_time",
+                        "S1_Selma/iterations:3/real_time", "<= 4", 4.0, true});
 
 }  // namespace
 }  // namespace felt::bench
