@@ -133,6 +133,31 @@ add_test(NAME examples.slab
   COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/slab.felt --frames 1-11 --set cellsize=0.25 --set size=30
           --set name=${CMAKE_CURRENT_BINARY_DIR}/tmp/slab_example)
 set_tests_properties(examples.hotcold examples.slab PROPERTIES LABELS examples)
+# Chapters 7-8: the wall of spheres' velocity frames first, then each kind of advection.
+set(EXAMPLE_TMP ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+add_test(NAME examples.wall_simulate
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/wall.felt --set mode=simulate --set velocity=${EXAMPLE_TMP}/wall_vel)
+add_test(NAME examples.wall
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/wall.felt --set frames=6 --set gridded=3 --set size=24
+          --set velocity=${EXAMPLE_TMP}/wall_vel --set name=${EXAMPLE_TMP}/wall_gridless)
+add_test(NAME examples.wall_selma
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/wall.felt --set frames=6 --set method=selma2 --set size=24
+          --set velocity=${EXAMPLE_TMP}/wall_vel --set name=${EXAMPLE_TMP}/wall_selma)
+set_tests_properties(examples.wall_simulate PROPERTIES FIXTURES_SETUP wall_velocity)
+set_tests_properties(examples.wall examples.wall_selma PROPERTIES FIXTURES_REQUIRED wall_velocity)
+add_test(NAME examples.gridless_step
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/gridless_step.felt --set size=24 --set name=${EXAMPLE_TMP}/gridless_step)
+add_test(NAME examples.wake
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/wake.felt --set frames=3 --set cell=0.8 --set name=${EXAMPLE_TMP}/wake)
+add_test(NAME examples.bunny_wake
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/bunny_cloud.felt --set width=32 --set height=24 --set cell=0.4
+          --set shadowres=16 --set wake=${EXAMPLE_TMP}/wake --set wakeframes=3 --set wakecell=0.8
+          -o ${EXAMPLE_TMP}/bunny_wake.png
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(examples.wake PROPERTIES FIXTURES_SETUP wake_velocity)
+set_tests_properties(examples.bunny_wake PROPERTIES FIXTURES_REQUIRED wake_velocity)
+set_tests_properties(examples.wall_simulate examples.wall examples.wall_selma examples.gridless_step examples.wake
+                     examples.bunny_wake PROPERTIES LABELS examples)
 add_test(NAME cli.bad_args
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/pyroclastic_sphere.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_args.cmake)

@@ -37,7 +37,7 @@ void evaluate_cells(const Field& f, const Domain& domain, Progress* progress, Co
 
 }  // namespace
 
-GridRef sample_to_grid(const Field& f, const Domain& domain, float background, Outside outside) {
+GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Outside outside) {
   if (!f.valid()) throw Error("cachewrite: undefined field");
   check_cacheable(f.type(), "cachewrite");
   // A field that is a grid on these very cells, with this background: its samples are
@@ -45,7 +45,7 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, float background, O
   // fftdivfree's periodic velocity for a file then keeps it exactly, tiling included; a
   // cache that asks for an outside of its own says so.
   if (const GridRef* same = grid_on_cells(f, domain);
-      same && (*same)->background() == background &&
+      same && (*same)->background_vector() == background &&
       (outside == Outside::Background || (*same)->outside() == outside))
     return *same;
   const int nc = component_count(f.type());
@@ -94,7 +94,7 @@ Field grid_field(const GridRef& grid, Interpolation interpolation) {
   return leaf_field(std::make_shared<const GridLeaf>(grid, interpolation));
 }
 
-Cache::Cache(const Domain& domain, FieldType type, float background, Outside outside)
+Cache::Cache(const Domain& domain, FieldType type, Vec3 background, Outside outside)
     : domain_(domain), type_(type), background_(background), outside_(outside) {
   check_cacheable(type, "cache");
   auto grid = std::make_shared<GridData>(domain, component_count(type), background);
@@ -118,7 +118,7 @@ void Cache::assign(GridRef grid) {
   if (grid->components() != component_count(type_))
     throw Error("cache assignment: grid has the wrong number of components");
   domain_ = grid->domain();
-  background_ = grid->background();
+  background_ = grid->background_vector();
   outside_ = grid->outside();
   grid_ = std::move(grid);
 }

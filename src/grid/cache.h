@@ -11,8 +11,11 @@ namespace felt {
 // Samples `f` at every cell centre of `domain` in parallel; bit-identical for any
 // thread count. `f` must be a scalar or vector field; `background` and `outside` say
 // what the grid reads beyond its cells (grid/grid_data.h).
-GridRef sample_to_grid(const Field& f, const Domain& domain, float background = 0.0f,
-                       Outside outside = Outside::Background);
+GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Outside outside = Outside::Background);
+inline GridRef sample_to_grid(const Field& f, const Domain& domain, float background = 0.0f,
+                              Outside outside = Outside::Background) {
+  return sample_to_grid(f, domain, Vec3(background), outside);
+}
 
 // The integral of a scalar field over a domain by the midpoint rule: the sum of its
 // values at the cell centres times the cell volume (so a field cached on the same
@@ -33,11 +36,14 @@ class Cache {
  public:
   // Allocates (and checks the memory limit) now, so a too-large domain fails at the
   // declaration. Contents start as the background value.
-  Cache(const Domain& domain, FieldType type, float background = 0.0f, Outside outside = Outside::Background);
+  // A scalar cache's background is background.x.
+  Cache(const Domain& domain, FieldType type, Vec3 background, Outside outside = Outside::Background);
+  Cache(const Domain& domain, FieldType type, float background = 0.0f, Outside outside = Outside::Background)
+      : Cache(domain, type, Vec3(background), outside) {}
 
   const Domain& domain() const { return domain_; }
   FieldType type() const { return type_; }
-  float background() const { return background_; }
+  const Vec3& background() const { return background_; }
   Outside outside() const { return outside_; }
   const GridRef& grid() const { return grid_; }
 
@@ -49,7 +55,7 @@ class Cache {
  private:
   Domain domain_;
   FieldType type_;
-  float background_;
+  Vec3 background_;
   Outside outside_;
   GridRef grid_;
 };

@@ -86,8 +86,8 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
     }
   }
   if (outside || !(vhi >= vlo)) {
-    vlo = std::min(vlo, g.background());
-    vhi = std::max(vhi, g.background());
+    vlo = std::min(vlo, g.background(c));
+    vhi = std::max(vhi, g.background(c));
   }
   // The interpolation's own rounding: a few ulps of the largest magnitude. Trilinear
   // weights are non-negative and its lerps a + f (b - a) keep the sign their inputs

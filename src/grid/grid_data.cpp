@@ -9,7 +9,7 @@
 
 namespace felt {
 
-GridData::GridData(const Domain& domain, int components, float background, Unset)
+GridData::GridData(const Domain& domain, int components, Vec3 background, Unset)
     : domain_(domain), components_(components), background_(background),
       to_index_(domain.world_to_index()) {
   FELT_ASSERT(components == 1 || components == 3 || components == 9);
@@ -20,9 +20,9 @@ GridData::GridData(const Domain& domain, int components, float background, Unset
   values_.reset(new float[count_]);  // default-initialised: unset
 }
 
-GridData::GridData(const Domain& domain, int components, float background)
+GridData::GridData(const Domain& domain, int components, Vec3 background)
     : GridData(domain, components, background, Unset{}) {
-  std::fill(values_.get(), values_.get() + count_, background);
+  for (size_t i = 0; i < count_; ++i) values_[i] = this->background(int(i % size_t(components)));
 }
 
 const GridData::Bricks& GridData::bricks() const {

@@ -12,7 +12,7 @@ namespace felt {
 // What a grid reads beyond its outermost cell centres.
 enum class Outside : unsigned char {
   Background,   // held at the outermost centres' values to the domain's faces, then the
-                // background value (all components)
+                // background value (per component for vector grids)
   Periodic,     // tiles space, the cell after the last along an axis being the first
                 // (spectral noise and fftdivfree's periodic velocities are built that way)
   Extrapolate,  // continued linearly from the outermost centres (the interpolant's value
@@ -26,15 +26,22 @@ enum class Outside : unsigned char {
 class GridData {
  public:
   // Checks the memory limit before allocating; throws felt::Error if over it.
-  GridData(const Domain& domain, int components, float background);
+  // A vector grid's background is a vector; a scalar grid's is background.x, a matrix
+  // grid's background.x in every entry.
+  GridData(const Domain& domain, int components, Vec3 background);
+  GridData(const Domain& domain, int components, float background)
+      : GridData(domain, components, Vec3(background)) {}
   // The same, values left unset: for a producer that writes every one of them before
   // the grid is read (saves a pass over memory that is about to be overwritten).
   struct Unset {};
-  GridData(const Domain& domain, int components, float background, Unset);
+  GridData(const Domain& domain, int components, Vec3 background, Unset);
+  GridData(const Domain& domain, int components, float background, Unset u)
+      : GridData(domain, components, Vec3(background), u) {}
 
   const Domain& domain() const { return domain_; }
   int components() const { return components_; }
-  float background() const { return background_; }
+  float background(int c = 0) const { return components_ == 3 ? background_[c] : background_.x; }
+  const Vec3& background_vector() const { return background_; }
   Outside outside() const { return outside_; }
   bool periodic() const { return outside_ == Outside::Periodic; }
   const Domain::Affine& world_to_index() const { return to_index_; }
@@ -72,7 +79,7 @@ class GridData {
  private:
   Domain domain_;
   int components_;
-  float background_;
+  Vec3 background_;
   Outside outside_ = Outside::Background;
   Domain::Affine to_index_;
   size_t count_ = 0;

@@ -128,13 +128,44 @@ inline void make_axis(float u, int64_t n, bool periodic, Axis<Taps>& a) {
   else cubic_axis(u, n, a);
 }
 
+// The interpolant at point p from its axes' taps: the values, and (order 1) their world
+// gradients.
+template <int Taps, int NC>
+inline void interpolate(const float* data, int64_t nx, int64_t ny, const Domain::Affine& t, int order,
+                        const Axis<Taps>& ax, const Axis<Taps>& ay, const Axis<Taps>& az, float* const* out, size_t p) {
+  float val[NC] = {}, du[NC] = {}, dv[NC] = {}, dw[NC] = {};
+  for (int k = 0; k < Taps; ++k) {
+    for (int j = 0; j < Taps; ++j) {
+      const float* row = data + ((az.idx[k] * ny + ay.idx[j]) * nx) * NC;
+      const float wjk = ay.w[j] * az.w[k];
+      for (int i = 0; i < Taps; ++i) {
+        const float* cell = row + ax.idx[i] * NC;
+        const float wt = ax.w[i] * wjk;
+        for (int c = 0; c < NC; ++c) val[c] += wt * cell[c];
+        if (order > 0) {
+          for (int c = 0; c < NC; ++c) {
+            du[c] += ax.dw[i] * wjk * cell[c];
+            dv[c] += ax.w[i] * ay.dw[j] * az.w[k] * cell[c];
+            dw[c] += ax.w[i] * ay.w[j] * az.dw[k] * cell[c];
+          }
+        }
+      }
+    }
+  }
+  for (int c = 0; c < NC; ++c) out[c][p] = val[c];
+  if (order > 0) {
+    // World gradient: d/dx_i = sum_k A[k][i] d/du_k.
+    for (int c = 0; c < NC; ++c)
+      for (int i = 0; i < 3; ++i) out[NC + i * NC + c][p] = t.a.m[0][i] * du[c] + t.a.m[1][i] * dv[c] + t.a.m[2][i] * dw[c];
+  }
+}
+
 template <int Taps, int NC>
 void sample_points(const GridData& g, int order, const float* x, const float* y, const float* z,
                    size_t n, float* const* out) {
   const Domain::Affine& t = g.world_to_index();
   const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
   const float* data = g.data();
-  const float bg = g.background();
   const bool periodic = g.periodic();
   constexpr int kOut = NC * 4;
   for (size_t p = 0; p < n; ++p) {
@@ -148,7 +179,7 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
                             : u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f && v <= float(ny) - 0.5f &&
                                   w >= -0.5f && w <= float(nz) - 0.5f;
     if (!inside) {
-      for (int c = 0; c < NC; ++c) out[c][p] = bg;
+      for (int c = 0; c < NC; ++c) out[c][p] = g.background(c);
       if (order > 0)
         for (int c = NC; c < kOut; ++c) out[c][p] = 0;
       continue;
@@ -157,35 +188,7 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
     make_axis(u, nx, periodic, ax);
     make_axis(v, ny, periodic, ay);
     make_axis(w, nz, periodic, az);
-    float val[NC] = {}, du[NC] = {}, dv[NC] = {}, dw[NC] = {};
-    for (int k = 0; k < Taps; ++k) {
-      for (int j = 0; j < Taps; ++j) {
-        const float* row = data + ((az.idx[k] * ny + ay.idx[j]) * nx) * NC;
-        const float wjk = ay.w[j] * az.w[k];
-        for (int i = 0; i < Taps; ++i) {
-          const float* cell = row + ax.idx[i] * NC;
-          const float wt = ax.w[i] * wjk;
-          for (int c = 0; c < NC; ++c) val[c] += wt * cell[c];
-          if (order > 0) {
-            for (int c = 0; c < NC; ++c) {
-              du[c] += ax.dw[i] * wjk * cell[c];
-              dv[c] += ax.w[i] * ay.dw[j] * az.w[k] * cell[c];
-              dw[c] += ax.w[i] * ay.w[j] * az.dw[k] * cell[c];
-            }
-          }
-        }
-      }
-    }
-    for (int c = 0; c < NC; ++c) out[c][p] = val[c];
-    if (order > 0) {
-      // World gradient: d/dx_i = sum_k A[k][i] d/du_k.
-      for (int c = 0; c < NC; ++c) {
-        for (int i = 0; i < 3; ++i) {
-          const float gi = t.a.m[0][i] * du[c] + t.a.m[1][i] * dv[c] + t.a.m[2][i] * dw[c];
-          out[NC + i * NC + c][p] = gi;
-        }
-      }
-    }
+    interpolate<Taps, NC>(data, nx, ny, t, order, ax, ay, az, out, p);
   }
 }
 
@@ -209,13 +212,17 @@ void sample_extrapolating(const GridData& g, int order, const float* x, const fl
     const float v = t.a.m[1][0] * px + t.a.m[1][1] * py + t.a.m[1][2] * pz + t.b.y;
     const float w = t.a.m[2][0] * px + t.a.m[2][1] * py + t.a.m[2][2] * pz + t.b.z;
     if (!(std::isfinite(u) && std::isfinite(v) && std::isfinite(w))) {  // NaN reads the background
-      for (int c = 0; c < NC; ++c) out[c][p] = g.background();
+      for (int c = 0; c < NC; ++c) out[c][p] = g.background(c);
       if (order > 0)
         for (int c = NC; c < kOut; ++c) out[c][p] = 0;
       continue;
     }
     Axis<Taps> ax, ay, az;
     const float dx = extrapolating_axis(u, nx, ax), dy = extrapolating_axis(v, ny, ay), dz = extrapolating_axis(w, nz, az);
+    if (dx == 0 && dy == 0 && dz == 0) {  // inside the hull (most points): the interpolant itself
+      interpolate<Taps, NC>(data, nx, ny, t, order, ax, ay, az, out, p);
+      continue;
+    }
     // val accumulates v(q) + sum d_a dv/du_a(q); g[a] the gradient along index axis a.
     float val[NC] = {}, gu[NC] = {}, gv[NC] = {}, gw[NC] = {};
     for (int k = 0; k < Taps; ++k) {

@@ -165,10 +165,10 @@ void write_vdb(const std::string& path, const std::vector<std::pair<std::string,
         return v;
       });
     } else if (g->components() == 3) {
-      const float bg = g->background();
-      base = to_vdb<openvdb::Vec3SGrid>(*g, openvdb::Vec3s(bg), [&](int64_t i, int64_t j, int64_t k, bool& differs) {
+      const Vec3 bg = g->background_vector();
+      base = to_vdb<openvdb::Vec3SGrid>(*g, openvdb::Vec3s(bg.x, bg.y, bg.z), [&](int64_t i, int64_t j, int64_t k, bool& differs) {
         const openvdb::Vec3s v(g->at(i, j, k, 0), g->at(i, j, k, 1), g->at(i, j, k, 2));
-        differs = !same_bits(v[0], bg) || !same_bits(v[1], bg) || !same_bits(v[2], bg);
+        differs = !same_bits(v[0], bg.x) || !same_bits(v[1], bg.y) || !same_bits(v[2], bg.z);
         return v;
       });
       // Velocities as Houdini writes them, so its solvers and Blender read them as such.
@@ -224,7 +224,7 @@ GridRef read_vdb(const std::string& path, const std::string& name) {
   }
   openvdb::Coord first;
   const Domain domain = domain_of(*base, first, path);
-  auto fill = [&](auto& grid, int components, float background, auto put) {
+  auto fill = [&](auto& grid, int components, Vec3 background, auto put) {
     auto data = std::make_shared<GridData>(domain, components, background);
     auto acc = grid.getConstAccessor();
     float* out = data->mutable_data();
@@ -240,15 +240,15 @@ GridRef read_vdb(const std::string& path, const std::string& name) {
     return GridRef(data);
   };
   if (auto fg = openvdb::gridPtrCast<openvdb::FloatGrid>(base))
-    return fill(*fg, 1, fg->background(), [](float* o, float v) { o[0] = v; });
+    return fill(*fg, 1, Vec3(fg->background()), [](float* o, float v) { o[0] = v; });
   if (auto vg = openvdb::gridPtrCast<openvdb::Vec3SGrid>(base))
-    return fill(*vg, 3, vg->background()[0], [](float* o, const openvdb::Vec3s& v) {
+    return fill(*vg, 3, Vec3(vg->background()[0], vg->background()[1], vg->background()[2]), [](float* o, const openvdb::Vec3s& v) {
       o[0] = v[0];
       o[1] = v[1];
       o[2] = v[2];
     });
   if (auto dg = openvdb::gridPtrCast<openvdb::DoubleGrid>(base))
-    return fill(*dg, 1, float(dg->background()), [](float* o, double v) { o[0] = float(v); });
+    return fill(*dg, 1, Vec3(float(dg->background())), [](float* o, double v) { o[0] = float(v); });
   throw Error("'" + path + "': grid '" + base->getName() + "' holds " + base->valueType() +
               " values; FELT reads float, double and vec3s grids");
 }

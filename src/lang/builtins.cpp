@@ -244,22 +244,23 @@ Registry make_registry() {
   {
     const char* outside_details =
         "outside = \"background\": beyond the outermost cell centres the value is held to the domain's faces,\n"
-        "    then it is `background` (every component)\n"
+        "    then it is `background` (a vectorcache's is a vector: (1, 0, 0) for a field of unit x vectors)\n"
         "outside = \"extrapolate\": the line through the two outermost centres continued along each axis, to all\n"
         "    of space (an affine field reads back exactly: SELMA's maps and displacements)\n"
         "outside = \"periodic\": the cache tiles space, its period the domain";
     auto cache_of = [](FieldType t) {
       return [t](const CallArgs& a) {
-        return Value(std::make_shared<Cache>(a.domain("domain"), t, a.number("background"), outside_named(a.string("outside"))));
+        const Vec3 background = t == FieldType::Vector ? a.vector("background") : Vec3(float(a.number("background")));
+        return Value(std::make_shared<Cache>(a.domain("domain"), t, background, outside_named(a.string("outside"))));
       };
     };
     Builtin& s = r.add("scalarcache", "a grid of scalars over a domain: scalarcache c(d, background = 0, outside = \"background\")");
     s.details = outside_details;
     add_overload(s, {p("domain", D), opt("background", F, 0.0), opt("outside", S, std::string("background"))}, SC,
                  cache_of(FieldType::Scalar));
-    Builtin& v = r.add("vectorcache", "a grid of vectors over a domain: vectorcache c(d, background = 0, outside = \"background\")");
+    Builtin& v = r.add("vectorcache", "a grid of vectors over a domain: vectorcache c(d, background = (0, 0, 0), outside = \"background\")");
     v.details = outside_details;
-    add_overload(v, {p("domain", D), opt("background", F, 0.0), opt("outside", S, std::string("background"))}, VC,
+    add_overload(v, {p("domain", D), opt("background", V, Vec3(0, 0, 0)), opt("outside", S, std::string("background"))}, VC,
                  cache_of(FieldType::Vector));
   }
   {
@@ -320,7 +321,7 @@ Registry make_registry() {
         GridRef g = read_vdb(path, a.string("name"));
         if (g->components() != component_count(t))
           throw Error("'" + path + "': grid '" + a.string("name") + "' is not a " + (t == FieldType::Scalar ? "scalar" : "vector") + " grid");
-        auto c = std::make_shared<Cache>(g->domain(), t, g->background());
+        auto c = std::make_shared<Cache>(g->domain(), t, g->background_vector());
         c->assign(g);
         return Value(c);
       };

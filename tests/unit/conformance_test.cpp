@@ -284,6 +284,8 @@ TEST(Conformance, IntervalBoundsOfNoiseAndCachesContainEveryValue) {
   expect_bounds_contain_values(grid_field(g, Interpolation::Cubic), -1.6f, 1.6f, {}, "cubic cache");
   const GridRef v = sample_to_grid(make_vector(wavy, component(x, 2), Field(1.0f)), d);
   expect_bounds_contain_values(component(grid_field(v), 0) + component(grid_field(v), 1), -1.6f, 1.6f, {}, "vector cache");
+  const GridRef vb = sample_to_grid(make_vector(wavy, component(x, 2), Field(1.0f)), d, Vec3(2, -3, 0.5f));
+  expect_bounds_contain_values(component(grid_field(vb), 0) - component(grid_field(vb), 1), -5, 5, {}, "vector background");
   auto periodic = std::make_shared<GridData>(d, 1, 0.0f);
   std::copy(g->data(), g->data() + g->value_count(), periodic->mutable_data());
   periodic->set_outside(Outside::Periodic);
