@@ -160,6 +160,24 @@ inline void interpolate(const float* data, int64_t nx, int64_t ny, const Domain:
   }
 }
 
+// The index-space position of point p.
+struct Index {
+  float u, v, w;
+};
+inline Index index_of(const Domain::Affine& t, float px, float py, float pz) {
+  return {t.a.m[0][0] * px + t.a.m[0][1] * py + t.a.m[0][2] * pz + t.b.x,
+          t.a.m[1][0] * px + t.a.m[1][1] * py + t.a.m[1][2] * pz + t.b.y,
+          t.a.m[2][0] * px + t.a.m[2][1] * py + t.a.m[2][2] * pz + t.b.z};
+}
+
+// The background at point p, with a zero gradient.
+template <int NC>
+inline void put_background(const GridData& g, int order, float* const* out, size_t p) {
+  for (int c = 0; c < NC; ++c) out[c][p] = g.background(c);
+  if (order > 0)
+    for (int c = NC; c < NC * 4; ++c) out[c][p] = 0;
+}
+
 template <int Taps, int NC>
 void sample_points(const GridData& g, int order, const float* x, const float* y, const float* z,
                    size_t n, float* const* out) {
@@ -167,21 +185,15 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
   const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
   const float* data = g.data();
   const bool periodic = g.periodic();
-  constexpr int kOut = NC * 4;
   for (size_t p = 0; p < n; ++p) {
-    const float px = x[p], py = y[p], pz = z[p];
-    const float u = t.a.m[0][0] * px + t.a.m[0][1] * py + t.a.m[0][2] * pz + t.b.x;
-    const float v = t.a.m[1][0] * px + t.a.m[1][1] * py + t.a.m[1][2] * pz + t.b.y;
-    const float w = t.a.m[2][0] * px + t.a.m[2][1] * py + t.a.m[2][2] * pz + t.b.z;
+    const auto [u, v, w] = index_of(t, x[p], y[p], z[p]);
     // Written so NaN (and, for a periodic grid, infinity) fails the test and reads as
     // background.
     const bool inside = periodic ? std::isfinite(u) && std::isfinite(v) && std::isfinite(w)
                             : u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f && v <= float(ny) - 0.5f &&
                                   w >= -0.5f && w <= float(nz) - 0.5f;
     if (!inside) {
-      for (int c = 0; c < NC; ++c) out[c][p] = g.background(c);
-      if (order > 0)
-        for (int c = NC; c < kOut; ++c) out[c][p] = 0;
+      put_background<NC>(g, order, out, p);
       continue;
     }
     Axis<Taps> ax, ay, az;
@@ -205,16 +217,10 @@ void sample_extrapolating(const GridData& g, int order, const float* x, const fl
   const Domain::Affine& t = g.world_to_index();
   const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
   const float* data = g.data();
-  constexpr int kOut = NC * 4;
   for (size_t p = 0; p < n; ++p) {
-    const float px = x[p], py = y[p], pz = z[p];
-    const float u = t.a.m[0][0] * px + t.a.m[0][1] * py + t.a.m[0][2] * pz + t.b.x;
-    const float v = t.a.m[1][0] * px + t.a.m[1][1] * py + t.a.m[1][2] * pz + t.b.y;
-    const float w = t.a.m[2][0] * px + t.a.m[2][1] * py + t.a.m[2][2] * pz + t.b.z;
+    const auto [u, v, w] = index_of(t, x[p], y[p], z[p]);
     if (!(std::isfinite(u) && std::isfinite(v) && std::isfinite(w))) {  // NaN reads the background
-      for (int c = 0; c < NC; ++c) out[c][p] = g.background(c);
-      if (order > 0)
-        for (int c = NC; c < kOut; ++c) out[c][p] = 0;
+      put_background<NC>(g, order, out, p);
       continue;
     }
     Axis<Taps> ax, ay, az;
@@ -269,10 +275,7 @@ void sample_linear_scalar(const GridData& g, const float* x, const float* y, con
   const float* data = g.data();
   const float bg = g.background();
   for (size_t p = 0; p < n; ++p) {
-    const float px = x[p], py = y[p], pz = z[p];
-    const float u = t.a.m[0][0] * px + t.a.m[0][1] * py + t.a.m[0][2] * pz + t.b.x;
-    const float v = t.a.m[1][0] * px + t.a.m[1][1] * py + t.a.m[1][2] * pz + t.b.y;
-    const float w = t.a.m[2][0] * px + t.a.m[2][1] * py + t.a.m[2][2] * pz + t.b.z;
+    const auto [u, v, w] = index_of(t, x[p], y[p], z[p]);
     if (!(u >= -0.5f && u <= hx && v >= -0.5f && v <= hy && w >= -0.5f && w <= hz)) {
       out[p] = bg;
       continue;
