@@ -245,8 +245,8 @@ Registry make_registry() {
     const char* outside_details =
         "outside = \"background\": beyond the outermost cell centres the value is held to the domain's faces,\n"
         "    then it is `background` (a vectorcache's is a vector: (1, 0, 0) for a field of unit x vectors)\n"
-        "outside = \"extrapolate\": the line through the two outermost centres continued along each axis, to all\n"
-        "    of space (an affine field reads back exactly: SELMA's maps and displacements)\n"
+        "outside = \"extrapolate\": continued linearly to all of space, with the interpolant's value and slope at\n"
+        "    the nearest point of the cell centres' hull (an affine field reads back exactly: SELMA's maps)\n"
         "outside = \"periodic\": the cache tiles space, its period the domain";
     auto cache_of = [](FieldType t) {
       return [t](const CallArgs& a) {
