@@ -42,6 +42,11 @@ Field rebuild(const Node& n, const std::vector<Field>& c) {
     case FieldOp::Log: return log(c[0]);
     case FieldOp::Sin: return sin(c[0]);
     case FieldOp::Acos: return acos(c[0]);
+    case FieldOp::Asin: return asin(c[0]);
+    case FieldOp::Tan: return tan(c[0]);
+    case FieldOp::Floor: return floor(c[0]);
+    case FieldOp::Atan2: return atan2(c[0], c[1]);
+    case FieldOp::Mod: return mod(c[0], c[1]);
     case FieldOp::Cos: return cos(c[0]);
     case FieldOp::Sign: return sign(c[0]);
     case FieldOp::Mask: return mask(c[0]);
@@ -144,6 +149,15 @@ class Differentiator {
       case FieldOp::Cos: return -(sin(kid(n, 0)) * dk(n, 0, axis));
       // Infinite at +-1, as the slope is; NaN beyond, as the value is.
       case FieldOp::Acos: return -(dk(n, 0, axis) / sqrt(Field(1.0f) - kid(n, 0) * kid(n, 0)));
+      case FieldOp::Asin: return dk(n, 0, axis) / sqrt(Field(1.0f) - kid(n, 0) * kid(n, 0));
+      case FieldOp::Tan: return (Field(1.0f) + f * f) * dk(n, 0, axis);
+      case FieldOp::Floor: return zero(T::Scalar);  // flat between its steps
+      case FieldOp::Atan2: {  // d atan2(a, b) = (b da - a db) / (a^2 + b^2); NaN at the origin
+        const Field a = kid(n, 0), b = kid(n, 1);
+        return (b * dk(n, 0, axis) - a * dk(n, 1, axis)) / (a * a + b * b);
+      }
+      case FieldOp::Mod:  // between its jumps: da - floor(a / b) db
+        return dk(n, 0, axis) - floor(kid(n, 0) / kid(n, 1)) * dk(n, 1, axis);
       case FieldOp::Sign:
       case FieldOp::Mask: return zero(T::Scalar);
       case FieldOp::Pow: {

@@ -56,6 +56,11 @@ void BatchEvaluator::run(const float* x, const float* y, const float* z) {
       case TapeOp::Log: unary(d, a, [](float u) { return s::log(u); }); break;
       case TapeOp::Sin: unary(d, a, [](float u) { return s::sin(u); }); break;
       case TapeOp::Acos: unary(d, a, [](float u) { return s::acos(u); }); break;
+      case TapeOp::Asin: unary(d, a, [](float u) { return s::asin(u); }); break;
+      case TapeOp::Tan: unary(d, a, [](float u) { return s::tan(u); }); break;
+      case TapeOp::Floor: unary(d, a, [](float u) { return s::floor(u); }); break;
+      case TapeOp::Atan2: binary(d, a, b, [](float u, float v) { return s::atan2(u, v); }); break;
+      case TapeOp::Mod: binary(d, a, b, [](float u, float v) { return s::mod(u, v); }); break;
       case TapeOp::Cos: unary(d, a, [](float u) { return s::cos(u); }); break;
       case TapeOp::Sign: unary(d, a, [](float u) { return s::sign(u); }); break;
       case TapeOp::Mask: unary(d, a, [](float u) { return s::mask(u); }); break;

@@ -92,6 +92,51 @@ Bound sin_bound(const Bound& a, double phase) {
   return {Interval(std::max(w.lo, -1.0f), std::min(w.hi, 1.0f)), a.nan};
 }
 
+// asin increases on [-1, 1]; beyond it is NaN.
+Bound asin_bound(const Bound& a) {
+  const bool nan = a.nan || a.v.lo < -1 || a.v.hi > 1;
+  if (a.v.lo > 1 || a.v.hi < -1) return {Interval(0), true};
+  return {widened(std::asin(std::max(double(a.v.lo), -1.0)), std::asin(std::min(double(a.v.hi), 1.0))), nan};
+}
+
+// tan increases between its poles at pi/2 + k pi; a box across one reaches everything.
+Bound tan_bound(const Bound& a) {
+  if (infinite(a.v)) return {Interval::everything(), true};
+  const double lo = a.v.lo, hi = a.v.hi;
+  if (std::floor((lo + kPi / 2) / kPi) != std::floor((hi + kPi / 2) / kPi)) return {Interval::everything(), a.nan};
+  return {widened(std::tan(lo), std::tan(hi)), a.nan};
+}
+
+// floor is monotone and exact.
+Bound floor_bound(const Bound& a) { return {Interval(std::floor(a.v.lo), std::floor(a.v.hi)), a.nan}; }
+
+// atan2(a, b) is the angle of the point (b, a): continuous except across the cut
+// {b <= 0, a = 0}, and over a box that misses the cut (and so the origin) the angle
+// seen from the origin is spanned by the box's corners.
+Bound atan2_bound(const Bound& a, const Bound& b) {
+  const bool nan = a.nan || b.nan;
+  if (b.v.lo <= 0 && a.v.lo <= 0 && a.v.hi >= 0) return {widened(-kPi, kPi), nan};
+  double l = kPi, h = -kPi;
+  for (float y : {a.v.lo, a.v.hi})
+    for (float x : {b.v.lo, b.v.hi}) {
+      const double t = std::atan2(double(y), double(x));
+      l = std::min(l, t);
+      h = std::max(h, t);
+    }
+  return {widened(l, h), nan};
+}
+
+// mod(a, b) = a - b floor(a / b) lies in [0, b] for b > 0 and [b, 0] for b < 0, up to
+// the rounding of a / b (an a / b that rounds up to an integer leaves a - b k a few
+// ulps of a below 0); NaN for b = 0 or an infinite a.
+Bound mod_bound(const Bound& a, const Bound& b) {
+  const bool nan = a.nan || b.nan || infinite(a.v) || contains_zero(b.v);
+  if (contains_zero(b.v) || infinite(b.v)) return {Interval::everything(), true};
+  const float slack = 1e-6f * std::max({std::fabs(a.v.lo), std::fabs(a.v.hi), std::fabs(b.v.lo), std::fabs(b.v.hi)});
+  if (b.v.lo > 0) return {Interval(-slack, b.v.hi + slack), nan};
+  return {Interval(b.v.lo - slack, slack), nan};
+}
+
 Bound pow_bound(const Bound& a, const Bound& b) {
   const bool nan_in = a.nan || b.nan;
   if (a.v.lo >= 0) {
@@ -182,6 +227,11 @@ void IntervalEvaluator::eval(Interval x, Interval y, Interval z, Bound* out) {
       case TapeOp::Abs: r = {abs(a.v), a.nan}; break;
       case TapeOp::Sqrt: r = sqrt_bound(a); break;
       case TapeOp::Acos: r = acos_bound(a); break;
+      case TapeOp::Asin: r = asin_bound(a); break;
+      case TapeOp::Tan: r = tan_bound(a); break;
+      case TapeOp::Floor: r = floor_bound(a); break;
+      case TapeOp::Atan2: r = atan2_bound(a, b); break;
+      case TapeOp::Mod: r = mod_bound(a, b); break;
       case TapeOp::Exp: r = exp_bound(a); break;
       case TapeOp::Log: r = log_bound(a); break;
       case TapeOp::Sin: r = sin_bound(a, 0); break;

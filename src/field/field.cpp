@@ -178,6 +178,23 @@ Field log(const Field& a) { return unary_scalar(FieldOp::Log, a, "log", scalar_o
 Field sin(const Field& a) { return unary_scalar(FieldOp::Sin, a, "sin", scalar_ops::sin); }
 Field cos(const Field& a) { return unary_scalar(FieldOp::Cos, a, "cos", scalar_ops::cos); }
 Field acos(const Field& a) { return unary_scalar(FieldOp::Acos, a, "acos", scalar_ops::acos); }
+Field asin(const Field& a) { return unary_scalar(FieldOp::Asin, a, "asin", scalar_ops::asin); }
+Field tan(const Field& a) { return unary_scalar(FieldOp::Tan, a, "tan", scalar_ops::tan); }
+Field floor(const Field& a) { return unary_scalar(FieldOp::Floor, a, "floor", scalar_ops::floor); }
+
+Field atan2(const Field& a, const Field& b) {
+  require(a, T::Scalar, "atan2");
+  require(b, T::Scalar, "atan2");
+  if (both_constant(a, b)) return Field(scalar_ops::atan2(values(a)[0], values(b)[0]));
+  return Field(make(FieldOp::Atan2, T::Scalar, {a.node(), b.node()}));
+}
+
+Field mod(const Field& a, const Field& b) {
+  require(a, T::Scalar, "mod");
+  require(b, T::Scalar, "mod");
+  if (both_constant(a, b)) return Field(scalar_ops::mod(values(a)[0], values(b)[0]));
+  return Field(make(FieldOp::Mod, T::Scalar, {a.node(), b.node()}));
+}
 Field sign(const Field& a) {
   return unary_scalar(FieldOp::Sign, a, "sign", scalar_ops::sign);
 }

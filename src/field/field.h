@@ -51,6 +51,11 @@ Field pow(const Field& a, const Field& b);
 Field abs(const Field& a);
 Field sqrt(const Field& a);
 Field acos(const Field& a);
+Field asin(const Field& a);
+Field tan(const Field& a);
+Field floor(const Field& a);
+Field atan2(const Field& a, const Field& b);  // the angle of the point (b, a)
+Field mod(const Field& a, const Field& b);    // a - b floor(a / b)
 Field exp(const Field& a);
 Field log(const Field& a);
 Field sin(const Field& a);

@@ -157,6 +157,11 @@ class Lowerer {
       case FieldOp::Log: r[0] = op(TapeOp::Log, kid(0)[0]); return r;
       case FieldOp::Sin: r[0] = op(TapeOp::Sin, kid(0)[0]); return r;
       case FieldOp::Acos: r[0] = op(TapeOp::Acos, kid(0)[0]); return r;
+      case FieldOp::Asin: r[0] = op(TapeOp::Asin, kid(0)[0]); return r;
+      case FieldOp::Tan: r[0] = op(TapeOp::Tan, kid(0)[0]); return r;
+      case FieldOp::Floor: r[0] = op(TapeOp::Floor, kid(0)[0]); return r;
+      case FieldOp::Atan2: r[0] = op(TapeOp::Atan2, kid(0)[0], kid(1)[0]); return r;
+      case FieldOp::Mod: r[0] = op(TapeOp::Mod, kid(0)[0], kid(1)[0]); return r;
       case FieldOp::Cos: r[0] = op(TapeOp::Cos, kid(0)[0]); return r;
       case FieldOp::Sign: r[0] = op(TapeOp::Sign, kid(0)[0]); return r;
       case FieldOp::Mask: r[0] = op(TapeOp::Mask, kid(0)[0]); return r;

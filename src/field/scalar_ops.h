@@ -19,6 +19,11 @@ inline float log(float a) { return std::log(a); }
 inline float sin(float a) { return std::sin(a); }
 inline float cos(float a) { return std::cos(a); }
 inline float acos(float a) { return std::acos(a); }
+inline float asin(float a) { return std::asin(a); }
+inline float tan(float a) { return std::tan(a); }
+inline float floor(float a) { return std::floor(a); }
+inline float atan2(float a, float b) { return std::atan2(a, b); }
+inline float mod(float a, float b) { return a - b * std::floor(a / b); }
 inline float sign(float a) { return a > 0 ? 1.0f : (a < 0 ? -1.0f : 0.0f); }
 inline float mask(float a) { return a >= 0 ? 1.0f : 0.0f; }
 inline float pow(float a, float b) { return std::pow(a, b); }

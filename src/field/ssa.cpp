@@ -33,6 +33,11 @@ float fold(TapeOp op, float a, float b, float c) {
     case TapeOp::Log: return s::log(a);
     case TapeOp::Sin: return s::sin(a);
     case TapeOp::Acos: return s::acos(a);
+    case TapeOp::Asin: return s::asin(a);
+    case TapeOp::Tan: return s::tan(a);
+    case TapeOp::Floor: return s::floor(a);
+    case TapeOp::Atan2: return s::atan2(a, b);
+    case TapeOp::Mod: return s::mod(a, b);
     case TapeOp::Cos: return s::cos(a);
     case TapeOp::Sign: return s::sign(a);
     case TapeOp::Mask: return s::mask(a);
@@ -131,6 +136,11 @@ SsaValue SsaBuilder::op(TapeOp op, SsaValue a, SsaValue b, SsaValue c) {
     case TapeOp::Sin:
     case TapeOp::Cos:
     case TapeOp::Acos:
+    case TapeOp::Asin:
+    case TapeOp::Tan:
+    case TapeOp::Floor:
+    case TapeOp::Atan2:
+    case TapeOp::Mod:
     case TapeOp::Sign:
     case TapeOp::Mask:
     case TapeOp::Pow:

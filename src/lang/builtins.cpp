@@ -8,6 +8,7 @@
 
 #include "field/evaluate.h"
 #include "grid/vdb_io.h"
+#include "math/hash_rng.h"
 #include "noise/fft_noise.h"
 #include "noise/noise_fields.h"
 #include "render/image.h"
@@ -133,6 +134,14 @@ Registry make_registry() {
   unary_scalar("sin", "sine (radians)", sin);
   unary_scalar("cos", "cosine (radians)", cos);
   unary_scalar("acos", "arc cosine in radians, [0, pi] (NaN outside [-1, 1])", acos);
+  unary_scalar("asin", "arc sine in radians, [-pi/2, pi/2] (NaN outside [-1, 1])", asin);
+  unary_scalar("tan", "tangent (radians)", tan);
+  unary_scalar("floor", "the largest integer not above x", floor);
+  lifted(r.add("fract", "x - floor(x), in [0, 1] (1 only by rounding, for tiny negative x)"), {p("x", SF)}, SF, [](const std::vector<Field>& f) { return f[0] - floor(f[0]); });
+  lifted(r.add("atan2", "atan2(y, x): the angle of the point (x, y) in radians, [-pi, pi]"), {p("y", SF), p("x", SF)}, SF,
+         [](const std::vector<Field>& f) { return atan2(f[0], f[1]); });
+  lifted(r.add("mod", "a - b floor(a / b): in [0, b) for b > 0 (unlike %, which truncates like C)"), {p("a", SF), p("b", SF)}, SF,
+         [](const std::vector<Field>& f) { return mod(f[0], f[1]); });
   unary_scalar("sign", "-1, 0 or 1", sign);
   unary_scalar("mask", "1 where x >= 0, else 0 (eq. 5.3)", mask);
   lifted(r.add("pow", "x to the power y (also written x ^ y)"), {p("x", SF), p("y", SF)}, SF,
@@ -333,6 +342,11 @@ Registry make_registry() {
   }
 
   // Noise
+  add_overload(r.add("random", "a uniform number in [0, 1), a pure function of (seed, index): the same on any thread count or run"),
+               {p("seed", I), opt("index", I, int64_t(0))}, F, [](const CallArgs& a) {
+                 const uint64_t i = uint64_t(a.integer("index"));
+                 return Value(double(unit_float(hash32(seed_of(a.integer("seed")), uint32_t(i), uint32_t(i >> 32)))));
+               });
   add_overload(r.add("perlin", "Perlin's improved noise (2002), range about [-1, 1]"), {opt("seed", I, int64_t(0))}, SF,
                [](const CallArgs& a) { return Value(perlin(seed_of(a.integer("seed")))); });
   add_overload(r.add("worley", "cellular noise: distance to the nearest feature point"), {opt("seed", I, int64_t(0))}, SF,

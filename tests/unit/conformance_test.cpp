@@ -9,7 +9,9 @@
 //   mask(x) = 1 for x >= 0 (so mask(-0) = 1) and 0 for NaN, sign(0) = sign(NaN) = 0,
 //   min/max return their first argument when either is NaN,
 //   clamp(x, lo, hi) = min(max(x, lo), hi) (so hi wins when lo > hi),
-//   select(c, a, b) = c >= 0 ? a : b (NaN picks b).
+//   select(c, a, b) = c >= 0 ? a : b (NaN picks b),
+//   acos and asin are NaN outside [-1, 1], floor(-0) = -0, atan2 follows C (atan2(0, 0) = 0),
+//   mod(a, b) = a - b floor(a / b) (so mod(-1, 3) = 2; NaN for b = 0 or infinite a).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -65,6 +67,17 @@ const std::vector<OpCase>& table() {
        {{0, 0, 0, 1}}},
       {"acos", [](auto& a, auto&, auto&) { return acos(a); }, [](double a, double, double) { return std::acos(a); }, -0.95,
        0.95, {{1, 0, 0, 0}, {-1, 0, 0, 3.14159274}, {1.5, 0, 0, kNaN}, {-kInf, 0, 0, kNaN}}},
+      {"asin", [](auto& a, auto&, auto&) { return asin(a); }, [](double a, double, double) { return std::asin(a); }, -0.95,
+       0.95, {{0, 0, 0, 0}, {1, 0, 0, 1.57079637}, {-1.5, 0, 0, kNaN}}},
+      {"tan", [](auto& a, auto&, auto&) { return tan(a); }, [](double a, double, double) { return std::tan(a); }, -1.4, 1.4,
+       {{0, 0, 0, 0}, {kInf, 0, 0, kNaN}}},
+      {"floor", [](auto& a, auto&, auto&) { return floor(a); }, [](double a, double, double) { return std::floor(a); }, -9, 9,
+       {{-0.5, 0, 0, -1}, {2, 0, 0, 2}, {-0.0, 0, 0, 0}, {kNaN, 0, 0, kNaN}, {-kInf, 0, 0, -kInf}}},
+      {"atan2", [](auto& a, auto& b, auto&) { return atan2(a, b); }, [](double a, double b, double) { return std::atan2(a, b); },
+       -9, 9, {{0, 0, 0, 0}, {1, 0, 0, 1.57079637}, {0, -1, 0, 3.14159274}, {-1, -1, 0, -2.3561945}, {kInf, 1, 0, 1.57079637}}},
+      {"mod", [](auto& a, auto& b, auto&) { return mod(a, b); },
+       [](double a, double b, double) { return a - b * std::floor(a / b); }, -9, 9,
+       {{5.5, 2, 0, 1.5}, {-1, 3, 0, 2}, {-5.5, -2, 0, -1.5}, {1, 0, 0, kNaN}, {kInf, 2, 0, kNaN}}},
       {"sign", [](auto& a, auto&, auto&) { return sign(a); },
        [](double a, double, double) { return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0); }, -9, 9,
        {{0, 0, 0, 0}, {kNaN, 0, 0, 0}, {-1e-30, 0, 0, -1}}},
