@@ -1,5 +1,6 @@
 // Builtins of shapes: triangle meshes, their files, and level sets from and to them.
 #include "field/evaluate.h"
+#include "geom/levelset_domain.h"
 #include "geom/levelset_mesh.h"
 #include "geom/mesh_io.h"
 #include "geom/splat.h"
@@ -30,9 +31,17 @@ void register_shape_builtins(Registry& r) {
                {param("shape", SH), param("domain", D), optional_param("bandwidth", F, 3.0)}, SF, [](const CallArgs& a) {
                  return Value(grid_field(mesh_to_levelset(a.shape("shape"), a.domain("domain"), a.number("bandwidth"))));
                });
-  add_overload(r.add("ls2shape", "the zero surface of a level set (positive inside) sampled over a domain, as a shape"),
-               {param("levelset", SF), param("domain", D)}, SH,
+  Builtin& ls2shape = r.add("ls2shape", "the zero surface of a level set (positive inside) sampled over a domain, as a shape");
+  ls2shape.details =
+      "ls2shape(levelset, domain), or ls2shape(levelset): the domain is found from the level set's interval bounds\n"
+      "(the box where it can be >= 0, to a 64th of its size, within 10^4 of the origin), with the cells of the\n"
+      "finest cache it reads, or a 128th of its longest side; an inside that reaches too far, or none, is an error.";
+  add_overload(ls2shape, {param("levelset", SF), param("domain", D)}, SH,
                [](const CallArgs& a) { return shape(levelset_to_mesh(a.field("levelset"), a.domain("domain"))); });
+  add_overload(ls2shape, {param("levelset", SF)}, SH, [](const CallArgs& a) {
+    const Field& f = a.field("levelset");
+    return shape(levelset_to_mesh(f, levelset_domain(f)));
+  });
   add_overload(r.add("splat", "ch. 3.6: a cached field from a vertex attribute, spheres of `radius` averaged where they overlap"),
                {param("shape", SH), param("attribute", S), param("domain", D), param("radius", F),
                 optional_param("fallback", F, 0.0)},

@@ -119,7 +119,7 @@ TEST(NotesScripts, KnifeCutSeparatesTheTwoSides) {
 }
 
 TEST(NotesScripts, KnifePiecesAreTheTwoSphericalCaps) {
-  // ls2shape needs a domain to sample on; otherwise the notes' lines as written.
+  // The notes' lines as written, ls2shape with one argument included.
   const auto out = run_notes("knife_shapes.felt");
   ASSERT_EQ(out.size(), 2u);
   // A plane at x = 0.2 cuts the unit sphere into caps of height 0.8 and 1.2:
