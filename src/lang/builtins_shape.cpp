@@ -1,5 +1,8 @@
 // Builtins of shapes: triangle meshes, their files, and level sets from and to them.
+#include <cmath>
+
 #include "field/evaluate.h"
+#include "geom/knife.h"
 #include "geom/levelset_domain.h"
 #include "geom/levelset_mesh.h"
 #include "geom/mesh_io.h"
@@ -12,8 +15,8 @@ namespace felt::lang {
 
 namespace {
 
-constexpr Kind F = Kind::Float, I = Kind::Int, S = Kind::String, SF = Kind::ScalarField, D = Kind::Domain,
-               SH = Kind::Shape, VOID = Kind::Void;
+constexpr Kind F = Kind::Float, I = Kind::Int, S = Kind::String, V = Kind::Vector, SF = Kind::ScalarField,
+               D = Kind::Domain, SH = Kind::Shape, VOID = Kind::Void;
 
 Value shape(Mesh m) { return Value(std::shared_ptr<const Mesh>(std::make_shared<Mesh>(std::move(m)))); }
 
@@ -56,6 +59,53 @@ void register_shape_builtins(Registry& r) {
                  m.attributes[a.string("attribute")] = v;
                  return shape(std::move(m));
                });
+  {
+    Builtin& b = r.add("knifecut", "ch. 5: the non-empty pieces of a level set cut by knives, as level sets");
+    b.details =
+        "knifecut(l0, knives, region, form = \"min\" | \"product\")\n"
+        "One level set per sign pattern of the knives (knife j positive, then negative), min(l0, +-k_1, ..., +-k_N)\n"
+        "(form = \"product\": the notes' eq. 5.3 knife by knife). Patterns are tried as a tree: a partial piece whose\n"
+        "interval bounds and cell centres show no inside on the region prunes all its completions, and no empty\n"
+        "piece is returned. A piece may still have several connected parts: pieces(levelset, region) splits them.";
+    add_overload(b, {param("l0", SF), param("knives", Type(SF, true)), param("region", D), optional_param("form", S, std::string("min"))},
+                 Type(SF, true), [](const CallArgs& a) {
+                   const std::string& form = a.string("form");
+                   if (form != "min" && form != "product") throw Error("knifecut: form must be \"min\" or \"product\", got \"" + form + "\"");
+                   std::vector<Field> knives;
+                   for (const Value& k : *a.get("knives").as_array()) knives.push_back(k.as_field());
+                   CutStats stats;
+                   const std::vector<Field> pieces = knife_cut(a.field("l0"), knives, a.domain("region"),
+                                                               form == "min" ? CutForm::Min : CutForm::Product, &stats);
+                   auto out = std::make_shared<Array>();
+                   for (const Field& f : pieces) out->push_back(Value(f));
+                   return Value(out);
+                 });
+  }
+  {
+    Builtin& b = r.add("pieces", "the connected parts of a level set's inside, meshed over a region: one shape each, largest first");
+    b.details =
+        "Besides the largest, parts enclosing less than a hundredth of a cell of the region are dropped: far below\n"
+        "its resolution, they are the slivers marching cubes leaves at creases (min() of a level set and a knife).";
+    add_overload(b, {param("levelset", SF), param("region", D)}, Type(SH, true), [](const CallArgs& a) {
+      const Vec3 h = a.domain("region").cell_size();
+      const double least = 0.01 * double(h.x) * h.y * h.z;
+      auto out = std::make_shared<Array>();
+      for (Mesh& m : mesh_components(levelset_to_mesh(a.field("levelset"), a.domain("region"))))
+        if (out->empty() || std::fabs(m.volume()) >= least) out->push_back(shape(std::move(m)));
+      return Value(out);
+    });
+  }
+  {
+    Builtin& b = r.add("translate", "a shape moved by an offset, or a level set moved by it (compose(f, identity() - offset)): exploded views");
+    add_overload(b, {param("shape", SH), param("offset", V)}, SH, [](const CallArgs& a) {
+      Mesh m = a.shape("shape");
+      for (Vec3& v : m.vertices) v = v + a.vector("offset");
+      return shape(std::move(m));
+    });
+    add_overload(b, {param("levelset", SF), param("offset", V)}, SF, [](const CallArgs& a) {
+      return Value(compose(a.field("levelset"), identity() - Field(a.vector("offset"))));
+    });
+  }
   add_overload(r.add("area", "surface area of a shape"), {param("shape", SH)}, F,
                [](const CallArgs& a) { return Value(a.shape("shape").area()); });
   add_overload(r.add("volume", "volume enclosed by a closed shape"), {param("shape", SH)}, F,
