@@ -157,8 +157,11 @@ add_test(NAME examples.bunny_wake
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(examples.wake PROPERTIES FIXTURES_SETUP wake_velocity)
 set_tests_properties(examples.bunny_wake PROPERTIES FIXTURES_REQUIRED wake_velocity)
+add_test(NAME examples.knife
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/knife.felt --set cell=0.1 --set size=24 --set name=${EXAMPLE_TMP}/knife)
+set_tests_properties(examples.knife PROPERTIES PASS_REGULAR_EXPRESSION "5 blades: [0-9]+ of 32 sign patterns kept, [0-9]+ connected pieces")
 set_tests_properties(examples.wall_simulate examples.wall examples.wall_selma examples.gridless_step examples.wake
-                     examples.bunny_wake PROPERTIES LABELS examples)
+                     examples.bunny_wake examples.knife PROPERTIES LABELS examples)
 add_test(NAME cli.bad_args
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/pyroclastic_sphere.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_args.cmake)

@@ -85,7 +85,7 @@ bool has_inside(const Field& levelset, const Domain& region) {
 }
 
 std::vector<Field> knife_cut(const Field& l0, const std::vector<Field>& knives, const Domain& region, CutForm form,
-                             CutStats* stats) {
+                             CutStats* stats, bool prune) {
   if (knives.size() > 24) throw Error("knifecut: at most 24 knives (2^24 sign patterns)");
   CutStats local;
   CutStats& s = stats ? *stats : local;
@@ -94,8 +94,10 @@ std::vector<Field> knife_cut(const Field& l0, const std::vector<Field>& knives, 
   std::vector<Field> pieces;
   // Depth first, + before -: the pieces come out in the order of their patterns.
   auto descend = [&](auto&& self, const Field& piece, size_t j) -> void {
-    ++s.tested;
-    if (!has_inside(piece, region)) return;
+    if (prune) {
+      ++s.tested;
+      if (!has_inside(piece, region)) return;
+    }
     if (j == knives.size()) {
       pieces.push_back(piece);
       return;

@@ -32,8 +32,10 @@ struct CutStats {
 // (s_j = +1: the side where knife j is positive first), in the order of the patterns
 // read as binary numbers. Patterns are tried as a tree, knife by knife: a partial piece
 // with no inside prunes all its completions, and no empty piece is ever returned.
+// prune = false returns all 2^N patterns' level sets, empty ones included (to measure
+// what pruning saves).
 std::vector<Field> knife_cut(const Field& l0, const std::vector<Field>& knives, const Domain& region, CutForm form,
-                             CutStats* stats = nullptr);
+                             CutStats* stats = nullptr, bool prune = true);
 
 // The connected parts of a mesh (triangles sharing vertices), largest first; per-vertex
 // attributes go with their vertices.

@@ -62,12 +62,14 @@ void register_shape_builtins(Registry& r) {
   {
     Builtin& b = r.add("knifecut", "ch. 5: the non-empty pieces of a level set cut by knives, as level sets");
     b.details =
-        "knifecut(l0, knives, region, form = \"min\" | \"product\")\n"
+        "knifecut(l0, knives, region, form = \"min\" | \"product\", prune = true)\n"
         "One level set per sign pattern of the knives (knife j positive, then negative), min(l0, +-k_1, ..., +-k_N)\n"
         "(form = \"product\": the notes' eq. 5.3 knife by knife). Patterns are tried as a tree: a partial piece whose\n"
         "interval bounds and cell centres show no inside on the region prunes all its completions, and no empty\n"
-        "piece is returned. A piece may still have several connected parts: pieces(levelset, region) splits them.";
-    add_overload(b, {param("l0", SF), param("knives", Type(SF, true)), param("region", D), optional_param("form", S, std::string("min"))},
+        "piece is returned (prune = false returns all 2^N, empty ones too). A piece may still have several\n"
+        "connected parts: pieces(levelset, region) splits them.";
+    add_overload(b, {param("l0", SF), param("knives", Type(SF, true)), param("region", D), optional_param("form", S, std::string("min")),
+                     optional_param("prune", Kind::Bool, true)},
                  Type(SF, true), [](const CallArgs& a) {
                    const std::string& form = a.string("form");
                    if (form != "min" && form != "product") throw Error("knifecut: form must be \"min\" or \"product\", got \"" + form + "\"");
@@ -75,7 +77,8 @@ void register_shape_builtins(Registry& r) {
                    for (const Value& k : *a.get("knives").as_array()) knives.push_back(k.as_field());
                    CutStats stats;
                    const std::vector<Field> pieces = knife_cut(a.field("l0"), knives, a.domain("region"),
-                                                               form == "min" ? CutForm::Min : CutForm::Product, &stats);
+                                                               form == "min" ? CutForm::Min : CutForm::Product, &stats,
+                                                               a.get("prune").as_bool());
                    auto out = std::make_shared<Array>();
                    for (const Field& f : pieces) out->push_back(Value(f));
                    return Value(out);
@@ -84,11 +87,11 @@ void register_shape_builtins(Registry& r) {
   {
     Builtin& b = r.add("pieces", "the connected parts of a level set's inside, meshed over a region: one shape each, largest first");
     b.details =
-        "Besides the largest, parts enclosing less than a hundredth of a cell of the region are dropped: far below\n"
-        "its resolution, they are the slivers marching cubes leaves at creases (min() of a level set and a knife).";
+        "Besides the largest, parts enclosing less than a cell of the region are dropped: below its resolution,\n"
+        "they are the slivers marching cubes leaves at creases and thin edges (min() of a level set and a knife).";
     add_overload(b, {param("levelset", SF), param("region", D)}, Type(SH, true), [](const CallArgs& a) {
       const Vec3 h = a.domain("region").cell_size();
-      const double least = 0.01 * double(h.x) * h.y * h.z;
+      const double least = double(h.x) * h.y * h.z;
       auto out = std::make_shared<Array>();
       for (Mesh& m : mesh_components(levelset_to_mesh(a.field("levelset"), a.domain("region"))))
         if (out->empty() || std::fabs(m.volume()) >= least) out->push_back(shape(std::move(m)));
