@@ -159,6 +159,9 @@ set_tests_properties(examples.wake PROPERTIES FIXTURES_SETUP wake_velocity)
 set_tests_properties(examples.bunny_wake PROPERTIES FIXTURES_REQUIRED wake_velocity)
 add_test(NAME examples.knife
   COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/knife.felt --set cell=0.1 --set size=24 --set name=${EXAMPLE_TMP}/knife)
+add_test(NAME examples.nacelle
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/nacelle.felt --set cell=0.1 --set size=24 --set name=${EXAMPLE_TMP}/nacelle)
+set_tests_properties(examples.nacelle PROPERTIES LABELS examples PASS_REGULAR_EXPRESSION "largest \\|Lr\\(X\\) - Lo\\| [0-9.]+e-0[5-9]")
 set_tests_properties(examples.knife PROPERTIES PASS_REGULAR_EXPRESSION "5 blades: [0-9]+ of 32 sign patterns kept, [0-9]+ connected pieces")
 set_tests_properties(examples.wall_simulate examples.wall examples.wall_selma examples.gridless_step examples.wake
                      examples.bunny_wake examples.knife PROPERTIES LABELS examples)
