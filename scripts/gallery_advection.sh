@@ -10,16 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Strips with ImageMagick, plots with gnuplot (Debian's packages).
-need=()
-command -v montage >/dev/null || need+=(imagemagick)
-command -v gnuplot >/dev/null || need+=(gnuplot-nox)
-if [ ${#need[@]} -gt 0 ]; then
-  sudo_cmd=""
-  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${need[@]}"
-fi
-cmake --preset release >/dev/null
-cmake --build --preset release --target felt_cli
+source scripts/gallery_setup.sh gnuplot
 out=docs/images/gallery
 work=build/gallery-advection   # renders, logs and the measured table, kept for a look
 rm -rf "$work"

@@ -6,13 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Frame strips and the animation are put together with ImageMagick (Debian's package).
-if ! command -v montage >/dev/null; then
-  sudo_cmd=""
-  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends imagemagick
-fi
-cmake --preset release >/dev/null
-cmake --build --preset release --target felt_cli
+source scripts/gallery_setup.sh
 out=docs/images/gallery
 work=build/gallery-fluids   # the frames themselves, kept for a look
 rm -rf "$work"
