@@ -52,7 +52,7 @@ felt_layer(render
   LAYERS image grid field math util
   LIBS TBB::tbb OpenEXR::OpenEXR)
 felt_layer(geom
-  SOURCES geom/mesh.cpp geom/mesh_io.cpp geom/levelset_mesh.cpp geom/levelset_domain.cpp geom/knife.cpp geom/splat.cpp
+  SOURCES geom/mesh.cpp geom/mesh_io.cpp geom/levelset_mesh.cpp geom/levelset_domain.cpp geom/knife.cpp geom/closest_point.cpp geom/splat.cpp
   LAYERS grid field math util
   LIBS TBB::tbb OpenVDB::openvdb)
 

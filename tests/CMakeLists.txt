@@ -15,6 +15,7 @@ add_executable(felt_unit_tests
   unit/notes_scripts_test.cpp
   unit/advection_study_test.cpp
   unit/knife_test.cpp
+  unit/closest_point_test.cpp
   unit/fftdivfree_test.cpp
   unit/render_test.cpp
   unit/render_golden_test.cpp

@@ -260,7 +260,20 @@ void write_mesh(const std::string& path, const Mesh& m) {
         std::snprintf(buf, sizeof buf, "v %.9g %.9g %.9g\n", double(v.x), double(v.y), double(v.z));
         out << buf;
       }
-      for (const auto& t : m.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+      // Texture coordinates from attributes u and v, one per vertex (so vt i is vertex i's).
+      const auto u = m.attributes.find("u"), v = m.attributes.find("v");
+      const bool uv = u != m.attributes.end() && v != m.attributes.end();
+      if (uv)
+        for (size_t i = 0; i < m.vertices.size(); ++i) {
+          std::snprintf(buf, sizeof buf, "vt %.9g %.9g\n", double(u->second[i]), double(v->second[i]));
+          out << buf;
+        }
+      for (const auto& t : m.triangles) {
+        if (uv)
+          out << "f " << t[0] + 1 << '/' << t[0] + 1 << ' ' << t[1] + 1 << '/' << t[1] + 1 << ' ' << t[2] + 1 << '/' << t[2] + 1 << '\n';
+        else
+          out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+      }
     } else {
       out << "ply\nformat binary_little_endian 1.0\ncomment written by felt\nelement vertex " << m.vertices.size()
           << "\nproperty float x\nproperty float y\nproperty float z\n";

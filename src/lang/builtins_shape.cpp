@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "field/evaluate.h"
+#include "geom/closest_point.h"
 #include "geom/knife.h"
 #include "geom/levelset_domain.h"
 #include "geom/levelset_mesh.h"
@@ -107,6 +108,30 @@ void register_shape_builtins(Registry& r) {
     });
     add_overload(b, {param("levelset", SF), param("offset", V)}, SF, [](const CallArgs& a) {
       return Value(compose(a.field("levelset"), identity() - Field(a.vector("offset"))));
+    });
+  }
+  {
+    Builtin& b = r.add("transferattribute", "ch. 4.3: a copy of a shape whose vertices carry a reference's attributes, sampled at X(vertex)");
+    b.details =
+        "transferattribute(object, reference, X): each vertex x of the object takes every attribute of the reference\n"
+        "at the reference's closest surface point to X(x), interpolated over its triangle (X: a nacelle warp, which\n"
+        "maps the object's surface onto the reference's). Attributes \"u\" and \"v\" are texture coordinates: .obj\n"
+        "files get them as vt, .ply files as properties u and v (Blender reads both).";
+    add_overload(b, {param("object", SH), param("reference", SH), param("X", Kind::VectorField)}, SH, [](const CallArgs& a) {
+      Mesh object = a.shape("object");
+      const Mesh& reference = a.shape("reference");
+      if (reference.attributes.empty()) throw Error("transferattribute: the reference shape has no attributes to transfer");
+      const TriangleLocator locator(reference);
+      const std::vector<float> mapped = evaluate_points(compile({a.field("X")}), object.vertices);
+      const size_t n = object.vertices.size();
+      for (const auto& [name, values] : reference.attributes) object.attributes[name].assign(n, 0.0f);
+      for (size_t i = 0; i < n; ++i) {
+        const SurfacePoint s = locator.closest(Vec3(mapped[i], mapped[n + i], mapped[2 * n + i]));
+        const auto& tri = reference.triangles[s.triangle];
+        for (const auto& [name, values] : reference.attributes)
+          object.attributes[name][i] = s.weights[0] * values[tri[0]] + s.weights[1] * values[tri[1]] + s.weights[2] * values[tri[2]];
+      }
+      return shape(std::move(object));
     });
   }
   add_overload(r.add("area", "surface area of a shape"), {param("shape", SH)}, F,
