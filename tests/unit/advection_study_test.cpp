@@ -2,7 +2,8 @@
 // rotating notched sphere, run through the library's schemes and measured by the script
 // itself (volume kept, symmetric difference, density L2), and the reversibility of a
 // gridless chain. Release builds run the sizes quoted in docs/fluids.md; sanitizer
-// builds, ~20x slower, run small sizes and check what holds there.
+// builds, ~20x slower, run smaller ones (Zalesak at 40^3, where the slot is two cells
+// wide and the same bounds hold) and check what holds there.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -69,7 +70,7 @@ TEST(AdvectionStudy, Selma2KeepsEnrightsSphereWhereSelmaLosesIt) {
 }
 
 TEST(AdvectionStudy, ZalesaksSphereTurnsOnceExactlyWithExtrapolatedMaps) {
-  const std::string cells = kFull ? "64" : "24", steps = kFull ? "192" : "72";
+  const std::string cells = kFull ? "64" : "40", steps = kFull ? "192" : "120";
   for (const char* method : {"selma", "selma2"}) {
     const Measures m = study({{"flow", "rotation"}, {"method", method}, {"cells", cells}, {"steps", steps}});
     // The map of a rotation is affine, cached exactly: only the time step's error is
@@ -118,7 +119,7 @@ print("error", maximum(length(X - identity()), probe));
     s >> name >> e;
     return e;
   };
-  const double e1 = error(kFull ? 60 : 30), e2 = error(kFull ? 120 : 60);
+  const double e1 = error(60), e2 = error(120);
   EXPECT_LT(e2, 2e-3);
   EXPECT_GT(e1 / e2, 3.5);
 }
