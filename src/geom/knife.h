@@ -28,10 +28,11 @@ struct CutStats {
   int64_t tested = 0;    // emptiness tests run (a pruned prefix saves its completions')
 };
 
-// The level sets of the non-empty pieces of `l0` cut by `knives`, one per sign pattern
-// (s_j = +1: the side where knife j is positive first), in the order of the patterns
-// read as binary numbers. Patterns are tried as a tree, knife by knife: a partial piece
-// with no inside prunes all its completions, and no empty piece is ever returned.
+// The level sets of the non-empty pieces of `l0` cut by `knives`, one per sign pattern.
+// Patterns are tried as a tree, knife by knife (the knives that cut l0 most unevenly
+// first, which prunes most), + side before -: a partial piece with no inside prunes all
+// its completions, and no empty piece is ever returned. The pieces come in the order of
+// that tree.
 // prune = false returns all 2^N patterns' level sets, empty ones included (to measure
 // what pruning saves).
 std::vector<Field> knife_cut(const Field& l0, const std::vector<Field>& knives, const Domain& region, CutForm form,

@@ -1,5 +1,6 @@
 // Builtins of shapes: triangle meshes, their files, and level sets from and to them.
 #include <cmath>
+#include <iostream>
 
 #include "field/evaluate.h"
 #include "geom/closest_point.h"
@@ -80,6 +81,8 @@ void register_shape_builtins(Registry& r) {
                    const std::vector<Field> pieces = knife_cut(a.field("l0"), knives, a.domain("region"),
                                                                form == "min" ? CutForm::Min : CutForm::Product, &stats,
                                                                a.get("prune").as_bool());
+                   (a.err ? *a.err : std::cerr) << "knifecut: " << stats.pieces << " of " << stats.patterns
+                                                << " sign patterns kept, " << stats.tested << " partial pieces tested\n";
                    auto out = std::make_shared<Array>();
                    for (const Field& f : pieces) out->push_back(Value(f));
                    return Value(out);
