@@ -35,18 +35,16 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
       whole = true;
       continue;
     }
+    lo[i] = std::clamp<int64_t>(int64_t(std::floor(std::max(u.lo, -1.0f))) - reach + 1, 0, n[i] - 1);
+    hi[i] = std::clamp<int64_t>(int64_t(std::floor(std::min(u.hi, float(n[i])))) + reach, 0, n[i] - 1);
     if (extrapolates) {
       // Beyond the hull of the centres the value is v(q) + sum d_a slope_a(q), q in the
-      // hull: the cells read are those of the box clamped to it.
+      // hull: the cells read are those of the box clamped to it, whatever its reach.
       beyond += n[i] == 1 ? 0.0f : std::max({0.0f, -u.lo, u.hi - float(n[i] - 1)});
-      lo[i] = std::clamp<int64_t>(int64_t(std::floor(std::max(u.lo, -1.0f))) - reach + 1, 0, n[i] - 1);
-      hi[i] = std::clamp<int64_t>(int64_t(std::floor(std::min(u.hi, float(n[i])))) + reach, 0, n[i] - 1);
       continue;
     }
     // A periodic grid has no outside: every finite position reads its cells.
     if (!g.periodic() && (u.lo < -0.5f || u.hi > float(n[i]) - 0.5f)) outside = true;
-    lo[i] = std::clamp<int64_t>(int64_t(std::floor(std::max(u.lo, -1.0f))) - reach + 1, 0, n[i] - 1);
-    hi[i] = std::clamp<int64_t>(int64_t(std::floor(std::min(u.hi, float(n[i])))) + reach, 0, n[i] - 1);
     if (u.hi < -0.5f || u.lo > float(n[i]) - 0.5f) hi[i] = lo[i] - 1;  // misses the domain on this axis
   }
   if (extrapolates && whole) return Interval::everything();  // an infinite box reaches every value
