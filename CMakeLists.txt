@@ -16,6 +16,7 @@ option(FELT_TSAN "Build with ThreadSanitizer" OFF)
 option(FELT_LIBFUZZER "Build the fuzz targets as libFuzzer binaries (clang), with ASan and UBSan" OFF)
 option(FELT_BUILD_TESTS "Build the test suite" ON)
 option(FELT_BUILD_BENCH "Build the benchmarks" ON)
+option(FELT_BUILD_PYTHON "Build the Python module (python/)" ON)
 
 # --- Dependencies (Debian 12 packages; see scripts/install-deps.sh) -----------------
 # TBB and OpenEXR must be found before OpenVDB's module directory joins the module
@@ -33,6 +34,15 @@ find_library(FFTW3F_THREADS_LIB fftw3f_threads REQUIRED)
 find_library(BLOSC_LIB blosc REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
+if(FELT_BUILD_PYTHON)
+  # Debian's own interpreter, the one python3-numpy and python3-pytest serve: another
+  # python3 (pyenv, conda) may come first on PATH without NumPy.
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the felt module is built for")
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  find_package(pybind11 CONFIG REQUIRED)
+  # The layers' static libraries go into the module's shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # --- Warnings and sanitizers as INTERFACE targets -----------------------------------
 add_library(felt_warnings INTERFACE)
@@ -70,6 +80,9 @@ target_compile_options(felt_fp INTERFACE -ffp-contract=off -fno-math-errno)
 
 add_subdirectory(src)
 add_subdirectory(tools/felt)
+if(FELT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(FELT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

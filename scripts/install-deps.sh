@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages FELT builds against, only those still missing.
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config
+  pybind11-dev python3-dev python3-numpy python3-pytest
   libopenvdb-dev libtbb-dev libblosc-dev libboost-iostreams-dev libfftw3-dev
   libopenexr-dev libimath-dev libpng-dev libcli11-dev libgtest-dev libbenchmark-dev)
 # scripts/fuzz.sh builds the libFuzzer targets with clang: FELT_DEPS_FUZZ=1 adds it.

@@ -208,3 +208,16 @@ string(REPLACE ";" "|" layer_archive_list "${layer_archives}")
 add_test(NAME build.layers
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/src -DNM=${CMAKE_NM} "-DLAYERS=${layer_list}"
           "-DARCHIVES=${layer_archive_list}" -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
+
+# The Python module (python/): pytest, one test per file, each in its own scratch
+# directory (tests/python/conftest.py); nothing is written into the checkout.
+if(FELT_BUILD_PYTHON)
+  file(GLOB felt_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file IN LISTS felt_python_tests)
+    get_filename_component(test_name ${test_file} NAME_WE)
+    add_test(NAME python.${test_name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp/pytest-${test_name} ${test_file})
+    set_tests_properties(python.${test_name} PROPERTIES LABELS python ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;FELT_SOURCE_DIR=${PROJECT_SOURCE_DIR};FELT_BINARY=$<TARGET_FILE:felt_cli>")
+  endforeach()
+endif()

@@ -53,6 +53,14 @@ Bound mul(const Bound& a, const Bound& b) {
   const bool zero_inf = (contains_zero(a.v) && infinite(b.v)) || (contains_zero(b.v) && infinite(a.v));
   return fixed(corners(a.v.lo * b.v.lo, a.v.lo * b.v.hi, a.v.hi * b.v.lo, a.v.hi * b.v.hi), a.nan || b.nan || zero_inf);
 }
+// a * a: one value, so never negative (mul would pair a's two ends: [-1, 1]^2 is
+// [-1, 1], where squares give [0, 1]). Rounding is monotone in |a|, so the float square
+// lies between those of the ends, or is 0 where a straddles it; never NaN unless a is.
+Bound square(const Bound& a) {
+  const float lo2 = a.v.lo * a.v.lo, hi2 = a.v.hi * a.v.hi;
+  if (contains_zero(a.v)) return {{0.0f, std::max(lo2, hi2)}, a.nan};
+  return {{std::min(lo2, hi2), std::max(lo2, hi2)}, a.nan};
+}
 Bound div(const Bound& a, const Bound& b) {
   const bool nan = a.nan || b.nan || (contains_zero(a.v) && contains_zero(b.v)) || (infinite(a.v) && infinite(b.v));
   if (contains_zero(b.v)) return {Interval::everything(), nan};
@@ -221,7 +229,7 @@ void IntervalEvaluator::eval(Interval x, Interval y, Interval z, Bound* out) {
       case TapeOp::Const: r = std::isnan(ins.imm) ? everything : Bound{Interval(ins.imm), false}; break;
       case TapeOp::Add: r = add(a, b); break;
       case TapeOp::Sub: r = sub(a, b); break;
-      case TapeOp::Mul: r = mul(a, b); break;
+      case TapeOp::Mul: r = ins.in[0] == ins.in[1] ? square(a) : mul(a, b); break;
       case TapeOp::Div: r = div(a, b); break;
       case TapeOp::Neg: r = {-a.v, a.nan}; break;
       case TapeOp::Abs: r = {abs(a.v), a.nan}; break;

@@ -29,4 +29,9 @@ FieldValue evaluate(const Field& f, const Vec3& p);
 // component k at point i. Bit-identical for any thread count.
 std::vector<float> evaluate_points(const Tape& program, const std::vector<Vec3>& points);
 
+// The same over n points stored x, y, z, x, y, z, ... (a NumPy (n, 3) array), writing
+// out[i * output_count + k]: point-major, the layout of a NumPy (n,), (n, 3) or
+// (n, 3, 3) result. Bit-identical to the above and for any thread count.
+void evaluate_points(const Tape& program, const float* xyz, size_t n, float* out);
+
 }  // namespace felt

@@ -267,6 +267,7 @@ Field component(const Field& m, int i, int j) {
 
 Field row(const Field& m, int i) {
   require(m, T::Matrix, "row");
+  if (i < 0 || i > 2) throw Error("matrix row index must be 0, 1 or 2");
   if (m.node()->op() == FieldOp::MakeMatrix) return Field(m.node()->child(size_t(i)));
   return make_vector(component(m, i, 0), component(m, i, 1), component(m, i, 2));
 }

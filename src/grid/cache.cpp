@@ -102,6 +102,15 @@ Cache::Cache(const Domain& domain, FieldType type, Vec3 background, Outside outs
   grid_ = std::move(grid);
 }
 
+Cache::Cache(GridRef grid)
+    : domain_(grid->domain()),
+      type_(grid->components() == 1 ? FieldType::Scalar : FieldType::Vector),
+      background_(grid->background_vector()),
+      outside_(grid->outside()),
+      grid_(std::move(grid)) {
+  if (grid_->components() != 1 && grid_->components() != 3) throw Error("a cache holds scalars or vectors");
+}
+
 void Cache::write(const Field& f) {
   if (!f.valid()) throw Error("cachewrite: undefined field");
   if (f.type() != type_)

@@ -40,6 +40,8 @@ class Cache {
   Cache(const Domain& domain, FieldType type, Vec3 background, Outside outside = Outside::Background);
   Cache(const Domain& domain, FieldType type, float background = 0.0f, Outside outside = Outside::Background)
       : Cache(domain, type, Vec3(background), outside) {}
+  // A cache holding an existing scalar or vector grid (its domain, background, outside).
+  explicit Cache(GridRef grid);
 
   const Domain& domain() const { return domain_; }
   FieldType type() const { return type_; }

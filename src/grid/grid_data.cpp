@@ -17,12 +17,21 @@ GridData::GridData(const Domain& domain, int components, Vec3 background, Unset)
   const char* kind = components == 1 ? "scalarcache" : (components == 3 ? "vectorcache" : "matrixcache");
   check_allocation(count * sizeof(float), std::string("a ") + kind + " over " + domain.describe());
   count_ = size_t(count);
-  values_.reset(new float[count_]);  // default-initialised: unset
+  owned_.reset(new float[count_]);  // default-initialised: unset
+  values_ = owned_.get();
 }
 
 GridData::GridData(const Domain& domain, int components, Vec3 background)
     : GridData(domain, components, background, Unset{}) {
-  for (size_t i = 0; i < count_; ++i) values_[i] = this->background(int(i % size_t(components)));
+  for (size_t i = 0; i < count_; ++i) owned_[i] = this->background(int(i % size_t(components)));
+}
+
+GridData::GridData(const Domain& domain, int components, Vec3 background, const float* values,
+                   std::shared_ptr<const void> owner)
+    : domain_(domain), components_(components), background_(background), to_index_(domain.world_to_index()),
+      count_(size_t(domain.cell_count()) * size_t(components)), owner_(std::move(owner)), values_(values) {
+  FELT_ASSERT(components == 1 || components == 3 || components == 9);
+  FELT_ASSERT(values != nullptr);
 }
 
 const GridData::Bricks& GridData::bricks() const {
@@ -41,7 +50,7 @@ const GridData::Bricks& GridData::bricks() const {
         const int64_t row = ((k / kBrick) * fine.ny + j / kBrick) * fine.nx;
         for (int64_t i = 0; i < nx(); ++i) {
           const size_t brick = size_t(row + i / kBrick) * nc;
-          const float* v = values_.get() + offset(i, j, k);
+          const float* v = values_ + offset(i, j, k);
           for (size_t c = 0; c < nc; ++c) {
             if (std::isnan(v[c])) bricks_.has_nan = true;
             fine.lo[brick + c] = std::min(fine.lo[brick + c], v[c]);  // NaN loses

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "math/domain.h"
+#include "util/error.h"
 
 namespace felt {
 
@@ -37,6 +38,10 @@ class GridData {
   GridData(const Domain& domain, int components, Vec3 background, Unset);
   GridData(const Domain& domain, int components, float background, Unset u)
       : GridData(domain, components, Vec3(background), u) {}
+  // Values in memory another owner keeps alive (a NumPy array, through `owner`), in the
+  // layout below: nothing is allocated or copied. The owner must not change them while
+  // the grid lives.
+  GridData(const Domain& domain, int components, Vec3 background, const float* values, std::shared_ptr<const void> owner);
 
   const Domain& domain() const { return domain_; }
   int components() const { return components_; }
@@ -54,10 +59,14 @@ class GridData {
     return size_t(((k * ny() + j) * nx() + i) * components_);
   }
   float at(int64_t i, int64_t j, int64_t k, int c = 0) const { return values_[offset(i, j, k) + size_t(c)]; }
-  const float* data() const { return values_.get(); }
+  const float* data() const { return values_; }
   // Mutable access is for the producer (cachewrite, file readers) before the grid is
-  // shared; once inside a field graph a GridData is never written again.
-  float* mutable_data() { return values_.get(); }
+  // shared; once inside a field graph a GridData is never written again. Not for a grid
+  // over borrowed values.
+  float* mutable_data() {
+    FELT_ASSERT(owned_ != nullptr);
+    return owned_.get();
+  }
   void set_outside(Outside outside) { outside_ = outside; }
 
   // Per-component minimum and maximum over bricks of kBrick^3 cells (the last bricks
@@ -83,7 +92,9 @@ class GridData {
   Outside outside_ = Outside::Background;
   Domain::Affine to_index_;
   size_t count_ = 0;
-  std::unique_ptr<float[]> values_;
+  std::unique_ptr<float[]> owned_;  // the values, unless borrowed
+  std::shared_ptr<const void> owner_;  // keeps borrowed values alive
+  const float* values_ = nullptr;
   mutable std::once_flag bricks_once_;
   mutable Bricks bricks_;
 };

@@ -107,6 +107,9 @@ struct Script {
   std::vector<std::unique_ptr<FuncDecl>> funcs;
   std::vector<StmtPtr> statements;                  // top level, in order
   int global_count = 0;                             // checker
+  // Variables a host program (the Python module) defines before the script runs, with
+  // their types; RunOptions::host_values gives their values.
+  std::vector<std::unique_ptr<VarDecl>> host_globals;
 };
 
 }  // namespace felt::lang

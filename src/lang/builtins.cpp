@@ -81,6 +81,7 @@ void lifted(Builtin& b, std::vector<Param> params, Kind result, FieldFn fn) {
   b.overloads.push_back(std::move(on_fields));
 }
 
+}  // namespace
 
 Interpolation interpolation_named(const std::string& s) {
   if (s == "linear") return Interpolation::Linear;
@@ -94,6 +95,8 @@ Outside outside_named(const std::string& s) {
   if (s == "periodic") return Outside::Periodic;
   throw Error("outside must be \"background\", \"extrapolate\" or \"periodic\", got \"" + s + "\"");
 }
+
+namespace {
 
 uint32_t seed_of(int64_t s) {
   if (s < 0 || s > int64_t(0xffffffffu)) throw Error("noise seed must be between 0 and 4294967295");
@@ -491,6 +494,71 @@ std::string Overload::signature(const std::string& name) const {
     }
   }
   return s + ")";
+}
+
+const Overload* resolve_overload(const Builtin& b, const std::vector<Type>& positional,
+                                 const std::vector<std::pair<std::string, Type>>& named, std::vector<int>& order,
+                                 std::string& why, const std::string& what) {
+  const Overload* best = nullptr;
+  int best_cost = 1 << 30;
+  bool ambiguous = false;
+  std::vector<int> best_order;
+  for (const Overload& o : b.overloads) {
+    if (o.variadic) {
+      order.clear();
+      return &o;
+    }
+    std::vector<int> ord(o.params.size(), -1);
+    if (positional.size() > o.params.size()) continue;
+    bool ok = true;
+    for (size_t i = 0; i < positional.size(); ++i) ord[i] = int(i);
+    for (size_t k = 0; k < named.size() && ok; ++k) {
+      auto it = std::find_if(o.params.begin(), o.params.end(), [&](const Param& p) { return p.name == named[k].first; });
+      if (it == o.params.end() || ord[size_t(it - o.params.begin())] != -1) ok = false;
+      else ord[size_t(it - o.params.begin())] = int(positional.size() + k);
+    }
+    int cost = 0;
+    for (size_t i = 0; i < o.params.size() && ok; ++i) {
+      if (ord[i] < 0) {
+        ok = o.params[i].has_default;
+        continue;
+      }
+      const size_t a = size_t(ord[i]);
+      const Type& at = a < positional.size() ? positional[a] : named[a - positional.size()].second;
+      int c;
+      if (o.params[i].type.kind == Kind::Error && o.params[i].type.array) c = at.array ? 0 : -1;  // any array
+      else c = conversion_cost(at, o.params[i].type);
+      if (c < 0) ok = false;
+      cost += c;
+    }
+    if (!ok) continue;
+    if (cost < best_cost) {
+      best = &o;
+      best_cost = cost;
+      best_order = ord;
+      ambiguous = false;
+    } else if (cost == best_cost) {
+      ambiguous = true;
+    }
+  }
+  if (!best) {
+    std::string got;
+    for (size_t i = 0; i < positional.size() + named.size(); ++i) {
+      if (i) got += ", ";
+      if (i >= positional.size()) got += named[i - positional.size()].first + " = ";
+      got += type_name(i < positional.size() ? positional[i] : named[i - positional.size()].second);
+    }
+    std::string cands;
+    for (const Overload& o : b.overloads) cands += "\n    " + o.signature(b.name);
+    why = "no " + what + " takes (" + got + "); candidates are:" + cands;
+    return nullptr;
+  }
+  if (ambiguous) {
+    why = "ambiguous call to " + what;
+    return nullptr;
+  }
+  order = best_order;
+  return best;
 }
 
 Builtin& Registry::add(const std::string& name, const std::string& doc) {

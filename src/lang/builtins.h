@@ -38,6 +38,13 @@ struct RunLog {
   std::vector<std::pair<std::string, std::vector<std::pair<std::string, GridRef>>>> vdb_files;
 };
 
+// A value with its static type: what a host program (the Python module) hands scripts
+// and builtins, and gets back from them.
+struct TypedValue {
+  Value value;
+  Type type;
+};
+
 // Command-line overrides of render settings (felt run --width --height --step -o).
 struct RenderOverrides {
   int width = 0, height = 0;
@@ -48,6 +55,9 @@ struct RenderOverrides {
   // The images a run wrote under -o, so a second render() onto the same file is an error.
   std::shared_ptr<std::set<std::string>> written = std::make_shared<std::set<std::string>>();
   std::shared_ptr<RunLog> log = std::make_shared<RunLog>();
+  // Where set, render() also appends each image it makes here (Python's felt.render
+  // returns them), and an empty path then writes no file.
+  std::shared_ptr<std::vector<Image>> images;
 };
 
 // What an implementation receives: arguments already converted to the parameter types,
@@ -115,6 +125,21 @@ void register_render_builtins(Registry& r);  // builtins_render.cpp
 void register_shape_builtins(Registry& r);   // builtins_shape.cpp
 void register_fluid_builtins(Registry& r);   // builtins_fluid.cpp
 void register_particle_builtins(Registry& r);  // builtins_particles.cpp
+
+// Overload resolution, one rule for the checker and the Python module: the cheapest
+// viable overload by promotions, named arguments mapped by name. On success order[i] is
+// the argument (positional first, then named) that fills parameter i, or -1 for its
+// default (empty for a variadic overload). Otherwise nullptr, and `why` says so ("no
+// overload of 'grad' takes (shape); candidates are: ..." or ambiguous), `what` naming
+// what was called.
+const Overload* resolve_overload(const Builtin& b, const std::vector<Type>& positional,
+                                 const std::vector<std::pair<std::string, Type>>& named, std::vector<int>& order,
+                                 std::string& why, const std::string& what);
+
+// The names scripts give interpolations ("linear", "cubic") and outsides ("background",
+// "extrapolate", "periodic"); felt::Error for any other.
+Interpolation interpolation_named(const std::string& s);
+Outside outside_named(const std::string& s);
 
 // Converts a value of type `from` to `to` along the promotion ladder (int -> float ->
 // scalarfield, vector -> vectorfield, matrix -> matrixfield).

@@ -137,30 +137,33 @@ void register_render_builtins(Registry& r) {
         const bool has_frame = ov.frame >= 0 || a.given("frame");
         const int frame = ov.frame >= 0 ? ov.frame : has_frame ? int(a.integer("frame")) : 0;
         const std::string pattern = ov.output.empty() ? a.string("path") : ov.output;
-        const std::string path = a.output_path(has_frame ? frame_path(pattern, frame) : pattern);
+        // A host that collects the images (Python) may ask for no file at all.
+        const bool to_file = !(ov.images && pattern.empty());
+        const std::string path = to_file ? a.output_path(has_frame ? frame_path(pattern, frame) : pattern) : std::string();
         // -o names one image: a second render() that would land on the same file would
         // silently replace the first, so it is an error (a %04d pattern with distinct
         // frames names distinct files).
-        if (!ov.output.empty() && ov.written && !ov.written->insert(path).second)
+        if (to_file && !ov.output.empty() && ov.written && !ov.written->insert(path).second)
           throw Error("-o " + ov.output + " names one image, but this script renders more than one to '" + path +
                       "': give -o a %04d pattern and each render() its own frame, or leave -o out so each render() "
                       "writes the path it names");
-        check_image_path(path);
+        if (to_file) check_image_path(path);
         RenderStats stats;
-        const Image img = render(cam, in, lights, s, &stats);
+        Image img = render(cam, in, lights, s, &stats);
         const Vec3 bgv = a.vector("background");
         const float bg[3] = {bgv.x, bgv.y, bgv.z};
-        write_image(path, img, bg);
+        if (to_file) write_image(path, img, bg);
         // R2: the share of the threads' time spent evaluating fields.
         const double share = stats.field_seconds / std::max(stats.seconds * thread_count(), 1e-9);
         char line[512];
         std::snprintf(line, sizeof line,
-                      "render: wrote %s (%dx%d) in %.2f s, %.2f M samples, %.2f M samples/s, %.0f%% in field evaluation, "
+                      "render: %s (%dx%d) in %.2f s, %.2f M samples, %.2f M samples/s, %.0f%% in field evaluation, "
                       "%.0f%% of the bounds skipped as empty\n",
-                      path.c_str(), img.width, img.height, stats.seconds, double(stats.samples) * 1e-6,
+                      to_file ? ("wrote " + path).c_str() : "rendered", img.width, img.height, stats.seconds, double(stats.samples) * 1e-6,
                       double(stats.samples) * 1e-6 / std::max(stats.seconds, 1e-9), 100.0 * std::min(share, 1.0),
                       100.0 * stats.empty_fraction);
         (a.err ? *a.err : std::cerr) << line << std::flush;
+        if (ov.images) ov.images->push_back(std::move(img));
         return Value();
       });
 }

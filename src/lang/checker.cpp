@@ -103,16 +103,18 @@ Tok compound_op(Tok t) {
 
 class Checker {
  public:
-  Checker(Script& prog, Diagnostics& diags) : prog_(prog), diags_(diags) {}
+  Checker(Script& prog, Diagnostics& diags, bool host_reads_results)
+      : prog_(prog), diags_(diags), host_reads_results_(host_reads_results) {}
 
-  void run(const std::map<std::string, std::string>& overrides) {
+  void run(const std::map<std::string, std::string>& overrides, const std::map<std::string, Type>& param_types) {
     for (auto& f : prog_.funcs) declare_function(f.get());
     for (auto& f : prog_.funcs) check_function(*f);
     current_ = nullptr;
     scopes_.clear();
     scopes_.emplace_back();
+    for (auto& d : prog_.host_globals) declare(*d, false);
     for (auto& s : prog_.statements) check_stmt(*s);
-    warn_unused(scopes_.back());
+    if (!host_reads_results_) warn_unused(scopes_.back());
     prog_.global_count = globals_;
     for (const auto& [name, value] : overrides) {
       auto it = params_.find(name);
@@ -131,6 +133,18 @@ class Checker {
       if (!parse_param_value(it->second->type, value, v, why))
         diags_.error(Loc{}, "--set " + name + "=" + value + ": " + why + " (param '" + name + "' is a " +
                                 type_name(it->second->type) + ")");
+    }
+    for (const auto& [name, type] : param_types) {
+      auto it = params_.find(name);
+      if (it == params_.end()) {
+        std::string known;
+        for (const auto& [n, d] : params_) known += (known.empty() ? "" : ", ") + n;
+        diags_.error(Loc{}, "params: the script has no param '" + name + "'" +
+                                (known.empty() ? std::string(" (it declares none)") : " (its params: " + known + ")"));
+      } else if (conversion_cost(type, it->second->type) < 0) {
+        diags_.error(Loc{}, "params: '" + name + "' is a " + type_name(it->second->type) + " param; the value given is a " +
+                                type_name(type));
+      }
     }
   }
 
@@ -233,7 +247,8 @@ class Checker {
         const Type t = check_expr(*s.expr);
         const Expr& e = *s.expr;
         const bool effect = e.k == Expr::K::Assign || e.k == Expr::K::IncDec;
-        if (!effect && !t.is_error() && t.kind != Kind::Void)
+        const bool read_by_host = host_reads_results_ && !current_ && scopes_.size() == 1;
+        if (!effect && !t.is_error() && t.kind != Kind::Void && !read_by_host)
           diags_.warning(e.loc, e.k == Expr::K::Call ? "result of '" + e.text + "' is unused" : "result of expression is unused");
         return;
       }
@@ -310,9 +325,6 @@ class Checker {
     }
     if (d.param) {
       if (current_ || scopes_.size() > 1) diags_.error(d.loc, "'param' declarations must be at the top level of the script");
-      const Kind k = d.type.kind;
-      if (d.type.array || !(k == Kind::Int || k == Kind::Float || k == Kind::Bool || k == Kind::String || k == Kind::Vector))
-        diags_.error(d.type_loc, "a param must be an int, float, bool, string or vector, not " + type_name(d.type));
       if (params_.count(d.name)) diags_.error(d.loc, "param '" + d.name + "' is declared twice");
       params_[d.name] = &d;
     }
@@ -520,71 +532,18 @@ class Checker {
     return t;
   }
 
-  // Picks the cheapest viable overload (by promotions); named arguments map by name.
+  // The registry's overload resolution, reported at the call.
   const Overload* resolve_builtin(const Builtin& b, const std::vector<ExprPtr>& args, const std::vector<NamedArg>& named,
                                   const std::vector<Type>& types, const Loc& loc, std::vector<int>& order,
                                   const std::string& what) {
-    const Overload* best = nullptr;
-    int best_cost = 1 << 30;
-    bool ambiguous = false;
-    std::vector<int> best_order;
-    for (const Overload& o : b.overloads) {
-      if (o.variadic) {
-        best = &o;
-        best_cost = 0;
-        break;
-      }
-      std::vector<int> ord(o.params.size(), -1);
-      if (args.size() > o.params.size()) continue;
-      bool ok = true;
-      for (size_t i = 0; i < args.size(); ++i) ord[i] = int(i);
-      for (size_t k = 0; k < named.size() && ok; ++k) {
-        auto it = std::find_if(o.params.begin(), o.params.end(), [&](const Param& p) { return p.name == named[k].name; });
-        if (it == o.params.end() || ord[size_t(it - o.params.begin())] != -1) ok = false;
-        else ord[size_t(it - o.params.begin())] = int(args.size() + k);
-      }
-      int cost = 0;
-      for (size_t i = 0; i < o.params.size() && ok; ++i) {
-        if (ord[i] < 0) {
-          ok = o.params[i].has_default;
-          continue;
-        }
-        const Type& at = types[size_t(ord[i])];
-        int c;
-        if (o.params[i].type.kind == Kind::Error && o.params[i].type.array) c = at.array ? 0 : -1;  // any array
-        else c = conversion_cost(at, o.params[i].type);
-        if (c < 0) ok = false;
-        cost += c;
-      }
-      if (!ok) continue;
-      if (cost < best_cost) {
-        best = &o;
-        best_cost = cost;
-        best_order = ord;
-        ambiguous = false;
-      } else if (cost == best_cost) {
-        ambiguous = true;
-      }
-    }
+    std::vector<std::pair<std::string, Type>> named_types;
+    for (size_t k = 0; k < named.size(); ++k) named_types.emplace_back(named[k].name, types[args.size() + k]);
+    const std::vector<Type> positional(types.begin(), types.begin() + std::ptrdiff_t(args.size()));
+    std::string why;
+    const Overload* best = resolve_overload(b, positional, named_types, order, why, what);
     for (const Type& t : types)
       if (t.is_error()) return best;  // already reported
-    if (!best) {
-      std::string got;
-      for (size_t i = 0; i < types.size(); ++i) {
-        if (i) got += ", ";
-        if (i >= args.size()) got += named[i - args.size()].name + " = ";
-        got += type_name(types[i]);
-      }
-      std::string cands;
-      for (const Overload& o : b.overloads) cands += "\n    " + o.signature(b.name);
-      diags_.error(loc, "no " + what + " takes (" + got + "); candidates are:" + cands);
-      return nullptr;
-    }
-    if (ambiguous) {
-      diags_.error(loc, "ambiguous call to " + what);
-      return nullptr;
-    }
-    order = best_order;
+    if (!best) diags_.error(loc, why);
     return best;
   }
 
@@ -645,6 +604,7 @@ class Checker {
 
   Script& prog_;
   Diagnostics& diags_;
+  bool host_reads_results_;  // no warnings for unused top-level variables and results
   std::unordered_map<std::string, std::vector<FuncDecl*>> funcs_;
   std::map<std::string, VarDecl*> params_;
   std::vector<Scope> scopes_;
@@ -656,8 +616,9 @@ class Checker {
 
 }  // namespace
 
-void check_script(Script& prog, Diagnostics& diags, const std::map<std::string, std::string>& overrides) {
-  Checker(prog, diags).run(overrides);
+void check_script(Script& prog, Diagnostics& diags, const std::map<std::string, std::string>& overrides,
+                  const std::map<std::string, Type>& param_types, bool host_reads_results) {
+  Checker(prog, diags, host_reads_results).run(overrides, param_types);
 }
 
 }  // namespace felt::lang

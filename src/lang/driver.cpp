@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "lang/builtins.h"
@@ -40,11 +41,29 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
                     std::ostream& out, std::ostream& err) {
   Diagnostics diags;
   Script prog = parse_script(path, text, diags, read_file);
-  if (!diags.has_errors()) check_script(prog, diags, options.overrides);
+  for (const auto& [name, hv] : options.host_values) {
+    auto d = std::make_unique<VarDecl>();
+    d->name = name;
+    d->type = hv.type;
+    prog.host_globals.push_back(std::move(d));
+  }
+  std::map<std::string, Type> param_types;
+  for (const auto& [name, pv] : options.param_values) param_types[name] = pv.type;
+  if (!diags.has_errors()) check_script(prog, diags, options.overrides, param_types, options.variables || options.last_value);
+  // Errors go to `err`, or to options.failure when the caller reports them itself.
+  auto report = [&](const Loc& loc, const std::string& message, const std::string& formatted) {
+    if (!options.failure) {
+      err << formatted;
+      return;
+    }
+    if (options.failure->message.empty())
+      *options.failure = {loc.file ? loc.file->path : std::string(), loc.line, loc.col, message, std::string()};
+    options.failure->text += formatted;
+  };
   if (diags.has_errors()) {
     // Errors first: warnings (unused variables and the like) wait until they are fixed.
     for (const Diagnostic& d : diags.all())
-      if (d.severity == Severity::Error) err << Diagnostics::format(d);
+      if (d.severity == Severity::Error) report(d.loc, d.message, Diagnostics::format(d));
     bool usage_only = true;
     for (const Diagnostic& d : diags.all())
       if (d.severity == Severity::Error && d.loc.file) usage_only = false;
@@ -58,7 +77,7 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
     try {
       confine_writes_to(options.sandbox);
     } catch (const Error& e) {
-      err << "felt: error: " << e.what() << "\n";
+      report(Loc{}, e.what(), std::string("felt: error: ") + e.what() + "\n");
       return 2;
     }
     if (!ro.max_steps) ro.max_steps = kSandboxSteps;
@@ -68,19 +87,23 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   ro.err = &err;
   ro.overrides = options.overrides;
   ro.render = options.render;
+  ro.param_values = options.param_values;
+  ro.host_values = options.host_values;
+  ro.variables = options.variables;
+  ro.last_value = options.last_value;
   try {
     interpret(prog, ro);
   } catch (const ScriptError& e) {
     out.flush();
-    err << Diagnostics::format({Severity::Error, e.loc, e.message});
+    report(e.loc, e.message, Diagnostics::format({Severity::Error, e.loc, e.message}));
     return 1;
   } catch (const Error& e) {
     out.flush();
-    err << "felt: error: " << e.what() << "\n";
+    report(Loc{}, e.what(), std::string("felt: error: ") + e.what() + "\n");
     return 1;
   } catch (const std::bad_alloc&) {
     out.flush();
-    err << "felt: error: out of memory\n";
+    report(Loc{}, "out of memory", "felt: error: out of memory\n");
     return 1;
   }
   return 0;
@@ -90,10 +113,44 @@ int run_script(const std::string& path, const ScriptOptions& options, std::ostre
   const auto text = read_file(path);
   if (!text) {
     const std::string why = unreadable_reason(path, kMostScriptBytes);
-    err << "felt: error: cannot read script '" << path << "'" << (why.empty() ? "" : ": " + why) << "\n";
+    const std::string message = "cannot read script '" + path + "'" + (why.empty() ? "" : ": " + why);
+    if (options.failure) *options.failure = {std::string(), 0, 0, message, "felt: error: " + message + "\n"};
+    else err << "felt: error: " << message << "\n";
     return 2;
   }
   return run_script_text(path, *text, options, out, err);
+}
+
+const std::vector<LibraryFunction>& library_functions() {
+  static const std::vector<LibraryFunction> all = [] {
+    std::vector<LibraryFunction> found;
+    for (const auto& [file, source] : stdlib_files()) {
+      std::istringstream lines(source);
+      std::string line, comment;
+      while (std::getline(lines, line)) {
+        if (line.rfind("//", 0) == 0) {
+          const size_t text = std::min(line.size(), line.find_first_not_of("/ "));
+          comment += (comment.empty() ? "" : "\n") + line.substr(text);
+        } else if (line.rfind("func ", 0) == 0) {
+          std::string sig = line.substr(5);
+          while (sig.find(')') == std::string::npos && std::getline(lines, line)) sig += " " + line;
+          sig = sig.substr(0, sig.find(')') + 1);
+          std::string clean;  // collapse runs of whitespace
+          for (char c : sig)
+            if (!(std::isspace(static_cast<unsigned char>(c)) && (clean.empty() || clean.back() == ' ' || clean.back() == '(')))
+              clean += std::isspace(static_cast<unsigned char>(c)) ? ' ' : c;
+          while (clean.find(" )") != std::string::npos) clean.erase(clean.find(" )"), 1);
+          const size_t paren = clean.find('('), space = clean.rfind(' ', paren);
+          found.push_back({clean.substr(space + 1, paren - space - 1), clean, comment, file});
+          comment.clear();
+        } else {
+          comment.clear();
+        }
+      }
+    }
+    return found;
+  }();
+  return all;
 }
 
 bool print_help(const std::string& name, std::ostream& out) {
@@ -106,36 +163,26 @@ bool print_help(const std::string& name, std::ostream& out) {
     }
     out << "\nStandard library (written in FELT):\n";
     // Each library function with the first line of the comment above it.
-    for (const auto& [file, source] : stdlib_files()) {
-      std::istringstream lines(source);
-      std::string line, comment;
-      while (std::getline(lines, line)) {
-        if (line.rfind("//", 0) == 0) {
-          if (comment.empty()) comment = line.substr(std::min(line.size(), line.find_first_not_of("/ ")));
-        } else if (line.rfind("func ", 0) == 0) {
-          std::string sig = line.substr(5);
-          while (sig.find(')') == std::string::npos && std::getline(lines, line)) sig += " " + line;
-          sig = sig.substr(0, sig.find(')') + 1);
-          std::string clean;  // collapse runs of whitespace
-          for (char c : sig)
-            if (!(std::isspace(static_cast<unsigned char>(c)) && (clean.empty() || clean.back() == ' ' || clean.back() == '(')))
-              clean += std::isspace(static_cast<unsigned char>(c)) ? ' ' : c;
-          out << "  " << clean << (comment.empty() ? "" : "\n      " + comment) << "\n";
-          comment.clear();
-        } else {
-          comment.clear();
-        }
-      }
-      (void)file;
+    for (const LibraryFunction& f : library_functions()) {
+      const std::string first = f.comment.substr(0, f.comment.find('\n'));
+      out << "  " << f.signature << (first.empty() ? "" : "\n      " + first) << "\n";
     }
     return true;
   }
-  const Builtin* b = reg.find(name);
-  if (!b) return false;
-  out << name << ": " << b->doc << "\n";
-  for (const Overload& o : b->overloads) out << "  " << o.signature(name) << "\n";
-  if (!b->details.empty()) out << "\n" << b->details << "\n";
-  return true;
+  if (const Builtin* b = reg.find(name)) {
+    out << name << ": " << b->doc << "\n";
+    for (const Overload& o : b->overloads) out << "  " << o.signature(name) << "\n";
+    if (!b->details.empty()) out << "\n" << b->details << "\n";
+    return true;
+  }
+  bool any = false;  // a library function: each overload with its comment
+  for (const LibraryFunction& f : library_functions())
+    if (f.name == name) {
+      out << (any ? "\n" : "") << f.signature << "    (lib/felt/" << f.file << ")\n";
+      if (!f.comment.empty()) out << "  " << std::regex_replace(f.comment, std::regex("\n"), "\n  ") << "\n";
+      any = true;
+    }
+  return any;
 }
 
 }  // namespace felt::lang

@@ -5,6 +5,7 @@
 #include <map>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "lang/builtins.h"
 
@@ -19,6 +20,22 @@ struct ScriptOptions {
   // the run stops after kSandboxSteps statements and within a 1 GiB memory limit
   // (FELT_MEMORY_LIMIT still applies). For untrusted scripts and the fuzzers.
   std::string sandbox;
+  // From a host program (the Python module; lang/interpreter.h RunOptions says more):
+  // params given as values, variables the host defines (`host_values`, visible to the
+  // script as globals), and where the run's top-level variables, its last top-level
+  // expression's value and its first error go.
+  std::map<std::string, TypedValue> param_values;
+  std::map<std::string, TypedValue> host_values;
+  std::map<std::string, TypedValue>* variables = nullptr;
+  TypedValue* last_value = nullptr;
+  struct Failure {
+    std::string file;  // empty for an error of no script position (a bad --set)
+    int line = 0, column = 0;
+    std::string message;  // without the position
+    std::string text;     // every error, formatted as `felt run` prints them
+  };
+  // Where set, a failed run's errors go here instead of to the error stream.
+  Failure* failure = nullptr;
 };
 constexpr uint64_t kSandboxSteps = 10000000;
 constexpr uint64_t kSandboxMemory = uint64_t(1) << 30;
@@ -32,7 +49,18 @@ int run_script(const std::string& path, const ScriptOptions& options, std::ostre
 int run_script_text(const std::string& path, const std::string& text, const ScriptOptions& options,
                     std::ostream& out, std::ostream& err);
 
-// `felt help` (all builtins, one line each) and `felt help NAME`; false if unknown.
+// The functions of the standard library (lib/felt/*.felt), each overload once, in file
+// order, with the comment above it.
+struct LibraryFunction {
+  std::string name;
+  std::string signature;  // "vectorfield nacelle(scalarfield Lo, scalarfield Lr, int iterations)"
+  std::string comment;
+  std::string file;       // "nacelle.felt"
+};
+const std::vector<LibraryFunction>& library_functions();
+
+// `felt help` (all builtins, one line each) and `felt help NAME` (a builtin or a
+// library function); false if unknown.
 bool print_help(const std::string& name, std::ostream& out);
 
 }  // namespace felt::lang

@@ -51,9 +51,16 @@ class Interpreter {
 
   void run() {
     frame_ = &globals_;
+    for (const auto& d : prog_.host_globals) {
+      const TypedValue& hv = opt_.host_values.at(d->name);
+      slot(d->var) = convert(hv.value, hv.type, d->type);
+    }
     for (const auto& s : prog_.statements) {
       if (exec(*s) != Flow::Normal) break;
     }
+    if (opt_.variables)
+      for (const auto& s : prog_.statements)
+        if (s->k == Stmt::K::VarDecl) (*opt_.variables)[s->decl->name] = {slot(s->decl->var), s->decl->type};
   }
 
  private:
@@ -91,7 +98,11 @@ class Interpreter {
       fail(s.loc, "stopped after " + std::to_string(opt_.max_steps) + " statements (the step limit)");
     switch (s.k) {
       case Stmt::K::VarDecl: declare(*s.decl); return Flow::Normal;
-      case Stmt::K::Expr: eval(*s.expr); return Flow::Normal;
+      case Stmt::K::Expr: {
+        Value v = eval(*s.expr);
+        if (opt_.last_value && frame_ == &globals_) *opt_.last_value = {std::move(v), s.expr->type};
+        return Flow::Normal;
+      }
       case Stmt::K::Block: return exec_body(s.body);
       case Stmt::K::If:
         if (truth(*s.expr)) return exec(*s.then_branch);
@@ -129,7 +140,10 @@ class Interpreter {
     Value v;
     if (d.param) {
       auto it = opt_.overrides.find(d.name);
-      v = it != opt_.overrides.end() ? parse_override(d, it->second) : convert(eval(*d.init), d.init->type, d.type);
+      auto given = opt_.param_values.find(d.name);
+      v = given != opt_.param_values.end() ? convert(copy_value(given->second.value), given->second.type, d.type)
+          : it != opt_.overrides.end()     ? parse_override(d, it->second)
+                                           : convert(eval(*d.init), d.init->type, d.type);
     } else if (d.init) {
       v = convert(copy_value(eval(*d.init)), d.init->type, d.type);
     } else if (d.constructor) {

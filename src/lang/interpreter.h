@@ -21,6 +21,14 @@ struct RunOptions {
   // sandboxed runs; an ordinary `felt run` has no limit.
   uint64_t max_steps = 0;
   RenderOverrides render;
+  // From a host program (the Python module): params given as values, converted to the
+  // params' types (the checker has checked that they convert); the values of
+  // Script::host_globals; and, after a run, the script's top-level variables and the
+  // value of the last expression statement it ran at the top level.
+  std::map<std::string, TypedValue> param_values;
+  std::map<std::string, TypedValue> host_values;
+  std::map<std::string, TypedValue>* variables = nullptr;
+  TypedValue* last_value = nullptr;
 };
 
 // Throws ScriptError (with the failing construct's position) on a runtime error.

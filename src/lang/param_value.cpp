@@ -9,6 +9,10 @@ namespace felt::lang {
 
 bool parse_param_value(const Type& type, const std::string& text, Value& out, std::string& why) {
   char* end = nullptr;
+  if (type.array) {
+    why = "an array param cannot be set from the command line (Python's felt.run(params=...) can set it)";
+    return false;
+  }
   switch (type.kind) {
     case Kind::Int: {
       errno = 0;
@@ -62,7 +66,16 @@ bool parse_param_value(const Type& type, const std::string& text, Value& out, st
       out = Vec3(c[0], c[1], c[2]);
       return true;
     }
-    default: why = "params of this type cannot be set"; return false;
+    case Kind::ScalarField:  // a constant field
+    case Kind::VectorField: {
+      Value plain;
+      if (!parse_param_value(Type(type.kind == Kind::ScalarField ? Kind::Float : Kind::Vector), text, plain, why)) return false;
+      out = type.kind == Kind::ScalarField ? Field(plain.as_float()) : Field(plain.as_vector());
+      return true;
+    }
+    default:
+      why = "a " + type_name(type) + " param cannot be set from the command line (Python's felt.run(params=...) can set it)";
+      return false;
   }
 }
 

@@ -1,0 +1,172 @@
+// The builtin registry and the standard library, callable from Python: felt.grad(f),
+// felt.render(...), felt.nacelle(...). One path for every builtin: the arguments convert
+// to typed values, the registry's overload resolution picks the overload (as in
+// scripts), its implementation runs without the GIL.
+#include <pybind11/stl.h>
+
+#include <sstream>
+
+#include "lang/driver.h"
+#include "util/error.h"
+#include "values.h"
+
+namespace felt::python {
+
+namespace {
+
+using lang::Kind;
+using lang::Type;
+using lang::TypedValue;
+
+void write_to(const char* stream, const std::string& text) {
+  if (!text.empty()) py::module_::import("sys").attr(stream).attr("write")(text);
+}
+
+// An image as an (H, W, 4) float32 array of premultiplied linear RGBA, without a copy.
+py::array image_array(Image image) {
+  auto* pixels = new std::vector<float>(std::move(image.rgba));
+  py::capsule owner(pixels, [](void* p) { delete static_cast<std::vector<float>*>(p); });
+  return py::array_t<float>({py::ssize_t(image.height), py::ssize_t(image.width), py::ssize_t(4)}, pixels->data(), owner);
+}
+
+py::object call_builtin(const std::string& name, py::args args, py::kwargs kwargs) {
+  const lang::Builtin* b = lang::builtins().find(name);
+  if (!b) throw py::attribute_error("felt has no builtin named '" + name + "'");
+  std::vector<Converted> given;
+  std::vector<Type> positional;
+  std::vector<std::pair<std::string, Type>> named;
+  for (py::handle a : args) given.push_back(to_value(a));
+  for (const auto& [k, v] : kwargs) given.push_back(to_value(v));
+  size_t i = 0;
+  for (; i < args.size(); ++i) positional.push_back(given[i].value.type);
+  for (const auto& [k, v] : kwargs) named.emplace_back(k.cast<std::string>(), given[i++].value.type);
+  std::vector<int> order;
+  std::string why;
+  const std::string what = "overload of felt." + name;
+  const lang::Overload* o = lang::resolve_overload(*b, positional, named, order, why, what);
+  if (!o) {  // 3x3 sequences read as matrices; try them as three vectors
+    bool retry = false;
+    for (size_t k = 0; k < given.size(); ++k)
+      if (given[k].alternate) {
+        given[k].value = *given[k].alternate;
+        (k < positional.size() ? positional[k] : named[k - positional.size()].second) = given[k].value.type;
+        retry = true;
+      }
+    std::string ignored;
+    if (retry) o = lang::resolve_overload(*b, positional, named, order, ignored, what);
+  }
+  if (!o) throw py::type_error(why);
+  std::ostringstream out, err;
+  if (o->variadic) {  // print
+    std::string line;
+    for (size_t k = 0; k < given.size(); ++k) line += (k ? " " : "") + lang::format_value(given[k].value.value, given[k].value.type);
+    write_to("stdout", line + "\n");
+    return py::none();
+  }
+  lang::RenderOverrides render;
+  render.images = std::make_shared<std::vector<Image>>();
+  lang::CallArgs ca;
+  ca.params = &o->params;
+  ca.out = &out;
+  ca.err = &err;
+  ca.render = &render;
+  for (size_t p = 0; p < o->params.size(); ++p) {
+    const int k = order[p];
+    if (k < 0) ca.values.push_back(o->params[p].default_value);
+    else ca.values.push_back(lang::convert(given[size_t(k)].value.value, given[size_t(k)].value.type, o->params[p].type));
+  }
+  lang::Value result;
+  {
+    py::gil_scoped_release unlocked;
+    try {
+      result = o->impl(ca);
+    } catch (const Error&) {
+      throw;
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {  // a dependency's exception, named by the builtin
+      throw Error(name + ": " + e.what());
+    }
+  }
+  write_to("stdout", out.str());
+  write_to("stderr", err.str());
+  if (!render.images->empty()) return image_array(std::move(render.images->back()));
+  return from_value({std::move(result), o->result});
+}
+
+// A function of the standard library, called through a one-line script whose
+// arguments are host values: the checker resolves the overload as for any script.
+py::object call_library(const std::string& name, py::args args) {
+  lang::ScriptOptions options;
+  std::string call = name + "(";
+  for (size_t k = 0; k < args.size(); ++k) {
+    const std::string arg = "felt_python_arg" + std::to_string(k);
+    options.host_values[arg] = to_value(args[k]).value;
+    call += (k ? ", " : "") + arg;
+  }
+  call += ");\n";
+  TypedValue result;
+  lang::ScriptOptions::Failure failure;
+  options.last_value = &result;
+  options.failure = &failure;
+  std::ostringstream out, err;
+  int rc;
+  {
+    py::gil_scoped_release unlocked;
+    rc = lang::run_script_text("<felt." + name + ">", call, options, out, err);
+  }
+  write_to("stdout", out.str());
+  write_to("stderr", err.str());
+  if (rc != 0) {
+    // The message without the one-line script's position and source line.
+    if (failure.message.find("no overload") != std::string::npos || failure.message.find("no function") != std::string::npos ||
+        failure.message.find("unknown function") != std::string::npos)
+      throw py::type_error("felt." + name + ": " + failure.message);
+    PyErr_SetString(error_type().ptr(), ("felt." + name + ": " + failure.message).c_str());
+    throw py::error_already_set();
+  }
+  return from_value(result);
+}
+
+std::string help_text(const std::string& name) {
+  std::ostringstream s;
+  if (!lang::print_help(name, s)) throw py::attribute_error("felt has no builtin named '" + name + "'");
+  return s.str();
+}
+
+// Every builtin's overloads, for the stub generator: (name, doc, [(result, [(param,
+// type, default or None)])]).
+py::list registry() {
+  py::list all;
+  for (const auto& [name, b] : lang::builtins().all()) {
+    py::list overloads;
+    for (const lang::Overload& o : b.overloads) {
+      py::list params;
+      for (const lang::Param& p : o.params)
+        params.append(py::make_tuple(p.name, p.type.kind == Kind::Error ? std::string("T[]") : type_name(p.type), p.has_default));
+      overloads.append(py::make_tuple(type_name(o.result), params, o.variadic));
+    }
+    all.append(py::make_tuple(name, b.doc, overloads));
+  }
+  return all;
+}
+
+py::list library() {
+  py::list all;
+  for (const lang::LibraryFunction& f : lang::library_functions())
+    all.append(py::make_tuple(f.name, f.signature, f.comment));
+  return all;
+}
+
+}  // namespace
+
+void bind_calls(py::module_& m) {
+  m.def("call", &call_builtin, py::arg("name"),
+        "call the builtin `name` with FELT's overload resolution (felt.<name>(...) does this)");
+  m.def("call_library", &call_library, py::arg("name"), "call a function of the FELT standard library (lib/felt)");
+  m.def("help", &help_text, py::arg("name"), "the text of `felt help NAME`");
+  m.def("registry", &registry, "every builtin with its overloads (for the stubs)");
+  m.def("library", &library, "every standard-library function: (name, signature, comment)");
+}
+
+}  // namespace felt::python

@@ -1,0 +1,277 @@
+// Python <-> FELT values: the one conversion every call of the module goes through.
+#include "values.h"
+
+#include <pybind11/stl.h>
+
+#include <algorithm>
+
+#include "geom/mesh.h"
+#include "grid/cache.h"
+#include "particles/particle_set.h"
+
+namespace felt::python {
+
+using lang::Kind;
+using lang::Type;
+using lang::TypedValue;
+using lang::Value;
+
+const Tape& PyField::program() const {
+  if (!tape) tape = std::make_shared<const Tape>(compile({field}));
+  return *tape;
+}
+
+namespace {
+
+Kind field_kind(FieldType t) {
+  return t == FieldType::Scalar ? Kind::ScalarField : t == FieldType::Vector ? Kind::VectorField : Kind::MatrixField;
+}
+
+std::string type_of(py::handle obj) { return py::str(py::type::of(obj).attr("__name__")).cast<std::string>(); }
+
+bool is_number(py::handle obj) {
+  return !py::isinstance<py::bool_>(obj) && !py::isinstance<py::array>(obj) &&
+         (PyFloat_Check(obj.ptr()) || PyIndex_Check(obj.ptr()) || py::hasattr(obj, "__float__"));
+}
+
+std::optional<Vec3> as_vec3(py::handle obj) {
+  if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj)) {
+    if (!py::isinstance<py::array>(obj)) return std::nullopt;
+  }
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(obj);
+  if (py::len(s) != 3) return std::nullopt;
+  float c[3];
+  for (size_t i = 0; i < 3; ++i) {
+    const py::object e = s[i];
+    if (!is_number(e)) return std::nullopt;
+    c[i] = e.cast<float>();
+  }
+  return Vec3(c[0], c[1], c[2]);
+}
+
+std::optional<Mat3> as_mat3(py::handle obj) {
+  if (py::isinstance<py::str>(obj) || !(py::isinstance<py::sequence>(obj) || py::isinstance<py::array>(obj)))
+    return std::nullopt;
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(obj);
+  if (py::len(s) != 3) return std::nullopt;
+  Mat3 m;
+  for (size_t i = 0; i < 3; ++i) {
+    const auto r = as_vec3(s[i]);
+    if (!r) return std::nullopt;
+    m.m[i][0] = r->x;
+    m.m[i][1] = r->y;
+    m.m[i][2] = r->z;
+  }
+  return m;
+}
+
+std::string shape_text(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) s += (d ? ", " : "") + std::to_string(a.shape(d));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// An array of elements of one type: the lowest type of the promotion ladders every
+// element converts to (ints and floats give float[], a number among fields a
+// scalarfield[]).
+TypedValue make_array(std::vector<TypedValue> elems) {
+  auto array = std::make_shared<lang::Array>();
+  if (elems.empty()) return {array, Type(Kind::Error, true)};  // fits any array parameter
+  Type common = elems[0].type;
+  for (const TypedValue& e : elems) {
+    if (e.type.array) throw py::type_error("FELT has no arrays of arrays");
+    if (lang::conversion_cost(e.type, common) >= 0) continue;
+    if (lang::conversion_cost(common, e.type) >= 0) {
+      common = e.type;
+      continue;
+    }
+    throw py::type_error("the elements of an array must share one type; got a " + type_name(common) + " and a " +
+                         type_name(e.type));
+  }
+  array->reserve(elems.size());
+  for (const TypedValue& e : elems) array->push_back(lang::convert(e.value, e.type, common));
+  return {array, Type(common.kind, true)};
+}
+
+TypedValue array_value(const py::array& a) {
+  const auto kind = a.dtype().kind();
+  const bool integer = kind == 'i' || kind == 'u', real = kind == 'f';
+  if (!integer && !real) throw py::type_error("FELT takes arrays of numbers; got an array of dtype " + py::str(a.dtype()).cast<std::string>());
+  auto array = std::make_shared<lang::Array>();
+  if (a.ndim() == 1) {
+    if (integer) {
+      const auto v = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+      for (py::ssize_t i = 0; i < v.shape(0); ++i) array->push_back(v.at(i));
+      return {array, Type(Kind::Int, true)};
+    }
+    const auto v = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+    for (py::ssize_t i = 0; i < v.shape(0); ++i) array->push_back(v.at(i));
+    return {array, Type(Kind::Float, true)};
+  }
+  if (a.ndim() == 2 && a.shape(1) == 3) {
+    const auto v = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+    const float* p = v.data();
+    array->reserve(size_t(v.shape(0)));
+    for (py::ssize_t i = 0; i < v.shape(0); ++i) array->push_back(Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]));
+    return {array, Type(Kind::Vector, true)};
+  }
+  throw py::value_error("expected an array of shape (3,) (a vector), (3, 3) (a matrix), (N,) (numbers) or (N, 3) "
+                        "(vectors); got shape " + shape_text(a));
+}
+
+}  // namespace
+
+Converted to_value(py::handle obj) {
+  if (py::isinstance<py::bool_>(obj)) return {{obj.cast<bool>(), Kind::Bool}, {}};
+  if (PyFloat_Check(obj.ptr())) return {{obj.cast<float>(), Kind::Float}, {}};
+  if (PyIndex_Check(obj.ptr()) && !py::isinstance<py::array>(obj)) {
+    const py::int_ i = py::reinterpret_borrow<py::object>(PyNumber_Index(obj.ptr()));
+    return {{int64_t(i.cast<long long>()), Kind::Int}, {}};
+  }
+  if (py::isinstance<py::str>(obj)) return {{obj.cast<std::string>(), Kind::String}, {}};
+  if (py::isinstance<PyField>(obj)) {
+    const Field& f = obj.cast<const PyField&>().field;
+    return {{f, field_kind(f.type())}, {}};
+  }
+  if (py::isinstance<Domain>(obj)) return {{obj.cast<Domain>(), Kind::Domain}, {}};
+  if (py::isinstance<Cache>(obj)) {
+    auto c = obj.cast<std::shared_ptr<Cache>>();
+    return {{c, c->type() == FieldType::Scalar ? Kind::ScalarCache : Kind::VectorCache}, {}};
+  }
+  if (py::isinstance<Camera>(obj)) return {{obj.cast<Camera>(), Kind::Camera}, {}};
+  if (py::isinstance<Light>(obj)) return {{obj.cast<Light>(), Kind::Light}, {}};
+  if (py::isinstance<Mesh>(obj))
+    return {{std::shared_ptr<const Mesh>(obj.cast<std::shared_ptr<Mesh>>()), Kind::Shape}, {}};
+  if (py::isinstance<ParticleSet>(obj))
+    return {{ParticlesRef(obj.cast<std::shared_ptr<ParticleSet>>()), Kind::Particles}, {}};
+  if (is_number(obj)) return {{obj.cast<float>(), Kind::Float}, {}};  // NumPy float scalars
+  if (py::isinstance<py::array>(obj) || py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
+    if (const auto v = as_vec3(obj)) return {{*v, Kind::Vector}, {}};
+    if (const auto m = as_mat3(obj)) {
+      auto rows = std::make_shared<lang::Array>();
+      for (int i = 0; i < 3; ++i) rows->push_back(m->row(i));
+      return {{*m, Kind::Matrix}, TypedValue{rows, Type(Kind::Vector, true)}};
+    }
+    if (py::isinstance<py::array>(obj)) return {array_value(py::reinterpret_borrow<py::array>(obj)), {}};
+    std::vector<TypedValue> elems;
+    for (py::handle e : py::reinterpret_borrow<py::sequence>(obj)) elems.push_back(to_value(e).value);
+    return {make_array(std::move(elems)), {}};
+  }
+  throw py::type_error("FELT has no value for a Python " + type_of(obj));
+}
+
+py::object from_value(const TypedValue& tv) {
+  const Value& v = tv.value;
+  const Type& t = tv.type;
+  if (t.array) {
+    const lang::Array& a = *v.as_array();
+    const py::ssize_t n = py::ssize_t(a.size());
+    switch (t.kind) {
+      case Kind::Float: {
+        py::array_t<float> out(n);
+        for (py::ssize_t i = 0; i < n; ++i) out.mutable_at(i) = a[size_t(i)].as_float();
+        return out;
+      }
+      case Kind::Int: {
+        py::array_t<int64_t> out(n);
+        for (py::ssize_t i = 0; i < n; ++i) out.mutable_at(i) = a[size_t(i)].as_int();
+        return out;
+      }
+      case Kind::Vector: {
+        py::array_t<float> out({n, py::ssize_t(3)});
+        float* p = out.mutable_data();
+        for (py::ssize_t i = 0; i < n; ++i) {
+          const Vec3& x = a[size_t(i)].as_vector();
+          p[3 * i] = x.x;
+          p[3 * i + 1] = x.y;
+          p[3 * i + 2] = x.z;
+        }
+        return out;
+      }
+      default: {
+        py::list out;
+        for (const Value& e : a) out.append(from_value({e, t.element()}));
+        return out;
+      }
+    }
+  }
+  switch (t.kind) {
+    case Kind::Void: return py::none();
+    case Kind::Int: return py::int_(v.as_int());
+    case Kind::Float: return py::float_(double(v.as_float()));
+    case Kind::Bool: return py::bool_(v.as_bool());
+    case Kind::String: return py::str(v.as_string());
+    case Kind::Vector: {
+      const Vec3& x = v.as_vector();
+      return py::make_tuple(x.x, x.y, x.z);
+    }
+    case Kind::Matrix: {
+      const Mat3& m = v.as_matrix();
+      return py::make_tuple(py::make_tuple(m.m[0][0], m.m[0][1], m.m[0][2]), py::make_tuple(m.m[1][0], m.m[1][1], m.m[1][2]),
+                            py::make_tuple(m.m[2][0], m.m[2][1], m.m[2][2]));
+    }
+    case Kind::ScalarField:
+    case Kind::VectorField:
+    case Kind::MatrixField: return py::cast(PyField{v.as_field(), nullptr});
+    case Kind::Domain: return py::cast(v.as_domain());
+    case Kind::ScalarCache:
+    case Kind::VectorCache: return py::cast(v.as_cache());
+    case Kind::Camera: return py::cast(v.as_camera());
+    case Kind::Light: return py::cast(v.as_light());
+    case Kind::Shape: return py::cast(std::const_pointer_cast<Mesh>(std::get<std::shared_ptr<const Mesh>>(v.v)));
+    case Kind::Particles: return py::cast(std::const_pointer_cast<ParticleSet>(std::get<ParticlesRef>(v.v)));
+    case Kind::Error: break;
+  }
+  throw py::type_error("a FELT value of type " + type_name(t) + " has no Python form");
+}
+
+std::optional<Field> field_operand(py::handle obj) {
+  if (py::isinstance<PyField>(obj)) return obj.cast<const PyField&>().field;
+  if (py::isinstance<py::bool_>(obj)) return std::nullopt;
+  if (is_number(obj)) return Field(obj.cast<float>());
+  if (py::isinstance<py::array>(obj) || py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
+    if (const auto v = as_vec3(obj)) return Field(*v);
+    if (const auto m = as_mat3(obj)) return Field(*m);
+  }
+  return std::nullopt;
+}
+
+py::array_t<float, py::array::c_style | py::array::forcecast> points_array(py::handle obj, const char* what) {
+  py::array a;
+  try {
+    a = py::array::ensure(obj);
+  } catch (const py::error_already_set&) {
+  }
+  if (!a || a.ndim() < 1 || a.shape(a.ndim() - 1) != 3 || !(a.dtype().kind() == 'f' || a.dtype().kind() == 'i' || a.dtype().kind() == 'u'))
+    throw py::value_error(std::string(what) + ": expected points of shape (N, 3) (or (..., 3)) of numbers; got " +
+                          (a ? "shape " + shape_text(a) + " of dtype " + py::str(a.dtype()).cast<std::string>()
+                             : "a " + type_of(obj)));
+  return py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+}
+
+py::array grid_array(const GridRef& grid) {
+  const py::ssize_t f = sizeof(float), nc = grid->components();
+  std::vector<py::ssize_t> shape = {py::ssize_t(grid->nx()), py::ssize_t(grid->ny()), py::ssize_t(grid->nz())};
+  std::vector<py::ssize_t> strides = {nc * f, nc * f * shape[0], nc * f * shape[0] * shape[1]};
+  if (nc > 1) {
+    shape.push_back(nc);
+    strides.push_back(f);
+  }
+  // The capsule holds the grid, so the array keeps its values alive.
+  auto* holder = new GridRef(grid);
+  py::capsule owner(holder, [](void* p) { delete static_cast<GridRef*>(p); });
+  py::array a(py::dtype::of<float>(), shape, strides, grid->data(), owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+std::shared_ptr<const void> keep_alive(py::object obj) {
+  PyObject* p = obj.release().ptr();
+  return std::shared_ptr<const void>(p, [](const void* q) {
+    if (!Py_IsInitialized()) return;  // the interpreter is gone: nothing left to free
+    py::gil_scoped_acquire gil;
+    Py_DECREF(static_cast<PyObject*>(const_cast<void*>(q)));
+  });
+}
+
+}  // namespace felt::python

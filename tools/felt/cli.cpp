@@ -1,0 +1,186 @@
+// The felt command line: argument parsing only; all work is in the library.
+#include "cli.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include "demo.h"
+#include "felt/version.h"
+#include "lang/driver.h"
+#include "util/error.h"
+#include "util/parallel.h"
+#include "util/progress.h"
+
+namespace felt {
+const char* default_scene_source();  // examples/pyroclastic_sphere.felt, embedded
+}
+
+namespace {
+
+// "name=value" pairs of --set.
+bool parse_sets(const std::vector<std::string>& sets, std::map<std::string, std::string>& out) {
+  for (const std::string& s : sets) {
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      std::fprintf(stderr, "felt: error: --set needs name=value, got '%s'\n", s.c_str());
+      return false;
+    }
+    out[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  return true;
+}
+
+// A finite number > 0 (CLI11's PositiveNumber lets NaN through).
+const CLI::Validator kFinitePositive(
+    [](std::string& s) {
+      char* end = nullptr;
+      const float v = std::strtof(s.c_str(), &end);
+      return !s.empty() && *end == 0 && std::isfinite(v) && v > 0 ? std::string() : "must be a finite number > 0, got " + s;
+    },
+    "POSITIVE");
+
+// Wedge values become parts of file names: letters, digits and . _ + - only, and not
+// "." or "..", so no value can point a file elsewhere.
+bool safe_file_part(const std::string& v) {
+  if (v.empty() || v == "." || v == "..") return false;
+  for (const char c : v)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '+' && c != '-') return false;
+  return true;
+}
+
+}  // namespace
+
+namespace felt {
+
+int cli_main(int argc, char** argv) {
+  CLI::App app{"FELT: the Field Expression Language Toolkit for resolution-independent volumes"};
+  app.set_version_flag("--version", std::string("felt ") + FELT_VERSION);
+  int threads = 0;
+  app.add_option("--threads", threads, "worker threads (default: all cores); results never depend on it")
+      ->check(CLI::NonNegativeNumber);
+
+  // With no subcommand felt renders the default scene (the pyroclastic sphere of
+  // ch. 3.3.1) to pyroclastic_sphere.png; these options override its render() call.
+  felt::lang::RenderOverrides overrides;
+  std::vector<std::string> sets;
+  auto render_options = [&](CLI::App* a) {
+    a->add_option("-o,--output", overrides.output, "image path (.png or .exr) for render()");
+    a->add_option("--width", overrides.width, "image width")->check(CLI::Range(1, 65536));
+    a->add_option("--height", overrides.height, "image height")->check(CLI::Range(1, 65536));
+    a->add_option("--step", overrides.step, "ray-march step")->check(kFinitePositive);
+    a->add_option("--frame", overrides.frame, "frame number for %04d in image names")->check(CLI::NonNegativeNumber);
+    a->add_option("--set", sets, "override a param: --set name=value (repeatable)");
+  };
+  render_options(&app);
+
+  felt::DemoOptions demo;
+  auto* demo_cmd = app.add_subcommand("demo", "write a slice image of a procedural field and its exact gradient");
+  demo_cmd->add_option("-o,--output", demo.output, "output PNG path")->capture_default_str();
+  demo_cmd->add_option("--width", demo.width, "image width")->check(CLI::Range(1, 16384))->capture_default_str();
+  demo_cmd->add_option("--height", demo.height, "image height")->check(CLI::Range(1, 16384))->capture_default_str();
+
+  std::string script, wedge;
+  auto* run_cmd = app.add_subcommand("run", "run a FELT script");
+  run_cmd->add_option("script", script, "the .felt file")->required();
+  render_options(run_cmd);
+  run_cmd->add_option("--wedge", wedge, "run once per value of a param: --wedge billow=0.33,0.5,1 (output files get .billow0.33 etc.)");
+  run_cmd->add_option("--threads", threads, "worker threads")->check(CLI::NonNegativeNumber);
+  std::string frames;
+  run_cmd->add_option("--frames", frames, "frames A-B (or A) of a frame loop: sets params firstframe=A and lastframe=B");
+  std::string sandbox;
+  uint64_t max_steps = 0;
+  run_cmd->add_option("--sandbox", sandbox,
+                      "confine every write to DIR; stop after 10^7 statements and within 1 GiB unless set otherwise");
+  run_cmd->add_option("--max-steps", max_steps, "stop the script after this many statements (0: no limit)");
+  auto* check_cmd = app.add_subcommand("check", "parse and type-check a script without running it");
+  check_cmd->add_option("script", script, "the .felt file")->required();
+  check_cmd->add_option("--set", sets, "check params overrides too");
+
+  std::string topic;
+  auto* help_cmd = app.add_subcommand("help", "list the builtins, or explain one: felt help grad");
+  help_cmd->add_option("name", topic, "a builtin");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  felt::set_thread_count(threads);
+  felt::set_progress_enabled(true);  // bars on a terminal, for work over half a second
+  if (*help_cmd) {
+    if (!felt::lang::print_help(topic, std::cout)) {
+      std::fprintf(stderr, "felt: error: no builtin named '%s' (felt help lists them)\n", topic.c_str());
+      return 2;
+    }
+    return 0;
+  }
+  felt::lang::ScriptOptions options;
+  options.render = overrides;
+  options.sandbox = sandbox;
+  options.max_steps = max_steps;
+  if (!parse_sets(sets, options.overrides)) return 2;
+  if (!frames.empty()) {
+    // A or A-B, frame numbers 0 or more.
+    const size_t dash = frames.find('-');
+    const std::string a = frames.substr(0, dash), b = dash == std::string::npos ? a : frames.substr(dash + 1);
+    auto number = [](const std::string& t) {
+      return !t.empty() && t.size() < 10 && t.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (!number(a) || !number(b) || std::stol(a) > std::stol(b)) {
+      std::fprintf(stderr, "felt: error: --frames needs A-B with 0 <= A <= B (or one frame A), got '%s'\n", frames.c_str());
+      return 2;
+    }
+    options.overrides["firstframe"] = a;
+    options.overrides["lastframe"] = b;
+  }
+  if (*run_cmd && !wedge.empty()) {
+    // One run per value; every image it writes is tagged with the value.
+    const size_t eq = wedge.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 >= wedge.size()) {
+      std::fprintf(stderr, "felt: error: --wedge needs name=v1,v2,..., got '%s'\n", wedge.c_str());
+      return 2;
+    }
+    const std::string name = wedge.substr(0, eq);
+    std::stringstream values(wedge.substr(eq + 1));
+    std::vector<std::string> all;
+    for (std::string v; std::getline(values, v, ',');) {
+      if (!safe_file_part(v)) {
+        std::fprintf(stderr, "felt: error: --wedge value '%s' cannot be part of a file name (letters, digits, . _ + - only)\n",
+                     v.c_str());
+        return 2;
+      }
+      all.push_back(v);
+    }
+    for (const std::string& v : all) {
+      felt::lang::ScriptOptions one = options;
+      one.overrides[name] = v;
+      one.render.suffix = "." + name + v;
+      const int rc = felt::lang::run_script(script, one, std::cout, std::cerr);
+      if (rc != 0) return rc;
+    }
+    return 0;
+  }
+  if (*run_cmd || *check_cmd) {
+    options.check_only = bool(*check_cmd);
+    return felt::lang::run_script(script, options, std::cout, std::cerr);
+  }
+  if (*demo_cmd) {
+    try {
+      felt::run_demo(demo);
+    } catch (const felt::Error& e) {
+      std::fprintf(stderr, "felt: error: %s\n", e.what());
+      return 1;
+    }
+    return 0;
+  }
+  return felt::lang::run_script_text("<default scene: examples/pyroclastic_sphere.felt>", felt::default_scene_source(),
+                                     options, std::cout, std::cerr);
+}
+
+}  // namespace felt
