@@ -1,6 +1,9 @@
 // felt.Field: the algebra as Python operators, and evaluation into NumPy arrays.
 #include <pybind11/stl.h>
 
+#include <chrono>
+#include <cstring>
+
 #include "field/eval_interval.h"
 #include "field/evaluate.h"
 #include "field/evaluator.h"
@@ -159,6 +162,23 @@ for matrices and vectors). Building costs nothing; call the field on points to e
   c.attr("__array_ufunc__") = py::none();
 
   m.def("identity", [] { return PyField{identity(), nullptr}; }, "the vectorfield whose value is the position x");
+  // bench/python_eval_bench.py's baseline: the C++ API's call for the same work, timed in
+  // C++ (points already in a std::vector<Vec3>, program already compiled).
+  m.def("_cpp_api_seconds", [](const PyField& f, py::handle obj, int repeats) {
+        const Points pts = points_array(obj, "_cpp_api_seconds");
+        std::vector<Vec3> points(size_t(pts.size() / 3));
+        std::memcpy(static_cast<void*>(points.data()), pts.data(), points.size() * sizeof(Vec3));
+        const Tape& tape = f.program();
+        py::gil_scoped_release unlocked;
+        std::vector<double> seconds;
+        for (int r = 0; r < repeats; ++r) {
+          const auto start = std::chrono::steady_clock::now();
+          const std::vector<float> values = evaluate_points(tape, points);
+          seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+          if (values.size() != points.size() * tape.output_count()) throw Error("evaluate_points: wrong result size");
+        }
+        return seconds;
+      }, py::arg("field"), py::arg("points"), py::arg("repeats"));
   m.def("constant", [](py::handle v) {
         const auto f = field_operand(v);
         if (!f) throw py::type_error("constant: expected a number, a 3-vector or a 3x3 matrix");

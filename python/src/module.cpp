@@ -40,4 +40,7 @@ PYBIND11_MODULE(_felt, m) {
   bind_scene(m);
   bind_calls(m);
   bind_scripts(m);
+  // The classes and exceptions present themselves as the package's (felt.Field).
+  for (const char* name : {"Error", "ScriptError", "Field", "Domain", "Cache", "Shape", "Particles", "Camera", "Light"})
+    m.attr(name).attr("__module__") = "felt";
 }
