@@ -84,7 +84,18 @@ def library_stubs(out, taken):
 def class_stubs(out):
     """The classes, from their pybind11 docstrings ("name(self: felt._felt.X, a: T) -> R")."""
     def clean(text):
-        return text.replace("felt._felt.", "").replace("numpy.ndarray", "NDArray[Any]").replace("numpy.", "np.")
+        text = text.replace("felt._felt.", "").replace("numpy.ndarray", "NDArray[Any]").replace("numpy.", "np.")
+        text = re.sub(r"List\[float\[3\]\]", "Vec3Like", text)
+        text = re.sub(r"Tuple\[int, int, int\]|List\[int\[3\]\]", "tuple[int, int, int]", text)
+        text = re.sub(r"NDArray\[Any\]\[(np\.\w+)\]", r"NDArray[\1]", text)
+        text = re.sub(r"= \[[^\]]*\]|= \{\}", "= ...", text)             # list and dict defaults
+        text = re.sub(r"\bhandle\b|\bobject\b", "Any", text)
+        text = re.sub(r"\barg0\b", "other", text)
+        return text
+
+    # What pybind11 cannot say: the operators make fields, evaluation gives arrays.
+    returns = {"__call__": "NDArray[np.float32] | float", "gradient": "NDArray[np.float32]",
+               "bounds": "tuple[Any, Any]"}
 
     for cls in (felt.Field, felt.Domain, felt.Cache, felt.Shape, felt.Particles, felt.Camera, felt.Light):
         out.append("class %s:" % cls.__name__)
@@ -105,6 +116,10 @@ def class_stubs(out):
                     sig = clean(re.sub(r"self: [\w.]+", "self", sig))
                     if attr == "__init__" and "->" in sig:
                         sig = sig[:sig.rindex("->")] + "-> None"
+                    if cls is felt.Field and "->" in sig:
+                        result = returns.get(attr, "Field" if attr.startswith("__") else None)
+                        if result:
+                            sig = sig[:sig.rindex("->")] + "-> " + result
                     out.append("    %sdef %s: ..." % ("@overload\n    " if len(sigs) > 1 else "", sig))
         out.append("")
 

@@ -212,12 +212,15 @@ add_test(NAME build.layers
 # The Python module (python/): pytest, one test per file, each in its own scratch
 # directory (tests/python/conftest.py); nothing is written into the checkout.
 if(FELT_BUILD_PYTHON)
+  set(felt_python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;FELT_SOURCE_DIR=${PROJECT_SOURCE_DIR};FELT_BINARY=$<TARGET_FILE:felt_cli>")
+  if(FELT_PYTHON_PRELOAD)  # the sanitizers' runtimes (python/CMakeLists.txt)
+    string(APPEND felt_python_env ";LD_PRELOAD=${FELT_PYTHON_PRELOAD};ASAN_OPTIONS=detect_leaks=0")
+  endif()
   file(GLOB felt_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
   foreach(test_file IN LISTS felt_python_tests)
     get_filename_component(test_name ${test_file} NAME_WE)
     add_test(NAME python.${test_name}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp/pytest-${test_name} ${test_file})
-    set_tests_properties(python.${test_name} PROPERTIES LABELS python ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;FELT_SOURCE_DIR=${PROJECT_SOURCE_DIR};FELT_BINARY=$<TARGET_FILE:felt_cli>")
+    set_tests_properties(python.${test_name} PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT "${felt_python_env}")
   endforeach()
 endif()
