@@ -154,6 +154,7 @@ def main(path):
             " **settings: Any) -> NDArray[np.float32]: ...",
             "def set_threads(threads: int) -> None: ...",
             "def threads() -> int: ...",
+            "def set_progress(enabled: bool) -> None: ...",
             ""]
     builtin_stubs(out)
     library_stubs(out, {name for name, _, _ in _felt.registry()})

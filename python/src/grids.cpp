@@ -10,6 +10,12 @@ namespace felt::python {
 namespace {
 
 Vec3 vec(const std::array<float, 3>& a) { return Vec3(a[0], a[1], a[2]); }
+
+// A number for all three axes (or components), or three.
+Vec3 one_or_three(py::handle obj) {
+  if (py::isinstance<py::sequence>(obj) || py::isinstance<py::array>(obj)) return vec(obj.cast<std::array<float, 3>>());
+  return Vec3(obj.cast<float>());
+}
 py::tuple arr(const Vec3& v) { return py::make_tuple(v.x, v.y, v.z); }
 
 Domain make_domain(const std::array<float, 3>& origin, const std::array<float, 3>& lengths,
@@ -22,10 +28,7 @@ Domain make_domain(const std::array<float, 3>& origin, const std::array<float, 3
     return Domain::with_cells(vec(origin), vec(lengths), vec(orientation), n);
   }
   if (cell_size.is_none()) throw py::value_error("Domain: give cell_size (a number or three) or cells (three counts)");
-  Vec3 h;
-  if (PyFloat_Check(cell_size.ptr()) || PyLong_Check(cell_size.ptr())) h = Vec3(cell_size.cast<float>());
-  else h = vec(cell_size.cast<std::array<float, 3>>());
-  return Domain(vec(origin), vec(lengths), vec(orientation), h);
+  return Domain(vec(origin), vec(lengths), vec(orientation), one_or_three(cell_size));
 }
 
 // The cell centres, [i, j, k] -> (x, y, z).
@@ -126,11 +129,7 @@ immutable snapshots: c.array() is a read-only view of them, without a copy.)doc"
 
   m.def("cache_from_array", [](py::array a, const Domain& domain, py::object background, const std::string& outside) {
         const Outside out = lang::outside_named(outside);
-        Vec3 bg(0.0f);
-        if (!background.is_none()) {
-          if (PyFloat_Check(background.ptr()) || PyLong_Check(background.ptr())) bg = Vec3(background.cast<float>());
-          else bg = vec(background.cast<std::array<float, 3>>());
-        }
+        const Vec3 bg = background.is_none() ? Vec3(0.0f) : one_or_three(background);
         auto grid = std::const_pointer_cast<GridData>(grid_from_array(a, domain, bg));
         grid->set_outside(out);
         return std::make_shared<Cache>(GridRef(grid));

@@ -146,9 +146,9 @@ felt.scatterparticles and felt.wispchildren make them too; the properties are Nu
 
   py::class_<Light> l(m, "Light", "A light: make one with felt.pointlight(...) or felt.directionallight(...)");
   l.def_property_readonly("kind", [](const Light& x) { return x.kind == Light::Kind::Point ? "point" : "directional"; });
-  l.def_property_readonly("position", [](const Light& x) { return std::array<float, 3>{x.position.x, x.position.y, x.position.z}; });
-  l.def_property_readonly("direction", [](const Light& x) { return std::array<float, 3>{x.direction.x, x.direction.y, x.direction.z}; });
-  l.def_property_readonly("color", [](const Light& x) { return std::array<float, 3>{x.color.x, x.color.y, x.color.z}; });
+  l.def_property_readonly("position", [](const Light& x) { return py::make_tuple(x.position.x, x.position.y, x.position.z); });
+  l.def_property_readonly("direction", [](const Light& x) { return py::make_tuple(x.direction.x, x.direction.y, x.direction.z); });
+  l.def_property_readonly("color", [](const Light& x) { return py::make_tuple(x.color.x, x.color.y, x.color.z); });
   l.def("__repr__", [](const Light& x) { return std::string("<felt.Light ") + (x.kind == Light::Kind::Point ? "point" : "directional") + ">"; });
 }
 

@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "lang/driver.h"
 #include "util/parallel.h"
+#include "util/progress.h"
 #include "values.h"
 
 namespace felt::python {
@@ -98,6 +99,8 @@ declaring them. `name` names the text in error messages.)doc");
   m.def("set_threads", &set_thread_count, py::arg("threads"),
         "worker threads for evaluation, caching and rendering (0: all cores); results never depend on it");
   m.def("threads", &thread_count, "the number of worker threads in use");
+  m.def("set_progress", &set_progress_enabled, py::arg("enabled"),
+        "progress bars on stderr for long work (caching, rendering, frame loops), when stderr is a terminal");
 }
 
 }  // namespace felt::python

@@ -19,6 +19,8 @@ def test_domain():
     assert np.allclose(c[0, 0, 0], [-0.875, -1.875, -0.875]) and np.allclose(c[7, 15, 11], [0.875, 1.875, 1.875])
     assert D.contains((0, 0, 0)) and not D.contains((0, 0, 5))
     assert felt.Domain((0, 0, 0), (1, 1, 1), cell_size=0.1).cells == (10, 10, 10)
+    assert felt.Domain((0, 0, 0), (1, 1, 1), cell_size=np.float32(0.25)).cells == (4, 4, 4)
+    assert felt.Domain((0, 0, 0), (1, 2, 1), cell_size=(0.5, 0.5, 0.25)).cells == (2, 4, 4)
     with pytest.raises(ValueError):
         felt.Domain((0, 0, 0), (1, 1, 1))
     with pytest.raises(felt.Error):
