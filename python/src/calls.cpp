@@ -101,7 +101,7 @@ py::object call_library(const std::string& name, py::args args) {
   std::string call = name + "(";
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string arg = "felt_python_arg" + std::to_string(k);
-    options.host_values[arg] = to_value(args[k]).value;
+    options.host_values[arg] = to_script_value(args[k]);
     call += (k ? ", " : "") + arg;
   }
   call += ");\n";

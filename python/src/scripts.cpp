@@ -43,7 +43,7 @@ py::dict run_with(const std::string& name, const std::optional<std::string>& tex
   if (!params.is_none())
     for (const auto& [k, v] : params.cast<py::dict>()) options.param_values[k.cast<std::string>()] = to_value(v).value;
   if (!globals.is_none())
-    for (const auto& [k, v] : globals.cast<py::dict>()) options.host_values[k.cast<std::string>()] = to_value(v).value;
+    for (const auto& [k, v] : globals.cast<py::dict>()) options.host_values[k.cast<std::string>()] = to_script_value(v);
   std::map<std::string, lang::TypedValue> variables;
   lang::ScriptOptions::Failure failure;
   options.variables = &variables;

@@ -225,6 +225,13 @@ py::object from_value(const TypedValue& tv) {
   throw py::type_error("a FELT value of type " + type_name(t) + " has no Python form");
 }
 
+lang::TypedValue to_script_value(py::handle obj) {
+  TypedValue v = to_value(obj).value;
+  if (v.type.is_error())
+    throw py::type_error("an empty list has no element type here; give a builtin or a param one, or a list with elements");
+  return v;
+}
+
 std::optional<Field> field_operand(py::handle obj) {
   if (py::isinstance<PyField>(obj)) return obj.cast<const PyField&>().field;
   if (py::isinstance<py::bool_>(obj)) return std::nullopt;

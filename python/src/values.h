@@ -40,6 +40,10 @@ Converted to_value(py::handle obj);
 // NumPy arrays for float[], int[] and vector[], lists for other arrays, None for void.
 py::object from_value(const lang::TypedValue& v);
 
+// A value for a name a script sees (a global of felt.run_source, an argument of a
+// library function): an empty list has no element type there, so it is a TypeError.
+lang::TypedValue to_script_value(py::handle obj);
+
 // The operand of a field operator: a field, a number, a vector or a matrix; nullopt for
 // anything else (the operator then returns NotImplemented).
 std::optional<Field> field_operand(py::handle obj);

@@ -527,6 +527,7 @@ const Overload* resolve_overload(const Builtin& b, const std::vector<Type>& posi
       const Type& at = a < positional.size() ? positional[a] : named[a - positional.size()].second;
       int c;
       if (o.params[i].type.kind == Kind::Error && o.params[i].type.array) c = at.array ? 0 : -1;  // any array
+      else if (at.kind == Kind::Error && at.array && !o.params[i].type.array) c = -1;  // an empty list is no scalar
       else c = conversion_cost(at, o.params[i].type);
       if (c < 0) ok = false;
       cost += c;

@@ -141,7 +141,7 @@ class Checker {
         for (const auto& [n, d] : params_) known += (known.empty() ? "" : ", ") + n;
         diags_.error(Loc{}, "params: the script has no param '" + name + "'" +
                                 (known.empty() ? std::string(" (it declares none)") : " (its params: " + known + ")"));
-      } else if (conversion_cost(type, it->second->type) < 0) {
+      } else if (conversion_cost(type, it->second->type) < 0 || (type.is_error() && type.array != it->second->type.array)) {
         diags_.error(Loc{}, "params: '" + name + "' is a " + type_name(it->second->type) + " param; the value given is a " +
                                 type_name(type));
       }

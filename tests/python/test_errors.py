@@ -42,6 +42,16 @@ def test_wrong_arguments_are_type_errors():
         felt.sphere(object(), 1)
     with pytest.raises(ValueError, match=r"\(N, 3\)"):
         felt.Particles(np.zeros((4, 4)))
+    # An empty list fits any array, and nothing else.
+    with pytest.raises(TypeError):
+        felt.sphere([], 1)
+    with pytest.raises(felt.ScriptError, match="the value given"):
+        felt.run_source("param float r = 1;", params={"r": []})
+    script = "param vector[] xs = positions(scatterparticles(domain((0, 0, 0), (1, 1, 1), (0, 0, 0), 1, 1, 1), 2, 0));"
+    assert felt.run_source(script)["xs"].shape == (2, 3)
+    assert felt.run_source(script, params={"xs": []})["xs"].shape == (0, 3)
+    with pytest.raises(TypeError, match="empty list"):
+        felt.run_source("float y = size(k);", globals={"k": []})
 
 
 def test_absurd_parameters_are_refused():
