@@ -9,15 +9,17 @@ target_link_libraries(felt_python PRIVATE felt felt_cli_main felt_warnings felt_
 # The layers' symbols stay inside the module.
 target_link_options(felt_python PRIVATE -Wl,--exclude-libs,ALL)
 
-# Under the sanitizers python3 (not instrumented) must load their runtimes first, and
-# CPython keeps objects alive at exit by design, so leaks are not checked in Python.
+# Under the sanitizers python3 (not instrumented) must load their runtimes first;
+# CPython keeps objects alive at exit by design, so leaks are not checked in Python, and
+# allocations made before the preloaded runtime took over new/delete would read as
+# mismatched, so that check is off there too (the C++ tests keep both).
 set(FELT_PYTHON_PRELOAD "" CACHE INTERNAL "")
 set(python_env PYTHONPATH=${PROJECT_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1)
 if(FELT_SANITIZE)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
   set(FELT_PYTHON_PRELOAD "${asan_runtime}:${ubsan_runtime}" CACHE INTERNAL "")
-  list(APPEND python_env LD_PRELOAD=${FELT_PYTHON_PRELOAD} ASAN_OPTIONS=detect_leaks=0)
+  list(APPEND python_env LD_PRELOAD=${FELT_PYTHON_PRELOAD} ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0)
 endif()
 
 set(package_files __init__.py __main__.py _wrappers.py py.typed)

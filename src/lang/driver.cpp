@@ -5,7 +5,6 @@
 #include <cctype>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "lang/builtins.h"
@@ -179,7 +178,8 @@ bool print_help(const std::string& name, std::ostream& out) {
   for (const LibraryFunction& f : library_functions())
     if (f.name == name) {
       out << (any ? "\n" : "") << f.signature << "    (lib/felt/" << f.file << ")\n";
-      if (!f.comment.empty()) out << "  " << std::regex_replace(f.comment, std::regex("\n"), "\n  ") << "\n";
+      std::istringstream comment(f.comment);
+      for (std::string line; std::getline(comment, line);) out << "  " << line << "\n";
       any = true;
     }
   return any;
