@@ -122,7 +122,9 @@ py::object call_library(const std::string& name, py::args args) {
     if (failure.message.find("no overload") != std::string::npos || failure.message.find("no function") != std::string::npos ||
         failure.message.find("unknown function") != std::string::npos)
       throw py::type_error("felt." + name + ": " + failure.message);
-    PyErr_SetString(error_type().ptr(), ("felt." + name + ": " + failure.message).c_str());
+    // An error inside the library names its line there (lib/felt/*.felt), source shown.
+    const bool inside = failure.file != "<felt." + name + ">" && !failure.file.empty();
+    PyErr_SetString(error_type().ptr(), ("felt." + name + ": " + (inside ? failure.text : failure.message)).c_str());
     throw py::error_already_set();
   }
   return from_value(result);

@@ -90,7 +90,11 @@ def test_standard_library_functions():
     assert ev == pytest.approx([9, 0, 0], abs=1e-4)
     with pytest.raises(TypeError, match="no function 'cuberoot'"):
         felt.cuberoot(felt.identity())
-    assert "Eq. 4.7" in felt.nacelle.__doc__ or "nacelle" in felt.nacelle.__doc__
+    assert felt.nacelle.__doc__.startswith("vectorfield nacelle(scalarfield Lo, scalarfield Lr, vectorfield Xn)")
+    # An error inside the library names its line there.
+    region = felt.Domain((-1, -1, -1), (2, 2, 2), cell_size=0.5)
+    with pytest.raises(felt.Error, match=r"selma\.felt:\d+:\d+: error: selma2: scheme must be"):
+        felt.selma2(felt.identity(), felt.constant((1, 0, 0)), 0.1, region, "bogus")
 
 
 def test_help_is_felt_help():
