@@ -34,10 +34,13 @@ bool is_number(py::handle obj) {
          (PyFloat_Check(obj.ptr()) || PyIndex_Check(obj.ptr()) || py::hasattr(obj, "__float__"));
 }
 
+// A list, tuple or array (a str is a sequence too, but never a vector).
+bool is_sequence(py::handle obj) {
+  return (py::isinstance<py::sequence>(obj) || py::isinstance<py::array>(obj)) && !py::isinstance<py::str>(obj);
+}
+
 std::optional<Vec3> as_vec3(py::handle obj) {
-  if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj)) {
-    if (!py::isinstance<py::array>(obj)) return std::nullopt;
-  }
+  if (!is_sequence(obj)) return std::nullopt;
   const py::sequence s = py::reinterpret_borrow<py::sequence>(obj);
   if (py::len(s) != 3) return std::nullopt;
   float c[3];
@@ -50,8 +53,7 @@ std::optional<Vec3> as_vec3(py::handle obj) {
 }
 
 std::optional<Mat3> as_mat3(py::handle obj) {
-  if (py::isinstance<py::str>(obj) || !(py::isinstance<py::sequence>(obj) || py::isinstance<py::array>(obj)))
-    return std::nullopt;
+  if (!is_sequence(obj)) return std::nullopt;
   const py::sequence s = py::reinterpret_borrow<py::sequence>(obj);
   if (py::len(s) != 3) return std::nullopt;
   Mat3 m;
@@ -145,6 +147,8 @@ Converted to_value(py::handle obj) {
   if (py::isinstance<ParticleSet>(obj))
     return {{ParticlesRef(obj.cast<std::shared_ptr<ParticleSet>>()), Kind::Particles}, {}};
   if (is_number(obj)) return {{obj.cast<float>(), Kind::Float}, {}};  // NumPy float scalars
+  if (py::isinstance<py::array>(obj) && py::reinterpret_borrow<py::array>(obj).ndim() == 0)
+    return to_value(obj.attr("item")());  // a 0-d array is its element
   if (py::isinstance<py::array>(obj) || py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
     if (const auto v = as_vec3(obj)) return {{*v, Kind::Vector}, {}};
     if (const auto m = as_mat3(obj)) {

@@ -41,6 +41,8 @@ def test_numpy_operands_give_fields():
     assert isinstance(f, felt.Field)
     assert np.allclose(f(P), P + [0, 0, 1])
     assert isinstance(np.float32(2) * x, felt.Field)
+    assert felt.sphere(np.zeros(3), np.array(1.5))((0, 0, 0)) == 1.5     # a 0-d array is a number
+    assert felt.sphere([0, 0, 0], np.float64(2))((1, 0, 0)) == 1.0
 
 
 def test_components_and_rows():
