@@ -195,6 +195,10 @@ add_test(NAME cli.wedge
           -DFILES_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/wedge_files.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/wedge.cmake)
 
+add_test(NAME cli.tiles
+  COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles_scene.felt
+          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles.cmake)
+
 add_test(NAME cli.frames
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/hotcold.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/frames.cmake)

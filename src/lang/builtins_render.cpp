@@ -12,6 +12,15 @@ namespace felt::lang {
 
 namespace {
 
+// cloud.exr -> cloud.tile2of8.exr: a band of a farm render (only EXR holds one).
+std::string band_path(const std::string& path, int band, int bands) {
+  const size_t dot = path.rfind('.');
+  const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+  if (ext != ".exr" && ext != ".EXR")
+    throw Error("render: --tile renders bands of an EXR image; '" + path + "' is not one (render to .exr, or give -o NAME.exr)");
+  return path.substr(0, dot) + ".tile" + std::to_string(band) + "of" + std::to_string(bands) + ext;
+}
+
 constexpr Kind F = Kind::Float, I = Kind::Int, S = Kind::String, V = Kind::Vector, SF = Kind::ScalarField,
                VF = Kind::VectorField, D = Kind::Domain, C = Kind::Camera, L = Kind::Light;
 
@@ -133,13 +142,18 @@ void register_render_builtins(Registry& r) {
         s.threshold = a.number("threshold");
         s.seed = uint32_t(a.integer("seed") & 0xffffffff);
         s.progress = progress_enabled();
+        if (ov.bands > 0) {
+          s.band = ov.band;
+          s.bands = ov.bands;
+        }
         if (a.given("frame") && a.integer("frame") < 0) throw Error("render: frame must be 0 or more");
         const bool has_frame = ov.frame >= 0 || a.given("frame");
         const int frame = ov.frame >= 0 ? ov.frame : has_frame ? int(a.integer("frame")) : 0;
         const std::string pattern = ov.output.empty() ? a.string("path") : ov.output;
         // A host that collects the images (Python) may ask for no file at all.
         const bool to_file = !(ov.images && pattern.empty());
-        const std::string path = to_file ? a.output_path(has_frame ? frame_path(pattern, frame) : pattern) : std::string();
+        std::string path = to_file ? a.output_path(has_frame ? frame_path(pattern, frame) : pattern) : std::string();
+        if (to_file && ov.bands > 0) path = band_path(path, ov.band, ov.bands);
         // -o names one image: a second render() that would land on the same file would
         // silently replace the first, so it is an error (a %04d pattern with distinct
         // frames names distinct files).

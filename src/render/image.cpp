@@ -4,6 +4,7 @@
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "image/png_io.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/memory_limit.h"
 #include "util/output_path.h"
 
 namespace felt {
@@ -25,17 +27,22 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return tail == suffix;
 }
 
+const char* const kChannels[4] = {"R", "G", "B", "A"};
+
 void write_exr(const std::string& path, const Image& img) {
   write_atomically(path, [&](const std::string& temp) {
     try {
-      Imf::Header header(img.width, img.height);
-      const char* names[4] = {"R", "G", "B", "A"};
-      for (const char* n : names) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
+      const int full = img.full_height > 0 ? img.full_height : img.height;
+      const Imath::Box2i display({0, 0}, {img.width - 1, full - 1});
+      const Imath::Box2i data({0, img.y0}, {img.width - 1, img.y0 + img.height - 1});
+      Imf::Header header(display, data);
+      for (const char* n : kChannels) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
       Imf::OutputFile file(temp.c_str(), header);
       Imf::FrameBuffer fb;
       const size_t xs = 4 * sizeof(float), ys = xs * size_t(img.width);
-      for (int c = 0; c < 4; ++c)
-        fb.insert(names[c], Imf::Slice(Imf::FLOAT, (char*)(img.rgba.data() + c), xs, ys));
+      // OpenEXR addresses pixel (x, y) of the data window at base + x xs + y ys.
+      char* base = (char*)img.rgba.data() - ptrdiff_t(img.y0) * ptrdiff_t(ys);
+      for (int c = 0; c < 4; ++c) fb.insert(kChannels[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
       file.setFrameBuffer(fb);
       file.writePixels(img.height);
     } catch (const std::exception& e) {
@@ -44,7 +51,81 @@ void write_exr(const std::string& path, const Image& img) {
   });
 }
 
+// One band as written by write_exr.
+Image read_band(const std::string& path) {
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i display = file.header().displayWindow(), data = file.header().dataWindow();
+    for (const char* n : kChannels)
+      if (!file.header().channels().findChannel(n)) throw Error("'" + path + "' has no channel " + n);
+    if (display.min.x != 0 || display.min.y != 0 || data.min.x != 0 || data.max.x != display.max.x ||
+        data.min.y < 0 || data.max.y > display.max.y || data.max.y < data.min.y)
+      throw Error("'" + path + "' is not a band of whole rows of an image (felt run --tile K/N writes them)");
+    Image img;
+    img.width = display.max.x + 1;
+    img.full_height = display.max.y + 1;
+    img.y0 = data.min.y;
+    img.height = data.max.y - data.min.y + 1;
+    check_allocation(double(img.width) * double(img.height) * 4 * sizeof(float), "the band '" + path + "'");
+    img.rgba.assign(size_t(img.width) * size_t(img.height) * 4, 0.0f);
+    Imf::FrameBuffer fb;
+    const size_t xs = 4 * sizeof(float), ys = xs * size_t(img.width);
+    char* base = (char*)img.rgba.data() - ptrdiff_t(img.y0) * ptrdiff_t(ys);
+    for (int c = 0; c < 4; ++c) fb.insert(kChannels[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+    file.setFrameBuffer(fb);
+    file.readPixels(data.min.y, data.max.y);
+    return img;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error("cannot read the band '" + path + "': " + e.what());
+  }
+}
+
 }  // namespace
+
+std::pair<int, int> band_rows(int height, int band, int bands, int tile) {
+  const int tile_rows = (height + tile - 1) / tile;
+  if (bands < 1 || band < 0 || band >= bands)
+    throw Error("tile " + std::to_string(band) + "/" + std::to_string(bands) + ": the tile must be K/N with 0 <= K < N");
+  if (bands > tile_rows)
+    throw Error("an image " + std::to_string(height) + " pixels tall has " + std::to_string(tile_rows) + " rows of " +
+                std::to_string(tile) + "-pixel tiles: it splits into at most " + std::to_string(tile_rows) + " bands, not " +
+                std::to_string(bands));
+  const int a = int(int64_t(band) * tile_rows / bands), b = int(int64_t(band + 1) * tile_rows / bands);
+  return {a * tile, std::min(height, b * tile)};
+}
+
+void assemble_bands(const std::vector<std::string>& bands, const std::string& path) {
+  if (bands.empty()) throw Error("assemble: no bands given");
+  if (!ends_with(path, ".exr")) throw Error("assemble: the whole image is an EXR file, not '" + path + "'");
+  check_output_path(path);
+  Image whole;
+  std::vector<std::string> owner;  // which band wrote each row
+  for (const std::string& b : bands) {
+    const Image band = read_band(b);
+    if (whole.width == 0) {
+      whole.width = band.width;
+      whole.height = band.full_height;
+      check_allocation(double(whole.width) * double(whole.height) * 4 * sizeof(float), "the assembled image");
+      whole.rgba.assign(size_t(whole.width) * size_t(whole.height) * 4, 0.0f);
+      owner.assign(size_t(whole.height), std::string());
+    } else if (band.width != whole.width || band.full_height != whole.height) {
+      throw Error("assemble: '" + b + "' is a band of a " + std::to_string(band.width) + "x" +
+                  std::to_string(band.full_height) + " image, the others of a " + std::to_string(whole.width) + "x" +
+                  std::to_string(whole.height) + " one");
+    }
+    for (int y = band.y0; y < band.y0 + band.height; ++y) {
+      if (!owner[size_t(y)].empty())
+        throw Error("assemble: row " + std::to_string(y) + " is in both '" + owner[size_t(y)] + "' and '" + b + "'");
+      owner[size_t(y)] = b;
+    }
+    std::copy(band.rgba.begin(), band.rgba.end(), whole.rgba.begin() + ptrdiff_t(band.y0) * whole.width * 4);
+  }
+  for (int y = 0; y < whole.height; ++y)
+    if (owner[size_t(y)].empty()) throw Error("assemble: no band holds row " + std::to_string(y) + " (a tile is missing)");
+  write_exr(path, whole);
+}
 
 void check_image_path(const std::string& path) {
   if (!ends_with(path, ".exr") && !ends_with(path, ".png"))

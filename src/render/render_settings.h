@@ -48,6 +48,9 @@ struct RenderSettings {
   // the same bits either way.
   bool skip_empty = true;
   uint32_t seed = 0;              // jitter
+  // Render only band `band` of `bands`: horizontal strips of whole tile rows (16
+  // pixels), the tiles of a farm render; each pixel has the bits of the whole render.
+  int band = 0, bands = 1;
 };
 
 struct RenderInputs {

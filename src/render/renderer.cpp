@@ -44,6 +44,10 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
 Image render(const Camera& camera, const RenderInputs& in, const std::vector<Light>& lights,
              const RenderSettings& s, RenderStats* stats) {
   check_settings(s, in);
+  constexpr int kTile = PacketIntegrator::kTile;
+  // A band marches the same tiles as the whole image does (so each pixel has the same
+  // bits), only those of its rows.
+  const auto [row_begin, row_end] = band_rows(camera.height(), s.band, s.bands, kTile);
   // The float image, and the 8-bit copy a PNG is written from.
   check_allocation(double(camera.width()) * double(camera.height()) * (4 * sizeof(float) + 4),
                    "a " + std::to_string(camera.width()) + "x" + std::to_string(camera.height()) + " image");
@@ -65,13 +69,19 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   img.height = camera.height();
   img.rgba.assign(size_t(img.width) * size_t(img.height) * 4, 0.0f);
   const PacketIntegrator integrator(camera, lights, s, tapes, shadow_grids, skip);
-  constexpr int kTile = PacketIntegrator::kTile;
-  const int tiles_x = (img.width + kTile - 1) / kTile, tiles_y = (img.height + kTile - 1) / kTile;
-  const int tiles = tiles_x * tiles_y;
+  const int tiles_x = (img.width + kTile - 1) / kTile, first_tile_row = row_begin / kTile;
+  const int tiles = tiles_x * ((row_end - row_begin + kTile - 1) / kTile);
   Progress progress("render", tiles, s.progress);
   for_each_batch(tiles, 1, workers, [&](MarchWorker& w, int64_t t, int64_t) {
-    integrator.shade_tile(w, int(t % tiles_x), int(t / tiles_x), img);
+    integrator.shade_tile(w, int(t % tiles_x), first_tile_row + int(t / tiles_x), img);
   }, &progress);
+  if (s.bands > 1) {  // keep the band's rows only
+    img.rgba.erase(img.rgba.begin() + ptrdiff_t(row_end) * img.width * 4, img.rgba.end());
+    img.rgba.erase(img.rgba.begin(), img.rgba.begin() + ptrdiff_t(row_begin) * img.width * 4);
+    img.full_height = img.height;
+    img.y0 = row_begin;
+    img.height = row_end - row_begin;
+  }
   if (stats) {
     stats->empty_fraction = empty ? empty->empty_fraction() : 0.0;
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();

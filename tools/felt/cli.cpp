@@ -13,6 +13,7 @@
 #include "demo.h"
 #include "felt/version.h"
 #include "lang/driver.h"
+#include "render/image.h"
 #include "util/error.h"
 #include "util/parallel.h"
 #include "util/progress.h"
@@ -93,6 +94,9 @@ int cli_main(int argc, char** argv) {
   run_cmd->add_option("--threads", threads, "worker threads")->check(CLI::NonNegativeNumber);
   std::string frames;
   run_cmd->add_option("--frames", frames, "frames A-B (or A) of a frame loop: sets params firstframe=A and lastframe=B");
+  std::string tile;
+  run_cmd->add_option("--tile", tile,
+                      "render band K of N of each image (K/N, 0 <= K < N): NAME.tileKofN.exr, joined by felt assemble");
   std::string sandbox;
   uint64_t max_steps = 0;
   run_cmd->add_option("--sandbox", sandbox,
@@ -101,6 +105,12 @@ int cli_main(int argc, char** argv) {
   auto* check_cmd = app.add_subcommand("check", "parse and type-check a script without running it");
   check_cmd->add_option("script", script, "the .felt file")->required();
   check_cmd->add_option("--set", sets, "check params overrides too");
+
+  std::string assembled;
+  std::vector<std::string> bands;
+  auto* assemble_cmd = app.add_subcommand("assemble", "join the bands of a render made with felt run --tile K/N into one EXR");
+  assemble_cmd->add_option("-o,--output", assembled, "the whole image (.exr)")->required();
+  assemble_cmd->add_option("bands", bands, "the band files (NAME.tile*of*.exr)")->required();
 
   std::string topic;
   auto* help_cmd = app.add_subcommand("help", "list the builtins, or explain one: felt help grad");
@@ -113,6 +123,16 @@ int cli_main(int argc, char** argv) {
   }
   felt::set_thread_count(threads);
   felt::set_progress_enabled(true);  // bars on a terminal, for work over half a second
+  if (*assemble_cmd) {
+    try {
+      felt::assemble_bands(bands, assembled);
+    } catch (const felt::Error& e) {
+      std::fprintf(stderr, "felt: error: %s\n", e.what());
+      return 1;
+    }
+    std::fprintf(stderr, "assemble: wrote %s from %zu bands\n", assembled.c_str(), bands.size());
+    return 0;
+  }
   if (*help_cmd) {
     if (!felt::lang::print_help(topic, std::cout)) {
       std::fprintf(stderr, "felt: error: no builtin named '%s' (felt help lists them)\n", topic.c_str());
@@ -138,6 +158,20 @@ int cli_main(int argc, char** argv) {
     }
     options.overrides["firstframe"] = a;
     options.overrides["lastframe"] = b;
+  }
+  if (!tile.empty()) {
+    // K/N with 0 <= K < N.
+    const size_t slash = tile.find('/');
+    const std::string k = tile.substr(0, slash), n = slash == std::string::npos ? "" : tile.substr(slash + 1);
+    auto number = [](const std::string& t) {
+      return !t.empty() && t.size() < 7 && t.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (!number(k) || !number(n) || std::stoi(n) < 1 || std::stoi(k) >= std::stoi(n)) {
+      std::fprintf(stderr, "felt: error: --tile needs K/N with 0 <= K < N, got '%s'\n", tile.c_str());
+      return 2;
+    }
+    options.render.band = std::stoi(k);
+    options.render.bands = std::stoi(n);
   }
   if (*run_cmd && !wedge.empty()) {
     // One run per value; every image it writes is tagged with the value.
