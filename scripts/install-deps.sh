@@ -18,3 +18,16 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo_cmd apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+# The farm test starts a Slurm cluster on this machine (tests/cli/farm_slurm.sh); without
+# these packages it is skipped, so a failure here is a warning, not the end of set-up.
+farm=()
+for p in slurm-wlm munge; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || farm+=("$p")
+done
+if [ ${#farm[@]} -gt 0 ]; then
+  echo "installing: ${farm[*]}" >&2
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  { $sudo_cmd apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${farm[@]}"; } ||
+    echo "warning: could not install ${farm[*]}: the Slurm farm test will be skipped" >&2
+fi

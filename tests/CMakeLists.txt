@@ -199,6 +199,13 @@ add_test(NAME cli.tiles
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles_scene.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles.cmake)
 
+# felt farm end to end on a Slurm cluster the test starts on this machine (skipped, with
+# the reason, where Slurm cannot start).
+add_test(NAME cli.farm_slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/farm_slurm.sh $<TARGET_FILE:felt_cli> ${CMAKE_CURRENT_BINARY_DIR}/tmp/farm
+          ${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles_scene.felt)
+set_tests_properties(cli.farm_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+
 add_test(NAME cli.frames
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/hotcold.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/frames.cmake)

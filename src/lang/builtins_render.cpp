@@ -12,15 +12,6 @@ namespace felt::lang {
 
 namespace {
 
-// cloud.exr -> cloud.tile2of8.exr: a band of a farm render (only EXR holds one).
-std::string band_path(const std::string& path, int band, int bands) {
-  const size_t dot = path.rfind('.');
-  const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
-  if (ext != ".exr" && ext != ".EXR")
-    throw Error("render: --tile renders bands of an EXR image; '" + path + "' is not one (render to .exr, or give -o NAME.exr)");
-  return path.substr(0, dot) + ".tile" + std::to_string(band) + "of" + std::to_string(bands) + ext;
-}
-
 constexpr Kind F = Kind::Float, I = Kind::Int, S = Kind::String, V = Kind::Vector, SF = Kind::ScalarField,
                VF = Kind::VectorField, D = Kind::Domain, C = Kind::Camera, L = Kind::Light;
 

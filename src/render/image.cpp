@@ -96,6 +96,13 @@ std::pair<int, int> band_rows(int height, int band, int bands, int tile) {
   return {a * tile, std::min(height, b * tile)};
 }
 
+std::string band_path(const std::string& path, int band, int bands) {
+  if (!ends_with(path, ".exr"))
+    throw Error("render: --tile renders bands of an EXR image; '" + path + "' is not one (render to .exr, or give -o NAME.exr)");
+  const size_t dot = path.size() - 4;
+  return path.substr(0, dot) + ".tile" + std::to_string(band) + "of" + std::to_string(bands) + path.substr(dot);
+}
+
 void assemble_bands(const std::vector<std::string>& bands, const std::string& path) {
   if (bands.empty()) throw Error("assemble: no bands given");
   if (!ends_with(path, ".exr")) throw Error("assemble: the whole image is an EXR file, not '" + path + "'");

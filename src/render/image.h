@@ -30,6 +30,10 @@ void write_image(const std::string& path, const Image& image, const float backgr
 // tile rows.
 std::pair<int, int> band_rows(int height, int band, int bands, int tile);
 
+// cloud.exr -> cloud.tile2of8.exr: the file of band `band` of `bands`; felt::Error
+// unless `path` names an EXR (a PNG cannot hold a band).
+std::string band_path(const std::string& path, int band, int bands);
+
 // Reads the bands (EXR files written from one render with felt run --tile K/N) and writes
 // the whole image to `path`: the same pixels, and the same file, as the render written
 // at once. felt::Error unless they are bands of one image that cover each row once.

@@ -4,13 +4,16 @@
 #include <CLI/CLI.hpp>
 
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "demo.h"
+#include "farm.h"
 #include "felt/version.h"
 #include "lang/driver.h"
 #include "render/image.h"
@@ -106,6 +109,26 @@ int cli_main(int argc, char** argv) {
   check_cmd->add_option("script", script, "the .felt file")->required();
   check_cmd->add_option("--set", sets, "check params overrides too");
 
+  felt::FarmOptions farm;
+  std::string farm_frames;
+  auto* farm_cmd = app.add_subcommand("farm", "submit a frame range, a wedge or the bands of one image as a Slurm job array");
+  farm_cmd->add_option("script", script, "the .felt file")->required();
+  farm_cmd->add_option("--frames", farm_frames, "one task per frame of A-B");
+  farm_cmd->add_option("--wedge", farm.wedge, "one task per value: --wedge billow=0.33,0.5,1");
+  farm_cmd->add_option("--tiles", farm.tiles, "N tasks, each a band of the image, then one that assembles -o NAME.exr")
+      ->check(CLI::Range(1, 4096));
+  farm_cmd->add_option("-o,--output", overrides.output, "image path (.exr for --tiles)");
+  farm_cmd->add_option("--width", overrides.width, "image width")->check(CLI::Range(1, 65536));
+  farm_cmd->add_option("--height", overrides.height, "image height")->check(CLI::Range(1, 65536));
+  farm_cmd->add_option("--step", overrides.step, "ray-march step")->check(kFinitePositive);
+  farm_cmd->add_option("--set", sets, "override a param in every task: --set name=value (repeatable)");
+  farm_cmd->add_option("--dir", farm.dir, "the job's folder: scripts, logs, done markers (default felt-farm/SCRIPT)");
+  farm_cmd->add_option("--partition", farm.partition, "the Slurm partition");
+  farm_cmd->add_option("--cpus", farm.cpus, "cpus per task")->check(CLI::Range(1, 4096));
+  farm_cmd->add_option("--retries", farm.retries, "further attempts of a failed task (default 2)")->check(CLI::Range(0, 100));
+  farm_cmd->add_flag("--wait", farm.wait, "wait until the job has finished (and the bands are assembled)");
+  farm_cmd->add_flag("--dry-run", farm.dry_run, "write the task scripts and print the sbatch commands, submit nothing");
+
   std::string assembled;
   std::vector<std::string> bands;
   auto* assemble_cmd = app.add_subcommand("assemble", "join the bands of a render made with felt run --tile K/N into one EXR");
@@ -123,6 +146,37 @@ int cli_main(int argc, char** argv) {
   }
   felt::set_thread_count(threads);
   felt::set_progress_enabled(true);  // bars on a terminal, for work over half a second
+  if (*farm_cmd) {
+    if (!farm_frames.empty()) {
+      const size_t dash = farm_frames.find('-');
+      const std::string a = farm_frames.substr(0, dash), b = dash == std::string::npos ? a : farm_frames.substr(dash + 1);
+      auto number = [](const std::string& t) {
+        return !t.empty() && t.size() < 10 && t.find_first_not_of("0123456789") == std::string::npos;
+      };
+      if (!number(a) || !number(b) || std::stol(a) > std::stol(b)) {
+        std::fprintf(stderr, "felt: error: --frames needs A-B with 0 <= A <= B (or one frame A), got '%s'\n", farm_frames.c_str());
+        return 2;
+      }
+      farm.first_frame = int(std::stol(a));
+      farm.last_frame = int(std::stol(b));
+    }
+    std::error_code ec;
+    farm.felt = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+    farm.script = std::filesystem::absolute(script, ec).string();
+    if (farm.dir.empty()) farm.dir = "felt-farm/" + std::filesystem::path(script).stem().string();
+    farm.dir = std::filesystem::absolute(farm.dir, ec).string();
+    farm.output = overrides.output;
+    for (const std::string& s : sets) farm.run_args.insert(farm.run_args.end(), {"--set", s});
+    if (!overrides.output.empty()) farm.run_args.insert(farm.run_args.end(), {"-o", overrides.output});
+    if (overrides.width > 0) farm.run_args.insert(farm.run_args.end(), {"--width", std::to_string(overrides.width)});
+    if (overrides.height > 0) farm.run_args.insert(farm.run_args.end(), {"--height", std::to_string(overrides.height)});
+    if (overrides.step > 0) {  // the shortest text that reads back as the same float
+      char text[32];
+      const auto end = std::to_chars(text, text + sizeof text, overrides.step).ptr;
+      farm.run_args.insert(farm.run_args.end(), {"--step", std::string(text, end)});
+    }
+    return felt::run_farm(farm);
+  }
   if (*assemble_cmd) {
     try {
       felt::assemble_bands(bands, assembled);
