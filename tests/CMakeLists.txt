@@ -199,6 +199,9 @@ add_test(NAME cli.tiles
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles_scene.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles.cmake)
 
+add_test(NAME cli.farm_dry_run
+  COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles_scene.felt
+          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/farm_dry_run.cmake)
 # felt farm end to end on a Slurm cluster the test starts on this machine (skipped, with
 # the reason, where Slurm cannot start).
 add_test(NAME cli.farm_slurm

@@ -107,14 +107,22 @@ std::string sbatch_common(const FarmOptions& o, const std::string& name) {
 }  // namespace
 
 int run_farm(const FarmOptions& o) {
-  try {
+  std::vector<std::vector<std::string>> tasks;
+  try {  // bad usage: exit status 2
     const int kinds = (o.first_frame >= 0) + !o.wedge.empty() + (o.tiles > 0);
     if (kinds != 1) throw Error("farm: give one of --frames A-B, --wedge name=v1,v2,... or --tiles N");
+    if (!o.wedge.empty() && (o.wedge.find('=') == std::string::npos || o.wedge.find('=') == 0))
+      throw Error("farm: --wedge needs name=v1,v2,..., got '" + o.wedge + "'");
     if (o.tiles > 0 && o.output.empty()) throw Error("farm: --tiles needs -o NAME.exr, the image the bands assemble into");
     if (o.tiles > 0) band_path(o.output, 0, o.tiles);  // an EXR, or say so now
     if (o.retries < 0 || o.retries > 100) throw Error("farm: --retries must be between 0 and 100");
-    const auto tasks = task_arguments(o);
+    tasks = task_arguments(o);
     if (tasks.empty()) throw Error("farm: nothing to run");
+  } catch (const Error& e) {
+    std::fprintf(stderr, "felt: error: %s\n", e.what());
+    return 2;
+  }
+  try {
     const std::string cwd = fs::current_path().string();
     fs::create_directories(o.dir + "/logs");
     fs::create_directories(o.dir + "/done");

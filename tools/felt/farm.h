@@ -26,7 +26,7 @@ struct FarmOptions {
 // Writes the job's scripts into options.dir and submits them with sbatch: one array task
 // per frame, wedge value or band (a task whose output is done is skipped when the job is
 // submitted again; a failed one is retried), and for bands an assembly job after them.
-// Returns the exit status (0 submitted, or with `wait` finished, 1 failed, 2 bad usage);
+// Returns the exit status (0 submitted, or with `wait` finished; 1 failed; 2 bad usage);
 // says what it did on stderr.
 int run_farm(const FarmOptions& options);
 
