@@ -43,16 +43,18 @@ void write_script(const std::string& path, const std::string& text) {
   fs::permissions(path, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec, fs::perm_options::replace);
 }
 
-// Runs a command, returning its standard output; felt::Error with it if it fails.
+// Runs a command, returning its standard output (its errors go to ours); felt::Error
+// if it fails.
 std::string run_command(const std::string& command) {
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  std::fflush(stderr);
+  FILE* p = popen(command.c_str(), "r");
   if (!p) throw Error("cannot run " + command);
   std::string out;
   char buf[512];
   while (size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   const int status = pclose(p);
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw Error("'" + command + "' failed:\n" + out);
+    throw Error("'" + command + "' failed" + (out.empty() ? std::string() : ":\n" + out));
   return out;
 }
 
