@@ -7,27 +7,21 @@ packages=(cmake ninja-build g++ pkg-config
   libopenexr-dev libimath-dev libpng-dev libcli11-dev libgtest-dev libbenchmark-dev)
 # scripts/fuzz.sh builds the libFuzzer targets with clang: FELT_DEPS_FUZZ=1 adds it.
 if [ "${FELT_DEPS_FUZZ:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
+
+# Installs those of the given packages that are missing (with apt-get, as root).
+install_missing() {
+  local missing=() p sudo_cmd=""
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -gt 0 ] || return 0
   echo "installing: ${missing[*]}" >&2
-  sudo_cmd=""
   [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
-  $sudo_cmd apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+  $sudo_cmd apt-get update -qq &&
+    DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+install_missing "${packages[@]}"
 # The farm test starts a Slurm cluster on this machine (tests/cli/farm_slurm.sh); without
 # these packages it is skipped, so a failure here is a warning, not the end of set-up.
-farm=()
-for p in slurm-wlm munge; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || farm+=("$p")
-done
-if [ ${#farm[@]} -gt 0 ]; then
-  echo "installing: ${farm[*]}" >&2
-  sudo_cmd=""
-  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
-  { $sudo_cmd apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${farm[@]}"; } ||
-    echo "warning: could not install ${farm[*]}: the Slurm farm test will be skipped" >&2
-fi
+install_missing slurm-wlm munge || echo "warning: could not install slurm-wlm and munge: the Slurm farm test will be skipped" >&2

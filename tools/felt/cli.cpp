@@ -40,6 +40,22 @@ bool parse_sets(const std::vector<std::string>& sets, std::map<std::string, std:
   return true;
 }
 
+// --frames A-B (or one frame A), frame numbers 0 or more; false (and says why) otherwise.
+bool parse_frames(const std::string& text, int& first, int& last) {
+  const size_t dash = text.find('-');
+  const std::string a = text.substr(0, dash), b = dash == std::string::npos ? a : text.substr(dash + 1);
+  auto number = [](const std::string& t) {
+    return !t.empty() && t.size() < 10 && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (!number(a) || !number(b) || std::stol(a) > std::stol(b)) {
+    std::fprintf(stderr, "felt: error: --frames needs A-B with 0 <= A <= B (or one frame A), got '%s'\n", text.c_str());
+    return false;
+  }
+  first = int(std::stol(a));
+  last = int(std::stol(b));
+  return true;
+}
+
 // A finite number > 0 (CLI11's PositiveNumber lets NaN through).
 const CLI::Validator kFinitePositive(
     [](std::string& s) {
@@ -148,17 +164,7 @@ int cli_main(int argc, char** argv) {
   felt::set_progress_enabled(true);  // bars on a terminal, for work over half a second
   if (*farm_cmd) {
     if (!farm_frames.empty()) {
-      const size_t dash = farm_frames.find('-');
-      const std::string a = farm_frames.substr(0, dash), b = dash == std::string::npos ? a : farm_frames.substr(dash + 1);
-      auto number = [](const std::string& t) {
-        return !t.empty() && t.size() < 10 && t.find_first_not_of("0123456789") == std::string::npos;
-      };
-      if (!number(a) || !number(b) || std::stol(a) > std::stol(b)) {
-        std::fprintf(stderr, "felt: error: --frames needs A-B with 0 <= A <= B (or one frame A), got '%s'\n", farm_frames.c_str());
-        return 2;
-      }
-      farm.first_frame = int(std::stol(a));
-      farm.last_frame = int(std::stol(b));
+      if (!parse_frames(farm_frames, farm.first_frame, farm.last_frame)) return 2;
     }
     std::error_code ec;
     farm.felt = std::filesystem::read_symlink("/proc/self/exe", ec).string();
@@ -200,18 +206,10 @@ int cli_main(int argc, char** argv) {
   options.max_steps = max_steps;
   if (!parse_sets(sets, options.overrides)) return 2;
   if (!frames.empty()) {
-    // A or A-B, frame numbers 0 or more.
-    const size_t dash = frames.find('-');
-    const std::string a = frames.substr(0, dash), b = dash == std::string::npos ? a : frames.substr(dash + 1);
-    auto number = [](const std::string& t) {
-      return !t.empty() && t.size() < 10 && t.find_first_not_of("0123456789") == std::string::npos;
-    };
-    if (!number(a) || !number(b) || std::stol(a) > std::stol(b)) {
-      std::fprintf(stderr, "felt: error: --frames needs A-B with 0 <= A <= B (or one frame A), got '%s'\n", frames.c_str());
-      return 2;
-    }
-    options.overrides["firstframe"] = a;
-    options.overrides["lastframe"] = b;
+    int first = 0, last = 0;
+    if (!parse_frames(frames, first, last)) return 2;
+    options.overrides["firstframe"] = std::to_string(first);
+    options.overrides["lastframe"] = std::to_string(last);
   }
   if (!tile.empty()) {
     // K/N with 0 <= K < N.
