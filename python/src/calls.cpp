@@ -56,11 +56,15 @@ py::object call_builtin(const std::string& name, py::args args, py::kwargs kwarg
     if (retry) o = lang::resolve_overload(*b, positional, named, order, ignored, what);
   }
   if (!o) throw py::type_error(why);
+  std::vector<lang::Value> values;
+  std::vector<Type> types;
+  for (const Converted& c : given) {
+    values.push_back(c.value.value);
+    types.push_back(c.value.type);
+  }
   std::ostringstream out, err;
   if (o->variadic) {  // print
-    std::string line;
-    for (size_t k = 0; k < given.size(); ++k) line += (k ? " " : "") + lang::format_value(given[k].value.value, given[k].value.type);
-    write_to("stdout", line + "\n");
+    write_to("stdout", lang::print_line(values, types) + "\n");
     return py::none();
   }
   lang::RenderOverrides render;
@@ -70,11 +74,7 @@ py::object call_builtin(const std::string& name, py::args args, py::kwargs kwarg
   ca.out = &out;
   ca.err = &err;
   ca.render = &render;
-  for (size_t p = 0; p < o->params.size(); ++p) {
-    const int k = order[p];
-    if (k < 0) ca.values.push_back(o->params[p].default_value);
-    else ca.values.push_back(lang::convert(given[size_t(k)].value.value, given[size_t(k)].value.type, o->params[p].type));
-  }
+  ca.values = lang::bind_arguments(*o, order, values, types);
   lang::Value result;
   {
     py::gil_scoped_release unlocked;

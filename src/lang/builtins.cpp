@@ -562,6 +562,23 @@ const Overload* resolve_overload(const Builtin& b, const std::vector<Type>& posi
   return best;
 }
 
+std::vector<Value> bind_arguments(const Overload& o, const std::vector<int>& order, const std::vector<Value>& values,
+                                  const std::vector<Type>& types) {
+  std::vector<Value> bound;
+  for (size_t i = 0; i < o.params.size(); ++i) {
+    const int k = i < order.size() ? order[i] : -1;
+    if (k < 0) bound.push_back(o.params[i].default_value);
+    else bound.push_back(convert(values[size_t(k)], types[size_t(k)], o.params[i].type));
+  }
+  return bound;
+}
+
+std::string print_line(const std::vector<Value>& values, const std::vector<Type>& types) {
+  std::string line;
+  for (size_t i = 0; i < values.size(); ++i) line += (i ? " " : "") + format_value(values[i], types[i]);
+  return line;
+}
+
 Builtin& Registry::add(const std::string& name, const std::string& doc) {
   Builtin& b = builtins_[name];
   b.name = name;

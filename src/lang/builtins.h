@@ -139,6 +139,14 @@ const Overload* resolve_overload(const Builtin& b, const std::vector<Type>& posi
                                  const std::vector<std::pair<std::string, Type>>& named, std::vector<int>& order,
                                  std::string& why, const std::string& what);
 
+// What an overload's implementation receives (CallArgs::values): for each parameter the
+// argument `order` names (resolve_overload's), converted to the parameter's type, or its
+// default. Shared by the interpreter and the Python module.
+std::vector<Value> bind_arguments(const Overload& o, const std::vector<int>& order, const std::vector<Value>& values,
+                                  const std::vector<Type>& types);
+// print's line: the values formatted (format_value), separated by spaces.
+std::string print_line(const std::vector<Value>& values, const std::vector<Type>& types);
+
 // The names scripts give interpolations ("linear", "cubic") and outsides ("background",
 // "extrapolate", "periodic"); felt::Error for any other.
 Interpolation interpolation_named(const std::string& s);

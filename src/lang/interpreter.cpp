@@ -413,9 +413,7 @@ class Interpreter {
     for (const auto& a : args) raw.push_back(eval(*a));
     for (const auto& n : named) raw.push_back(eval(*n.value));
     if (o.variadic) {  // print
-      std::string line;
-      for (size_t i = 0; i < raw.size(); ++i) line += (i ? " " : "") + format_value(raw[i], types[i]);
-      *opt_.out << line << '\n';
+      *opt_.out << print_line(raw, types) << '\n';
       opt_.out->flush();
       return {};
     }
@@ -426,11 +424,7 @@ class Interpreter {
     ca.out = opt_.out;
     ca.err = opt_.err;
     ca.render = &opt_.render;
-    for (size_t i = 0; i < o.params.size(); ++i) {
-      const int k = order[i];
-      if (k < 0) ca.values.push_back(o.params[i].default_value);
-      else ca.values.push_back(convert(raw[size_t(k)], types[size_t(k)], o.params[i].type));
-    }
+    ca.values = bind_arguments(o, order, raw, types);
     // Whatever a builtin (or a library under it) throws becomes an error at the call.
     try {
       return o.impl(ca);
