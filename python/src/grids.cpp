@@ -105,7 +105,8 @@ vector (axis * angle in radians). Samples live at cell centres.)doc");
 
 Make one with felt.scalarcache(domain) / felt.vectorcache(domain), from a file with
 felt.readcache, or from a NumPy array with felt.cache_from_array. Its contents are
-immutable snapshots: c.array() is a read-only view of them, without a copy.)doc");
+immutable snapshots: c.array() is a read-only view of them, without a copy (a copy
+when the cache is sparse).)doc");
   c.def_property_readonly("domain", &Cache::domain);
   c.def_property_readonly("type", [](const Cache& x) { return x.type() == FieldType::Scalar ? "scalar" : "vector"; });
   c.def_property_readonly("background", [](const Cache& x) -> py::object {

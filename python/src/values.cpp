@@ -260,7 +260,9 @@ py::array_t<float, py::array::c_style | py::array::forcecast> points_array(py::h
   return py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
 }
 
-py::array grid_array(const GridRef& grid) {
+py::array grid_array(const GridRef& stored) {
+  // A sparse grid's array is a dense copy (checked against the memory limit).
+  const GridRef grid = densified(stored);
   const py::ssize_t f = sizeof(float), nc = grid->components();
   std::vector<py::ssize_t> shape = {py::ssize_t(grid->nx()), py::ssize_t(grid->ny()), py::ssize_t(grid->nz())};
   std::vector<py::ssize_t> strides = {nc * f, nc * f * shape[0], nc * f * shape[0] * shape[1]};

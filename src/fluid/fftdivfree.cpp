@@ -266,7 +266,8 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
   // A velocity cached on the region's own cells (the previous frame's projection, a
   // cacheread): its values are copied as they are.
   const GridRef* same_cells = grid_on_cells(u, region);
-  const GridData* cached = same_cells && (*same_cells)->components() == 3 ? same_cells->get() : nullptr;
+  const GridData* cached =
+      same_cells && (*same_cells)->components() == 3 && !(*same_cells)->sparse() ? same_cells->get() : nullptr;
   const Tape tape = compile({cached ? Field(Vec3(0, 0, 0)) : u});
   PerThread<PlaneState> plane_state([&] {
     PlaneState s;

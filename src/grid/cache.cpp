@@ -37,29 +37,6 @@ void evaluate_cells(const Field& f, const Domain& domain, Progress* progress, Co
 
 }  // namespace
 
-GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Outside outside) {
-  if (!f.valid()) throw Error("cachewrite: undefined field");
-  check_cacheable(f.type(), "cachewrite");
-  // A field that is a grid on these very cells, with this background: its samples are
-  // its values, so the grid itself (immutable, shared) is the result. Caching
-  // fftdivfree's periodic velocity for a file then keeps it exactly, tiling included; a
-  // cache that asks for an outside of its own says so.
-  if (const GridRef* same = grid_on_cells(f, domain);
-      same && (*same)->background_vector() == background &&
-      (outside == Outside::Background || (*same)->outside() == outside))
-    return *same;
-  const int nc = component_count(f.type());
-  auto grid = std::make_shared<GridData>(domain, nc, background, GridData::Unset{});  // every cell is written below
-  float* out = grid->mutable_data();
-  Progress progress("cachewrite", (domain.cell_count() + kBatch - 1) / kBatch);
-  evaluate_cells(f, domain, &progress, [&](int64_t begin, int64_t m, float* const* vals) {
-    for (int64_t q = 0; q < m; ++q)
-      for (int c = 0; c < nc; ++c) out[(begin + q) * nc + c] = vals[c][q];
-  });
-  grid->set_outside(outside);
-  return grid;
-}
-
 double integrate(const Field& f, const Domain& domain) {
   if (!f.valid() || f.type() != FieldType::Scalar) throw Error("integral: the field must be a scalarfield");
   std::vector<double> partial(size_t((domain.cell_count() + kBatch - 1) / kBatch), 0.0);
@@ -94,12 +71,10 @@ Field grid_field(const GridRef& grid, Interpolation interpolation) {
   return leaf_field(std::make_shared<const GridLeaf>(grid, interpolation));
 }
 
-Cache::Cache(const Domain& domain, FieldType type, Vec3 background, Outside outside)
-    : domain_(domain), type_(type), background_(background), outside_(outside) {
+Cache::Cache(const Domain& domain, FieldType type, Vec3 background, Outside outside, const GridOptions& options)
+    : domain_(domain), type_(type), background_(background), outside_(outside), options_(options) {
   check_cacheable(type, "cache");
-  auto grid = std::make_shared<GridData>(domain, component_count(type), background);
-  grid->set_outside(outside);
-  grid_ = std::move(grid);
+  grid_ = background_grid(domain, component_count(type), background, outside, options.storage);
 }
 
 Cache::Cache(GridRef grid)
@@ -117,7 +92,7 @@ void Cache::write(const Field& f) {
     throw Error(std::string("cachewrite: cannot write a ") + field_type_name(f.type()) + " into a " +
                 (type_ == FieldType::Scalar ? "scalarcache" : "vectorcache"));
   // The old contents stay until the new ones exist, so a failed write loses nothing.
-  grid_ = sample_to_grid(f, domain_, background_, outside_);
+  grid_ = sample_to_grid(f, domain_, background_, outside_, options_);
 }
 
 Field Cache::read(Interpolation interpolation) const { return grid_field(grid_, interpolation); }

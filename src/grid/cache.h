@@ -3,19 +3,41 @@
 #pragma once
 
 #include "field/field.h"
+#include "grid/brick_plan.h"
 #include "grid/grid_data.h"
 #include "grid/interpolation.h"
 
 namespace felt {
 
-// Samples `f` at every cell centre of `domain` in parallel; bit-identical for any
-// thread count. `f` must be a scalar or vector field; `background` and `outside` say
-// what the grid reads beyond its cells (grid/grid_data.h).
-GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Outside outside = Outside::Background);
+// How a grid stores its values. Auto (the default) is sparse when at most a quarter of
+// the bricks need values of their own (the rest constant, by the field's bounds), or
+// when a dense grid would not fit in memory; dense otherwise, where reads are fastest.
+enum class Storage : unsigned char { Auto, Dense, Sparse };
+
+struct GridOptions {
+  Storage storage = Storage::Auto;
+  ValueClamp clamp;  // scalar grids only
+};
+
+// Samples `f` at the cell centres of `domain` in parallel; bit-identical for any thread
+// count. `f` must be a scalar or vector field; `background` and `outside` say what the
+// grid reads beyond its cells (grid/grid_data.h). Only the bricks the field's interval
+// bounds leave undecided are evaluated (brick_plan.h), so the cost follows the occupied
+// volume; the others hold the bound's value.
+GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Outside outside = Outside::Background,
+                       const GridOptions& options = {});
 inline GridRef sample_to_grid(const Field& f, const Domain& domain, float background = 0.0f,
-                              Outside outside = Outside::Background) {
-  return sample_to_grid(f, domain, Vec3(background), outside);
+                              Outside outside = Outside::Background, const GridOptions& options = {}) {
+  return sample_to_grid(f, domain, Vec3(background), outside, options);
 }
+
+// A grid all of whose cells hold the background: sparse (one constant block) unless
+// `storage` asks for dense.
+GridRef background_grid(const Domain& domain, int components, Vec3 background, Outside outside, Storage storage);
+
+// The same values stored densely, for consumers of whole arrays (the memory check first);
+// a dense grid itself.
+GridRef densified(const GridRef& grid);
 
 // The integral of a scalar field over a domain by the midpoint rule: the sum of its
 // values at the cell centres times the cell volume (so a field cached on the same
@@ -37,9 +59,12 @@ class Cache {
   // Allocates (and checks the memory limit) now, so a too-large domain fails at the
   // declaration. Contents start as the background value.
   // A scalar cache's background is background.x.
-  Cache(const Domain& domain, FieldType type, Vec3 background, Outside outside = Outside::Background);
-  Cache(const Domain& domain, FieldType type, float background = 0.0f, Outside outside = Outside::Background)
-      : Cache(domain, type, Vec3(background), outside) {}
+  // A cache that may be sparse allocates only its brick table here.
+  Cache(const Domain& domain, FieldType type, Vec3 background, Outside outside = Outside::Background,
+        const GridOptions& options = {});
+  Cache(const Domain& domain, FieldType type, float background = 0.0f, Outside outside = Outside::Background,
+        const GridOptions& options = {})
+      : Cache(domain, type, Vec3(background), outside, options) {}
   // A cache holding an existing scalar or vector grid (its domain, background, outside).
   explicit Cache(GridRef grid);
 
@@ -47,6 +72,7 @@ class Cache {
   FieldType type() const { return type_; }
   const Vec3& background() const { return background_; }
   Outside outside() const { return outside_; }
+  const GridOptions& options() const { return options_; }
   const GridRef& grid() const { return grid_; }
 
   void write(const Field& f);  // cachewrite
@@ -59,6 +85,7 @@ class Cache {
   FieldType type_;
   Vec3 background_;
   Outside outside_;
+  GridOptions options_;
   GridRef grid_;
 };
 

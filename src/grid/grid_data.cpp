@@ -1,4 +1,4 @@
-// Dense grid allocation with the memory-limit check.
+// Grid allocation with the memory-limit check, and the brick bounds of dense and sparse grids.
 #include "grid/grid_data.h"
 
 #include <algorithm>
@@ -34,6 +34,46 @@ GridData::GridData(const Domain& domain, int components, Vec3 background, const 
   FELT_ASSERT(values != nullptr);
 }
 
+GridData::GridData(const Domain& domain, int components, Vec3 background, SparseBricks bricks)
+    : domain_(domain), components_(components), background_(background), to_index_(domain.world_to_index()),
+      count_(size_t(domain.cell_count()) * size_t(components)),
+      sparse_(std::make_unique<const SparseBricks>(std::move(bricks))) {
+  FELT_ASSERT(components == 1 || components == 3 || components == 9);
+  FELT_ASSERT(sparse_->bx == (nx() + kBrick - 1) / kBrick && sparse_->by == (ny() + kBrick - 1) / kBrick &&
+              sparse_->bz == (nz() + kBrick - 1) / kBrick && sparse_->table.size() == size_t(sparse_->bx * sparse_->by * sparse_->bz));
+}
+
+double GridData::storage_bytes() const {
+  if (!sparse_) return double(count_) * sizeof(float);
+  return SparseBricks::bytes(double(sparse_->table.size()), sparse_->blocks, components_);
+}
+
+std::string GridData::describe_storage() const {
+  if (!sparse_) return "dense, " + format_bytes(storage_bytes());
+  return "sparse, " + std::to_string(sparse_->stored()) + " of " + std::to_string(sparse_->table.size()) +
+         " bricks stored, " + format_bytes(storage_bytes());
+}
+
+namespace {
+
+// Minimum and maximum of each component of one sparse block over the cells of its brick
+// inside the domain (a constant block's first cell stands for all of them).
+void block_bounds(const float* block, int64_t mx, int64_t my, int64_t mz, size_t nc, bool constant, float* lo, float* hi,
+                  bool& nan) {
+  for (int64_t k = 0; k < (constant ? 1 : mz); ++k)
+    for (int64_t j = 0; j < (constant ? 1 : my); ++j)
+      for (int64_t i = 0; i < (constant ? 1 : mx); ++i) {
+        const float* v = block + SparseBricks::in_brick(i, j, k) * nc;
+        for (size_t c = 0; c < nc; ++c) {
+          if (std::isnan(v[c])) nan = true;
+          lo[c] = std::min(lo[c], v[c]);
+          hi[c] = std::max(hi[c], v[c]);
+        }
+      }
+}
+
+}  // namespace
+
 const GridData::Bricks& GridData::bricks() const {
   std::call_once(bricks_once_, [this] {
     const size_t nc = size_t(components_);
@@ -45,7 +85,20 @@ const GridData::Bricks& GridData::bricks() const {
     const size_t n = size_t(fine.nx * fine.ny * fine.nz) * nc;
     fine.lo.assign(n, INFINITY);
     fine.hi.assign(n, -INFINITY);
-    for (int64_t k = 0; k < nz(); ++k)
+    if (sparse_) {
+      // A sparse grid's bricks are its blocks: each is bounded once, from its own cells.
+      const SparseBricks& s = *sparse_;
+      for (int64_t bk = 0; bk < fine.nz; ++bk)
+        for (int64_t bj = 0; bj < fine.ny; ++bj)
+          for (int64_t bi = 0; bi < fine.nx; ++bi) {
+            const size_t b = size_t((bk * fine.ny + bj) * fine.nx + bi);
+            const uint32_t block = s.table[b];
+            block_bounds(s.pool.get() + size_t(block) * SparseBricks::kCells * nc, std::min(kBrick, nx() - bi * kBrick),
+                         std::min(kBrick, ny() - bj * kBrick), std::min(kBrick, nz() - bk * kBrick), nc, block < s.tiles,
+                         &fine.lo[b * nc], &fine.hi[b * nc], bricks_.has_nan);
+          }
+    }
+    for (int64_t k = 0; k < (sparse_ ? 0 : nz()); ++k)
       for (int64_t j = 0; j < ny(); ++j) {
         const int64_t row = ((k / kBrick) * fine.ny + j / kBrick) * fine.nx;
         for (int64_t i = 0; i < nx(); ++i) {

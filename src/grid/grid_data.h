@@ -1,8 +1,11 @@
-// Immutable dense samples of a field at the cell centres of a domain.
+// Immutable samples of a field at the cell centres of a domain, stored densely or in
+// sparse bricks.
 #pragma once
 
 #include <memory>
 #include <mutex>
+#include <string>
+#include <cstdint>
 #include <vector>
 
 #include "math/domain.h"
@@ -22,8 +25,36 @@ enum class Outside : unsigned char {
                 // traced out of the domain
 };
 
-// Values are stored x-fastest, components interleaved: value (i,j,k,c) is at
-// ((k * ny + j) * nx + i) * components + c.
+// A sparse grid's storage: the domain cut into bricks of 8^3 cells (the last along an
+// axis partial), each brick's table entry naming a block of 512 cells in one pool. The
+// first `tiles` blocks are constant (the background, a level set's clamped band, any
+// value a whole brick holds), shared by every brick that holds that value, so a read
+// never asks whether its brick is stored: it always finds a block. Inside a block cells
+// are x-fastest, components interleaved; cells of a partial brick beyond the domain are
+// never read.
+struct SparseBricks {
+  static constexpr int64_t kSide = 8;
+  static constexpr int64_t kCells = kSide * kSide * kSide;
+  int64_t bx = 0, by = 0, bz = 0;  // bricks along each axis
+  uint32_t tiles = 0;              // blocks [0, tiles) are constant
+  uint32_t blocks = 0;             // blocks in the pool, tiles included
+  std::vector<uint32_t> table;     // [(bk * by + bj) * bx + bi] -> block
+  std::unique_ptr<float[]> pool;   // blocks * kCells * components floats
+
+  size_t brick_index(int64_t i, int64_t j, int64_t k) const {
+    return size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
+  }
+  static size_t in_brick(int64_t i, int64_t j, int64_t k) { return size_t(((k & 7) * kSide + (j & 7)) * kSide + (i & 7)); }
+  size_t stored() const { return blocks - tiles; }
+  // The bytes a sparse grid of `blocks` blocks over `bricks` bricks takes.
+  static double bytes(double bricks, double blocks, int components) {
+    return bricks * sizeof(uint32_t) + blocks * double(kCells) * components * sizeof(float);
+  }
+};
+
+// Values of a dense grid are stored x-fastest, components interleaved: value (i,j,k,c)
+// is at ((k * ny + j) * nx + i) * components + c. A sparse grid answers at() and
+// cell() the same values from its bricks; data() is for dense grids only.
 class GridData {
  public:
   // Checks the memory limit before allocating; throws felt::Error if over it.
@@ -42,6 +73,8 @@ class GridData {
   // layout below: nothing is allocated or copied. The owner must not change them while
   // the grid lives.
   GridData(const Domain& domain, int components, Vec3 background, const float* values, std::shared_ptr<const void> owner);
+  // A sparse grid over these bricks (allocated, and checked, by their producer).
+  GridData(const Domain& domain, int components, Vec3 background, SparseBricks bricks);
 
   const Domain& domain() const { return domain_; }
   int components() const { return components_; }
@@ -55,16 +88,36 @@ class GridData {
   int64_t nz() const { return domain_.cells()[2]; }
   size_t value_count() const { return count_; }
 
+  bool sparse() const { return sparse_ != nullptr; }
+  const SparseBricks& sparse_bricks() const {
+    FELT_ASSERT(sparse_ != nullptr);
+    return *sparse_;
+  }
+  // The bytes the values take (a sparse grid's table and blocks).
+  double storage_bytes() const;
+  // "dense, 1.00 MiB" or "sparse, 12 of 512 bricks stored, 25.1 KiB".
+  std::string describe_storage() const;
+
   size_t offset(int64_t i, int64_t j, int64_t k) const {
     return size_t(((k * ny() + j) * nx() + i) * components_);
   }
-  float at(int64_t i, int64_t j, int64_t k, int c = 0) const { return values_[offset(i, j, k) + size_t(c)]; }
-  const float* data() const { return values_; }
+  // The components of cell (i, j, k), dense or sparse.
+  const float* cell(int64_t i, int64_t j, int64_t k) const {
+    if (!sparse_) return values_ + offset(i, j, k);
+    const SparseBricks& s = *sparse_;
+    return s.pool.get() + (size_t(s.table[s.brick_index(i, j, k)]) * SparseBricks::kCells + SparseBricks::in_brick(i, j, k)) *
+                              size_t(components_);
+  }
+  float at(int64_t i, int64_t j, int64_t k, int c = 0) const { return cell(i, j, k)[c]; }
+  const float* data() const {
+    FELT_ASSERT(!sparse_);
+    return values_;
+  }
   // Mutable access is for the producer (cachewrite, file readers) before the grid is
   // shared; once inside a field graph a GridData is never written again. Not for a grid
   // over borrowed values.
   float* mutable_data() {
-    FELT_ASSERT(owned_ != nullptr);
+    FELT_ASSERT(owned_ != nullptr && !sparse_);
     return owned_.get();
   }
   void set_outside(Outside outside) { outside_ = outside; }
@@ -95,6 +148,7 @@ class GridData {
   std::unique_ptr<float[]> owned_;  // the values, unless borrowed
   std::shared_ptr<const void> owner_;  // keeps borrowed values alive
   const float* values_ = nullptr;
+  std::unique_ptr<const SparseBricks> sparse_;  // the values, if sparse
   mutable std::once_flag bricks_once_;
   mutable Bricks bricks_;
 };

@@ -1,4 +1,4 @@
-// Trilinear and Catmull-Rom kernels over dense grids.
+// Trilinear and Catmull-Rom kernels over dense and sparse grids.
 #include "grid/sampler.h"
 
 #include <algorithm>
@@ -128,18 +128,42 @@ inline void make_axis(float u, int64_t n, bool periodic, Axis<Taps>& a) {
   else cubic_axis(u, n, a);
 }
 
+// Where cell (i, j, k)'s NC components are: in a dense grid's array, or in the block
+// its brick's table entry names. The kernels below read cells only through these, so
+// both storages give the same arithmetic, and the same bits.
+template <int NC>
+struct DenseCells {
+  const float* data;
+  int64_t nx, ny;
+  explicit DenseCells(const GridData& g) : data(g.data()), nx(g.nx()), ny(g.ny()) {}
+  const float* operator()(int64_t i, int64_t j, int64_t k) const { return data + ((k * ny + j) * nx + i) * NC; }
+};
+
+template <int NC>
+struct SparseCells {
+  const uint32_t* table;
+  const float* pool;
+  int64_t bx, by;
+  explicit SparseCells(const GridData& g)
+      : table(g.sparse_bricks().table.data()), pool(g.sparse_bricks().pool.get()), bx(g.sparse_bricks().bx),
+        by(g.sparse_bricks().by) {}
+  const float* operator()(int64_t i, int64_t j, int64_t k) const {
+    const size_t brick = size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
+    return pool + (size_t(table[brick]) * SparseBricks::kCells + SparseBricks::in_brick(i, j, k)) * NC;
+  }
+};
+
 // The interpolant at point p from its axes' taps: the values, and (order 1) their world
 // gradients.
-template <int Taps, int NC>
-inline void interpolate(const float* data, int64_t nx, int64_t ny, const Domain::Affine& t, int order,
-                        const Axis<Taps>& ax, const Axis<Taps>& ay, const Axis<Taps>& az, float* const* out, size_t p) {
+template <int Taps, int NC, class Cells>
+inline void interpolate(const Cells& cells, const Domain::Affine& t, int order, const Axis<Taps>& ax,
+                        const Axis<Taps>& ay, const Axis<Taps>& az, float* const* out, size_t p) {
   float val[NC] = {}, du[NC] = {}, dv[NC] = {}, dw[NC] = {};
   for (int k = 0; k < Taps; ++k) {
     for (int j = 0; j < Taps; ++j) {
-      const float* row = data + ((az.idx[k] * ny + ay.idx[j]) * nx) * NC;
       const float wjk = ay.w[j] * az.w[k];
       for (int i = 0; i < Taps; ++i) {
-        const float* cell = row + ax.idx[i] * NC;
+        const float* cell = cells(ax.idx[i], ay.idx[j], az.idx[k]);
         const float wt = ax.w[i] * wjk;
         for (int c = 0; c < NC; ++c) val[c] += wt * cell[c];
         if (order > 0) {
@@ -178,12 +202,12 @@ inline void put_background(const GridData& g, int order, float* const* out, size
     for (int c = NC; c < NC * 4; ++c) out[c][p] = 0;
 }
 
-template <int Taps, int NC>
+template <int Taps, int NC, class Cells>
 void sample_points(const GridData& g, int order, const float* x, const float* y, const float* z,
                    size_t n, float* const* out) {
   const Domain::Affine& t = g.world_to_index();
   const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
-  const float* data = g.data();
+  const Cells cells(g);
   const bool periodic = g.periodic();
   for (size_t p = 0; p < n; ++p) {
     const auto [u, v, w] = index_of(t, x[p], y[p], z[p]);
@@ -200,7 +224,7 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
     make_axis(u, nx, periodic, ax);
     make_axis(v, ny, periodic, ay);
     make_axis(w, nz, periodic, az);
-    interpolate<Taps, NC>(data, nx, ny, t, order, ax, ay, az, out, p);
+    interpolate<Taps, NC>(cells, t, order, ax, ay, az, out, p);
   }
 }
 
@@ -211,12 +235,12 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
 // continued out, with products of d's along several axes, would amplify it by their
 // product). Its gradient: along an axis beyond the hull the slope at q; along one
 // inside, the interpolant's derivative plus the d-weighted mixed derivatives.
-template <int Taps, int NC>
+template <int Taps, int NC, class Cells>
 void sample_extrapolating(const GridData& g, int order, const float* x, const float* y, const float* z,
                           size_t n, float* const* out) {
   const Domain::Affine& t = g.world_to_index();
   const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
-  const float* data = g.data();
+  const Cells cells(g);
   for (size_t p = 0; p < n; ++p) {
     const auto [u, v, w] = index_of(t, x[p], y[p], z[p]);
     if (!(std::isfinite(u) && std::isfinite(v) && std::isfinite(w))) {  // NaN reads the background
@@ -226,16 +250,15 @@ void sample_extrapolating(const GridData& g, int order, const float* x, const fl
     Axis<Taps> ax, ay, az;
     const float dx = extrapolating_axis(u, nx, ax), dy = extrapolating_axis(v, ny, ay), dz = extrapolating_axis(w, nz, az);
     if (dx == 0 && dy == 0 && dz == 0) {  // inside the hull (most points): the interpolant itself
-      interpolate<Taps, NC>(data, nx, ny, t, order, ax, ay, az, out, p);
+      interpolate<Taps, NC>(cells, t, order, ax, ay, az, out, p);
       continue;
     }
     // val accumulates v(q) + sum d_a dv/du_a(q); g[a] the gradient along index axis a.
     float val[NC] = {}, gu[NC] = {}, gv[NC] = {}, gw[NC] = {};
     for (int k = 0; k < Taps; ++k) {
       for (int j = 0; j < Taps; ++j) {
-        const float* row = data + ((az.idx[k] * ny + ay.idx[j]) * nx) * NC;
         for (int i = 0; i < Taps; ++i) {
-          const float* cell = row + ax.idx[i] * NC;
+          const float* cell = cells(ax.idx[i], ay.idx[j], az.idx[k]);
           const float wx = ax.w[i], wy = ay.w[j], wz = az.w[k];
           const float sx = ax.dw[i] * wy * wz, sy = wx * ay.dw[j] * wz, sz = wx * wy * az.dw[k];
           const float wt = wx * wy * wz + dx * sx + dy * sy + dz * sz;
@@ -295,23 +318,72 @@ void sample_linear_scalar(const GridData& g, const float* x, const float* y, con
   }
 }
 
-template <int Taps>
+// The same over a sparse grid. Most samples (343 in 512 of a uniform spread) have all
+// eight taps in one brick: one table look-up, then strides inside its block. The others
+// look each tap up. The lerps are the dense path's, so the bits are too.
+void sample_linear_scalar_sparse(const GridData& g, const float* x, const float* y, const float* z, size_t n, float* out) {
+  const Domain::Affine& t = g.world_to_index();
+  const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const bool ax = nx > 1, ay = ny > 1, az = nz > 1;
+  const float lx = float(nx - 1), ly = float(ny - 1), lz = float(nz - 1);
+  const float hx = float(nx) - 0.5f, hy = float(ny) - 0.5f, hz = float(nz) - 0.5f;
+  const SparseCells<1> cells(g);
+  const float bg = g.background();
+  for (size_t p = 0; p < n; ++p) {
+    const auto [u, v, w] = index_of(t, x[p], y[p], z[p]);
+    if (!(u >= -0.5f && u <= hx && v >= -0.5f && v <= hy && w >= -0.5f && w <= hz)) {
+      out[p] = bg;
+      continue;
+    }
+    const float cu = std::clamp(u, 0.0f, lx), cv = std::clamp(v, 0.0f, ly), cw = std::clamp(w, 0.0f, lz);
+    const int64_t i = ax ? std::min(int64_t(cu), nx - 2) : 0;
+    const int64_t j = ay ? std::min(int64_t(cv), ny - 2) : 0;
+    const int64_t k = az ? std::min(int64_t(cw), nz - 2) : 0;
+    const float fx = cu - float(i), fy = cv - float(j), fz = cw - float(k);
+    const int64_t i1 = i + ax, j1 = j + ay, k1 = k + az;
+    float c[8];  // c[dz * 4 + dy * 2 + dx]
+    if ((i >> 3) == (i1 >> 3) && (j >> 3) == (j1 >> 3) && (k >> 3) == (k1 >> 3)) {
+      const float* b = cells(i, j, k);
+      const int64_t sx = ax, sy = ay ? 8 : 0, sz = az ? 64 : 0;
+      c[0] = b[0], c[1] = b[sx], c[2] = b[sy], c[3] = b[sy + sx];
+      c[4] = b[sz], c[5] = b[sz + sx], c[6] = b[sz + sy], c[7] = b[sz + sy + sx];
+    } else {
+      c[0] = *cells(i, j, k), c[1] = *cells(i1, j, k), c[2] = *cells(i, j1, k), c[3] = *cells(i1, j1, k);
+      c[4] = *cells(i, j, k1), c[5] = *cells(i1, j, k1), c[6] = *cells(i, j1, k1), c[7] = *cells(i1, j1, k1);
+    }
+    const float c00 = c[0] + fx * (c[1] - c[0]);
+    const float c10 = c[2] + fx * (c[3] - c[2]);
+    const float c01 = c[4] + fx * (c[5] - c[4]);
+    const float c11 = c[6] + fx * (c[7] - c[6]);
+    const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+    out[p] = c0 + fz * (c1 - c0);
+  }
+}
+
+template <int Taps, template <int> class Cells>
 void sample_taps(const GridData& g, int order, const float* x, const float* y, const float* z,
                  size_t n, float* const* out) {
   if (g.outside() == Outside::Extrapolate) {
     switch (g.components()) {
-      case 1: sample_extrapolating<Taps, 1>(g, order, x, y, z, n, out); return;
-      case 3: sample_extrapolating<Taps, 3>(g, order, x, y, z, n, out); return;
-      case 9: sample_extrapolating<Taps, 9>(g, order, x, y, z, n, out); return;
+      case 1: sample_extrapolating<Taps, 1, Cells<1>>(g, order, x, y, z, n, out); return;
+      case 3: sample_extrapolating<Taps, 3, Cells<3>>(g, order, x, y, z, n, out); return;
+      case 9: sample_extrapolating<Taps, 9, Cells<9>>(g, order, x, y, z, n, out); return;
       default: return;
     }
   }
   switch (g.components()) {
-    case 1: sample_points<Taps, 1>(g, order, x, y, z, n, out); return;
-    case 3: sample_points<Taps, 3>(g, order, x, y, z, n, out); return;
-    case 9: sample_points<Taps, 9>(g, order, x, y, z, n, out); return;
+    case 1: sample_points<Taps, 1, Cells<1>>(g, order, x, y, z, n, out); return;
+    case 3: sample_points<Taps, 3, Cells<3>>(g, order, x, y, z, n, out); return;
+    case 9: sample_points<Taps, 9, Cells<9>>(g, order, x, y, z, n, out); return;
     default: return;
   }
+}
+
+template <int Taps>
+void sample_taps(const GridData& g, int order, const float* x, const float* y, const float* z,
+                 size_t n, float* const* out) {
+  if (g.sparse()) sample_taps<Taps, SparseCells>(g, order, x, y, z, n, out);
+  else sample_taps<Taps, DenseCells>(g, order, x, y, z, n, out);
 }
 
 }  // namespace
@@ -321,7 +393,8 @@ void sample_grid(const GridData& grid, Interpolation interpolation, int order, c
   switch (interpolation) {
     case Interpolation::Linear:
       if (order == 0 && grid.components() == 1 && grid.outside() == Outside::Background) {
-        sample_linear_scalar(grid, x, y, z, n, out[0]);
+        if (grid.sparse()) sample_linear_scalar_sparse(grid, x, y, z, n, out[0]);
+        else sample_linear_scalar(grid, x, y, z, n, out[0]);
         return;
       }
       sample_taps<2>(grid, order, x, y, z, n, out);

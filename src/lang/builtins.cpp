@@ -96,6 +96,13 @@ Outside outside_named(const std::string& s) {
   throw Error("outside must be \"background\", \"extrapolate\" or \"periodic\", got \"" + s + "\"");
 }
 
+Storage storage_named(const std::string& s) {
+  if (s == "auto") return Storage::Auto;
+  if (s == "dense") return Storage::Dense;
+  if (s == "sparse") return Storage::Sparse;
+  throw Error("storage must be \"auto\", \"dense\" or \"sparse\", got \"" + s + "\"");
+}
+
 namespace {
 
 uint32_t seed_of(int64_t s) {
@@ -259,21 +266,39 @@ Registry make_registry() {
         "    then it is `background` (a vectorcache's is a vector: (1, 0, 0) for a field of unit x vectors)\n"
         "outside = \"extrapolate\": continued linearly to all of space, with the interpolant's value and slope at\n"
         "    the nearest point of the cell centres' hull (an affine field reads back exactly: SELMA's maps)\n"
-        "outside = \"periodic\": the cache tiles space, its period the domain";
+        "outside = \"periodic\": the cache tiles space, its period the domain\n"
+        "storage = \"auto\": cachewrite evaluates only the bricks of 8^3 cells where the field's interval bounds\n"
+        "    leave its value open; the cache is sparse (only those bricks stored) when they are at most a quarter\n"
+        "    of all, or when a dense grid would not fit in memory, and dense otherwise (its reads are faster)\n"
+        "storage = \"dense\" or \"sparse\": that storage, whatever the bricks";
+    const char* clamp_details =
+        "\nlowest = L, highest = H: the values are clamped to [L, H], a level set's narrow band: a brick whose\n"
+        "    bounds lie wholly below L (or above H) holds L (H) unevaluated, so a band makes a level set sparse";
     auto cache_of = [](FieldType t) {
       return [t](const CallArgs& a) {
         const Vec3 background = t == FieldType::Vector ? a.vector("background") : Vec3(float(a.number("background")));
-        return Value(std::make_shared<Cache>(a.domain("domain"), t, background, outside_named(a.string("outside"))));
+        GridOptions options;
+        options.storage = storage_named(a.string("storage"));
+        if (t == FieldType::Scalar) {
+          options.clamp = {float(a.number("lowest")), float(a.number("highest"))};
+          if (!(options.clamp.lowest <= options.clamp.highest))
+            throw Error("scalarcache: lowest must not exceed highest");
+        }
+        return Value(std::make_shared<Cache>(a.domain("domain"), t, background, outside_named(a.string("outside")), options));
       };
     };
-    Builtin& s = r.add("scalarcache", "a grid of scalars over a domain: scalarcache c(d, background = 0, outside = \"background\")");
-    s.details = outside_details;
-    add_overload(s, {p("domain", D), opt("background", F, 0.0), opt("outside", S, std::string("background"))}, SC,
-                 cache_of(FieldType::Scalar));
-    Builtin& v = r.add("vectorcache", "a grid of vectors over a domain: vectorcache c(d, background = (0, 0, 0), outside = \"background\")");
+    Builtin& s = r.add("scalarcache", "a grid of scalars over a domain: scalarcache c(d, background = 0, outside = \"background\", "
+                                      "storage = \"auto\", lowest = -inf, highest = inf)");
+    s.details = std::string(outside_details) + clamp_details;
+    add_overload(s, {p("domain", D), opt("background", F, 0.0), opt("outside", S, std::string("background")),
+                     opt("storage", S, std::string("auto")), opt("lowest", F, -double(INFINITY)), opt("highest", F, double(INFINITY))},
+                 SC, cache_of(FieldType::Scalar));
+    Builtin& v = r.add("vectorcache", "a grid of vectors over a domain: vectorcache c(d, background = (0, 0, 0), outside = "
+                                      "\"background\", storage = \"auto\")");
     v.details = outside_details;
-    add_overload(v, {p("domain", D), opt("background", V, Vec3(0, 0, 0)), opt("outside", S, std::string("background"))}, VC,
-                 cache_of(FieldType::Vector));
+    add_overload(v, {p("domain", D), opt("background", V, Vec3(0, 0, 0)), opt("outside", S, std::string("background")),
+                     opt("storage", S, std::string("auto"))},
+                 VC, cache_of(FieldType::Vector));
   }
   {
     Builtin& b = r.add("cachewrite", "sample a field at every cell centre of the cache, on all cores");
@@ -637,7 +662,8 @@ std::string format_value(const Value& v, const Type& t) {
     case Kind::MatrixField: return "<" + type_name(t) + ">";
     case Kind::Domain: return "<domain " + v.as_domain().describe() + ">";
     case Kind::ScalarCache:
-    case Kind::VectorCache: return "<" + type_name(t) + " " + v.as_cache()->domain().describe() + ">";
+    case Kind::VectorCache:
+      return "<" + type_name(t) + " " + v.as_cache()->domain().describe() + ", " + v.as_cache()->grid()->describe_storage() + ">";
     case Kind::Camera: return "<camera " + std::to_string(v.as_camera().width()) + "x" + std::to_string(v.as_camera().height()) + ">";
     case Kind::Light: return v.as_light().kind == Light::Kind::Point ? "<point light>" : "<directional light>";
     case Kind::Shape:

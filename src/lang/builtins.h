@@ -151,6 +151,7 @@ std::string print_line(const std::vector<Value>& values, const std::vector<Type>
 // "extrapolate", "periodic"); felt::Error for any other.
 Interpolation interpolation_named(const std::string& s);
 Outside outside_named(const std::string& s);
+Storage storage_named(const std::string& s);  // "auto", "dense", "sparse"
 
 // Converts a value of type `from` to `to` along the promotion ladder (int -> float ->
 // scalarfield, vector -> vectorfield, matrix -> matrixfield).

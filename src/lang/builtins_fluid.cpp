@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "field/eval_interval.h"
 #include "fluid/fftdivfree.h"
 #include "grid/cache.h"
 #include "lang/builtins.h"
@@ -78,6 +79,30 @@ void register_fluid_builtins(Registry& r) {
   add_overload(r.add("maximum", "the largest value of a scalarfield at a domain's cell centres (NaN if any is NaN)"),
                {param("f", SF), param("domain", D)}, F,
                [](const CallArgs& a) { return Value(float(maximum_over_cells(a.field("f"), a.domain("domain")))); });
+  {
+    // Bounds over the domain's whole box (its world-aligned hull when it is rotated), from
+    // the interval evaluator: guaranteed, cheap, and as loose as the field's bounds are.
+    auto bound_over = [](const CallArgs& a, bool upper) {
+      const Domain& d = a.domain("domain");
+      Vec3 lo(INFINITY), hi(-INFINITY);
+      for (int c = 0; c < 8; ++c) {
+        const Vec3 p = d.to_world(Vec3(c & 1 ? d.lengths().x : 0, c & 2 ? d.lengths().y : 0, c & 4 ? d.lengths().z : 0));
+        for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], p[i]), hi[i] = std::max(hi[i], p[i]);
+      }
+      const Tape tape = compile({a.field("f")});
+      IntervalEvaluator iv(tape);
+      Bound out;
+      iv.eval(Interval(lo.x, hi.x), Interval(lo.y, hi.y), Interval(lo.z, hi.z), &out);
+      if (out.nan) return Value(float(NAN));
+      return Value(upper ? out.v.hi : out.v.lo);
+    };
+    add_overload(r.add("upperbound", "a guaranteed upper bound of a scalarfield over a domain's box (interval arithmetic; NaN "
+                                     "where it may be NaN)"),
+                 {param("f", SF), param("domain", D)}, F, [bound_over](const CallArgs& a) { return bound_over(a, true); });
+    add_overload(r.add("lowerbound", "a guaranteed lower bound of a scalarfield over a domain's box (interval arithmetic; NaN "
+                                     "where it may be NaN)"),
+                 {param("f", SF), param("domain", D)}, F, [bound_over](const CallArgs& a) { return bound_over(a, false); });
+  }
   {
     Builtin& b = r.add("endframe", "end a frame of a frame loop: one summary line (time, memory, files written)");
     b.details =

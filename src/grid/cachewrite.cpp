@@ -1,0 +1,213 @@
+// cachewrite: sampling a field into a dense or sparse grid, brick by brick, where its
+// bounds leave the values undecided.
+#include <algorithm>
+#include <cstring>
+#include <map>
+#include <vector>
+
+#include "field/eval_batch.h"
+#include "grid/cache.h"
+#include "grid/grid_leaf.h"
+#include "util/error.h"
+#include "util/memory_limit.h"
+#include "util/parallel.h"
+#include "util/progress.h"
+
+namespace felt {
+
+namespace {
+
+constexpr int64_t kSide = BrickPlan::kSide;
+constexpr int64_t kBlock = SparseBricks::kCells;
+constexpr int64_t kLanes = int64_t(BatchEvaluator::kLanes);
+
+const char* kind_name(int components) {
+  return components == 1 ? "scalarcache" : (components == 3 ? "vectorcache" : "matrixcache");
+}
+
+// The empty sparse storage over a domain's bricks (the table, no blocks yet).
+SparseBricks empty_bricks(const Domain& domain) {
+  SparseBricks s;
+  s.bx = (domain.cells()[0] + kSide - 1) / kSide;
+  s.by = (domain.cells()[1] + kSide - 1) / kSide;
+  s.bz = (domain.cells()[2] + kSide - 1) / kSide;
+  return s;
+}
+
+// Gives each distinct constant (by its bits) one constant block, in order of first use.
+class ConstantBlocks {
+ public:
+  explicit ConstantBlocks(int components) : nc_(size_t(components)) {}
+  uint32_t block_of(const float* value) {
+    std::vector<uint32_t> key(nc_);
+    std::memcpy(key.data(), value, nc_ * sizeof(float));
+    const auto [it, inserted] = index_.try_emplace(key, uint32_t(values_.size() / nc_));
+    if (inserted) values_.insert(values_.end(), value, value + nc_);
+    return it->second;
+  }
+  uint32_t count() const { return uint32_t(values_.size() / nc_); }
+  void fill(float* pool) const {
+    for (uint32_t t = 0; t < count(); ++t)
+      for (int64_t q = 0; q < kBlock; ++q) std::memcpy(pool + (size_t(t) * kBlock + size_t(q)) * nc_, &values_[t * nc_], nc_ * sizeof(float));
+  }
+
+ private:
+  size_t nc_;
+  std::map<std::vector<uint32_t>, uint32_t> index_;
+  std::vector<float> values_;
+};
+
+// Evaluates the program at the cells of the listed bricks, on all cores, handing each
+// cell's components to put(i, j, k, values, stride) after the clamp.
+template <class Put>
+void evaluate_bricks(const Tape& program, const Domain& domain, int nc, const ValueClamp& clamp,
+                     const std::vector<int64_t>& bricks, int64_t bx, int64_t by, Put&& put) {
+  PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(program); });
+  Progress progress("cachewrite", int64_t(bricks.size()));
+  const int64_t n[3] = {domain.cells()[0], domain.cells()[1], domain.cells()[2]};
+  for_each_batch(int64_t(bricks.size()), 1, evaluators, [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t) {
+    const int64_t b = bricks[size_t(begin)];
+    const int64_t i0 = (b % bx) * kSide, j0 = ((b / bx) % by) * kSide, k0 = (b / (bx * by)) * kSide;
+    const int64_t mx = std::min(kSide, n[0] - i0), my = std::min(kSide, n[1] - j0), mz = std::min(kSide, n[2] - k0);
+    float xs[kBlock], ys[kBlock], zs[kBlock], vals[3][kBlock];
+    int64_t m = 0;
+    for (int64_t k = 0; k < mz; ++k)
+      for (int64_t j = 0; j < my; ++j)
+        for (int64_t i = 0; i < mx; ++i, ++m) {
+          const Vec3 p = domain.cell_center(i0 + i, j0 + j, k0 + k);
+          xs[m] = p.x, ys[m] = p.y, zs[m] = p.z;
+        }
+    for (int64_t q = 0; q < m; q += kLanes) {
+      float* outs[3] = {vals[0] + q, vals[1] + q, vals[2] + q};
+      ev->eval(xs + q, ys + q, zs + q, size_t(std::min(kLanes, m - q)), outs);
+    }
+    m = 0;
+    for (int64_t k = 0; k < mz; ++k)
+      for (int64_t j = 0; j < my; ++j)
+        for (int64_t i = 0; i < mx; ++i, ++m) {
+          float v[3];
+          for (int c = 0; c < nc; ++c) v[c] = clamp.apply(vals[c][m]);
+          put(i0 + i, j0 + j, k0 + k, v);
+        }
+  }, &progress);
+}
+
+bool fits_dense(const Domain& domain, int nc) {
+  return double(domain.cell_count()) * nc * sizeof(float) <= double(memory_limit_bytes());
+}
+
+}  // namespace
+
+GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Outside outside, const GridOptions& options) {
+  if (!f.valid()) throw Error("cachewrite: undefined field");
+  if (f.type() == FieldType::Matrix)
+    throw Error("cachewrite: matrix fields cannot be cached yet; cache their rows as vectorfields");
+  const int nc = component_count(f.type());
+  const ValueClamp clamp = nc == 1 ? options.clamp : ValueClamp{};
+  // A field that is a grid on these very cells, with this background: its samples are
+  // its values, so the grid itself (immutable, shared) is the result. Caching
+  // fftdivfree's periodic velocity for a file then keeps it exactly, tiling included; a
+  // cache that asks for an outside, a clamp or a storage of its own says so.
+  if (const GridRef* same = grid_on_cells(f, domain);
+      same && (*same)->background_vector() == background && !clamp.clamps() &&
+      (outside == Outside::Background || (*same)->outside() == outside) &&
+      (options.storage == Storage::Auto || (options.storage == Storage::Sparse) == (*same)->sparse()))
+    return *same;
+
+  const Tape program = compile({f});
+  const BrickPlan plan = plan_bricks(program, domain, nc, clamp);
+  std::vector<int64_t> evaluated;
+  evaluated.reserve(size_t(plan.evaluated));
+  for (int64_t b = 0; b < plan.bricks(); ++b)
+    if (plan.evaluate[size_t(b)]) evaluated.push_back(b);
+
+  bool sparse = options.storage == Storage::Sparse;
+  if (options.storage == Storage::Auto) sparse = plan.evaluated * 4 <= plan.bricks() || !fits_dense(domain, nc);
+
+  if (!sparse) {
+    auto grid = std::make_shared<GridData>(domain, nc, background, GridData::Unset{});  // every cell is written below
+    float* out = grid->mutable_data();
+    const int64_t nx = domain.cells()[0], ny = domain.cells()[1], nz = domain.cells()[2];
+    for (int64_t b = 0; b < plan.bricks(); ++b) {  // the decided bricks hold their values
+      if (plan.evaluate[size_t(b)]) continue;
+      const int64_t i0 = (b % plan.bx) * kSide, j0 = ((b / plan.bx) % plan.by) * kSide, k0 = (b / (plan.bx * plan.by)) * kSide;
+      const float* v = &plan.constant[size_t(b) * size_t(nc)];
+      for (int64_t k = k0; k < std::min(k0 + kSide, nz); ++k)
+        for (int64_t j = j0; j < std::min(j0 + kSide, ny); ++j)
+          for (int64_t i = i0; i < std::min(i0 + kSide, nx); ++i)
+            for (int c = 0; c < nc; ++c) out[grid->offset(i, j, k) + size_t(c)] = v[c];
+    }
+    evaluate_bricks(program, domain, nc, clamp, evaluated, plan.bx, plan.by, [&](int64_t i, int64_t j, int64_t k, const float* v) {
+      for (int c = 0; c < nc; ++c) out[grid->offset(i, j, k) + size_t(c)] = v[c];
+    });
+    grid->set_outside(outside);
+    return grid;
+  }
+
+  SparseBricks s = empty_bricks(domain);
+  s.table.assign(size_t(plan.bricks()), 0);
+  ConstantBlocks constants(nc);
+  for (int64_t b = 0; b < plan.bricks(); ++b)
+    if (!plan.evaluate[size_t(b)]) s.table[size_t(b)] = constants.block_of(&plan.constant[size_t(b) * size_t(nc)]);
+  s.tiles = constants.count();
+  const double blocks = double(s.tiles) + double(evaluated.size());
+  if (blocks >= 4294967295.0) throw Error("cachewrite: too many bricks for one sparse " + std::string(kind_name(nc)) + " over " + domain.describe());
+  check_allocation(SparseBricks::bytes(double(plan.bricks()), blocks, nc),
+                   std::string("a sparse ") + kind_name(nc) + " over " + domain.describe() + " (" +
+                       std::to_string(evaluated.size()) + " of its " + std::to_string(plan.bricks()) + " bricks stored)");
+  s.blocks = uint32_t(blocks);
+  s.pool.reset(new float[size_t(s.blocks) * size_t(kBlock) * size_t(nc)]);
+  constants.fill(s.pool.get());
+  for (size_t e = 0; e < evaluated.size(); ++e) s.table[size_t(evaluated[e])] = s.tiles + uint32_t(e);
+  // Cells of a partial brick beyond the domain are never read; they are set all the same.
+  for (size_t e = 0; e < evaluated.size(); ++e) {
+    float* block = s.pool.get() + (size_t(s.tiles) + e) * size_t(kBlock) * size_t(nc);
+    for (int64_t q = 0; q < kBlock; ++q)
+      for (int c = 0; c < nc; ++c) block[size_t(q) * size_t(nc) + size_t(c)] = nc == 1 ? background.x : background[c];
+  }
+  float* pool = s.pool.get();
+  const uint32_t* table = s.table.data();
+  const int64_t bx = s.bx, by = s.by;
+  evaluate_bricks(program, domain, nc, clamp, evaluated, plan.bx, plan.by, [&](int64_t i, int64_t j, int64_t k, const float* v) {
+    const size_t brick = size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
+    float* cell = pool + (size_t(table[brick]) * size_t(kBlock) + SparseBricks::in_brick(i, j, k)) * size_t(nc);
+    for (int c = 0; c < nc; ++c) cell[c] = v[c];
+  });
+  auto grid = std::make_shared<GridData>(domain, nc, background, std::move(s));
+  grid->set_outside(outside);
+  return grid;
+}
+
+GridRef background_grid(const Domain& domain, int components, Vec3 background, Outside outside, Storage storage) {
+  std::shared_ptr<GridData> grid;
+  if (storage == Storage::Dense) {
+    grid = std::make_shared<GridData>(domain, components, background);
+  } else {
+    SparseBricks s = empty_bricks(domain);
+    check_allocation(SparseBricks::bytes(double(s.bx) * double(s.by) * double(s.bz), 1, components),
+                     std::string("a sparse ") + kind_name(components) + " over " + domain.describe());
+    s.table.assign(size_t(s.bx * s.by * s.bz), 0);
+    ConstantBlocks constants(components);
+    constants.block_of(&background.x);
+    s.tiles = s.blocks = 1;
+    s.pool.reset(new float[size_t(kBlock) * size_t(components)]);
+    constants.fill(s.pool.get());
+    grid = std::make_shared<GridData>(domain, components, background, std::move(s));
+  }
+  grid->set_outside(outside);
+  return grid;
+}
+
+GridRef densified(const GridRef& grid) {
+  if (!grid->sparse()) return grid;
+  auto dense = std::make_shared<GridData>(grid->domain(), grid->components(), grid->background_vector(), GridData::Unset{});
+  float* out = dense->mutable_data();
+  const size_t nc = size_t(grid->components());
+  for (int64_t k = 0; k < grid->nz(); ++k)
+    for (int64_t j = 0; j < grid->ny(); ++j)
+      for (int64_t i = 0; i < grid->nx(); ++i) std::memcpy(out + dense->offset(i, j, k), grid->cell(i, j, k), nc * sizeof(float));
+  dense->set_outside(grid->outside());
+  return dense;
+}
+
+}  // namespace felt
