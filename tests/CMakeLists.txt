@@ -8,6 +8,7 @@ add_executable(felt_unit_tests
   unit/conformance_test.cpp
   unit/evaluator_test.cpp
   unit/cache_test.cpp
+  unit/sparse_cache_test.cpp
   unit/vdb_test.cpp
   unit/noise_test.cpp
   unit/gridless_test.cpp
@@ -31,7 +32,7 @@ add_executable(felt_unit_tests
   unit/vdb_corrupt_test.cpp
   unit/particles_test.cpp
 )
-target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main OpenEXR::OpenEXR)
+target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main OpenEXR::OpenEXR OpenVDB::openvdb)
 target_compile_definitions(felt_unit_tests PRIVATE FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   FELT_NOTES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/notes" FELT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)

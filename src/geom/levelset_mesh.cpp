@@ -11,6 +11,7 @@
 #include <mutex>
 
 #include "grid/cache.h"
+#include "grid/vdb_bricks.h"
 #include "grid/vdb_transform.h"
 #include "util/error.h"
 #include "util/memory_limit.h"
@@ -85,8 +86,17 @@ GridRef mesh_to_levelset(const Mesh& mesh, const Domain& domain, float bandwidth
   auto xform = transform_of(same ? domain : cubic);
   openvdb::FloatGrid::Ptr vdb = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*xform, points, tris, band);
   const float outside = -bandwidth * h;
-  auto grid = std::make_shared<GridData>(domain, 1, outside);
   auto acc = vdb->getConstAccessor();
+  if (same) {
+    // On the tree's own voxels the band maps to bricks: sparse where the band is a small
+    // part of the domain (the cache rule), without a dense pass.
+    SparseBricks bricks = sparse_layout(*vdb, domain, openvdb::Coord(0, 0, 0));
+    if (stores_sparse(Storage::Auto, int64_t(bricks.blocks), domain, 1))
+      return read_sparse(bricks, domain, 1, Vec3(outside), [&](int64_t i, int64_t j, int64_t k, float* o) {
+        o[0] = -acc.getValue(openvdb::Coord(int(i), int(j), int(k)));
+      });
+  }
+  auto grid = std::make_shared<GridData>(domain, 1, outside);
   float* out = grid->mutable_data();
   for (int64_t k = 0; k < grid->nz(); ++k)
     for (int64_t j = 0; j < grid->ny(); ++j)

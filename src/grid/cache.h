@@ -10,9 +10,13 @@
 namespace felt {
 
 // How a grid stores its values. Auto (the default) is sparse when at most a quarter of
-// the bricks need values of their own (the rest constant, by the field's bounds), or
-// when a dense grid would not fit in memory; dense otherwise, where reads are fastest.
+// the bricks need values of their own (the rest constant, by the field's bounds), at
+// most half on a grid that would take over 1 GiB dense, or whenever a dense grid would
+// not fit in memory; dense otherwise, where random reads are fastest.
 enum class Storage : unsigned char { Auto, Dense, Sparse };
+
+// Whether a grid over `domain` with `stored_bricks` bricks of its own is stored sparsely.
+bool stores_sparse(Storage storage, int64_t stored_bricks, const Domain& domain, int components);
 
 struct GridOptions {
   Storage storage = Storage::Auto;

@@ -98,6 +98,15 @@ bool fits_dense(const Domain& domain, int nc) {
 
 }  // namespace
 
+bool stores_sparse(Storage storage, int64_t stored_bricks, const Domain& domain, int components) {
+  if (storage != Storage::Auto) return storage == Storage::Sparse;
+  const double bricks = double((domain.cells()[0] + kSide - 1) / kSide) * double((domain.cells()[1] + kSide - 1) / kSide) *
+                        double((domain.cells()[2] + kSide - 1) / kSide);
+  const double share = double(stored_bricks) / bricks;
+  const double dense_bytes = double(domain.cell_count()) * components * sizeof(float);
+  return share <= 0.25 || (share <= 0.5 && dense_bytes > double(1 << 30)) || !fits_dense(domain, components);
+}
+
 GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Outside outside, const GridOptions& options) {
   if (!f.valid()) throw Error("cachewrite: undefined field");
   if (f.type() == FieldType::Matrix)
@@ -121,8 +130,7 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Ou
   for (int64_t b = 0; b < plan.bricks(); ++b)
     if (plan.evaluate[size_t(b)]) evaluated.push_back(b);
 
-  bool sparse = options.storage == Storage::Sparse;
-  if (options.storage == Storage::Auto) sparse = plan.evaluated * 4 <= plan.bricks() || !fits_dense(domain, nc);
+  const bool sparse = stores_sparse(options.storage, plan.evaluated, domain, nc);
 
   if (!sparse) {
     auto grid = std::make_shared<GridData>(domain, nc, background, GridData::Unset{});  // every cell is written below

@@ -6,9 +6,17 @@
 
 namespace felt {
 
+namespace {
+constexpr size_t kMostPatchValues = size_t(1) << 24;  // 256^3 scalars: bounded in well under a second
+}  // namespace
+
 Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c, Interval x, Interval y, Interval z,
                            bool& nan) {
-  const GridData::Bricks& b = g.bricks();
+  const bool extrapolates = g.outside() == Outside::Extrapolate;
+  // Cubic reads of not too large a grid are bounded patch by patch (Bernstein hulls,
+  // tight); larger ones from their cells' range widened by the kernel's overshoot.
+  const bool patches = interpolation == Interpolation::Cubic && !extrapolates && g.value_count() <= kMostPatchValues;
+  const GridData::Bricks& b = patches ? g.patch_bricks() : g.bricks();
   nan = b.has_nan;
   const Domain::Affine& t = g.world_to_index();
   const Interval p[3] = {x, y, z};
@@ -19,7 +27,6 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
   const int64_t reach = interpolation == Interpolation::Cubic ? 2 : 1;
   int64_t lo[3], hi[3];
   bool outside = false, whole = g.periodic();
-  const bool extrapolates = g.outside() == Outside::Extrapolate;
   float beyond = 0;  // extrapolating: how many cells the box reaches beyond the hull, summed over axes
   for (int i = 0; i < 3; ++i) {
     // Plain float arithmetic, then a thousandth of a cell each way for its rounding.
@@ -35,8 +42,16 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
       whole = true;
       continue;
     }
-    lo[i] = std::clamp<int64_t>(int64_t(std::floor(std::max(u.lo, -1.0f))) - reach + 1, 0, n[i] - 1);
-    hi[i] = std::clamp<int64_t>(int64_t(std::floor(std::min(u.hi, float(n[i])))) + reach, 0, n[i] - 1);
+    if (patches) {
+      // The patches the box meets: u held to the centres' hull (beyond it, within the
+      // domain, the value is the outermost patch's edge).
+      const int64_t np = std::max<int64_t>(n[i] - 1, 1);
+      lo[i] = std::clamp<int64_t>(int64_t(std::floor(std::clamp(u.lo, 0.0f, float(n[i] - 1)))), 0, np - 1);
+      hi[i] = std::clamp<int64_t>(int64_t(std::floor(std::clamp(u.hi, 0.0f, float(n[i] - 1)))), 0, np - 1);
+    } else {
+      lo[i] = std::clamp<int64_t>(int64_t(std::floor(std::max(u.lo, -1.0f))) - reach + 1, 0, n[i] - 1);
+      hi[i] = std::clamp<int64_t>(int64_t(std::floor(std::min(u.hi, float(n[i])))) + reach, 0, n[i] - 1);
+    }
     if (extrapolates) {
       // Beyond the hull of the centres the value is v(q) + sum d_a slope_a(q), q in the
       // hull: the cells read are those of the box clamped to it, whatever its reach.
@@ -49,7 +64,10 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
   }
   if (extrapolates && whole) return Interval::everything();  // an infinite box reaches every value
   if (whole)
-    for (int i = 0; i < 3; ++i) lo[i] = 0, hi[i] = n[i] - 1;
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = 0;
+      hi[i] = patches && !g.periodic() ? std::max<int64_t>(n[i] - 1, 1) - 1 : n[i] - 1;
+    }
   float vlo = INFINITY, vhi = -INFINITY;
   if (lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2]) {
     // The finest level at which the box spans at most 10 bricks per axis.
@@ -69,7 +87,7 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
           vhi = std::max(vhi, L.hi[at]);
         }
     const float range = vhi - vlo;
-    if (interpolation == Interpolation::Cubic && vhi >= vlo) {
+    if (interpolation == Interpolation::Cubic && !patches && vhi >= vlo) {
       vlo -= 0.5f * range;
       vhi += 0.5f * range;
     }
@@ -90,8 +108,13 @@ Interval grid_value_bounds(const GridData& g, Interpolation interpolation, int c
   // The interpolation's own rounding: a few ulps of the largest magnitude. Trilinear
   // weights are non-negative and its lerps a + f (b - a) keep the sign their inputs
   // share, so a bound of exactly 0 (a level set's empty outside, say) stays exact.
-  const float slack = 4e-7f * std::max(std::fabs(vlo), std::fabs(vhi));
+  // Trilinear lerps of equal values give that value exactly, so a constant stays exact
+  // (a clamped band's far side, a brick plan can then decide); Catmull-Rom's weights
+  // need not sum to exactly 1, and its Bernstein coefficients round, so cubic reads get
+  // more.
   const bool linear = interpolation == Interpolation::Linear;
+  const float magnitude = std::max(std::fabs(vlo), std::fabs(vhi));
+  const float slack = linear ? (vlo == vhi ? 0.0f : 4e-7f * magnitude) : 4e-6f * magnitude;
   const float lo_out = linear && vlo >= 0 ? std::max(vlo - slack, 0.0f) : vlo - slack;
   const float hi_out = linear && vhi <= 0 ? std::min(vhi + slack, 0.0f) : vhi + slack;
   return {lo_out, hi_out};

@@ -9,9 +9,11 @@ namespace felt {
 
 // Bounds of component `c` of the interpolant (as sample_grid reads it) at every point of
 // the box x * y * z, from the grid's brick minima and maxima: the background joins in
-// where the box leaves the domain (or has infinite or NaN corners), and Catmull-Rom's
-// overshoot (at most 0.477 of the range) widens cubic reads. `nan` is set when the grid
-// holds NaN.
+// where the box leaves the domain (or has infinite or NaN corners). Cubic reads are
+// bounded by the Bernstein coefficients of the patches the box meets (GridData::
+// patch_bricks), or, for grids over 2^24 values and extrapolating ones, by the cells'
+// range widened by Catmull-Rom's overshoot (at most 0.477 of it). `nan` is set when the
+// grid holds NaN.
 Interval grid_value_bounds(const GridData& grid, Interpolation interpolation, int c, Interval x, Interval y, Interval z,
                            bool& nan);
 

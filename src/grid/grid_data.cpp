@@ -2,10 +2,12 @@
 #include "grid/grid_data.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "util/error.h"
 #include "util/memory_limit.h"
+#include "util/parallel.h"
 
 namespace felt {
 
@@ -56,6 +58,43 @@ std::string GridData::describe_storage() const {
 
 namespace {
 
+// Levels of 2x2x2 bricks of the finest, up to one brick.
+void add_coarser_levels(GridData::Bricks& bricks, size_t nc) {
+  while (true) {
+    const GridData::BrickLevel& f = bricks.levels.back();
+    if (f.nx == 1 && f.ny == 1 && f.nz == 1) break;
+    GridData::BrickLevel up;
+    up.cells = f.cells * 2;
+    up.nx = (f.nx + 1) / 2;
+    up.ny = (f.ny + 1) / 2;
+    up.nz = (f.nz + 1) / 2;
+    up.lo.assign(size_t(up.nx * up.ny * up.nz) * nc, INFINITY);
+    up.hi.assign(up.lo.size(), -INFINITY);
+    for (int64_t k = 0; k < f.nz; ++k)
+      for (int64_t j = 0; j < f.ny; ++j)
+        for (int64_t i = 0; i < f.nx; ++i) {
+          const size_t from = size_t((k * f.ny + j) * f.nx + i) * nc;
+          const size_t to = size_t(((k / 2) * up.ny + j / 2) * up.nx + i / 2) * nc;
+          for (size_t c = 0; c < nc; ++c) {
+            up.lo[to + c] = std::min(up.lo[to + c], f.lo[from + c]);
+            up.hi[to + c] = std::max(up.hi[to + c], f.hi[from + c]);
+          }
+        }
+    bricks.levels.push_back(std::move(up));
+  }
+}
+
+// Catmull-Rom's segment between p1 and p2 in Bernstein form: b0 = p1, b1 = p1 + (p2 - p0) / 6,
+// b2 = p2 - (p3 - p1) / 6, b3 = p2 (the Hermite tangents (p2 - p0) / 2 and (p3 - p1) / 2, a
+// third of each).
+inline void to_bernstein(const float* p, size_t stride, float* b, size_t out_stride) {
+  const float p0 = p[0], p1 = p[stride], p2 = p[2 * stride], p3 = p[3 * stride];
+  b[0] = p1;
+  b[out_stride] = p1 + (p2 - p0) * (1.0f / 6);
+  b[2 * out_stride] = p2 - (p3 - p1) * (1.0f / 6);
+  b[3 * out_stride] = p2;
+}
+
 // Minimum and maximum of each component of one sparse block over the cells of its brick
 // inside the domain (a constant block's first cell stands for all of them).
 void block_bounds(const float* block, int64_t mx, int64_t my, int64_t mz, size_t nc, bool constant, float* lo, float* hi,
@@ -73,6 +112,60 @@ void block_bounds(const float* block, int64_t mx, int64_t my, int64_t mz, size_t
 }
 
 }  // namespace
+
+const GridData::Bricks& GridData::patch_bricks() const {
+  FELT_ASSERT(outside_ != Outside::Extrapolate);
+  std::call_once(patches_once_, [this] {
+    const size_t nc = size_t(components_);
+    const int64_t n[3] = {nx(), ny(), nz()};
+    int64_t np[3];
+    for (int a = 0; a < 3; ++a) np[a] = periodic() ? n[a] : std::max<int64_t>(n[a] - 1, 1);
+    BrickLevel fine;
+    fine.cells = kBrick;
+    fine.nx = (np[0] + kBrick - 1) / kBrick;
+    fine.ny = (np[1] + kBrick - 1) / kBrick;
+    fine.nz = (np[2] + kBrick - 1) / kBrick;
+    fine.lo.assign(size_t(fine.nx * fine.ny * fine.nz) * nc, INFINITY);
+    fine.hi.assign(fine.lo.size(), -INFINITY);
+    // The cell a patch's tap t (0..3) reads along an axis, as the sampler's cubic taps do.
+    auto tap = [&](int a, int64_t p, int t) {
+      const int64_t i = p - 1 + t;
+      return periodic() ? ((i % n[a]) + n[a]) % n[a] : std::clamp<int64_t>(i, 0, n[a] - 1);
+    };
+    // Each z-row of bricks is one batch: it writes only its own bricks.
+    PerThread<int> none;
+    std::atomic<bool> nan{false};
+    for_each_batch(fine.nz, 1, none, [&](int&, int64_t bk, int64_t) {
+      float taps[64], bx_[64], by_[64], bz_[64];
+      for (int64_t pk = bk * kBrick; pk < std::min(np[2], (bk + 1) * kBrick); ++pk)
+        for (int64_t pj = 0; pj < np[1]; ++pj)
+          for (int64_t pi = 0; pi < np[0]; ++pi) {
+            const size_t brick = size_t(((pk / kBrick) * fine.ny + pj / kBrick) * fine.nx + pi / kBrick) * nc;
+            for (size_t c = 0; c < nc; ++c) {
+              for (int tk = 0; tk < 4; ++tk)
+                for (int tj = 0; tj < 4; ++tj)
+                  for (int ti = 0; ti < 4; ++ti)
+                    taps[(tk * 4 + tj) * 4 + ti] = at(tap(0, pi, ti), tap(1, pj, tj), tap(2, pk, tk), int(c));
+              for (int r = 0; r < 16; ++r) to_bernstein(taps + 4 * r, 1, bx_ + 4 * r, 1);                    // along x
+              for (int r = 0; r < 16; ++r) to_bernstein(bx_ + (r / 4) * 16 + r % 4, 4, by_ + (r / 4) * 16 + r % 4, 4);  // y
+              for (int r = 0; r < 16; ++r) to_bernstein(by_ + r, 16, bz_ + r, 16);                            // z
+              float lo = fine.lo[brick + c], hi = fine.hi[brick + c];
+              for (const float b : bz_) {
+                if (std::isnan(b)) nan = true;
+                lo = std::min(lo, b);
+                hi = std::max(hi, b);
+              }
+              fine.lo[brick + c] = lo;
+              fine.hi[brick + c] = hi;
+            }
+          }
+    });
+    patches_.has_nan = nan;
+    patches_.levels.push_back(std::move(fine));
+    add_coarser_levels(patches_, nc);
+  });
+  return patches_;
+}
 
 const GridData::Bricks& GridData::bricks() const {
   std::call_once(bricks_once_, [this] {
@@ -112,28 +205,7 @@ const GridData::Bricks& GridData::bricks() const {
         }
       }
     bricks_.levels.push_back(std::move(fine));
-    while (true) {
-      const BrickLevel& f = bricks_.levels.back();
-      if (f.nx == 1 && f.ny == 1 && f.nz == 1) break;
-      BrickLevel up;
-      up.cells = f.cells * 2;
-      up.nx = (f.nx + 1) / 2;
-      up.ny = (f.ny + 1) / 2;
-      up.nz = (f.nz + 1) / 2;
-      up.lo.assign(size_t(up.nx * up.ny * up.nz) * nc, INFINITY);
-      up.hi.assign(up.lo.size(), -INFINITY);
-      for (int64_t k = 0; k < f.nz; ++k)
-        for (int64_t j = 0; j < f.ny; ++j)
-          for (int64_t i = 0; i < f.nx; ++i) {
-            const size_t from = size_t((k * f.ny + j) * f.nx + i) * nc;
-            const size_t to = size_t(((k / 2) * up.ny + j / 2) * up.nx + i / 2) * nc;
-            for (size_t c = 0; c < nc; ++c) {
-              up.lo[to + c] = std::min(up.lo[to + c], f.lo[from + c]);
-              up.hi[to + c] = std::max(up.hi[to + c], f.hi[from + c]);
-            }
-          }
-      bricks_.levels.push_back(std::move(up));
-    }
+    add_coarser_levels(bricks_, nc);
   });
   return bricks_;
 }

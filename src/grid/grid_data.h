@@ -137,6 +137,12 @@ class GridData {
     bool has_nan = false;            // some cell holds NaN
   };
   const Bricks& bricks() const;
+  // The same levels over Catmull-Rom patches, for cubic reads: patch p along an axis
+  // spans centres p and p + 1 (a periodic grid's last wraps to the first; an axis of one
+  // cell has one patch), bounded by its 64 Bernstein coefficients, between which the
+  // tricubic lies (the convex hull property). Not for extrapolating grids. Built on first
+  // use, in parallel.
+  const Bricks& patch_bricks() const;
 
  private:
   Domain domain_;
@@ -149,8 +155,8 @@ class GridData {
   std::shared_ptr<const void> owner_;  // keeps borrowed values alive
   const float* values_ = nullptr;
   std::unique_ptr<const SparseBricks> sparse_;  // the values, if sparse
-  mutable std::once_flag bricks_once_;
-  mutable Bricks bricks_;
+  mutable std::once_flag bricks_once_, patches_once_;
+  mutable Bricks bricks_, patches_;
 };
 
 using GridRef = std::shared_ptr<const GridData>;

@@ -1,4 +1,4 @@
-// OpenVDB reading and writing of dense FELT grids.
+// OpenVDB reading and writing of FELT grids, dense or sparse (bricks are OpenVDB's leaves).
 #include "grid/vdb_io.h"
 
 #include <openvdb/io/Stream.h>
@@ -9,9 +9,13 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <vector>
 #include <mutex>
 #include <sstream>
 
+#include "grid/cache.h"
+#include "grid/vdb_bricks.h"
 #include "grid/vdb_check.h"
 #include "grid/vdb_file.h"
 #include "grid/vdb_transform.h"
@@ -38,13 +42,40 @@ typename GridT::Ptr to_vdb(const GridData& g, typename GridT::ValueType backgrou
   auto grid = GridT::create(background);
   grid->setTransform(openvdb::math::Transform::createLinearTransform(index_to_world_matrix(g.domain())));
   auto acc = grid->getAccessor();
-  for (int64_t k = 0; k < g.nz(); ++k)
-    for (int64_t j = 0; j < g.ny(); ++j)
-      for (int64_t i = 0; i < g.nx(); ++i) {
-        bool differs = false;
-        const auto v = get(i, j, k, differs);
-        if (differs) acc.setValue(openvdb::Coord(int(i), int(j), int(k)), v);
-      }
+  auto put = [&](int64_t i, int64_t j, int64_t k) {
+    bool differs = false;
+    const auto v = get(i, j, k, differs);
+    if (differs) acc.setValue(openvdb::Coord(int(i), int(j), int(k)), v);
+  };
+  if (!g.sparse()) {
+    for (int64_t k = 0; k < g.nz(); ++k)
+      for (int64_t j = 0; j < g.ny(); ++j)
+        for (int64_t i = 0; i < g.nx(); ++i) put(i, j, k);
+  } else {
+    // Brick by brick, never densified: a stored brick becomes a leaf (OpenVDB's leaves
+    // are FELT's 8^3 bricks, at the same index origins), a whole constant one other than
+    // the background a leaf-sized tile; the background is left out.
+    const SparseBricks& s = g.sparse_bricks();
+    constexpr int64_t K = SparseBricks::kSide;
+    for (int64_t bk = 0; bk < s.bz; ++bk)
+      for (int64_t bj = 0; bj < s.by; ++bj)
+        for (int64_t bi = 0; bi < s.bx; ++bi) {
+          const int64_t i0 = bi * K, j0 = bj * K, k0 = bk * K;
+          const int64_t i1 = std::min(i0 + K, g.nx()), j1 = std::min(j0 + K, g.ny()), k1 = std::min(k0 + K, g.nz());
+          if (s.table[size_t((bk * s.by + bj) * s.bx + bi)] < s.tiles) {
+            bool differs = false;
+            const auto v = get(i0, j0, k0, differs);
+            if (!differs) continue;
+            if (i1 - i0 == K && j1 - j0 == K && k1 - k0 == K) {
+              grid->tree().addTile(1, openvdb::Coord(int(i0), int(j0), int(k0)), v, true);
+              continue;
+            }
+          }
+          for (int64_t k = k0; k < k1; ++k)
+            for (int64_t j = j0; j < j1; ++j)
+              for (int64_t i = i0; i < i1; ++i) put(i, j, k);
+        }
+  }
   const Domain& d = g.domain();
   grid->insertMeta("felt_origin", openvdb::Vec3DMetadata(openvdb::Vec3d(d.origin().x, d.origin().y, d.origin().z)));
   grid->insertMeta("felt_lengths", openvdb::Vec3DMetadata(openvdb::Vec3d(d.lengths().x, d.lengths().y, d.lengths().z)));
@@ -230,14 +261,23 @@ GridRef read_vdb(const std::string& path, const std::string& name) {
   openvdb::Coord first;
   const Domain domain = domain_of(*base, first, path);
   auto fill = [&](auto& grid, int components, Vec3 background, auto put) {
-    auto data = std::make_shared<GridData>(domain, components, background);
     auto acc = grid.getConstAccessor();
-    float* out = data->mutable_data();
-    for (int64_t k = 0; k < data->nz(); ++k)
-      for (int64_t j = 0; j < data->ny(); ++j)
-        for (int64_t i = 0; i < data->nx(); ++i)
-          put(out + data->offset(i, j, k),
-              acc.getValue(first.offsetBy(int(i), int(j), int(k))));
+    std::shared_ptr<GridData> data;
+    SparseBricks bricks = sparse_layout(grid, domain, first);
+    if (stores_sparse(Storage::Auto, int64_t(bricks.blocks), domain, components)) {
+      // Only the bricks that meet a leaf (or straddle tiles of different values) are
+      // read voxel by voxel; the others are one value each.
+      data = read_sparse(bricks, domain, components, background, [&](int64_t i, int64_t j, int64_t k, float* out) {
+        put(out, acc.getValue(first.offsetBy(int(i), int(j), int(k))));
+      });
+    } else {
+      data = std::make_shared<GridData>(domain, components, background);
+      float* out = data->mutable_data();
+      for (int64_t k = 0; k < data->nz(); ++k)
+        for (int64_t j = 0; j < data->ny(); ++j)
+          for (int64_t i = 0; i < data->nx(); ++i)
+            put(out + data->offset(i, j, k), acc.getValue(first.offsetBy(int(i), int(j), int(k))));
+    }
     const auto periodic = grid.template getMetadata<openvdb::BoolMetadata>("felt_periodic");
     const auto extrapolate = grid.template getMetadata<openvdb::BoolMetadata>("felt_extrapolate");
     if (periodic && periodic->value()) data->set_outside(Outside::Periodic);

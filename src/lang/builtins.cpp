@@ -2,8 +2,10 @@
 #include "lang/builtins.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <charconv>
+#include <iostream>
 #include <cstdio>
 
 #include "field/evaluate.h"
@@ -269,7 +271,8 @@ Registry make_registry() {
         "outside = \"periodic\": the cache tiles space, its period the domain\n"
         "storage = \"auto\": cachewrite evaluates only the bricks of 8^3 cells where the field's interval bounds\n"
         "    leave its value open; the cache is sparse (only those bricks stored) when they are at most a quarter\n"
-        "    of all, or when a dense grid would not fit in memory, and dense otherwise (its reads are faster)\n"
+        "    of all, at most half of a cache over 1 GiB dense, or when a dense grid would not fit in memory, and\n"
+        "    dense otherwise (its random reads are faster)\n"
         "storage = \"dense\" or \"sparse\": that storage, whatever the bricks";
     const char* clamp_details =
         "\nlowest = L, highest = H: the values are clamped to [L, H], a level set's narrow band: a brick whose\n"
@@ -302,14 +305,25 @@ Registry make_registry() {
   }
   {
     Builtin& b = r.add("cachewrite", "sample a field at every cell centre of the cache, on all cores");
-    add_overload(b, {p("cache", SC), p("f", SF)}, VOID, [](const CallArgs& a) {
-      a.cache("cache")->write(a.field("f"));
+    b.details =
+        "Only the bricks of 8^3 cells where the field's interval bounds leave its value open are evaluated (the rest\n"
+        "hold the bound's value, or the cache's clamp); the cache then stores them sparsely or densely as its storage\n"
+        "says (help scalarcache). A write of more than two seconds reports its bricks, storage and time.";
+    auto write = [](const CallArgs& a) {
+      const auto start = std::chrono::steady_clock::now();
+      const std::shared_ptr<Cache>& c = a.cache("cache");
+      c->write(a.field("f"));
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (seconds > 2.0) {
+        char line[160];
+        std::snprintf(line, sizeof line, " in %.2f s\n", seconds);
+        (a.err ? *a.err : std::cerr) << "cachewrite: " << c->domain().describe() << ", " << c->grid()->describe_storage() << line
+                                     << std::flush;
+      }
       return Value();
-    });
-    add_overload(b, {p("cache", VC), p("f", VF)}, VOID, [](const CallArgs& a) {
-      a.cache("cache")->write(a.field("f"));
-      return Value();
-    });
+    };
+    add_overload(b, {p("cache", SC), p("f", SF)}, VOID, write);
+    add_overload(b, {p("cache", VC), p("f", VF)}, VOID, write);
   }
   {
     Builtin& b = r.add("cacheread", "the field interpolating a cache (interpolation = \"linear\" or \"cubic\")");

@@ -82,12 +82,15 @@ void register_fluid_builtins(Registry& r) {
   {
     // Bounds over the domain's whole box (its world-aligned hull when it is rotated), from
     // the interval evaluator: guaranteed, cheap, and as loose as the field's bounds are.
-    auto bound_over = [](const CallArgs& a, bool upper) {
-      const Domain& d = a.domain("domain");
-      Vec3 lo(INFINITY), hi(-INFINITY);
-      for (int c = 0; c < 8; ++c) {
-        const Vec3 p = d.to_world(Vec3(c & 1 ? d.lengths().x : 0, c & 2 ? d.lengths().y : 0, c & 4 ? d.lengths().z : 0));
-        for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], p[i]), hi[i] = std::max(hi[i], p[i]);
+    auto bound_over = [](const CallArgs& a, bool upper, bool everywhere) {
+      Vec3 lo(-INFINITY), hi(INFINITY);
+      if (!everywhere) {
+        const Domain& d = a.domain("domain");
+        lo = Vec3(INFINITY), hi = Vec3(-INFINITY);
+        for (int c = 0; c < 8; ++c) {
+          const Vec3 p = d.to_world(Vec3(c & 1 ? d.lengths().x : 0, c & 2 ? d.lengths().y : 0, c & 4 ? d.lengths().z : 0));
+          for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], p[i]), hi[i] = std::max(hi[i], p[i]);
+        }
       }
       const Tape tape = compile({a.field("f")});
       IntervalEvaluator iv(tape);
@@ -96,12 +99,16 @@ void register_fluid_builtins(Registry& r) {
       if (out.nan) return Value(float(NAN));
       return Value(upper ? out.v.hi : out.v.lo);
     };
-    add_overload(r.add("upperbound", "a guaranteed upper bound of a scalarfield over a domain's box (interval arithmetic; NaN "
-                                     "where it may be NaN)"),
-                 {param("f", SF), param("domain", D)}, F, [bound_over](const CallArgs& a) { return bound_over(a, true); });
-    add_overload(r.add("lowerbound", "a guaranteed lower bound of a scalarfield over a domain's box (interval arithmetic; NaN "
-                                     "where it may be NaN)"),
-                 {param("f", SF), param("domain", D)}, F, [bound_over](const CallArgs& a) { return bound_over(a, false); });
+    Builtin& upper = r.add("upperbound", "a guaranteed upper bound of a scalarfield over a domain's box, or all space");
+    Builtin& lower = r.add("lowerbound", "a guaranteed lower bound of a scalarfield over a domain's box, or all space");
+    upper.details = lower.details =
+        "upperbound(f, domain), upperbound(f): from interval arithmetic over the box (a rotated domain's world-aligned\n"
+        "hull), so as tight as the field's bounds: exact for a constant, the cells' range for a linear cache, the\n"
+        "Bernstein hull for a cubic one. NaN where the field may be NaN.";
+    add_overload(upper, {param("f", SF), param("domain", D)}, F, [bound_over](const CallArgs& a) { return bound_over(a, true, false); });
+    add_overload(upper, {param("f", SF)}, F, [bound_over](const CallArgs& a) { return bound_over(a, true, true); });
+    add_overload(lower, {param("f", SF), param("domain", D)}, F, [bound_over](const CallArgs& a) { return bound_over(a, false, false); });
+    add_overload(lower, {param("f", SF)}, F, [bound_over](const CallArgs& a) { return bound_over(a, false, true); });
   }
   {
     Builtin& b = r.add("endframe", "end a frame of a frame loop: one summary line (time, memory, files written)");

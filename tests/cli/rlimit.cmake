@@ -1,9 +1,9 @@
 # The memory guard reads the limits the process really has: under an address-space
-# rlimit of 2 GB (ulimit -v, as a batch queue sets), a 1.8 GB cache is refused with the
+# rlimit of 2 GB (ulimit -v, as a batch queue sets), a 1.8 GB dense cache is refused with the
 # limit it was measured against (80% of 2000000 KiB), not left to fail inside malloc.
 file(REMOVE_RECURSE ${DIR}/rlimit)
 file(MAKE_DIRECTORY ${DIR}/rlimit)
-file(WRITE ${DIR}/rlimit/big.felt "domain d((0, 0, 0), (1, 1, 1), (0, 0, 0), 0.0013);\nscalarcache c(d);\nprint(c);\n")
+file(WRITE ${DIR}/rlimit/big.felt "domain d((0, 0, 0), (1, 1, 1), (0, 0, 0), 0.0013);\nscalarcache c(d, storage = \"dense\");\nprint(c);\n")
 execute_process(COMMAND sh -c "ulimit -v 2000000 && exec \"$0\" run big.felt" ${FELT}
                 WORKING_DIRECTORY ${DIR}/rlimit RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 1)

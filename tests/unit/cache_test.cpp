@@ -233,9 +233,12 @@ TEST(Cache, SnapshotsSurviveRewrites) {
 }
 
 TEST(Cache, AllocationLimitIsCheckedBeforeAllocating) {
+  // A dense cache is allocated at its declaration (sparse ones: sparse_cache_test.cpp).
+  GridOptions dense;
+  dense.storage = Storage::Dense;
   const Domain huge({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {1e-4f, 1e-4f, 1e-4f});  // 10^12 cells
   try {
-    Cache c(huge, FieldType::Vector);
+    Cache c(huge, FieldType::Vector, Vec3(0.0f), Outside::Background, dense);
     FAIL() << "allocated 12 TB";
   } catch (const Error& e) {
     const std::string m = e.what();
@@ -245,9 +248,10 @@ TEST(Cache, AllocationLimitIsCheckedBeforeAllocating) {
     EXPECT_NE(m.find("memory limit"), std::string::npos) << m;
   }
   set_memory_limit_bytes(1 << 20);
-  EXPECT_THROW(Cache(Domain({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.01f, 0.01f, 0.01f}), FieldType::Scalar), Error);
+  const Domain d({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.01f, 0.01f, 0.01f});
+  EXPECT_THROW(Cache(d, FieldType::Scalar, 0.0f, Outside::Background, dense), Error);
   set_memory_limit_bytes(0);
-  EXPECT_NO_THROW(Cache(Domain({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {0.01f, 0.01f, 0.01f}), FieldType::Scalar));
+  EXPECT_NO_THROW(Cache(d, FieldType::Scalar, 0.0f, Outside::Background, dense));
 }
 
 TEST(Cache, MatrixFieldsAreRejectedClearly) {

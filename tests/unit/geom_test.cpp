@@ -174,6 +174,32 @@ TEST(LevelsetMesh, SphereMeshGivesTheSignedDistance) {
   EXPECT_LT(p.s({5, 5, 5}), 0);  // outside the domain is outside
 }
 
+TEST(LevelsetMesh, NarrowBandsComeOutSparse) {
+  // OpenVDB's narrow band maps to bricks directly: on 400^3 cells a band of 3 cells
+  // around a sphere meets a small part of the bricks, and only those are stored.
+  const Vec3 c(0.1f, -0.2f, 0.05f);
+  const float R = 0.6f, h = test::kFullSize ? 0.005f : 0.01f;
+  const Domain d({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {h, h, h});
+  const GridRef ls = mesh_to_levelset(icosphere(c, R, 5), d, 3);
+  ASSERT_TRUE(ls->sparse()) << ls->describe_storage();
+  EXPECT_LT(ls->storage_bytes(), 0.15 * double(d.cell_count()) * sizeof(float));
+  EXPECT_NEAR(ls->background(), -3 * h, 1e-6f);
+  test::Probe p(grid_field(ls));
+  int near = 0;
+  for (const Vec3& q : test::random_points(2000, -0.9f, 0.9f, 32)) {
+    const float exact = R - length(q - c);
+    const float got = p.s(q);
+    if (std::fabs(exact) < 2 * h) {
+      // The icosphere's facets lie inside the sphere by up to R (1 - cos(edge / 2)).
+      EXPECT_NEAR(got, exact, 1.5f * h) << q.x << " " << q.y << " " << q.z;
+      ++near;
+    } else if (std::fabs(exact) > 4 * h) {
+      EXPECT_NEAR(got, exact > 0 ? 3 * h : -3 * h, 1e-6f) << "clamped band at " << q.x << " " << q.y << " " << q.z;
+    }
+  }
+  EXPECT_GT(near, 3);
+}
+
 TEST(LevelsetMesh, SphereLevelSetMeshesClosedWithTheRightAreaAndVolume) {
   const float R = 0.7f;
   const Field ls = Field(R) - length(identity() - Field(Vec3(0.05f, 0, -0.1f)));
