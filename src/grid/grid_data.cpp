@@ -135,7 +135,7 @@ const GridData::Bricks& GridData::patch_bricks() const {
     // Each z-row of bricks is one batch: it writes only its own bricks.
     PerThread<int> none;
     std::atomic<bool> nan{false};
-    for_each_batch(fine.nz, 1, none, [&](int&, int64_t bk, int64_t) {
+    auto bound_row = [&](int&, int64_t bk, int64_t) {
       float taps[64], bx_[64], by_[64], bz_[64];
       for (int64_t pk = bk * kBrick; pk < std::min(np[2], (bk + 1) * kBrick); ++pk)
         for (int64_t pj = 0; pj < np[1]; ++pj)
@@ -159,7 +159,9 @@ const GridData::Bricks& GridData::patch_bricks() const {
               fine.hi[brick + c] = hi;
             }
           }
-    });
+    };
+    // Isolated: this runs under call_once, and may be asked for from inside a parallel loop.
+    isolated([&] { for_each_batch(fine.nz, 1, none, bound_row); });
     patches_.has_nan = nan;
     patches_.levels.push_back(std::move(fine));
     add_coarser_levels(patches_, nc);

@@ -4,9 +4,11 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 
 #ifdef FELT_TSAN
 #include <atomic>
@@ -49,6 +51,15 @@ void for_each_batch(int64_t count, int64_t size, PerThread<T>& state, Body&& bod
       if (progress) progress->advance();
     }
   });
+}
+
+// Runs f, whose parallel loops may be nested in an outer one, so that a thread waiting
+// for them runs only their batches, never another of the outer loop's: work done once
+// under a lock (std::call_once) that an outer batch could ask for again would otherwise
+// deadlock on its own thread.
+template <class F>
+void isolated(F&& f) {
+  tbb::this_task_arena::isolate(std::forward<F>(f));
 }
 
 #else  // The ThreadSanitizer build (preset tsan).
@@ -107,6 +118,12 @@ void for_each_batch(int64_t count, int64_t size, PerThread<T>& state, Body&& bod
   work();
   for (std::thread& t : threads) t.join();
   if (failure) std::rethrow_exception(failure);
+}
+
+// Plain threads steal nothing: nothing to isolate.
+template <class F>
+void isolated(F&& f) {
+  f();
 }
 
 #endif
