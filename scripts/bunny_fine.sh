@@ -12,4 +12,4 @@ out=docs/images/bunny_cloud_cell${CELL/./}.png
 # FELT_MEMORY_LIMIT makes the 16 GB budget a hard limit: a cache that would not fit is an
 # error, not swap.
 FELT_MEMORY_LIMIT=16G /usr/bin/time -f "wall %e s, peak resident %M KiB" \
-  ./build/felt run examples/bunny_cloud.felt --set cell="$CELL" --set width=1280 --set height=960 --step 0.04 -o "$out"
+  ./build/felt run examples/bunny_cloud.felt --set cell="$CELL" --set width=1280 --set height=960 -o "$out"

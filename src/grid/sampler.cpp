@@ -340,16 +340,25 @@ void sample_linear_scalar_sparse(const GridData& g, const float* x, const float*
     const int64_t j = ay ? std::min(int64_t(cv), ny - 2) : 0;
     const int64_t k = az ? std::min(int64_t(cw), nz - 2) : 0;
     const float fx = cu - float(i), fy = cv - float(j), fz = cw - float(k);
-    const int64_t i1 = i + ax, j1 = j + ay, k1 = k + az;
+    // Within the brick: the taps' strides, or across a face: the next brick's first cells.
+    const int64_t li = i & 7, lj = j & 7, lk = k & 7;
+    const size_t brick = size_t(((k >> 3) * cells.by + (j >> 3)) * cells.bx + (i >> 3));
     float c[8];  // c[dz * 4 + dy * 2 + dx]
-    if ((i >> 3) == (i1 >> 3) && (j >> 3) == (j1 >> 3) && (k >> 3) == (k1 >> 3)) {
-      const float* b = cells(i, j, k);
+    if ((li < 7 || !ax) && (lj < 7 || !ay) && (lk < 7 || !az)) {
+      const float* b = cells.pool + size_t(cells.table[brick]) * SparseBricks::kCells + size_t((lk * 8 + lj) * 8 + li);
       const int64_t sx = ax, sy = ay ? 8 : 0, sz = az ? 64 : 0;
       c[0] = b[0], c[1] = b[sx], c[2] = b[sy], c[3] = b[sy + sx];
       c[4] = b[sz], c[5] = b[sz + sx], c[6] = b[sz + sy], c[7] = b[sz + sy + sx];
     } else {
-      c[0] = *cells(i, j, k), c[1] = *cells(i1, j, k), c[2] = *cells(i, j1, k), c[3] = *cells(i1, j1, k);
-      c[4] = *cells(i, j, k1), c[5] = *cells(i1, j, k1), c[6] = *cells(i, j1, k1), c[7] = *cells(i1, j1, k1);
+      // Tap d along an axis is in the next brick when it steps over the face.
+      const size_t step[3] = {1, size_t(cells.bx), size_t(cells.bx * cells.by)};
+      const int64_t ex = ax, ey = ay, ez = az;
+      for (int d = 0; d < 8; ++d) {
+        const int64_t dx = d & 1 ? ex : 0, dy = d & 2 ? ey : 0, dz = d & 4 ? ez : 0;
+        const int64_t ui = li + dx, uj = lj + dy, uk = lk + dz;
+        const size_t b = brick + (ui >> 3) * step[0] + (uj >> 3) * step[1] + (uk >> 3) * step[2];
+        c[d] = cells.pool[size_t(cells.table[b]) * SparseBricks::kCells + size_t(((uk & 7) * 8 + (uj & 7)) * 8 + (ui & 7))];
+      }
     }
     const float c00 = c[0] + fx * (c[1] - c[0]);
     const float c10 = c[2] + fx * (c[3] - c[2]);
