@@ -1,8 +1,6 @@
 // cachewrite: sampling a field into a dense or sparse grid, brick by brick, where its
 // bounds leave the values undecided.
 #include <algorithm>
-#include <cstring>
-#include <map>
 #include <vector>
 
 #include "field/eval_batch.h"
@@ -25,40 +23,8 @@ const char* kind_name(int components) {
   return components == 1 ? "scalarcache" : (components == 3 ? "vectorcache" : "matrixcache");
 }
 
-// The empty sparse storage over a domain's bricks (the table, no blocks yet).
-SparseBricks empty_bricks(const Domain& domain) {
-  SparseBricks s;
-  s.bx = (domain.cells()[0] + kSide - 1) / kSide;
-  s.by = (domain.cells()[1] + kSide - 1) / kSide;
-  s.bz = (domain.cells()[2] + kSide - 1) / kSide;
-  return s;
-}
-
-// Gives each distinct constant (by its bits) one constant block, in order of first use.
-class ConstantBlocks {
- public:
-  explicit ConstantBlocks(int components) : nc_(size_t(components)) {}
-  uint32_t block_of(const float* value) {
-    std::vector<uint32_t> key(nc_);
-    std::memcpy(key.data(), value, nc_ * sizeof(float));
-    const auto [it, inserted] = index_.try_emplace(key, uint32_t(values_.size() / nc_));
-    if (inserted) values_.insert(values_.end(), value, value + nc_);
-    return it->second;
-  }
-  uint32_t count() const { return uint32_t(values_.size() / nc_); }
-  void fill(float* pool) const {
-    for (uint32_t t = 0; t < count(); ++t)
-      for (int64_t q = 0; q < kBlock; ++q) std::memcpy(pool + (size_t(t) * kBlock + size_t(q)) * nc_, &values_[t * nc_], nc_ * sizeof(float));
-  }
-
- private:
-  size_t nc_;
-  std::map<std::vector<uint32_t>, uint32_t> index_;
-  std::vector<float> values_;
-};
-
 // Evaluates the program at the cells of the listed bricks, on all cores, handing each
-// cell's components to put(i, j, k, values, stride) after the clamp.
+// cell's components to put(i, j, k, values) after the clamp.
 template <class Put>
 void evaluate_bricks(const Tape& program, const Domain& domain, int nc, const ValueClamp& clamp,
                      const std::vector<int64_t>& bricks, int64_t bx, int64_t by, Put&& put) {
@@ -152,20 +118,12 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Ou
     return grid;
   }
 
-  SparseBricks s = empty_bricks(domain);
+  SparseBricks s = SparseBricks::over(domain);
   s.table.assign(size_t(plan.bricks()), 0);
   ConstantBlocks constants(nc);
   for (int64_t b = 0; b < plan.bricks(); ++b)
     if (!plan.evaluate[size_t(b)]) s.table[size_t(b)] = constants.block_of(&plan.constant[size_t(b) * size_t(nc)]);
-  s.tiles = constants.count();
-  const double blocks = double(s.tiles) + double(evaluated.size());
-  if (blocks >= 4294967295.0) throw Error("cachewrite: too many bricks for one sparse " + std::string(kind_name(nc)) + " over " + domain.describe());
-  check_allocation(SparseBricks::bytes(double(plan.bricks()), blocks, nc),
-                   std::string("a sparse ") + kind_name(nc) + " over " + domain.describe() + " (" +
-                       std::to_string(evaluated.size()) + " of its " + std::to_string(plan.bricks()) + " bricks stored)");
-  s.blocks = uint32_t(blocks);
-  s.pool.reset(new float[size_t(s.blocks) * size_t(kBlock) * size_t(nc)]);
-  constants.fill(s.pool.get());
+  s.allocate(constants, evaluated.size(), nc, std::string("a sparse ") + kind_name(nc) + " over " + domain.describe());
   for (size_t e = 0; e < evaluated.size(); ++e) s.table[size_t(evaluated[e])] = s.tiles + uint32_t(e);
   // Cells of a partial brick beyond the domain are never read; they are set all the same.
   for (size_t e = 0; e < evaluated.size(); ++e) {
@@ -191,15 +149,11 @@ GridRef background_grid(const Domain& domain, int components, Vec3 background, O
   if (storage == Storage::Dense) {
     grid = std::make_shared<GridData>(domain, components, background);
   } else {
-    SparseBricks s = empty_bricks(domain);
-    check_allocation(SparseBricks::bytes(double(s.bx) * double(s.by) * double(s.bz), 1, components),
-                     std::string("a sparse ") + kind_name(components) + " over " + domain.describe());
-    s.table.assign(size_t(s.bx * s.by * s.bz), 0);
+    SparseBricks s = SparseBricks::over(domain);
     ConstantBlocks constants(components);
     constants.block_of(&background.x);
-    s.tiles = s.blocks = 1;
-    s.pool.reset(new float[size_t(kBlock) * size_t(components)]);
-    constants.fill(s.pool.get());
+    s.allocate(constants, 0, components, std::string("a sparse ") + kind_name(components) + " over " + domain.describe());
+    s.table.assign(size_t(s.bx * s.by * s.bz), 0);
     grid = std::make_shared<GridData>(domain, components, background, std::move(s));
   }
   grid->set_outside(outside);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 
 #include "util/error.h"
 #include "util/memory_limit.h"
@@ -43,6 +44,32 @@ GridData::GridData(const Domain& domain, int components, Vec3 background, Sparse
   FELT_ASSERT(components == 1 || components == 3 || components == 9);
   FELT_ASSERT(sparse_->bx == (nx() + kBrick - 1) / kBrick && sparse_->by == (ny() + kBrick - 1) / kBrick &&
               sparse_->bz == (nz() + kBrick - 1) / kBrick && sparse_->table.size() == size_t(sparse_->bx * sparse_->by * sparse_->bz));
+}
+
+uint32_t ConstantBlocks::block_of(const float* value) {
+  std::vector<uint32_t> key(nc_);
+  std::memcpy(key.data(), value, nc_ * sizeof(float));
+  const auto [it, inserted] = index_.try_emplace(key, count());
+  if (inserted) values_.insert(values_.end(), value, value + nc_);
+  return it->second;
+}
+
+void ConstantBlocks::fill(float* pool) const {
+  for (uint32_t t = 0; t < count(); ++t)
+    for (int64_t q = 0; q < SparseBricks::kCells; ++q)
+      std::memcpy(pool + (size_t(t) * SparseBricks::kCells + size_t(q)) * nc_, &values_[t * nc_], nc_ * sizeof(float));
+}
+
+void SparseBricks::allocate(const ConstantBlocks& constants, size_t stored, int components, const std::string& what) {
+  const double bricks = double(bx) * double(by) * double(bz);
+  const double count = double(constants.count()) + double(stored);
+  if (count >= 4294967295.0) throw Error("too many bricks for " + what);
+  check_allocation(bytes(bricks, count, components),
+                   what + " (" + std::to_string(stored) + " of its " + std::to_string(int64_t(bricks)) + " bricks stored)");
+  tiles = constants.count();
+  blocks = uint32_t(count);
+  pool.reset(new float[size_t(blocks) * size_t(kCells) * size_t(components)]);
+  constants.fill(pool.get());
 }
 
 double GridData::storage_bytes() const {

@@ -2,6 +2,7 @@
 // sparse bricks.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -46,10 +47,38 @@ struct SparseBricks {
   }
   static size_t in_brick(int64_t i, int64_t j, int64_t k) { return size_t(((k & 7) * kSide + (j & 7)) * kSide + (i & 7)); }
   size_t stored() const { return blocks - tiles; }
+  // Checks the memory limit for the table and the constant blocks plus `stored` more
+  // (an error naming `what` and the bricks stored if over it), then allocates the pool
+  // with the constant blocks written first.
+  void allocate(const class ConstantBlocks& constants, size_t stored, int components, const std::string& what);
+  // The bricks over a domain's cells, their table not yet allocated.
+  static SparseBricks over(const Domain& domain) {
+    SparseBricks s;
+    s.bx = (domain.cells()[0] + kSide - 1) / kSide;
+    s.by = (domain.cells()[1] + kSide - 1) / kSide;
+    s.bz = (domain.cells()[2] + kSide - 1) / kSide;
+    return s;
+  }
   // The bytes a sparse grid of `blocks` blocks over `bricks` bricks takes.
   static double bytes(double bricks, double blocks, int components) {
     return bricks * sizeof(uint32_t) + blocks * double(kCells) * components * sizeof(float);
   }
+};
+
+// The constant blocks of a sparse grid being built: one per distinct value (by its
+// bits), numbered in order of first use.
+class ConstantBlocks {
+ public:
+  explicit ConstantBlocks(int components) : nc_(size_t(components)) {}
+  uint32_t block_of(const float* value);
+  uint32_t count() const { return uint32_t(values_.size() / nc_); }
+  // Writes the blocks, each cell holding its value, at the start of a pool.
+  void fill(float* pool) const;
+
+ private:
+  size_t nc_;
+  std::map<std::vector<uint32_t>, uint32_t> index_;
+  std::vector<float> values_;
 };
 
 // Values of a dense grid are stored x-fastest, components interleaved: value (i,j,k,c)

@@ -6,8 +6,6 @@
 #include <openvdb/openvdb.h>
 
 #include <algorithm>
-#include <cstring>
-#include <map>
 #include <memory>
 #include <vector>
 
@@ -24,11 +22,8 @@ namespace felt {
 // `blocks` counts the read ones.
 template <class GridT>
 SparseBricks sparse_layout(const GridT& grid, const Domain& domain, openvdb::Coord first) {
-  SparseBricks s;
+  SparseBricks s = SparseBricks::over(domain);
   constexpr int64_t K = SparseBricks::kSide;
-  s.bx = (domain.cells()[0] + K - 1) / K;
-  s.by = (domain.cells()[1] + K - 1) / K;
-  s.bz = (domain.cells()[2] + K - 1) / K;
   check_allocation(double(s.bx) * double(s.by) * double(s.bz) * sizeof(uint32_t), "the brick table of a grid over " + domain.describe());
   s.table.assign(size_t(s.bx * s.by * s.bz), 0);
   auto acc = grid.getConstAccessor();
@@ -63,8 +58,7 @@ inline std::shared_ptr<GridData> read_sparse(SparseBricks& s, const Domain& doma
   const int64_t n[3] = {domain.cells()[0], domain.cells()[1], domain.cells()[2]};
   const size_t stored = s.blocks;
   // Constant blocks first, by value (at most one per brick).
-  std::map<std::vector<uint32_t>, uint32_t> constants;
-  std::vector<float> values;
+  ConstantBlocks constants(nc);
   std::vector<uint32_t> which(s.table.size(), 0);
   for (int64_t bk = 0; bk < s.bz; ++bk)
     for (int64_t bj = 0; bj < s.by; ++bj)
@@ -73,21 +67,10 @@ inline std::shared_ptr<GridData> read_sparse(SparseBricks& s, const Domain& doma
         if (s.table[b]) continue;
         float v[3] = {};
         get(bi * K, bj * K, bk * K, v);
-        std::vector<uint32_t> key(static_cast<size_t>(nc), 0u);
-        std::memcpy(key.data(), v, size_t(nc) * sizeof(float));
-        const auto [it, inserted] = constants.try_emplace(key, uint32_t(values.size() / size_t(nc)));
-        if (inserted) values.insert(values.end(), v, v + nc);
-        which[b] = it->second;
+        which[b] = constants.block_of(v);
       }
-  s.tiles = uint32_t(values.size() / size_t(nc));
-  if (double(s.tiles) + double(stored) >= 4294967295.0) throw Error("too many bricks for one sparse grid over " + domain.describe());
-  s.blocks = s.tiles + uint32_t(stored);
-  check_allocation(SparseBricks::bytes(double(s.table.size()), s.blocks, nc), "a sparse grid over " + domain.describe());
+  s.allocate(constants, stored, nc, "a sparse grid over " + domain.describe());
   const size_t block_floats = size_t(SparseBricks::kCells) * size_t(nc);
-  s.pool.reset(new float[size_t(s.blocks) * block_floats]);
-  for (uint32_t t = 0; t < s.tiles; ++t)
-    for (int64_t q = 0; q < SparseBricks::kCells; ++q)
-      std::memcpy(s.pool.get() + t * block_floats + size_t(q) * size_t(nc), &values[size_t(t) * size_t(nc)], size_t(nc) * sizeof(float));
   uint32_t next = s.tiles;
   for (int64_t bk = 0; bk < s.bz; ++bk)
     for (int64_t bj = 0; bj < s.by; ++bj)
