@@ -288,14 +288,15 @@ void sample_extrapolating(const GridData& g, int order, const float* x, const fl
 }
 
 // The hot path of cacheread: trilinear values of a scalar grid, no derivatives.
-void sample_linear_scalar(const GridData& g, const float* x, const float* y, const float* z, size_t n, float* out) {
+// gather(i, j, k, c) reads the eight taps of the cell (i, j, k) starts, c[dz * 4 + dy * 2 + dx]
+// (an axis of one cell has nothing to interpolate: its taps repeat).
+template <class Gather>
+void sample_linear_scalar(const GridData& g, const float* x, const float* y, const float* z, size_t n, float* out,
+                          Gather&& gather) {
   const Domain::Affine& t = g.world_to_index();
   const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
-  // An axis of one cell has nothing to interpolate: stride 0 reads the same cell twice.
-  const int64_t sx = nx > 1 ? 1 : 0, sy = ny > 1 ? nx : 0, sz = nz > 1 ? nx * ny : 0;
   const float lx = float(nx - 1), ly = float(ny - 1), lz = float(nz - 1);
   const float hx = float(nx) - 0.5f, hy = float(ny) - 0.5f, hz = float(nz) - 0.5f;
-  const float* data = g.data();
   const float bg = g.background();
   for (size_t p = 0; p < n; ++p) {
     const auto [u, v, w] = index_of(t, x[p], y[p], z[p]);
@@ -304,62 +305,12 @@ void sample_linear_scalar(const GridData& g, const float* x, const float* y, con
       continue;
     }
     const float cu = std::clamp(u, 0.0f, lx), cv = std::clamp(v, 0.0f, ly), cw = std::clamp(w, 0.0f, lz);
-    const int64_t i = sx ? std::min(int64_t(cu), nx - 2) : 0;
-    const int64_t j = sy ? std::min(int64_t(cv), ny - 2) : 0;
-    const int64_t k = sz ? std::min(int64_t(cw), nz - 2) : 0;
+    const int64_t i = nx > 1 ? std::min(int64_t(cu), nx - 2) : 0;
+    const int64_t j = ny > 1 ? std::min(int64_t(cv), ny - 2) : 0;
+    const int64_t k = nz > 1 ? std::min(int64_t(cw), nz - 2) : 0;
     const float fx = cu - float(i), fy = cv - float(j), fz = cw - float(k);
-    const float* c = data + (k * ny + j) * nx + i;
-    const float c00 = c[0] + fx * (c[sx] - c[0]);
-    const float c10 = c[sy] + fx * (c[sy + sx] - c[sy]);
-    const float c01 = c[sz] + fx * (c[sz + sx] - c[sz]);
-    const float c11 = c[sz + sy] + fx * (c[sz + sy + sx] - c[sz + sy]);
-    const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-    out[p] = c0 + fz * (c1 - c0);
-  }
-}
-
-// The same over a sparse grid. Most samples (343 in 512 of a uniform spread) have all
-// eight taps in one brick: one table look-up, then strides inside its block. The others
-// look each tap up. The lerps are the dense path's, so the bits are too.
-void sample_linear_scalar_sparse(const GridData& g, const float* x, const float* y, const float* z, size_t n, float* out) {
-  const Domain::Affine& t = g.world_to_index();
-  const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
-  const bool ax = nx > 1, ay = ny > 1, az = nz > 1;
-  const float lx = float(nx - 1), ly = float(ny - 1), lz = float(nz - 1);
-  const float hx = float(nx) - 0.5f, hy = float(ny) - 0.5f, hz = float(nz) - 0.5f;
-  const SparseCells<1> cells(g);
-  const float bg = g.background();
-  for (size_t p = 0; p < n; ++p) {
-    const auto [u, v, w] = index_of(t, x[p], y[p], z[p]);
-    if (!(u >= -0.5f && u <= hx && v >= -0.5f && v <= hy && w >= -0.5f && w <= hz)) {
-      out[p] = bg;
-      continue;
-    }
-    const float cu = std::clamp(u, 0.0f, lx), cv = std::clamp(v, 0.0f, ly), cw = std::clamp(w, 0.0f, lz);
-    const int64_t i = ax ? std::min(int64_t(cu), nx - 2) : 0;
-    const int64_t j = ay ? std::min(int64_t(cv), ny - 2) : 0;
-    const int64_t k = az ? std::min(int64_t(cw), nz - 2) : 0;
-    const float fx = cu - float(i), fy = cv - float(j), fz = cw - float(k);
-    // Within the brick: the taps' strides, or across a face: the next brick's first cells.
-    const int64_t li = i & 7, lj = j & 7, lk = k & 7;
-    const size_t brick = size_t(((k >> 3) * cells.by + (j >> 3)) * cells.bx + (i >> 3));
-    float c[8];  // c[dz * 4 + dy * 2 + dx]
-    if ((li < 7 || !ax) && (lj < 7 || !ay) && (lk < 7 || !az)) {
-      const float* b = cells.pool + size_t(cells.table[brick]) * SparseBricks::kCells + size_t((lk * 8 + lj) * 8 + li);
-      const int64_t sx = ax, sy = ay ? 8 : 0, sz = az ? 64 : 0;
-      c[0] = b[0], c[1] = b[sx], c[2] = b[sy], c[3] = b[sy + sx];
-      c[4] = b[sz], c[5] = b[sz + sx], c[6] = b[sz + sy], c[7] = b[sz + sy + sx];
-    } else {
-      // Tap d along an axis is in the next brick when it steps over the face.
-      const size_t step[3] = {1, size_t(cells.bx), size_t(cells.bx * cells.by)};
-      const int64_t ex = ax, ey = ay, ez = az;
-      for (int d = 0; d < 8; ++d) {
-        const int64_t dx = d & 1 ? ex : 0, dy = d & 2 ? ey : 0, dz = d & 4 ? ez : 0;
-        const int64_t ui = li + dx, uj = lj + dy, uk = lk + dz;
-        const size_t b = brick + (ui >> 3) * step[0] + (uj >> 3) * step[1] + (uk >> 3) * step[2];
-        c[d] = cells.pool[size_t(cells.table[b]) * SparseBricks::kCells + size_t(((uk & 7) * 8 + (uj & 7)) * 8 + (ui & 7))];
-      }
-    }
+    float c[8];
+    gather(i, j, k, c);
     const float c00 = c[0] + fx * (c[1] - c[0]);
     const float c10 = c[2] + fx * (c[3] - c[2]);
     const float c01 = c[4] + fx * (c[5] - c[4]);
@@ -367,6 +318,42 @@ void sample_linear_scalar_sparse(const GridData& g, const float* x, const float*
     const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
     out[p] = c0 + fz * (c1 - c0);
   }
+}
+
+void sample_linear_scalar_dense(const GridData& g, const float* x, const float* y, const float* z, size_t n, float* out) {
+  const int64_t nx = g.nx(), ny = g.ny();
+  const int64_t sx = nx > 1 ? 1 : 0, sy = ny > 1 ? nx : 0, sz = g.nz() > 1 ? nx * ny : 0;
+  const float* data = g.data();
+  sample_linear_scalar(g, x, y, z, n, out, [&](int64_t i, int64_t j, int64_t k, float* c) {
+    const float* b = data + (k * ny + j) * nx + i;
+    c[0] = b[0], c[1] = b[sx], c[2] = b[sy], c[3] = b[sy + sx];
+    c[4] = b[sz], c[5] = b[sz + sx], c[6] = b[sz + sy], c[7] = b[sz + sy + sx];
+  });
+}
+
+// A sparse grid's taps. Most samples (343 in 512 of a uniform spread) have all eight in
+// one brick: one table look-up, then strides inside its block; the others look up the
+// brick each tap steps into.
+void sample_linear_scalar_sparse(const GridData& g, const float* x, const float* y, const float* z, size_t n, float* out) {
+  const int64_t ax = g.nx() > 1, ay = g.ny() > 1, az = g.nz() > 1;
+  const SparseCells<1> cells(g);
+  const size_t step[3] = {1, size_t(cells.bx), size_t(cells.bx * cells.by)};
+  sample_linear_scalar(g, x, y, z, n, out, [&](int64_t i, int64_t j, int64_t k, float* c) {
+    const int64_t li = i & 7, lj = j & 7, lk = k & 7;
+    const size_t brick = size_t(((k >> 3) * cells.by + (j >> 3)) * cells.bx + (i >> 3));
+    if ((li < 7 || !ax) && (lj < 7 || !ay) && (lk < 7 || !az)) {
+      const float* b = cells.pool + size_t(cells.table[brick]) * SparseBricks::kCells + size_t((lk * 8 + lj) * 8 + li);
+      const int64_t sx = ax, sy = ay * 8, sz = az * 64;
+      c[0] = b[0], c[1] = b[sx], c[2] = b[sy], c[3] = b[sy + sx];
+      c[4] = b[sz], c[5] = b[sz + sx], c[6] = b[sz + sy], c[7] = b[sz + sy + sx];
+      return;
+    }
+    for (int d = 0; d < 8; ++d) {
+      const int64_t ui = li + (d & 1 ? ax : 0), uj = lj + (d & 2 ? ay : 0), uk = lk + (d & 4 ? az : 0);
+      const size_t b = brick + size_t(ui >> 3) * step[0] + size_t(uj >> 3) * step[1] + size_t(uk >> 3) * step[2];
+      c[d] = cells.pool[size_t(cells.table[b]) * SparseBricks::kCells + size_t(((uk & 7) * 8 + (uj & 7)) * 8 + (ui & 7))];
+    }
+  });
 }
 
 template <int Taps, template <int> class Cells>
@@ -403,7 +390,7 @@ void sample_grid(const GridData& grid, Interpolation interpolation, int order, c
     case Interpolation::Linear:
       if (order == 0 && grid.components() == 1 && grid.outside() == Outside::Background) {
         if (grid.sparse()) sample_linear_scalar_sparse(grid, x, y, z, n, out[0]);
-        else sample_linear_scalar(grid, x, y, z, n, out[0]);
+        else sample_linear_scalar_dense(grid, x, y, z, n, out[0]);
         return;
       }
       sample_taps<2>(grid, order, x, y, z, n, out);
