@@ -113,33 +113,26 @@ void felt_reads(benchmark::State& state, const GridRef& grid, const std::vector<
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kSamples));
 }
 
-void V1_OpenVdbBoxSamplerSparse(benchmark::State& state) {
+// OpenVDB's BoxSampler through one accessor, as a renderer would use it, at the points.
+void vdb_reads(benchmark::State& state, const std::vector<float>& x, const std::vector<float>& y, const std::vector<float>& z) {
   const SparseSetup& s = setup();
   std::vector<float> out(kSamples);
   for (auto _ : state) {
     openvdb::FloatGrid::ConstAccessor acc = s.vdb->getConstAccessor();
     VdbSampler sampler(acc, s.vdb->transform());
-    for (size_t i = 0; i < kSamples; ++i) out[i] = float(sampler.wsSample(openvdb::Vec3d(s.x[i], s.y[i], s.z[i])));
+    for (size_t i = 0; i < kSamples; ++i) out[i] = float(sampler.wsSample(openvdb::Vec3d(x[i], y[i], z[i])));
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kSamples));
 }
+
+void V1_OpenVdbBoxSamplerSparse(benchmark::State& state) { vdb_reads(state, setup().x, setup().y, setup().z); }
 void V1_FeltSparseRead(benchmark::State& state) { felt_reads(state, setup().sparse, setup().x, setup().y, setup().z); }
 
 void V2_FeltDenseRays(benchmark::State& state) { felt_reads(state, setup().dense, setup().rx, setup().ry, setup().rz); }
 void V2_FeltSparseRays(benchmark::State& state) { felt_reads(state, setup().sparse, setup().rx, setup().ry, setup().rz); }
 
-void V3_OpenVdbBoxSamplerRays(benchmark::State& state) {
-  const SparseSetup& s = setup();
-  std::vector<float> out(kSamples);
-  for (auto _ : state) {
-    openvdb::FloatGrid::ConstAccessor acc = s.vdb->getConstAccessor();
-    VdbSampler sampler(acc, s.vdb->transform());
-    for (size_t i = 0; i < kSamples; ++i) out[i] = float(sampler.wsSample(openvdb::Vec3d(s.rx[i], s.ry[i], s.rz[i])));
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kSamples));
-}
+void V3_OpenVdbBoxSamplerRays(benchmark::State& state) { vdb_reads(state, setup().rx, setup().ry, setup().rz); }
 
 BENCHMARK(V1_OpenVdbBoxSamplerSparse)->Unit(benchmark::kMillisecond);
 BENCHMARK(V1_FeltSparseRead)->Unit(benchmark::kMillisecond);
