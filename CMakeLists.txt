@@ -17,6 +17,21 @@ option(FELT_LIBFUZZER "Build the fuzz targets as libFuzzer binaries (clang), wit
 option(FELT_BUILD_TESTS "Build the test suite" ON)
 option(FELT_BUILD_BENCH "Build the benchmarks" ON)
 option(FELT_BUILD_PYTHON "Build the Python module (python/)" ON)
+option(FELT_BUILD_LIBRARY "Build libfelt.so and its install rules (cmake --install)" ON)
+option(FELT_CCACHE "Compile through ccache where it is installed" OFF)
+
+# ccache (the presets turn it on; scripts/install-deps.sh installs it): a second build on
+# this machine compiles only what changed. Paths under the checkout are hashed relative
+# to it and the working directory not at all, so clones in other folders share the cache
+# (tests/support/test_paths.h keeps the checkout's path out of all but one object file).
+if(FELT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(FELT_CCACHE_PROGRAM ccache)
+  if(FELT_CCACHE_PROGRAM)
+    set(launcher ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${FELT_CCACHE_PROGRAM})
+    set(CMAKE_C_COMPILER_LAUNCHER ${launcher})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${launcher})
+  endif()
+endif()
 
 # --- Dependencies (Debian 12 packages; see scripts/install-deps.sh) -----------------
 # TBB and OpenEXR must be found before OpenVDB's module directory joins the module
@@ -40,7 +55,9 @@ if(FELT_BUILD_PYTHON)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the felt module is built for")
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
   find_package(pybind11 CONFIG REQUIRED)
-  # The layers' static libraries go into the module's shared object.
+endif()
+# The layers' static libraries go into the Python module's and libfelt's shared objects.
+if(FELT_BUILD_PYTHON OR FELT_BUILD_LIBRARY)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 

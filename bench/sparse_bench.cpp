@@ -1,6 +1,6 @@
 // V1-V3: reads of a sparse cache (a narrow-band sphere level set on 512^3 cells): random
 // trilinear samples in the band against OpenVDB's BoxSampler over the same tree of
-// leaves and tiles, and samples along rays (a render's access pattern) against the same
+// leaves and OpenVDB tiles, and samples along rays (a render's access pattern) against the same
 // values stored densely.
 #include <benchmark/benchmark.h>
 #include <openvdb/openvdb.h>
@@ -52,7 +52,7 @@ struct SparseSetup {
         for (int64_t bi = 0; bi < s.bx; ++bi) {
           const uint32_t block = s.table[size_t((bk * s.by + bj) * s.bx + bi)];
           const openvdb::Coord o(int(bi * 8), int(bj * 8), int(bk * 8));
-          if (block < s.tiles) {
+          if (block < s.constant_blocks) {
             const float v = sparse->at(o.x(), o.y(), o.z());
             if (v != -kBand) vdb->tree().addTile(1, o, v, false);
             continue;

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages FELT builds against, only those still missing.
 set -euo pipefail
-packages=(cmake ninja-build g++ pkg-config
+# ccache: rebuilds on this machine compile only what changed (the presets use it);
+# clang-format: scripts/check-format.sh, run by CI.
+packages=(cmake ninja-build g++ pkg-config ccache clang-format
   pybind11-dev python3-dev python3-numpy python3-pytest
   libopenvdb-dev libtbb-dev libblosc-dev libboost-iostreams-dev libfftw3-dev
   libopenexr-dev libimath-dev libpng-dev libcli11-dev libgtest-dev libbenchmark-dev)

@@ -86,3 +86,40 @@ target_link_libraries(felt INTERFACE felt_lang felt_particles felt_geom felt_ren
 if(FELT_SANITIZE OR FELT_LIBFUZZER)
   set_source_files_properties(grid/vdb_io.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=bool")
 endif()
+
+# libfelt.so: every layer in one shared library for programs outside this tree, installed
+# with the public headers and a CMake package: `cmake --install build --prefix P`, then
+# find_package(felt) gives felt::felt (docs/engine.md#c-quick-start). TBB, OpenVDB and the
+# other dependencies stay behind it: felt/felt.h includes none of their headers
+# (tests/install checks), and the library names them as its own needed libraries.
+if(FELT_BUILD_LIBRARY)
+  include(GNUInstallDirs)
+  set(layer_objects "")
+  foreach(entry IN LISTS FELT_LAYERS)
+    string(REGEX REPLACE ":.*" "" layer "${entry}")
+    list(APPEND layer_objects $<TARGET_OBJECTS:felt_${layer}>)
+  endforeach()
+  add_library(felt_library SHARED library.cpp ${layer_objects})
+  add_library(felt::felt ALIAS felt_library)
+  set_target_properties(felt_library PROPERTIES OUTPUT_NAME felt EXPORT_NAME felt
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  target_link_libraries(felt_library PRIVATE felt_warnings TBB::tbb Threads::Threads OpenVDB::openvdb ${BLOSC_LIB}
+    OpenEXR::OpenEXR PNG::PNG PkgConfig::FFTW3F)
+  target_include_directories(felt_library
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/felt>)
+  target_compile_features(felt_library INTERFACE cxx_std_20)
+  install(TARGETS felt_library EXPORT felt-targets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  # The layers' headers under include/felt/, as the sources name them ("field/field.h");
+  # those that include a dependency's headers are the implementation's, not installed.
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/felt
+    FILES_MATCHING PATTERN "*.h" PATTERN "*.def"
+    REGEX "/(util/parallel|render/lights|grid/vdb_file|grid/vdb_transform|grid/vdb_bricks)\\.h$" EXCLUDE)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/felt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT felt-targets NAMESPACE felt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/felt)
+  include(CMakePackageConfigHelpers)
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/felt-config-version.cmake COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_SOURCE_DIR}/cmake/felt-config.cmake ${PROJECT_BINARY_DIR}/felt-config-version.cmake
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/felt)
+endif()

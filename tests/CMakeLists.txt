@@ -1,42 +1,58 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
-add_executable(felt_unit_tests
-  unit/math_test.cpp
-  unit/field_build_test.cpp
-  unit/derivative_test.cpp
-  unit/conformance_test.cpp
-  unit/evaluator_test.cpp
-  unit/cache_test.cpp
-  unit/sparse_cache_test.cpp
-  unit/vdb_test.cpp
-  unit/noise_test.cpp
-  unit/gridless_test.cpp
-  unit/api_example_test.cpp
-  unit/notes_scripts_test.cpp
-  unit/advection_study_test.cpp
-  unit/knife_test.cpp
-  unit/closest_point_test.cpp
-  unit/fftdivfree_test.cpp
-  unit/render_test.cpp
-  unit/render_golden_test.cpp
-  unit/geom_test.cpp
-  unit/fft_noise_test.cpp
-  unit/cloud_figures_test.cpp
-  unit/sdf_gradient_test.cpp
-  unit/builtin_args_test.cpp
-  unit/parallel_test.cpp
-  unit/files_test.cpp
-  unit/script_limits_test.cpp
-  unit/memory_limit_test.cpp
-  unit/vdb_corrupt_test.cpp
-  unit/particles_test.cpp
-)
-target_link_libraries(felt_unit_tests PRIVATE felt felt_warnings felt_fp GTest::gtest_main OpenEXR::OpenEXR OpenVDB::openvdb)
-target_compile_definitions(felt_unit_tests PRIVATE FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-  FELT_NOTES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/notes" FELT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Where the test programs find the checkout: one object file (tests/support/test_paths.h).
+add_library(felt_test_paths OBJECT support/test_paths.cpp)
+target_compile_definitions(felt_test_paths PRIVATE FELT_PATH_SOURCE="${PROJECT_SOURCE_DIR}"
+  FELT_PATH_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp" FELT_PATH_BINARY="$<TARGET_FILE:felt_cli>")
+target_include_directories(felt_test_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+
+# The unit tests, in three programs by what they exercise (docs/testing.md):
+#   felt_unit_tests      label unit
+#   felt_parallel_tests  labels unit;parallel: code on all cores, run again under TSan
+#   felt_study_tests     the studies: label study at FELT_TEST_SIZE=full (scripts/studies.sh),
+#                        and their reduced forms, label unit, at FELT_TEST_SIZE=small
+# Every tests/unit/*_test.cpp belongs to exactly one (checked below), so a new file of
+# parallel tests cannot be left out of the TSan run by accident.
+set(unit_test_sources
+  unit/math_test.cpp unit/field_build_test.cpp unit/derivative_test.cpp unit/conformance_test.cpp
+  unit/vdb_test.cpp unit/noise_test.cpp unit/gridless_test.cpp unit/api_example_test.cpp
+  unit/notes_scripts_test.cpp unit/knife_test.cpp unit/closest_point_test.cpp unit/render_golden_test.cpp
+  unit/geom_test.cpp unit/fft_noise_test.cpp unit/cloud_figures_test.cpp unit/sdf_gradient_test.cpp
+  unit/builtin_args_test.cpp unit/files_test.cpp unit/script_limits_test.cpp unit/memory_limit_test.cpp
+  unit/vdb_corrupt_test.cpp unit/particles_test.cpp)
+set(parallel_test_sources
+  unit/parallel_test.cpp unit/evaluator_test.cpp unit/cache_test.cpp unit/sparse_cache_test.cpp
+  unit/fftdivfree_test.cpp unit/render_test.cpp unit/particles_parallel_test.cpp)
+set(study_test_sources unit/advection_study_test.cpp)
+file(GLOB all_unit_tests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+foreach(source IN LISTS all_unit_tests)
+  set(places 0)
+  foreach(list IN ITEMS unit_test_sources parallel_test_sources study_test_sources)
+    if(source IN_LIST ${list})
+      math(EXPR places "${places} + 1")
+    endif()
+  endforeach()
+  if(NOT places EQUAL 1)
+    message(FATAL_ERROR "tests/${source} must be in exactly one of the lists of unit tests in tests/CMakeLists.txt")
+  endif()
+endforeach()
+
+function(felt_unit_program name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE felt felt_test_paths felt_warnings felt_fp GTest::gtest_main
+    OpenEXR::OpenEXR OpenVDB::openvdb)
+endfunction()
+felt_unit_program(felt_unit_tests ${unit_test_sources})
 gtest_discover_tests(felt_unit_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
+felt_unit_program(felt_parallel_tests ${parallel_test_sources})
+gtest_discover_tests(felt_parallel_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "unit;parallel")
+felt_unit_program(felt_study_tests ${study_test_sources})
+gtest_discover_tests(felt_study_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "study."
+  PROPERTIES LABELS study ENVIRONMENT FELT_TEST_SIZE=full TIMEOUT 3600)
+gtest_discover_tests(felt_study_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "reduced."
+  PROPERTIES LABELS unit ENVIRONMENT FELT_TEST_SIZE=small)
 
 # The CLI's default job must run and write its image.
 add_test(NAME cli.default_job
@@ -49,22 +65,13 @@ set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^felt [0-9]
 
 # Golden language tests and the error corpus: one test per script.
 add_executable(felt_golden_tests lang/golden_test.cpp)
-target_link_libraries(felt_golden_tests PRIVATE felt_warnings GTest::gtest_main)
-target_compile_definitions(felt_golden_tests PRIVATE
-  FELT_BINARY="$<TARGET_FILE:felt_cli>"
-  FELT_LANG_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/lang"
-  FELT_ERROR_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/errors"
-  FELT_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+target_link_libraries(felt_golden_tests PRIVATE felt_test_paths felt_warnings GTest::gtest_main)
 add_dependencies(felt_golden_tests felt_cli)
 gtest_discover_tests(felt_golden_tests DISCOVERY_TIMEOUT 120 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS lang)
 
 # The fuzzer: bounded in time, run under the sanitizers in CI like every test.
 add_executable(felt_fuzz_tests fuzz/fuzz_test.cpp)
-target_link_libraries(felt_fuzz_tests PRIVATE felt felt_warnings GTest::gtest_main)
-target_compile_definitions(felt_fuzz_tests PRIVATE
-  FELT_LANG_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/lang"
-  FELT_ERROR_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/errors"
-  FELT_NOTES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/notes")
+target_link_libraries(felt_fuzz_tests PRIVATE felt felt_test_paths felt_warnings GTest::gtest_main)
 add_test(NAME fuzz.language COMMAND felt_fuzz_tests)
 set_tests_properties(fuzz.language PROPERTIES LABELS fuzz TIMEOUT 600)
 
@@ -196,18 +203,18 @@ add_test(NAME cli.wedge
           -DFILES_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/wedge_files.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/wedge.cmake)
 
-add_test(NAME cli.tiles
-  COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles_scene.felt
-          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles.cmake)
+add_test(NAME cli.strips
+  COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/strips_scene.felt
+          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/strips.cmake)
 
 add_test(NAME cli.farm_dry_run
-  COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles_scene.felt
+  COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/strips_scene.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/farm_dry_run.cmake)
 # felt farm end to end on a Slurm cluster the test starts on this machine (skipped, with
 # the reason, where Slurm cannot start).
 add_test(NAME cli.farm_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/farm_slurm.sh $<TARGET_FILE:felt_cli> ${CMAKE_CURRENT_BINARY_DIR}/tmp/farm
-          ${CMAKE_CURRENT_SOURCE_DIR}/cli/tiles_scene.felt)
+          ${CMAKE_CURRENT_SOURCE_DIR}/cli/strips_scene.felt)
 set_tests_properties(cli.farm_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 
 add_test(NAME cli.frames
@@ -240,4 +247,14 @@ if(FELT_BUILD_PYTHON)
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp/pytest-${test_name} ${test_file})
     set_tests_properties(python.${test_name} PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT "${felt_python_env}")
   endforeach()
+endif()
+
+# FELT installed as a library and used by a project of its own (docs/engine.md's C++
+# quick start): the install, the public header's includes, find_package(felt), a run.
+if(FELT_BUILD_LIBRARY)
+  add_test(NAME build.install_consumer
+    COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/install_consumer
+            -DDOC=${PROJECT_SOURCE_DIR}/docs/engine.md -DCXX=${CMAKE_CXX_COMPILER} "-DGENERATOR=${CMAKE_GENERATOR}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
+  set_tests_properties(build.install_consumer PROPERTIES LABELS build TIMEOUT 300)
 endif()

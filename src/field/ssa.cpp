@@ -2,6 +2,7 @@
 #include "field/ssa.h"
 
 #include <cstring>
+#include <string>
 #include <utility>
 
 #include "field/scalar_ops.h"
@@ -63,7 +64,15 @@ size_t SsaBuilder::KeyHash::operator()(const Key& k) const {
 SsaValue SsaBuilder::emit(const Key& key, const SsaInstr& ins) {
   auto [it, inserted] = numbering_.emplace(key, uint32_t(code_.size()));
   if (inserted) {
-    FELT_ASSERT(code_.size() < (1u << 26));
+    // Lowering's budget counts graph nodes, and one node may emit dozens of instructions
+    // (a matrix product 45): with a large memory limit the budget allows more than a
+    // value can name. That is the user's field being too large, not a broken invariant.
+    if (code_.size() >= max_instructions_) {
+      numbering_.erase(it);
+      throw Error("the field is too large to compile: it lowers to more than " + std::to_string(max_instructions_) +
+                  " instructions. compose() of a field with itself in a loop doubles it each time; cache an "
+                  "intermediate result with cachewrite");
+    }
     code_.push_back(ins);
   }
   return make_value(it->second, 0);

@@ -34,6 +34,11 @@ struct SsaProgram {
 
 class SsaBuilder {
  public:
+  // A value names its instruction in 26 bits (make_value), so a program holds at most
+  // 2^26 instructions; `max_instructions` may lower that (tests do).
+  static constexpr uint32_t kMaxInstructions = 1u << 26;
+  explicit SsaBuilder(uint32_t max_instructions = kMaxInstructions) : max_instructions_(max_instructions) {}
+
   SsaValue input(int axis);
   SsaValue constant(float v);
   // Elementwise op with 1-3 inputs; folded or simplified where possible.
@@ -58,6 +63,7 @@ class SsaBuilder {
   };
   SsaValue emit(const Key& key, const SsaInstr& ins);
 
+  uint32_t max_instructions_;
   std::vector<SsaInstr> code_;
   std::unordered_map<Key, uint32_t, KeyHash> numbering_;
 };

@@ -8,7 +8,7 @@
 namespace felt {
 
 enum class FlowBoundary {
-  // Space tiles with the region as its period (the notes' fftdivfree).
+  // The flow repeats across space with the region as its period (the notes' fftdivfree).
   Periodic,
   // The region's faces are walls: the velocity normal to each face vanishes on it
   // (sine series along the normal, cosine series along the face; pressure with a
@@ -18,7 +18,7 @@ enum class FlowBoundary {
 
 // Samples the vectorfield `u` at the cell centres of `region` and returns the samples
 // of its divergence-free part, u - grad p with div u = lap p, as a 3-component grid on
-// `region` (world-space vectors; outside the region it reads 0, or tiles if periodic).
+// `region` (world-space vectors; outside the region it reads 0, or repeats if periodic).
 //
 // The projection is spectral and exact on the series it uses: the result's divergence,
 // computed from the same Fourier (periodic) or sine/cosine (closed) series, is zero to

@@ -124,10 +124,10 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Ou
   for (int64_t b = 0; b < plan.bricks(); ++b)
     if (!plan.evaluate[size_t(b)]) s.table[size_t(b)] = constants.block_of(&plan.constant[size_t(b) * size_t(nc)]);
   s.allocate(constants, evaluated.size(), nc, std::string("a sparse ") + kind_name(nc) + " over " + domain.describe());
-  for (size_t e = 0; e < evaluated.size(); ++e) s.table[size_t(evaluated[e])] = s.tiles + uint32_t(e);
+  for (size_t e = 0; e < evaluated.size(); ++e) s.table[size_t(evaluated[e])] = s.constant_blocks + uint32_t(e);
   // Cells of a partial brick beyond the domain are never read; they are set all the same.
   for (size_t e = 0; e < evaluated.size(); ++e) {
-    float* block = s.pool.get() + (size_t(s.tiles) + e) * size_t(kBlock) * size_t(nc);
+    float* block = s.pool.get() + (size_t(s.constant_blocks) + e) * size_t(kBlock) * size_t(nc);
     for (int64_t q = 0; q < kBlock; ++q)
       for (int c = 0; c < nc; ++c) block[size_t(q) * size_t(nc) + size_t(c)] = nc == 1 ? background.x : background[c];
   }

@@ -66,7 +66,7 @@ void SparseBricks::allocate(const ConstantBlocks& constants, size_t stored, int 
   if (count >= 4294967295.0) throw Error("too many bricks for " + what);
   check_allocation(bytes(bricks, count, components),
                    what + " (" + std::to_string(stored) + " of its " + std::to_string(int64_t(bricks)) + " bricks stored)");
-  tiles = constants.count();
+  constant_blocks = constants.count();
   blocks = uint32_t(count);
   pool.reset(new float[size_t(blocks) * size_t(kCells) * size_t(components)]);
   constants.fill(pool.get());
@@ -216,7 +216,7 @@ const GridData::Bricks& GridData::bricks() const {
             const size_t b = size_t((bk * fine.ny + bj) * fine.nx + bi);
             const uint32_t block = s.table[b];
             block_bounds(s.pool.get() + size_t(block) * SparseBricks::kCells * nc, std::min(kBrick, nx() - bi * kBrick),
-                         std::min(kBrick, ny() - bj * kBrick), std::min(kBrick, nz() - bk * kBrick), nc, block < s.tiles,
+                         std::min(kBrick, ny() - bj * kBrick), std::min(kBrick, nz() - bk * kBrick), nc, block < s.constant_blocks,
                          &fine.lo[b * nc], &fine.hi[b * nc], bricks_.has_nan);
           }
     }

@@ -18,7 +18,7 @@ namespace felt {
 enum class Outside : unsigned char {
   Background,   // held at the outermost centres' values to the domain's faces, then the
                 // background value (per component for vector grids)
-  Periodic,     // tiles space, the cell after the last along an axis being the first
+  Periodic,     // repeats across space, the cell after the last along an axis being the first
                 // (spectral noise and fftdivfree's periodic velocities are built that way)
   Extrapolate,  // continued linearly from the outermost centres (the interpolant's value
                 // and slope at the nearest point of their hull) to all of space: exact for
@@ -28,7 +28,7 @@ enum class Outside : unsigned char {
 
 // A sparse grid's storage: the domain cut into bricks of 8^3 cells (the last along an
 // axis partial), each brick's table entry naming a block of 512 cells in one pool. The
-// first `tiles` blocks are constant (the background, a level set's clamped band, any
+// first `constant_blocks` blocks are constant (the background, a level set's clamped band, any
 // value a whole brick holds), shared by every brick that holds that value, so a read
 // never asks whether its brick is stored: it always finds a block. Inside a block cells
 // are x-fastest, components interleaved; cells of a partial brick beyond the domain are
@@ -37,8 +37,8 @@ struct SparseBricks {
   static constexpr int64_t kSide = 8;
   static constexpr int64_t kCells = kSide * kSide * kSide;
   int64_t bx = 0, by = 0, bz = 0;  // bricks along each axis
-  uint32_t tiles = 0;              // blocks [0, tiles) are constant
-  uint32_t blocks = 0;             // blocks in the pool, tiles included
+  uint32_t constant_blocks = 0;    // blocks [0, constant_blocks) are constant
+  uint32_t blocks = 0;             // blocks in the pool, the constant ones included
   std::vector<uint32_t> table;     // [(bk * by + bj) * bx + bi] -> block
   std::unique_ptr<float[]> pool;   // blocks * kCells * components floats
 
@@ -46,7 +46,7 @@ struct SparseBricks {
     return size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
   }
   static size_t in_brick(int64_t i, int64_t j, int64_t k) { return size_t(((k & 7) * kSide + (j & 7)) * kSide + (i & 7)); }
-  size_t stored() const { return blocks - tiles; }
+  size_t stored() const { return blocks - constant_blocks; }
   // Checks the memory limit for the table and the constant blocks plus `stored` more
   // (an error naming `what` and the bricks stored if over it), then allocates the pool
   // with the constant blocks written first.

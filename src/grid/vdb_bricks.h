@@ -1,5 +1,5 @@
 // OpenVDB trees to FELT's sparse bricks (for the .cpp files that use OpenVDB only): a
-// brick of 8^3 cells is read voxel by voxel only where the tree has a leaf (or tiles of
+// brick of 8^3 cells is read voxel by voxel only where the tree has a leaf (or OpenVDB tiles of
 // different values) under it.
 #pragma once
 
@@ -16,7 +16,7 @@
 namespace felt {
 
 // Which bricks of `domain` (cell (0,0,0) at voxel `first`) must be read voxel by voxel:
-// those whose corners meet a leaf, or tiles (and background) of different values. A brick
+// those whose corners meet a leaf, or OpenVDB tiles (and background) of different values. A brick
 // overlaps at most the eight leaf-sized cells of the tree its corners lie in, so its
 // corners decide. Returns the table with 0 for a constant brick and 1 for a read one;
 // `blocks` counts the read ones.
@@ -71,7 +71,7 @@ inline std::shared_ptr<GridData> read_sparse(SparseBricks& s, const Domain& doma
       }
   s.allocate(constants, stored, nc, "a sparse grid over " + domain.describe());
   const size_t block_floats = size_t(SparseBricks::kCells) * size_t(nc);
-  uint32_t next = s.tiles;
+  uint32_t next = s.constant_blocks;
   for (int64_t bk = 0; bk < s.bz; ++bk)
     for (int64_t bj = 0; bj < s.by; ++bj)
       for (int64_t bi = 0; bi < s.bx; ++bi) {

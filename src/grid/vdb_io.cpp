@@ -62,7 +62,7 @@ typename GridT::Ptr to_vdb(const GridData& g, typename GridT::ValueType backgrou
         for (int64_t bi = 0; bi < s.bx; ++bi) {
           const int64_t i0 = bi * K, j0 = bj * K, k0 = bk * K;
           const int64_t i1 = std::min(i0 + K, g.nx()), j1 = std::min(j0 + K, g.ny()), k1 = std::min(k0 + K, g.nz());
-          if (s.table[size_t((bk * s.by + bj) * s.bx + bi)] < s.tiles) {
+          if (s.table[size_t((bk * s.by + bj) * s.bx + bi)] < s.constant_blocks) {
             bool differs = false;
             const auto v = get(i0, j0, k0, differs);
             if (!differs) continue;
@@ -83,7 +83,7 @@ typename GridT::Ptr to_vdb(const GridData& g, typename GridT::ValueType backgrou
                    openvdb::Vec3DMetadata(openvdb::Vec3d(d.orientation().x, d.orientation().y, d.orientation().z)));
   grid->insertMeta("felt_cells", openvdb::Vec3IMetadata(openvdb::Vec3i(int(d.cells()[0]), int(d.cells()[1]),
                                                                         int(d.cells()[2]))));
-  // A grid that tiles space (fftdivfree's periodic velocities, fftnoise) reads back
+  // A grid that repeats across space (fftdivfree's periodic velocities, fftnoise) reads back
   // tiling, an extrapolating one (a SELMA map) extrapolating.
   if (g.periodic()) grid->insertMeta("felt_periodic", openvdb::BoolMetadata(true));
   if (g.outside() == Outside::Extrapolate) grid->insertMeta("felt_extrapolate", openvdb::BoolMetadata(true));
@@ -265,7 +265,7 @@ GridRef read_vdb(const std::string& path, const std::string& name) {
     std::shared_ptr<GridData> data;
     SparseBricks bricks = sparse_layout(grid, domain, first);
     if (stores_sparse(Storage::Auto, int64_t(bricks.blocks), domain, components)) {
-      // Only the bricks that meet a leaf (or straddle tiles of different values) are
+      // Only the bricks that meet a leaf (or straddle OpenVDB tiles of different values) are
       // read voxel by voxel; the others are one value each.
       data = read_sparse(bricks, domain, components, background, [&](int64_t i, int64_t j, int64_t k, float* out) {
         put(out, acc.getValue(first.offsetBy(int(i), int(j), int(k))));

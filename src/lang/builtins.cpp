@@ -268,7 +268,7 @@ Registry make_registry() {
         "    then it is `background` (a vectorcache's is a vector: (1, 0, 0) for a field of unit x vectors)\n"
         "outside = \"extrapolate\": continued linearly to all of space, with the interpolant's value and slope at\n"
         "    the nearest point of the cell centres' hull (an affine field reads back exactly: SELMA's maps)\n"
-        "outside = \"periodic\": the cache tiles space, its period the domain\n"
+        "outside = \"periodic\": the cache repeats across space, its period the domain\n"
         "storage = \"auto\": cachewrite evaluates only the bricks of 8^3 cells where the field's interval bounds\n"
         "    leave its value open; the cache is sparse (only those bricks stored) when they are at most a quarter\n"
         "    of all, at most half of a cache over 1 GiB dense, or when a dense grid would not fit in memory, and\n"

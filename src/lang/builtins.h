@@ -52,9 +52,9 @@ struct RenderOverrides {
   std::string output;
   int frame = -1;  // fills %04d in output names when set
   std::string suffix;  // inserted before the extension of every file written (wedges)
-  // felt run --tile K/N: render() makes band K of N of its image (RenderSettings::band),
-  // written as an EXR band named NAME.tileKofN.exr (felt assemble joins them).
-  int band = 0, bands = 0;
+  // felt run --strip K/N: render() makes strip K of N of its image (RenderSettings::strip),
+  // written as an EXR strip named NAME.stripKofN.exr (felt assemble joins them).
+  int strip = 0, strips = 0;
   // The images a run wrote under -o, so a second render() onto the same file is an error.
   std::shared_ptr<std::set<std::string>> written = std::make_shared<std::set<std::string>>();
   std::shared_ptr<RunLog> log = std::make_shared<RunLog>();

@@ -60,7 +60,7 @@ void register_fluid_builtins(Registry& r) {
     b.details =
         "fftdivfree(u, region, boundary = \"periodic\" | \"closed\")\n"
         "Samples u at the cell centres of region, removes its gradient part and returns the result as a cached\n"
-        "vectorfield (trilinear, like cacheread). \"periodic\": space tiles with the region (the notes); the mean\n"
+        "vectorfield (trilinear, like cacheread). \"periodic\": the flow repeats across space with the region as its period (the notes); the mean\n"
         "velocity is kept. \"closed\": the region's faces are walls with zero normal velocity (smoke in a box);\n"
         "outside the region the velocity is 0. The divergence of the result's Fourier (periodic) or sine/cosine\n"
         "(closed) series is zero to round-off; the result is bit-identical on any thread count. See docs/fluids.md.";

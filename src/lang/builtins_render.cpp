@@ -133,9 +133,9 @@ void register_render_builtins(Registry& r) {
         s.threshold = a.number("threshold");
         s.seed = uint32_t(a.integer("seed") & 0xffffffff);
         s.progress = progress_enabled();
-        if (ov.bands > 0) {
-          s.band = ov.band;
-          s.bands = ov.bands;
+        if (ov.strips > 0) {
+          s.strip = ov.strip;
+          s.strips = ov.strips;
         }
         if (a.given("frame") && a.integer("frame") < 0) throw Error("render: frame must be 0 or more");
         const bool has_frame = ov.frame >= 0 || a.given("frame");
@@ -144,7 +144,7 @@ void register_render_builtins(Registry& r) {
         // A host that collects the images (Python) may ask for no file at all.
         const bool to_file = !(ov.images && pattern.empty());
         std::string path = to_file ? a.output_path(has_frame ? frame_path(pattern, frame) : pattern) : std::string();
-        if (to_file && ov.bands > 0) path = band_path(path, ov.band, ov.bands);
+        if (to_file && ov.strips > 0) path = strip_path(path, ov.strip, ov.strips);
         // -o names one image: a second render() that would land on the same file would
         // silently replace the first, so it is an error (a %04d pattern with distinct
         // frames names distinct files).

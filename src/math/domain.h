@@ -12,7 +12,7 @@ namespace felt {
 // A domain is described as in the notes: an origin (a corner), a length along each of
 // its own axes, and an orientation given as a rotation vector (axis * angle) from the
 // world axes. Its grid has round(length / cell size) cells per axis, at least one; the
-// cell size is then adjusted so the cells tile the box exactly. Samples live at cell
+// cell size is then adjusted so the cells fill the box exactly. Samples live at cell
 // centres.
 class Domain {
  public:

@@ -268,13 +268,15 @@ std::string encode(const ParticleSet& p) {
   return out;
 }
 
+// Reads what encode() wrote, in the parent, from the child's pipe: a child that died
+// part way leaves a short message, which is an error about the file, never a crash.
 class Decoder {
  public:
   explicit Decoder(const std::string& bytes) : s_(bytes) {}
   template <class T>
   T get() {
     T v;
-    FELT_ASSERT(at_ + sizeof v <= s_.size());
+    need(1, sizeof v);
     std::memcpy(&v, s_.data() + at_, sizeof v);
     at_ += sizeof v;
     return v;
@@ -282,7 +284,7 @@ class Decoder {
   template <class T>
   std::vector<T> get_vector() {
     const uint64_t n = get<uint64_t>();
-    FELT_ASSERT(at_ + n * sizeof(T) <= s_.size());
+    need(n, sizeof(T));
     std::vector<T> v(n);
     std::memcpy(v.data(), s_.data() + at_, n * sizeof(T));
     at_ += n * sizeof(T);
@@ -290,13 +292,16 @@ class Decoder {
   }
   std::string get_string() {
     const uint64_t n = get<uint64_t>();
-    FELT_ASSERT(at_ + n <= s_.size());
+    need(n, 1);
     std::string v = s_.substr(at_, n);
     at_ += n;
     return v;
   }
 
  private:
+  void need(uint64_t count, size_t size) const {
+    if (count > (s_.size() - at_) / size) throw Error("the points reader returned a truncated message");
+  }
   const std::string& s_;
   size_t at_ = 0;
 };

@@ -51,8 +51,8 @@ void write_exr(const std::string& path, const Image& img) {
   });
 }
 
-// One band as written by write_exr.
-Image read_band(const std::string& path) {
+// One strip as written by write_exr.
+Image read_strip(const std::string& path) {
   try {
     Imf::InputFile file(path.c_str());
     const Imath::Box2i display = file.header().displayWindow(), data = file.header().dataWindow();
@@ -60,13 +60,13 @@ Image read_band(const std::string& path) {
       if (!file.header().channels().findChannel(n)) throw Error("'" + path + "' has no channel " + n);
     if (display.min.x != 0 || display.min.y != 0 || data.min.x != 0 || data.max.x != display.max.x ||
         data.min.y < 0 || data.max.y > display.max.y || data.max.y < data.min.y)
-      throw Error("'" + path + "' is not a band of whole rows of an image (felt run --tile K/N writes them)");
+      throw Error("'" + path + "' is not a strip of whole rows of an image (felt run --strip K/N writes them)");
     Image img;
     img.width = display.max.x + 1;
     img.full_height = display.max.y + 1;
     img.y0 = data.min.y;
     img.height = data.max.y - data.min.y + 1;
-    check_allocation(double(img.width) * double(img.height) * 4 * sizeof(float), "the band '" + path + "'");
+    check_allocation(double(img.width) * double(img.height) * 4 * sizeof(float), "the strip '" + path + "'");
     img.rgba.assign(size_t(img.width) * size_t(img.height) * 4, 0.0f);
     Imf::FrameBuffer fb;
     const size_t xs = 4 * sizeof(float), ys = xs * size_t(img.width);
@@ -78,59 +78,59 @@ Image read_band(const std::string& path) {
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {
-    throw Error("cannot read the band '" + path + "': " + e.what());
+    throw Error("cannot read the strip '" + path + "': " + e.what());
   }
 }
 
 }  // namespace
 
-std::pair<int, int> band_rows(int height, int band, int bands, int tile) {
+std::pair<int, int> strip_rows(int height, int strip, int strips, int tile) {
   const int tile_rows = (height + tile - 1) / tile;
-  if (bands < 1 || band < 0 || band >= bands)
-    throw Error("tile " + std::to_string(band) + "/" + std::to_string(bands) + ": the tile must be K/N with 0 <= K < N");
-  if (bands > tile_rows)
+  if (strips < 1 || strip < 0 || strip >= strips)
+    throw Error("strip " + std::to_string(strip) + "/" + std::to_string(strips) + ": the strip must be K/N with 0 <= K < N");
+  if (strips > tile_rows)
     throw Error("an image " + std::to_string(height) + " pixels tall has " + std::to_string(tile_rows) + " rows of " +
-                std::to_string(tile) + "-pixel tiles: it splits into at most " + std::to_string(tile_rows) + " bands, not " +
-                std::to_string(bands));
-  const int a = int(int64_t(band) * tile_rows / bands), b = int(int64_t(band + 1) * tile_rows / bands);
+                std::to_string(tile) + "-pixel tiles: it splits into at most " + std::to_string(tile_rows) + " strips, not " +
+                std::to_string(strips));
+  const int a = int(int64_t(strip) * tile_rows / strips), b = int(int64_t(strip + 1) * tile_rows / strips);
   return {a * tile, std::min(height, b * tile)};
 }
 
-std::string band_path(const std::string& path, int band, int bands) {
+std::string strip_path(const std::string& path, int strip, int strips) {
   if (!ends_with(path, ".exr"))
-    throw Error("render: --tile renders bands of an EXR image; '" + path + "' is not one (render to .exr, or give -o NAME.exr)");
+    throw Error("render: --strip renders strips of an EXR image; '" + path + "' is not one (render to .exr, or give -o NAME.exr)");
   const size_t dot = path.size() - 4;
-  return path.substr(0, dot) + ".tile" + std::to_string(band) + "of" + std::to_string(bands) + path.substr(dot);
+  return path.substr(0, dot) + ".strip" + std::to_string(strip) + "of" + std::to_string(strips) + path.substr(dot);
 }
 
-void assemble_bands(const std::vector<std::string>& bands, const std::string& path) {
-  if (bands.empty()) throw Error("assemble: no bands given");
+void assemble_strips(const std::vector<std::string>& strips, const std::string& path) {
+  if (strips.empty()) throw Error("assemble: no strips given");
   if (!ends_with(path, ".exr")) throw Error("assemble: the whole image is an EXR file, not '" + path + "'");
   check_output_path(path);
   Image whole;
-  std::vector<std::string> owner;  // which band wrote each row
-  for (const std::string& b : bands) {
-    const Image band = read_band(b);
+  std::vector<std::string> owner;  // which strip wrote each row
+  for (const std::string& b : strips) {
+    const Image strip = read_strip(b);
     if (whole.width == 0) {
-      whole.width = band.width;
-      whole.height = band.full_height;
+      whole.width = strip.width;
+      whole.height = strip.full_height;
       check_allocation(double(whole.width) * double(whole.height) * 4 * sizeof(float), "the assembled image");
       whole.rgba.assign(size_t(whole.width) * size_t(whole.height) * 4, 0.0f);
       owner.assign(size_t(whole.height), std::string());
-    } else if (band.width != whole.width || band.full_height != whole.height) {
-      throw Error("assemble: '" + b + "' is a band of a " + std::to_string(band.width) + "x" +
-                  std::to_string(band.full_height) + " image, the others of a " + std::to_string(whole.width) + "x" +
+    } else if (strip.width != whole.width || strip.full_height != whole.height) {
+      throw Error("assemble: '" + b + "' is a strip of a " + std::to_string(strip.width) + "x" +
+                  std::to_string(strip.full_height) + " image, the others of a " + std::to_string(whole.width) + "x" +
                   std::to_string(whole.height) + " one");
     }
-    for (int y = band.y0; y < band.y0 + band.height; ++y) {
+    for (int y = strip.y0; y < strip.y0 + strip.height; ++y) {
       if (!owner[size_t(y)].empty())
         throw Error("assemble: row " + std::to_string(y) + " is in both '" + owner[size_t(y)] + "' and '" + b + "'");
       owner[size_t(y)] = b;
     }
-    std::copy(band.rgba.begin(), band.rgba.end(), whole.rgba.begin() + ptrdiff_t(band.y0) * whole.width * 4);
+    std::copy(strip.rgba.begin(), strip.rgba.end(), whole.rgba.begin() + ptrdiff_t(strip.y0) * whole.width * 4);
   }
   for (int y = 0; y < whole.height; ++y)
-    if (owner[size_t(y)].empty()) throw Error("assemble: no band holds row " + std::to_string(y) + " (a tile is missing)");
+    if (owner[size_t(y)].empty()) throw Error("assemble: no strip holds row " + std::to_string(y) + " (a strip is missing)");
   write_exr(path, whole);
 }
 

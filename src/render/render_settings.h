@@ -48,9 +48,9 @@ struct RenderSettings {
   // the same bits either way.
   bool skip_empty = true;
   uint32_t seed = 0;              // jitter
-  // Render only band `band` of `bands`: horizontal strips of whole tile rows (16
-  // pixels), the tiles of a farm render; each pixel has the bits of the whole render.
-  int band = 0, bands = 1;
+  // Render only strip `strip` of `strips`: horizontal strips of whole tile rows (16
+  // pixels), the pieces of a farm render; each pixel has the bits of the whole render.
+  int strip = 0, strips = 1;
 };
 
 struct RenderInputs {

@@ -45,9 +45,9 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
              const RenderSettings& s, RenderStats* stats) {
   check_settings(s, in);
   constexpr int kTile = PacketIntegrator::kTile;
-  // A band marches the same tiles as the whole image does (so each pixel has the same
+  // A strip marches the same tiles as the whole image does (so each pixel has the same
   // bits), only those of its rows.
-  const auto [row_begin, row_end] = band_rows(camera.height(), s.band, s.bands, kTile);
+  const auto [row_begin, row_end] = strip_rows(camera.height(), s.strip, s.strips, kTile);
   // The float image, and the 8-bit copy a PNG is written from.
   check_allocation(double(camera.width()) * double(camera.height()) * (4 * sizeof(float) + 4),
                    "a " + std::to_string(camera.width()) + "x" + std::to_string(camera.height()) + " image");
@@ -75,7 +75,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   for_each_batch(tiles, 1, workers, [&](MarchWorker& w, int64_t t, int64_t) {
     integrator.shade_tile(w, int(t % tiles_x), first_tile_row + int(t / tiles_x), img);
   }, &progress);
-  if (s.bands > 1) {  // keep the band's rows only
+  if (s.strips > 1) {  // keep the strip's rows only
     img.rgba.erase(img.rgba.begin() + ptrdiff_t(row_end) * img.width * 4, img.rgba.end());
     img.rgba.erase(img.rgba.begin(), img.rgba.begin() + ptrdiff_t(row_begin) * img.width * 4);
     img.full_height = img.height;

@@ -22,12 +22,9 @@
 #endif
 
 #include "util/progress.h"
+#include "util/thread_count.h"
 
 namespace felt {
-
-// 0 restores the default (all cores). Results never depend on the count.
-void set_thread_count(int threads);
-int thread_count();
 
 #ifndef FELT_TSAN
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # felt farm on a real Slurm cluster on this machine: munged, slurmctld and slurmd started
-# here with a generated slurm.conf. The bands of a render assembled on the farm must be
+# here with a generated slurm.conf. The strips of a render assembled on the farm must be
 # the very file the single-machine render writes; a resubmitted job skips finished
 # tasks; a failing task is retried and the job reports the failure.
 # Usage: farm_slurm.sh FELT SCRATCH_DIR SCENE. Exits 77 (skipped) where Slurm cannot start.
@@ -62,13 +62,13 @@ cd "$D/work" || fail "no work dir"
 cp "$SCENE" scene.felt
 "$FELT" run scene.felt -o whole.exr 2>/dev/null || fail "the single-machine render failed"
 
-# Bands on the farm, assembled: the same file.
-"$FELT" farm scene.felt --tiles 3 -o cloud.exr --wait || fail "the farm render failed"
-cmp whole.exr cloud.exr || fail "the assembled bands differ from the single-machine render"
+# Strips on the farm, assembled: the same file.
+"$FELT" farm scene.felt --strips 3 -o cloud.exr --wait || fail "the farm render failed"
+cmp whole.exr cloud.exr || fail "the assembled strips differ from the single-machine render"
 
 # Submitted again: every task is already done; the assembly runs again.
 rm cloud.exr
-"$FELT" farm scene.felt --tiles 3 -o cloud.exr --wait || fail "the resubmitted farm render failed"
+"$FELT" farm scene.felt --strips 3 -o cloud.exr --wait || fail "the resubmitted farm render failed"
 [ "$(grep -l "already done" felt-farm/scene/logs/task-*.log | wc -l)" -eq 3 ] || fail "a finished task ran again"
 cmp whole.exr cloud.exr || fail "the resubmitted render differs"
 
@@ -92,4 +92,4 @@ FELT
 "$FELT" farm frames.felt --frames 3-4 --wait || fail "the frame farm failed"
 grep -q "^frame 3$" felt-farm/frames/logs/task-0.log && grep -q "^frame 4$" felt-farm/frames/logs/task-1.log ||
   fail "the frames were not one per task"
-echo "farm on Slurm: bands assembled bit for bit, finished tasks skipped, failures retried and reported"
+echo "farm on Slurm: strips assembled bit for bit, finished tasks skipped, failures retried and reported"

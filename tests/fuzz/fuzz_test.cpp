@@ -14,6 +14,7 @@
 #include "lang/driver.h"
 #include "math/hash_rng.h"
 #include "util/memory_limit.h"
+#include "test_paths.h"
 
 namespace felt {
 namespace {

@@ -1,23 +1,26 @@
 // The advection study (examples/enright.felt): Enright's deformation test and Zalesak's
 // rotating notched sphere, run through the library's schemes and measured by the script
 // itself (volume kept, symmetric difference, density L2), and the reversibility of a
-// gridless chain. Release builds run the sizes quoted in docs/fluids.md; sanitizer
-// builds, ~20x slower, run smaller ones (Zalesak at 40^3, where the slot is two cells
-// wide and the same bounds hold) and check what holds there.
+// gridless chain. At FELT_TEST_SIZE=full these are the studies of docs/fluids.md, at its
+// sizes and asserting its figures (label `study`, scripts/studies.sh); at small, their
+// reduced forms in CI assert the same properties with the bounds measured at that size
+// (docs/testing.md says why each still means something there).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "lang/driver.h"
 #include "test_util.h"
+#include "test_paths.h"
 
 namespace felt {
 namespace {
 
-constexpr bool kFull = test::kFullSize;
+const bool kFull = test::full_size();
 
 struct Measures {
   double volume = NAN, symdiff = NAN, l2 = NAN;
@@ -46,40 +49,52 @@ Measures study(const std::map<std::string, std::string>& set) {
   return m;
 }
 
+// The deformation stretches the sphere into a sheet and brings it back. SELMA's map,
+// cached each step without error compensation, loses the sphere at any size (more
+// volume changed than the sphere has: symmetric difference over 1); SELMA-2 keeps its
+// volume and its place, the closer the finer the cells. Measured (volume / symmetric
+// difference / L2): at 100^3 and 600 steps selma2 0.974 / 0.144 / 0.331, selma 1.138 /
+// 1.690 / 1.294 (docs/fluids.md); at 32^3 and 192 steps, where the sphere is 10 cells
+// across and the sheet under-resolved, selma2 1.083 / 0.471 / 0.593, selma 1.431 /
+// 2.431 / 1.555.
 TEST(AdvectionStudy, Selma2KeepsEnrightsSphereWhereSelmaLosesIt) {
-  // Release: the set-up, 100^3 cells and 600 steps (a cell per step at the top
-  // speed), in about three minutes; sanitizers: 32^3.
-  const std::string cells = kFull ? "100" : "32";
-  const Measures s2 = study({{"method", "selma2"}, {"cells", cells}});
-  const Measures s1 = study({{"method", "selma"}, {"cells", cells}});
-  if (kFull) {
-    // Measured: selma2 0.974 / 0.144 / 0.331; selma 1.138 / 1.690 / 1.294 (docs/fluids.md).
-    EXPECT_GE(s2.volume, 0.97);
-    EXPECT_LE(s2.volume, 1.03);
-    EXPECT_LE(s2.symdiff, 0.15);
-    EXPECT_LE(s2.l2, 0.35);
-    EXPECT_GT(s1.symdiff, 1.0);
-  }
-  // At any size the error-compensated map misplaces several times less.
+  struct Bounds {
+    const char* cells;
+    double volume_error, symdiff, l2;
+  };
+  const Bounds b = kFull ? Bounds{"100", 0.03, 0.15, 0.35} : Bounds{"32", 0.10, 0.50, 0.62};
+  const Measures s2 = study({{"method", "selma2"}, {"cells", b.cells}});
+  const Measures s1 = study({{"method", "selma"}, {"cells", b.cells}});
+  std::printf("Enright %s^3: selma2 %.4f / %.4f / %.4f, selma %.4f / %.4f / %.4f\n", b.cells, s2.volume, s2.symdiff,
+              s2.l2, s1.volume, s1.symdiff, s1.l2);
+  EXPECT_NEAR(s2.volume, 1.0, b.volume_error);
+  EXPECT_LE(s2.symdiff, b.symdiff);
+  EXPECT_LE(s2.l2, b.l2);
+  EXPECT_GT(s1.symdiff, 1.0);
+  // The error-compensated map misplaces several times less, and keeps the volume far
+  // better, at any size.
   EXPECT_LT(s2.symdiff * 2, s1.symdiff);
   EXPECT_LT(s2.l2, s1.l2);
+  EXPECT_LT(std::fabs(s2.volume - 1) * 3, std::fabs(s1.volume - 1));
 }
 
+// The map of a rotation is affine, cached exactly by an extrapolating map cache: only the
+// time step's error is left, under a hundredth of a cell, at 64^3 (192 steps) as at 40^3
+// (120 steps, the slot two cells wide). Semi-Lagrangian advection of the level set
+// itself rounds the notch away (symmetric difference 0.72 at 100^3; at 40^3 the whole
+// sphere is gone, 1.0).
 TEST(AdvectionStudy, ZalesaksSphereTurnsOnceExactlyWithExtrapolatedMaps) {
   const std::string cells = kFull ? "64" : "40", steps = kFull ? "192" : "120";
   for (const char* method : {"selma", "selma2"}) {
     const Measures m = study({{"flow", "rotation"}, {"method", method}, {"cells", cells}, {"steps", steps}});
-    // The map of a rotation is affine, cached exactly: only the time step's error is
-    // left, under a hundredth of a cell.
+    std::printf("Zalesak %s^3: %s %.4f / %.4f / %.4f\n", cells.c_str(), method, m.volume, m.symdiff, m.l2);
     EXPECT_NEAR(m.volume, 1.0, 3e-3) << method;
     EXPECT_LE(m.symdiff, 3e-3) << method;
     EXPECT_LE(m.l2, 0.03) << method;
   }
-  // Semi-Lagrangian advection of the level set itself rounds the notch away.
-  if (kFull) {
-    const Measures sl = study({{"flow", "rotation"}, {"method", "sl"}, {"cells", cells}, {"steps", steps}});
-    EXPECT_GT(sl.symdiff, 0.2);
-  }
+  const Measures sl = study({{"flow", "rotation"}, {"method", "sl"}, {"cells", cells}, {"steps", steps}});
+  std::printf("Zalesak %s^3: sl %.4f / %.4f / %.4f\n", cells.c_str(), sl.volume, sl.symdiff, sl.l2);
+  EXPECT_GT(sl.symdiff, 0.2);
 }
 
 // Time reversal: the deformation flow runs backwards in its second half, so the exact
@@ -163,8 +178,9 @@ print("same", moved == evaluate(direct, p), moved != evaluate(sphere((0, 0, 0), 
   EXPECT_EQ(moved, "true");
   const double grids = 60.0 * 48 * 48 * 48 * 3 * 4 / (1024.0 * 1024.0);  // MiB
   // Measured: 76.0 MiB for 75.9 MiB of grids. Sanitizers keep freed memory in
-  // quarantine, so resident memory says nothing there.
-  if (kFull) {
+  // quarantine, so resident memory says nothing there (a property of the build, not of
+  // the test's size).
+  if (!test::kSanitizerBuild) {
     EXPECT_GT(grown, 0.9 * grids) << out.str();
     EXPECT_LT(grown, 1.1 * grids + 8) << out.str();
   }

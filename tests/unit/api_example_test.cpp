@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "felt/felt.h"
+#include "test_paths.h"
 
 namespace felt {
 namespace {

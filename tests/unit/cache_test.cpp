@@ -116,7 +116,7 @@ TEST(Cache, CubicGradientMatchesFiniteDifferences) {
   }
 }
 
-// A periodic grid (as fftnoise makes) tiles space: shifting by the domain's length reads
+// A periodic grid (as fftnoise makes) repeats across space: shifting by the domain's length reads
 // the same value, and between the last and first cell centres it interpolates across the
 // seam rather than holding or dropping to the background.
 TEST(Cache, PeriodicGridsTileSpaceAndInterpolateAcrossTheSeam) {

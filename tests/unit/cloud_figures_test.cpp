@@ -15,6 +15,7 @@
 #include "grid/cache.h"
 #include "lang/driver.h"
 #include "read_exr.h"
+#include "test_paths.h"
 
 namespace felt {
 namespace {

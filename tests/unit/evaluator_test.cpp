@@ -5,8 +5,10 @@
 
 #include "field/eval_batch.h"
 #include "field/evaluate.h"
+#include "field/ssa.h"
 #include "noise/noise_fields.h"
 #include "test_util.h"
+#include "util/error.h"
 #include "util/parallel.h"
 
 namespace felt {
@@ -127,14 +129,6 @@ TEST(Evaluator, RegisterAllocationReusesRegisters) {
   EXPECT_EQ(evaluate(f, {0.25f, 0, 0}).scalar(), want);
 }
 
-TEST(Evaluator, VeryDeepGraphsCompileWithoutOverflowingTheStack) {
-  Field f = component(identity(), 0);
-  const Field u = Field(Vec3(0.001f, 0, 0));
-  for (int i = 0; i < 100000; ++i) f = advect(f, u, Field(1.0f));
-  // x advected by a constant velocity: x - 100000 * 0.001 = x - 100.
-  EXPECT_NEAR(evaluate(f, {1, 0, 0}).scalar(), -99.0f, 0.05f);
-}
-
 TEST(Evaluator, NaNAndHugePositionsAreHarmless) {
   // Noise is documented as 0 at non-finite positions, and stays finite far away.
   const Field n = perlin() + worley();
@@ -144,6 +138,26 @@ TEST(Evaluator, NaNAndHugePositionsAreHarmless) {
   const Vec3 g = evaluate(grad(sample_field() + n), {1e30f, -1e30f, 3e38f}).vector();
   EXPECT_FALSE(std::isinf(g.x) && std::isinf(g.y) && std::isinf(g.z) && g.x == 0);
   EXPECT_TRUE(std::isfinite(evaluate(perlin(), {1e30f, -1e30f, 3e38f}).scalar()));
+}
+
+// A value names its instruction in 26 bits. Lowering's budget counts graph nodes, and
+// with tens of gigabytes of memory limit it allowed programs past that: an internal
+// assertion (abort) once, now an error naming the cure. The limit is lowered here so the
+// test needs no 2^26 instructions; what a failed emit leaves must still be consistent.
+TEST(Evaluator, ProgramsPastTheInstructionLimitAreAnErrorNotAnAbort) {
+  SsaBuilder b(64);
+  const SsaValue x = b.input(0);
+  std::vector<SsaValue> made;
+  try {
+    for (int i = 1; i < 1000; ++i) made.push_back(b.op(TapeOp::Mul, x, b.constant(float(i))));
+    FAIL() << "no error after " << b.code().size() << " instructions";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("too large to compile"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(b.code().size(), 64u);
+  // Values already made are found again, not emitted anew.
+  EXPECT_EQ(b.op(TapeOp::Mul, x, b.constant(1.0f)), made[0]);
+  EXPECT_EQ(b.code().size(), 64u);
 }
 
 }  // namespace

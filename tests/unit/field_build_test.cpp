@@ -101,5 +101,13 @@ TEST(FieldBuild, DumpsGraphAndTape) {
   EXPECT_NE(t.find("outputs:"), std::string::npos);
 }
 
+TEST(FieldBuild, VeryDeepGraphsCompileWithoutOverflowingTheStack) {
+  Field f = component(identity(), 0);
+  const Field u = Field(Vec3(0.001f, 0, 0));
+  for (int i = 0; i < 100000; ++i) f = advect(f, u, Field(1.0f));
+  // x advected by a constant velocity: x - 100000 * 0.001 = x - 100.
+  EXPECT_NEAR(evaluate(f, {1, 0, 0}).scalar(), -99.0f, 0.05f);
+}
+
 }  // namespace
 }  // namespace felt

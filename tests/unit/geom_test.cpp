@@ -178,7 +178,7 @@ TEST(LevelsetMesh, NarrowBandsComeOutSparse) {
   // OpenVDB's narrow band maps to bricks directly: on 400^3 cells a band of 3 cells
   // around a sphere meets a small part of the bricks, and only those are stored.
   const Vec3 c(0.1f, -0.2f, 0.05f);
-  const float R = 0.6f, h = test::kFullSize ? 0.005f : 0.01f;
+  const float R = 0.6f, h = test::full_size() ? 0.005f : 0.01f;
   const Domain d({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {h, h, h});
   const GridRef ls = mesh_to_levelset(icosphere(c, R, 5), d, 3);
   ASSERT_TRUE(ls->sparse()) << ls->describe_storage();

@@ -12,15 +12,12 @@
 #include "geom/levelset_mesh.h"
 #include "grid/cache.h"
 #include "math/hash_rng.h"
+#include "test_util.h"
 
 namespace felt {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr float kCell = 0.05f;
-#else
-constexpr float kCell = 0.02f;
-#endif
+const float kCell = test::full_size() ? 0.02f : 0.05f;
 
 const Field& unit_sphere() {
   static const Field s = Field(1.0f) - length(identity());

@@ -11,6 +11,7 @@
 #include "lang/driver.h"
 #include "noise/noise_fields.h"
 #include "noise/perlin.h"
+#include "test_paths.h"
 
 namespace felt {
 namespace {

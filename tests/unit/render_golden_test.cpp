@@ -9,6 +9,7 @@
 
 #include "lang/driver.h"
 #include "read_exr.h"
+#include "test_paths.h"
 
 namespace felt {
 namespace {

@@ -509,15 +509,15 @@ TEST(Render, FramePathsAndBadSettings) {
 }
 
 
-// A farm's tiles: bands of whole 16-pixel tile rows, shared out evenly, covering the
-// image once; a band's pixels have the whole render's bits (subdivided steps, exact
+// A farm's strips: strips of whole 16-pixel tile rows, shared out evenly, covering the
+// image once; a strip's pixels have the whole render's bits (subdivided steps, exact
 // shadows from a point light: every path a pixel can take).
-TEST(RenderBands, BandsCoverTheImageOnceInWholeTileRows) {
+TEST(RenderStrips, StripsCoverTheImageOnceInWholeTileRows) {
   for (int h : {1, 16, 17, 50, 480, 1081})
     for (int n = 1; n <= std::min(7, (h + 15) / 16); ++n) {
       int next = 0;
       for (int k = 0; k < n; ++k) {
-        const auto [a, b] = band_rows(h, k, n, 16);
+        const auto [a, b] = strip_rows(h, k, n, 16);
         EXPECT_EQ(a, next);
         EXPECT_EQ(a % 16, 0);
         EXPECT_GT(b, a);
@@ -525,12 +525,12 @@ TEST(RenderBands, BandsCoverTheImageOnceInWholeTileRows) {
       }
       EXPECT_EQ(next, h);
     }
-  EXPECT_THROW(band_rows(40, 0, 4, 16), Error);  // 3 tile rows
-  EXPECT_THROW(band_rows(40, 3, 3, 16), Error);
-  EXPECT_THROW(band_rows(40, -1, 3, 16), Error);
+  EXPECT_THROW(strip_rows(40, 0, 4, 16), Error);  // 3 tile rows
+  EXPECT_THROW(strip_rows(40, 3, 3, 16), Error);
+  EXPECT_THROW(strip_rows(40, -1, 3, 16), Error);
 }
 
-TEST(RenderBands, EachBandHasTheWholeRendersBits) {
+TEST(RenderStrips, EachStripHasTheWholeRendersBits) {
   const Domain bounds({-1.2f, -1.2f, -1.2f}, {2.4f, 2.4f, 2.4f}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
   RenderInputs in;
   in.density = Field(5.0f) * mask(Field(1.0f) - length(identity()) + Field(0.3f) * compose(perlin(), Field(3.0f) * identity()));
@@ -544,15 +544,15 @@ TEST(RenderBands, EachBandHasTheWholeRendersBits) {
   const Image whole = render(cam, in, {point}, s);
   int rows = 0;
   for (int k = 0; k < 3; ++k) {
-    s.band = k;
-    s.bands = 3;
-    const Image band = render(cam, in, {point}, s);
-    EXPECT_EQ(band.full_height, 53);
-    EXPECT_EQ(band.y0, rows);
-    ASSERT_EQ(band.rgba.size(), size_t(band.height) * 37 * 4);
-    EXPECT_EQ(std::memcmp(band.rgba.data(), whole.rgba.data() + size_t(band.y0) * 37 * 4, band.rgba.size() * sizeof(float)), 0)
-        << "band " << k;
-    rows += band.height;
+    s.strip = k;
+    s.strips = 3;
+    const Image strip = render(cam, in, {point}, s);
+    EXPECT_EQ(strip.full_height, 53);
+    EXPECT_EQ(strip.y0, rows);
+    ASSERT_EQ(strip.rgba.size(), size_t(strip.height) * 37 * 4);
+    EXPECT_EQ(std::memcmp(strip.rgba.data(), whole.rgba.data() + size_t(strip.y0) * 37 * 4, strip.rgba.size() * sizeof(float)), 0)
+        << "strip " << k;
+    rows += strip.height;
   }
   EXPECT_EQ(rows, 53);
 }

@@ -1,10 +1,10 @@
 // grid/: sparse caches — brick plans from interval bounds, reads equal to dense ones to
-// the bit, clamps, the storage rule, memory, .vdb without densifying, cubic bounds.
+// the bit, clamps, the storage rule, memory, cubic bounds (.vdb
+// without densifying: vdb_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
-#include <openvdb/openvdb.h>
 
 #include "field/eval_interval.h"
 #include "grid/cache.h"
@@ -12,6 +12,7 @@
 #include "grid/sampler.h"
 #include "grid/vdb_io.h"
 #include "noise/noise_fields.h"
+#include "sparse_test_util.h"
 #include "test_util.h"
 #include "util/error.h"
 #include "util/memory_limit.h"
@@ -20,57 +21,14 @@
 namespace felt {
 namespace {
 
-std::string tmp(const std::string& name) { return std::string(FELT_TEST_TMPDIR) + "/" + name; }
+using test::expect_same_cells;
+using test::expect_same_reads;
+using test::kCentre;
+using test::kDomain;
+using test::options;
+using test::same_bits;
+using test::sphere;
 
-const Vec3 kCentre(0.1f, -0.05f, 0.2f);
-
-// A sphere's distance, positive inside: exact bounds (the interval evaluator bounds
-// length() tightly), so far bricks are decided once it is clamped.
-Field sphere(float radius) { return Field(radius) - length(identity() - Field(kCentre)); }
-
-GridOptions options(Storage storage, float lowest = -INFINITY, float highest = INFINITY) {
-  GridOptions o;
-  o.storage = storage;
-  o.clamp = {lowest, highest};
-  return o;
-}
-
-bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-// Every cell of two grids over the same domain holds the same bits.
-void expect_same_cells(const GridData& a, const GridData& b) {
-  ASSERT_EQ(a.domain().cells(), b.domain().cells());
-  ASSERT_EQ(a.components(), b.components());
-  int64_t differ = 0;
-  for (int64_t k = 0; k < a.nz(); ++k)
-    for (int64_t j = 0; j < a.ny(); ++j)
-      for (int64_t i = 0; i < a.nx(); ++i)
-        for (int c = 0; c < a.components(); ++c) differ += !same_bits(a.at(i, j, k, c), b.at(i, j, k, c));
-  EXPECT_EQ(differ, 0);
-}
-
-// Samples both grids at random points (in and beyond the domain) with every interpolation
-// and derivative order, and expects the same bits.
-void expect_same_reads(const GridRef& a, const GridRef& b) {
-  const std::vector<Vec3> pts = test::random_points(4000, -1.3f, 1.3f, 17);
-  std::vector<float> x, y, z;
-  for (const Vec3& p : pts) x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
-  for (const Interpolation in : {Interpolation::Linear, Interpolation::Cubic})
-    for (int order = 0; order <= 1; ++order) {
-      const int n = leaf_output_count(a->components(), order);
-      std::vector<std::vector<float>> oa(size_t(n), std::vector<float>(pts.size())), ob = oa;
-      std::vector<float*> pa, pb;
-      for (int k = 0; k < n; ++k) pa.push_back(oa[size_t(k)].data()), pb.push_back(ob[size_t(k)].data());
-      sample_grid(*a, in, order, x.data(), y.data(), z.data(), pts.size(), pa.data());
-      sample_grid(*b, in, order, x.data(), y.data(), z.data(), pts.size(), pb.data());
-      for (int k = 0; k < n; ++k)
-        for (size_t p = 0; p < pts.size(); ++p)
-          ASSERT_TRUE(same_bits(oa[size_t(k)][p], ob[size_t(k)][p]))
-              << "output " << k << " order " << order << " cubic " << (in == Interpolation::Cubic) << " at " << p;
-    }
-}
-
-const Domain kDomain({-1, -1, -1}, {2, 2, 2}, {0.2f, -0.1f, 0.3f}, {0.02f, 0.02f, 0.02f});  // 100^3, rotated
 
 TEST(SparseCache, ClampedLevelSetStoresOnlyItsBandAndReadsLikeDense) {
   const GridOptions sparse = options(Storage::Sparse, -0.06f, 0.06f), dense = options(Storage::Dense, -0.06f, 0.06f);
@@ -85,7 +43,7 @@ TEST(SparseCache, ClampedLevelSetStoresOnlyItsBandAndReadsLikeDense) {
   const SparseBricks& b = s->sparse_bricks();
   EXPECT_LT(double(b.stored()), 0.35 * double(b.table.size()));
   EXPECT_GT(double(b.stored()), 0.05 * double(b.table.size()));
-  EXPECT_EQ(b.tiles, 2u);  // -0.06 outside, 0.06 inside
+  EXPECT_EQ(b.constant_blocks, 2u);  // -0.06 outside, 0.06 inside
   EXPECT_LT(s->storage_bytes(), 0.4 * d->storage_bytes());
   // Every cell holds the clamped distance, computed on its own.
   test::Probe f(sphere(0.5f));
@@ -122,7 +80,7 @@ TEST(SparseCache, BricksTheBoundsDecideAreNotEvaluated) {
   const GridRef g = sample_to_grid(bump, kDomain, 0.0f, Outside::Background, options(Storage::Auto));
   ASSERT_TRUE(g->sparse()) << g->describe_storage();
   const SparseBricks& b = g->sparse_bricks();
-  EXPECT_EQ(b.tiles, 1u);
+  EXPECT_EQ(b.constant_blocks, 1u);
   // The ball has a sixteenth of the volume; with its bricks' margin, under a quarter.
   EXPECT_LT(double(b.stored()), 0.25 * double(b.table.size()));
   // Cost follows the occupied volume: the planner evaluated only the stored bricks, so
@@ -200,37 +158,6 @@ TEST(SparseCache, HugeDomainsAreSparseAndTheMemoryCheckStays) {
   EXPECT_THROW(Cache(huge, FieldType::Scalar, 0.0f, Outside::Background, options(Storage::Dense)), Error);
   const Domain absurd({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {1e-5f, 1e-5f, 1e-5f});
   EXPECT_THROW(Cache(absurd, FieldType::Scalar), Error);
-}
-
-TEST(SparseCache, VdbRoundTripKeepsBricksAsLeaves) {
-  const GridRef s = sample_to_grid(sphere(0.5f), kDomain, -0.06f, Outside::Background, options(Storage::Sparse, -0.06f, 0.06f));
-  const std::string path = tmp("sparse_sphere.vdb");
-  write_vdb(path, {{"ls", s}});
-  // In OpenVDB each stored brick is a leaf, the inside's constant bricks tiles.
-  openvdb::initialize();
-  openvdb::io::File file(path);
-  file.open();
-  auto vdb = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("ls"));
-  file.close();
-  // (A stored brick whose every cell came out as the background needs no leaf, and reads
-  // back as a constant.)
-  const SparseBricks& b = s->sparse_bricks();
-  size_t differing = 0;
-  for (size_t q = 0; q < b.table.size(); ++q) {
-    if (b.table[q] < b.tiles) continue;
-    const float* block = b.pool.get() + size_t(b.table[q]) * SparseBricks::kCells;
-    bool all_background = true;
-    for (int64_t c = 0; c < SparseBricks::kCells; ++c) all_background = all_background && block[c] == -0.06f;
-    differing += !all_background;
-  }
-  EXPECT_GT(differing, b.stored() / 2);
-  EXPECT_EQ(vdb->tree().leafCount(), differing);
-  EXPECT_GT(vdb->tree().activeTileCount(), 0u);
-  const GridRef back = read_vdb(path, "ls");
-  ASSERT_TRUE(back->sparse());
-  EXPECT_EQ(back->sparse_bricks().stored(), differing);
-  expect_same_cells(*back, *s);
-  std::remove(path.c_str());
 }
 
 TEST(SparseCache, CubicBoundsHoldAndAreTight) {

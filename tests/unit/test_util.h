@@ -5,22 +5,41 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "field/eval_batch.h"
 #include "field/evaluate.h"
 #include "math/hash_rng.h"
+#include "test_paths.h"
 
 namespace felt::test {
 
-// Full problem sizes in release builds; smaller ones under the sanitizers, which run the
-// same code some 10-50 times slower.
+// The problem sizes a test runs at, chosen when it runs: FELT_TEST_SIZE=full (the
+// default) or small. The sanitizer presets ask for small ones (their builds run the same
+// code some 10-50 times slower), and so does every reduced form of a study
+// (docs/testing.md); a test asserts at each size what holds there.
+inline bool full_size() {
+  static const bool full = [] {
+    const char* size = std::getenv("FELT_TEST_SIZE");
+    if (size == nullptr || *size == 0 || std::string_view(size) == "full") return true;
+    if (std::string_view(size) == "small") return false;
+    std::fprintf(stderr, "FELT_TEST_SIZE is '%s': it must be full or small\n", size);
+    std::exit(2);
+  }();
+  return full;
+}
+
+// Whether this program was built with AddressSanitizer or ThreadSanitizer: they keep
+// freed memory in quarantine, so a test that measures resident memory cannot there.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kFullSize = false;
+constexpr bool kSanitizerBuild = true;
 #else
-constexpr bool kFullSize = true;
+constexpr bool kSanitizerBuild = false;
 #endif
 
 // A field compiled once and evaluated at single points.

@@ -4,15 +4,26 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <openvdb/openvdb.h>
 
 #include "grid/cache.h"
 #include "grid/vdb_io.h"
 #include "noise/noise_fields.h"
+#include "sparse_test_util.h"
 #include "test_util.h"
 #include "util/error.h"
+#include "test_paths.h"
 
 namespace felt {
 namespace {
+
+using test::expect_same_cells;
+using test::expect_same_reads;
+using test::kCentre;
+using test::kDomain;
+using test::options;
+using test::same_bits;
+using test::sphere;
 
 std::string tmp(const std::string& name) { return std::string(FELT_TEST_TMPDIR) + "/" + name; }
 
@@ -114,6 +125,38 @@ TEST(Vdb, FailedWriteLeavesExistingFileIntact) {
   EXPECT_THROW(write_vdb(path, {{"m", bad}}), Error);
   EXPECT_EQ(vdb_grid_names(path), std::vector<std::string>{"a"});
   EXPECT_THROW(write_vdb(tmp("no-such-dir/x.vdb"), {{"a", sample_to_grid(Field(1.0f), d)}}), Error);
+}
+
+// A sparse grid goes to OpenVDB brick by brick: each stored brick is a leaf.
+TEST(SparseCache, VdbRoundTripKeepsBricksAsLeaves) {
+  const GridRef s = sample_to_grid(sphere(0.5f), kDomain, -0.06f, Outside::Background, options(Storage::Sparse, -0.06f, 0.06f));
+  const std::string path = tmp("sparse_sphere.vdb");
+  write_vdb(path, {{"ls", s}});
+  // In OpenVDB each stored brick is a leaf, the inside's constant bricks OpenVDB tiles.
+  openvdb::initialize();
+  openvdb::io::File file(path);
+  file.open();
+  auto vdb = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("ls"));
+  file.close();
+  // (A stored brick whose every cell came out as the background needs no leaf, and reads
+  // back as a constant.)
+  const SparseBricks& b = s->sparse_bricks();
+  size_t differing = 0;
+  for (size_t q = 0; q < b.table.size(); ++q) {
+    if (b.table[q] < b.constant_blocks) continue;
+    const float* block = b.pool.get() + size_t(b.table[q]) * SparseBricks::kCells;
+    bool all_background = true;
+    for (int64_t c = 0; c < SparseBricks::kCells; ++c) all_background = all_background && block[c] == -0.06f;
+    differing += !all_background;
+  }
+  EXPECT_GT(differing, b.stored() / 2);
+  EXPECT_EQ(vdb->tree().leafCount(), differing);
+  EXPECT_GT(vdb->tree().activeTileCount(), 0u);
+  const GridRef back = read_vdb(path, "ls");
+  ASSERT_TRUE(back->sparse());
+  EXPECT_EQ(back->sparse_bricks().stored(), differing);
+  expect_same_cells(*back, *s);
+  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -113,9 +113,9 @@ int cli_main(int argc, char** argv) {
   run_cmd->add_option("--threads", threads, "worker threads")->check(CLI::NonNegativeNumber);
   std::string frames;
   run_cmd->add_option("--frames", frames, "frames A-B (or A) of a frame loop: sets params firstframe=A and lastframe=B");
-  std::string tile;
-  run_cmd->add_option("--tile", tile,
-                      "render band K of N of each image (K/N, 0 <= K < N): NAME.tileKofN.exr, joined by felt assemble");
+  std::string strip;
+  run_cmd->add_option("--strip", strip,
+                      "render strip K of N of each image (K/N, 0 <= K < N): NAME.stripKofN.exr, joined by felt assemble");
   std::string sandbox;
   uint64_t max_steps = 0;
   run_cmd->add_option("--sandbox", sandbox,
@@ -127,13 +127,13 @@ int cli_main(int argc, char** argv) {
 
   felt::FarmOptions farm;
   std::string farm_frames;
-  auto* farm_cmd = app.add_subcommand("farm", "submit a frame range, a wedge or the bands of one image as a Slurm job array");
+  auto* farm_cmd = app.add_subcommand("farm", "submit a frame range, a wedge or the strips of one image as a Slurm job array");
   farm_cmd->add_option("script", script, "the .felt file")->required();
   farm_cmd->add_option("--frames", farm_frames, "one task per frame of A-B");
   farm_cmd->add_option("--wedge", farm.wedge, "one task per value: --wedge billow=0.33,0.5,1");
-  farm_cmd->add_option("--tiles", farm.tiles, "N tasks, each a band of the image, then one that assembles -o NAME.exr")
+  farm_cmd->add_option("--strips", farm.strips, "N tasks, each a strip of the image, then one that assembles -o NAME.exr")
       ->check(CLI::Range(1, 4096));
-  farm_cmd->add_option("-o,--output", overrides.output, "image path (.exr for --tiles)");
+  farm_cmd->add_option("-o,--output", overrides.output, "image path (.exr for --strips)");
   farm_cmd->add_option("--width", overrides.width, "image width")->check(CLI::Range(1, 65536));
   farm_cmd->add_option("--height", overrides.height, "image height")->check(CLI::Range(1, 65536));
   farm_cmd->add_option("--step", overrides.step, "ray-march step")->check(kFinitePositive);
@@ -142,14 +142,14 @@ int cli_main(int argc, char** argv) {
   farm_cmd->add_option("--partition", farm.partition, "the Slurm partition");
   farm_cmd->add_option("--cpus", farm.cpus, "cpus per task")->check(CLI::Range(1, 4096));
   farm_cmd->add_option("--retries", farm.retries, "further attempts of a failed task (default 2)")->check(CLI::Range(0, 100));
-  farm_cmd->add_flag("--wait", farm.wait, "wait until the job has finished (and the bands are assembled)");
+  farm_cmd->add_flag("--wait", farm.wait, "wait until the job has finished (and the strips are assembled)");
   farm_cmd->add_flag("--dry-run", farm.dry_run, "write the task scripts and print the sbatch commands, submit nothing");
 
   std::string assembled;
-  std::vector<std::string> bands;
-  auto* assemble_cmd = app.add_subcommand("assemble", "join the bands of a render made with felt run --tile K/N into one EXR");
+  std::vector<std::string> strips;
+  auto* assemble_cmd = app.add_subcommand("assemble", "join the strips of a render made with felt run --strip K/N into one EXR");
   assemble_cmd->add_option("-o,--output", assembled, "the whole image (.exr)")->required();
-  assemble_cmd->add_option("bands", bands, "the band files (NAME.tile*of*.exr)")->required();
+  assemble_cmd->add_option("strips", strips, "the strip files (NAME.strip*of*.exr)")->required();
 
   std::string topic;
   auto* help_cmd = app.add_subcommand("help", "list the builtins, or explain one: felt help grad");
@@ -185,12 +185,12 @@ int cli_main(int argc, char** argv) {
   }
   if (*assemble_cmd) {
     try {
-      felt::assemble_bands(bands, assembled);
+      felt::assemble_strips(strips, assembled);
     } catch (const felt::Error& e) {
       std::fprintf(stderr, "felt: error: %s\n", e.what());
       return 1;
     }
-    std::fprintf(stderr, "assemble: wrote %s from %zu bands\n", assembled.c_str(), bands.size());
+    std::fprintf(stderr, "assemble: wrote %s from %zu strips\n", assembled.c_str(), strips.size());
     return 0;
   }
   if (*help_cmd) {
@@ -211,19 +211,19 @@ int cli_main(int argc, char** argv) {
     options.overrides["firstframe"] = std::to_string(first);
     options.overrides["lastframe"] = std::to_string(last);
   }
-  if (!tile.empty()) {
+  if (!strip.empty()) {
     // K/N with 0 <= K < N.
-    const size_t slash = tile.find('/');
-    const std::string k = tile.substr(0, slash), n = slash == std::string::npos ? "" : tile.substr(slash + 1);
+    const size_t slash = strip.find('/');
+    const std::string k = strip.substr(0, slash), n = slash == std::string::npos ? "" : strip.substr(slash + 1);
     auto number = [](const std::string& t) {
       return !t.empty() && t.size() < 7 && t.find_first_not_of("0123456789") == std::string::npos;
     };
     if (!number(k) || !number(n) || std::stoi(n) < 1 || std::stoi(k) >= std::stoi(n)) {
-      std::fprintf(stderr, "felt: error: --tile needs K/N with 0 <= K < N, got '%s'\n", tile.c_str());
+      std::fprintf(stderr, "felt: error: --strip needs K/N with 0 <= K < N, got '%s'\n", strip.c_str());
       return 2;
     }
-    options.render.band = std::stoi(k);
-    options.render.bands = std::stoi(n);
+    options.render.strip = std::stoi(k);
+    options.render.strips = std::stoi(n);
   }
   if (*run_cmd && !wedge.empty()) {
     // One run per value; every image it writes is tagged with the value.

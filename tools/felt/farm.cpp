@@ -1,6 +1,6 @@
 // felt farm: job arrays for Slurm. Every task is a plain `felt run` of the same script
-// with its frame (--frames F), wedge value (--wedge name=v) or band (--tile K/N), so a
-// farm render is exactly what those commands give on one machine, and bands assemble
+// with its frame (--frames F), wedge value (--wedge name=v) or strip (--strip K/N), so a
+// farm render is exactly what those commands give on one machine, and strips assemble
 // into the single-machine image bit for bit.
 #include "farm.h"
 
@@ -68,7 +68,7 @@ std::vector<std::vector<std::string>> task_arguments(const FarmOptions& o) {
     std::stringstream values(o.wedge.substr(eq + 1));
     for (std::string v; std::getline(values, v, ',');) tasks.push_back({"--wedge", o.wedge.substr(0, eq) + "=" + v});
   }
-  for (int k = 0; k < o.tiles; ++k) tasks.push_back({"--tile", std::to_string(k) + "/" + std::to_string(o.tiles)});
+  for (int k = 0; k < o.strips; ++k) tasks.push_back({"--strip", std::to_string(k) + "/" + std::to_string(o.strips)});
   return tasks;
 }
 
@@ -111,12 +111,12 @@ std::string sbatch_common(const FarmOptions& o, const std::string& name) {
 int run_farm(const FarmOptions& o) {
   std::vector<std::vector<std::string>> tasks;
   try {  // bad usage: exit status 2
-    const int kinds = (o.first_frame >= 0) + !o.wedge.empty() + (o.tiles > 0);
-    if (kinds != 1) throw Error("farm: give one of --frames A-B, --wedge name=v1,v2,... or --tiles N");
+    const int kinds = (o.first_frame >= 0) + !o.wedge.empty() + (o.strips > 0);
+    if (kinds != 1) throw Error("farm: give one of --frames A-B, --wedge name=v1,v2,... or --strips N");
     if (!o.wedge.empty() && (o.wedge.find('=') == std::string::npos || o.wedge.find('=') == 0))
       throw Error("farm: --wedge needs name=v1,v2,..., got '" + o.wedge + "'");
-    if (o.tiles > 0 && o.output.empty()) throw Error("farm: --tiles needs -o NAME.exr, the image the bands assemble into");
-    if (o.tiles > 0) band_path(o.output, 0, o.tiles);  // an EXR, or say so now
+    if (o.strips > 0 && o.output.empty()) throw Error("farm: --strips needs -o NAME.exr, the image the strips assemble into");
+    if (o.strips > 0) strip_path(o.output, 0, o.strips);  // an EXR, or say so now
     if (o.retries < 0 || o.retries > 100) throw Error("farm: --retries must be between 0 and 100");
     tasks = task_arguments(o);
     if (tasks.empty()) throw Error("farm: nothing to run");
@@ -130,7 +130,7 @@ int run_farm(const FarmOptions& o) {
     fs::create_directories(o.dir + "/done");
     const std::string name = "felt-" + fs::path(o.script).stem().string();
     write_script(o.dir + "/task.sh", task_script(o, tasks, cwd));
-    const bool assemble = o.tiles > 0;
+    const bool assemble = o.strips > 0;
     std::string array = sbatch_common(o, name) + " --requeue --array=0-" + std::to_string(tasks.size() - 1) +
                         " --output=" + quoted(o.dir + "/logs/task-%a.log") + " --chdir=" + quoted(cwd);
     // --wait waits for the array, then for the assembly (which then has nothing to wait
@@ -140,8 +140,8 @@ int run_farm(const FarmOptions& o) {
     std::string assembly;
     if (assemble) {
       std::vector<std::string> words = {o.felt, "assemble", "-o", o.output};
-      for (int k = 0; k < o.tiles; ++k) words.push_back(band_path(o.output, k, o.tiles));
-      write_script(o.dir + "/assemble.sh", "#!/bin/bash\n# Written by felt farm: joins the bands once every task is done.\ncd " +
+      for (int k = 0; k < o.strips; ++k) words.push_back(strip_path(o.output, k, o.strips));
+      write_script(o.dir + "/assemble.sh", "#!/bin/bash\n# Written by felt farm: joins the strips once every task is done.\ncd " +
                                                quoted(cwd) + " || exit 1\nexec " + joined(words) + "\n");
       assembly = sbatch_common(o, name + "-assemble") + " --output=" + quoted(o.dir + "/logs/assemble.log") +
                  " --chdir=" + quoted(cwd) + (o.wait ? " --wait" : "") + " --dependency=afterok:JOB " +

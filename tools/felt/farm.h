@@ -1,4 +1,4 @@
-// felt farm: a frame range, a wedge or the bands of one image as a Slurm job array.
+// felt farm: a frame range, a wedge or the strips of one image as a Slurm job array.
 #pragma once
 
 #include <string>
@@ -10,11 +10,11 @@ struct FarmOptions {
   std::string felt;                   // this felt, by absolute path (every task runs it)
   std::string script;                 // the .felt file, by absolute path
   std::vector<std::string> run_args;  // given to every task's felt run (--set, -o, --width, ...)
-  // What the tasks split: frames [first, last], the values of a wedge, or `tiles` bands.
+  // What the tasks split: frames [first, last], the values of a wedge, or `strips` strips of one image.
   int first_frame = -1, last_frame = -1;
   std::string wedge;                  // name=v1,v2,...
-  int tiles = 0;
-  std::string output;                 // -o: the image (tiles: the assembled whole)
+  int strips = 0;
+  std::string output;                 // -o: the image (strips: the assembled whole)
   std::string dir;                    // the job's folder: task scripts, logs, done markers
   std::string partition;
   int cpus = 0;                       // cpus per task (0: Slurm's default)
@@ -24,8 +24,8 @@ struct FarmOptions {
 };
 
 // Writes the job's scripts into options.dir and submits them with sbatch: one array task
-// per frame, wedge value or band (a task whose output is done is skipped when the job is
-// submitted again; a failed one is retried), and for bands an assembly job after them.
+// per frame, wedge value or strip (a task whose output is done is skipped when the job is
+// submitted again; a failed one is retried), and for strips an assembly job after them.
 // Returns the exit status (0 submitted, or with `wait` finished; 1 failed; 2 bad usage);
 // says what it did on stderr.
 int run_farm(const FarmOptions& options);
