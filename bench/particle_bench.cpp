@@ -101,7 +101,7 @@ void P1_FeltParticleField(benchmark::State& state) {
 }
 
 // The same field sampled in the order a consumer visits points: the cell centres of a
-// 16^3 block of a 96^3 raster of the cube (rasterize, cachewrite), 4096 per iteration.
+// 16^3 cells of a 96^3 raster of the cube (rasterize, cachewrite), 4096 per iteration.
 void P1_FeltParticleFieldCoherent(benchmark::State& state) {
   const Cloud& c = cloud();
   const Tape prog = compile({particle_field(c.p, "density", c.radius)});
@@ -171,7 +171,7 @@ void wisps_by_hand(const WispParams& p, std::vector<float>& grid) {
   for (int64_t i = 0; i < p.children; ++i) {
     const uint32_t h = hash32(key, uint32_t(i), 0u);
     const float u1 = unit_float(hash32(h, 1)), u2 = unit_float(hash32(h, 2));
-    if (i % kWispBlock == 0) {
+    if (i % kWalkLength == 0) {
       const float z = 1 - 2 * u1, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 6.2831853f * u2;
       d = Vec3(r * std::cos(phi), r * std::sin(phi), z);
     } else {

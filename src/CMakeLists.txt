@@ -1,4 +1,4 @@
-# libfelt, one static library per layer (DESIGN.md §2). A layer links only the layers
+# libfelt, one static library per layer (docs/engine.md#layers). A layer links only the layers
 # below it, PRIVATE; `felt_layers` (tests/layers.cmake, a ctest) fails if a layer's
 # includes or its undefined symbols reach a layer it does not declare, so a dependency
 # that points back up is an error, not a habit.

@@ -1,3 +1,8 @@
+# Test programs compile at -O1 in every build: their own code is set-up and checks; what
+# they test is the libraries, compiled as the preset says. -O3 on gtest's expansions only
+# lengthened the build (a third of it was the tests).
+add_compile_options(-O1)
+
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
@@ -221,7 +226,7 @@ add_test(NAME cli.frames
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/hotcold.felt
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/frames.cmake)
 
-# The layers of src/ depend only downward (DESIGN.md §2).
+# The layers of src/ depend only downward (docs/engine.md#layers).
 set(layer_archives "")
 foreach(entry IN LISTS FELT_LAYERS)
   string(REGEX REPLACE ":.*" "" layer "${entry}")
@@ -232,6 +237,7 @@ string(REPLACE ";" "|" layer_archive_list "${layer_archives}")
 add_test(NAME build.layers
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/src -DNM=${CMAKE_NM} "-DLAYERS=${layer_list}"
           "-DARCHIVES=${layer_archive_list}" -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
+set_tests_properties(build.layers PROPERTIES LABELS build)
 
 # The Python module (python/): pytest, one test per file, each in its own scratch
 # directory (tests/python/conftest.py); nothing is written into the checkout.

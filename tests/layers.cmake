@@ -1,4 +1,4 @@
-# The layering of src/ (DESIGN.md §2), checked two ways for every layer: its files include
+# The layering of src/ (docs/engine.md#layers), checked two ways for every layer: its files include
 # only headers of itself and the layers it declares (src/CMakeLists.txt, felt_layer), and
 # the symbols its archive leaves undefined are not defined by any other FELT layer. A
 # dependency that points back up fails here, naming the file or the symbol.

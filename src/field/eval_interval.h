@@ -1,4 +1,4 @@
-// The interval evaluator (DESIGN §3): the same program over an axis-aligned box of
+// The interval evaluator (docs/engine.md#the-interval-evaluator): the same program over an axis-aligned box of
 // positions returns guaranteed bounds of every output. Used to skip empty space.
 #pragma once
 

@@ -14,7 +14,7 @@ namespace felt {
 
 // Outputs of a leaf of C components evaluated with derivatives up to `order`, packed:
 // the values [0, C); then for order >= 1 the gradient, d value_j / d x_i at C + 3i + j
-// (so a vector leaf's order-1 block is its row-major grad matrix); then for order 2
+// (so a vector leaf's order-1 outputs are its row-major grad matrix); then for order 2
 // (scalar leaves only) the Hessian's xx, xy, xz, yy, yz, zz at 4..9.
 constexpr int leaf_output_count(int components, int order) {
   return order == 0 ? components : (order == 1 ? 4 * components : 10);

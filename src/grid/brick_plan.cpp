@@ -11,7 +11,7 @@ namespace felt {
 
 namespace {
 
-constexpr int64_t kTop = 16;  // bricks along a top block's side (128 cells)
+constexpr int64_t kTop = 16;  // bricks along the side of a group planned at once (128 cells)
 
 struct Planner {
   const Domain& domain;
@@ -46,7 +46,7 @@ struct Planner {
     return true;
   }
 
-  // Classifies the block of `size` bricks per side at brick (bi, bj, bk).
+  // Classifies the group of `size` bricks per side at brick (bi, bj, bk).
   void classify(IntervalEvaluator& iv, int64_t bi, int64_t bj, int64_t bk, int64_t size) {
     const int64_t b0[3] = {bi, bj, bk}, nb[3] = {plan.bx, plan.by, plan.bz};
     const int64_t n[3] = {domain.cells()[0], domain.cells()[1], domain.cells()[2]};
@@ -92,7 +92,7 @@ BrickPlan plan_bricks(const Tape& program, const Domain& domain, int components,
   check_allocation(bricks * (1 + 4.0 * components), "the brick plan of a cache over " + domain.describe());
   plan.evaluate.assign(size_t(bricks), 0);
   plan.constant.assign(size_t(bricks) * size_t(components), 0.0f);
-  // Top blocks in parallel; each writes only its own bricks.
+  // The top groups in parallel; each writes only its own bricks.
   const int64_t tx = (plan.bx + kTop - 1) / kTop, ty = (plan.by + kTop - 1) / kTop, tz = (plan.bz + kTop - 1) / kTop;
   Planner planner{domain, components, clamp, plan};
   PerThread<std::unique_ptr<IntervalEvaluator>> evaluators([&] { return std::make_unique<IntervalEvaluator>(program); });

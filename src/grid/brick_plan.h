@@ -1,5 +1,5 @@
 // Which bricks of a domain a field must be evaluated in: the interval evaluator bounds
-// the field over blocks of bricks, coarse to fine, and a block whose bound pins every
+// the field over groups of bricks, coarse to fine, and a group whose bound pins every
 // component to one value needs no evaluation (cachewrite's plan, dense or sparse).
 #pragma once
 

@@ -3,7 +3,7 @@
 //           char has-grid-offsets, [char compressed, versions 220-221], 36-byte UUID
 //   file metadata: uint32 count, then count x (string name, string type, uint32 size, bytes)
 //   int32 grid count, then per grid a descriptor: string name, string type,
-//           string instance parent, int64 grid, block and end offsets, and at the grid
+//           string instance parent, int64 grid, block and end offsets (the .vdb format's words), and at the grid
 //           offset (right after the descriptor) the grid: [uint32 compression, version
 //           >= 222], metadata as above, the transform (a string naming the map, then
 //           the map), the tree. The next descriptor starts at the end offset.

@@ -279,8 +279,8 @@ void register_particle_builtins(Registry& r) {
       p.positions.resize(size_t(n) * gen.guides());
       std::vector<float> guide(p.positions.size());
       for (size_t g = 0; g < gen.guides(); ++g)
-        for (int64_t first = 0; first < n; first += kWispBlock) {
-          const int64_t count = std::min(kWispBlock, n - first);
+        for (int64_t first = 0; first < n; first += kWalkLength) {
+          const int64_t count = std::min(kWalkLength, n - first);
           gen.children(g, first, count, &p.positions[g * size_t(n) + size_t(first)]);
           for (int64_t i = 0; i < count; ++i) guide[g * size_t(n) + size_t(first + i)] = float(g);
         }

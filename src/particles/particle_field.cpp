@@ -30,7 +30,7 @@ namespace {
 using Lanes = float __attribute__((vector_size(32)));
 constexpr int kLanes = 8;
 
-constexpr int64_t kBlock = 8;     // cells per block edge, for bounds over large boxes
+constexpr int64_t kBrick = 8;     // cells per brick edge, for bounds over large boxes
 constexpr int64_t kExactCells = 64;  // boxes of at most this many cells get per-particle bounds
 
 // A double sum rounded outward to float (exact zeros stay zero: no support, no value).
@@ -129,17 +129,17 @@ ParticleField::ParticleField(const std::vector<Vec3>& positions, const std::vect
   }
   cell_hi_.resize(sum_hi.size()), cell_lo_.resize(sum_hi.size());
   for (size_t i = 0; i < sum_hi.size(); ++i) cell_hi_[i] = up(sum_hi[i]), cell_lo_[i] = down(sum_lo[i]);
-  for (int a = 0; a < 3; ++a) block_dims_[size_t(a)] = (dims_[size_t(a)] + kBlock - 1) / kBlock;
-  const int64_t blocks = block_dims_[0] * block_dims_[1] * block_dims_[2];
-  block_hi_.assign(size_t(blocks) * size_t(components), 0.0f), block_lo_.assign(block_hi_.size(), 0.0f);
+  for (int a = 0; a < 3; ++a) brick_dims_[size_t(a)] = (dims_[size_t(a)] + kBrick - 1) / kBrick;
+  const int64_t bricks = brick_dims_[0] * brick_dims_[1] * brick_dims_[2];
+  brick_hi_.assign(size_t(bricks) * size_t(components), 0.0f), brick_lo_.assign(brick_hi_.size(), 0.0f);
   for (int c = 0; c < components; ++c)
     for (int64_t k = 0; k < dims_[2]; ++k)
       for (int64_t j = 0; j < dims_[1]; ++j)
         for (int64_t i = 0; i < dims_[0]; ++i) {
           const size_t cell = size_t(c) * size_t(cells) + size_t((k * dims_[1] + j) * dims_[0] + i);
-          const size_t b = size_t(c) * size_t(blocks) + size_t(((k / kBlock) * block_dims_[1] + j / kBlock) * block_dims_[0] + i / kBlock);
-          block_hi_[b] = std::max(block_hi_[b], cell_hi_[cell]);
-          block_lo_[b] = std::min(block_lo_[b], cell_lo_[cell]);
+          const size_t b = size_t(c) * size_t(bricks) + size_t(((k / kBrick) * brick_dims_[1] + j / kBrick) * brick_dims_[0] + i / kBrick);
+          brick_hi_[b] = std::max(brick_hi_[b], cell_hi_[cell]);
+          brick_lo_[b] = std::min(brick_lo_[b], cell_lo_[cell]);
         }
 }
 
@@ -353,12 +353,12 @@ void ParticleField::bound_box(const Interval b[3], Bound* out) const {
     for (int c = 0; c < components_; ++c) out[c].v = Interval(down(sum_lo[c]), up(sum_hi[c]));
     return;
   }
-  const bool use_blocks = covered > 4096;
-  const std::array<int64_t, 3>& dims = use_blocks ? block_dims_ : dims_;
-  const std::vector<float>& H = use_blocks ? block_hi_ : cell_hi_;
-  const std::vector<float>& L = use_blocks ? block_lo_ : cell_lo_;
-  const int64_t total = use_blocks ? block_dims_[0] * block_dims_[1] * block_dims_[2] : cells;
-  const int64_t div = use_blocks ? kBlock : 1;
+  const bool use_bricks = covered > 4096;
+  const std::array<int64_t, 3>& dims = use_bricks ? brick_dims_ : dims_;
+  const std::vector<float>& H = use_bricks ? brick_hi_ : cell_hi_;
+  const std::vector<float>& L = use_bricks ? brick_lo_ : cell_lo_;
+  const int64_t total = use_bricks ? brick_dims_[0] * brick_dims_[1] * brick_dims_[2] : cells;
+  const int64_t div = use_bricks ? kBrick : 1;
   for (int c = 0; c < components_; ++c) {
     float l = 0, h = 0;
     for (int64_t k = r.lo[2] / div; k <= r.hi[2] / div; ++k)

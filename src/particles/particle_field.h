@@ -43,7 +43,7 @@ class ParticleField final : public Leaf {
   void eval(int order, const float* x, const float* y, const float* z, size_t n, float* const* out) const override;
   // Over a box of a few index cells, the sum of each particle's exact range over the
   // box (the kernel is monotone in distance); over larger boxes, the largest per-cell
-  // bound of the cells (or 8^3 blocks) it covers. Outside every support: exactly 0.
+  // bound of the cells (or 8^3 bricks) it covers. Outside every support: exactly 0.
   void bounds(const Bound& x, const Bound& y, const Bound& z, Bound* out) const override;
   std::string describe() const override;
   bool same_as(const Leaf& other) const override { return this == &other; }
@@ -69,10 +69,10 @@ class ParticleField final : public Leaf {
   std::array<int64_t, 3> dims_{};
   std::vector<uint32_t> cell_start_;
   // Per cell and per component, bounds of the field anywhere in the cell (sums of the
-  // positive and negative values whose supports reach it); blocks of 8^3 cells keep the
+  // positive and negative values whose supports reach it); bricks of 8^3 cells keep the
   // extremes of theirs.
-  std::vector<float> cell_hi_, cell_lo_, block_hi_, block_lo_;
-  std::array<int64_t, 3> block_dims_{};
+  std::vector<float> cell_hi_, cell_lo_, brick_hi_, brick_lo_;
+  std::array<int64_t, 3> brick_dims_{};
 };
 
 // The field of a particle attribute: sum_p a_p K(|x - x_p|; r_p). A scalar attribute

@@ -93,18 +93,18 @@ double WispGenerator::child_mass(size_t g) const {
 }
 
 void WispGenerator::sphere_points(size_t g, int64_t first, int64_t count, Vec3* direction, float* radial) const {
-  FELT_ASSERT(count >= 0 && first / kWispBlock == (first + std::max<int64_t>(count, 1) - 1) / kWispBlock);
+  FELT_ASSERT(count >= 0 && first / kWalkLength == (first + std::max<int64_t>(count, 1) - 1) / kWalkLength);
   const Perm& perm = *perm_;
   const uint32_t key = hash32(p_.seed, id_[g]);
   const Vec3 o1 = offset(p_.seed, id_[g], 1);
   const float inv_alpha = 1 / p_.levyalpha;
-  // The walk replays from its block's start, so any range gives the same children.
+  // The walk replays from its start, so any range gives the same children.
   Vec3 d;
-  for (int64_t i = first - first % kWispBlock; i < first + count; ++i) {
+  for (int64_t i = first - first % kWalkLength; i < first + count; ++i) {
     const uint32_t h = hash32(key, uint32_t(uint64_t(i)), uint32_t(uint64_t(i) >> 32));
     const float u1 = unit_float(hash32(h, 1)), u2 = unit_float(hash32(h, 2));
     // cos of the step uniform on [2 corr - 1, 1]: mean corr; corr = 0 is a fresh uniform direction.
-    d = (i % kWispBlock == 0 || p_.corr == 0) ? uniform_direction(u1, u2) : step_from(d, 1 - 2 * (1 - p_.corr) * u1, 6.2831853f * u2);
+    d = (i % kWalkLength == 0 || p_.corr == 0) ? uniform_direction(u1, u2) : step_from(d, 1 - 2 * (1 - p_.corr) * u1, 6.2831853f * u2);
     if (i < first) continue;
     float r = 1 + fractal(perm, p_, d.x + o1.x, d.y + o1.y, d.z + o1.z);
     r = p_.clump == 1 ? std::fabs(r) : std::pow(std::fabs(r), p_.clump);
@@ -119,7 +119,7 @@ void WispGenerator::sphere_points(size_t g, int64_t first, int64_t count, Vec3* 
 
 void WispGenerator::children(size_t g, int64_t first, int64_t count, Vec3* out) const {
   const Perm& perm = *perm_;
-  std::array<float, kWispBlock> radial;
+  std::array<float, kWalkLength> radial;
   sphere_points(g, first, count, out, radial.data());
   const Vec3 c = centre_[g];
   const float R = radius_[g], inv_r = 1 / R, amp = p_.amplitude * R;
@@ -141,23 +141,23 @@ void WispGenerator::children(size_t g, int64_t first, int64_t count, Vec3* out) 
 // Children are splatted a chunk at a time, in two passes, so no two threads ever add
 // to one cell and no atomics serialise the cache misses of random splats (which cost
 // three quarters of the time when every child was added straight into the grid):
-//  1. each block of a chunk generates its children, in index coordinates, and counts
+//  1. each walk of a chunk generates its children, in index coordinates, and counts
 //     them per slab of two z-layers of cells;
-//  2. they are gathered slab by slab (blocks in order), and the even slabs, then the odd
+//  2. they are gathered slab by slab (walks in order), and the even slabs, then the odd
 //     ones, are splatted in parallel. A child's corners lie in z-layers k and k + 1, of
 //     its slab or the next, so slabs of one parity share no cell.
 // Sums are 64-bit fixed point, exact: the grid is the same for any thread count.
 GridRef rasterize_wisps(const WispGenerator& wisps, const Domain& domain, WispStats* stats) {
-  constexpr int64_t kChunkBlocks = 1024;  // 4M children, 128 MB, in flight
+  constexpr int64_t kChunkWalks = 1024;  // 4M children, 128 MB, in flight
   constexpr uint32_t kSkip = ~0u;
   struct Child {
     Vec3 u;          // index coordinates
     uint32_t guide;  // kSkip: wholly outside the domain
   };
   const int64_t cells = domain.cell_count();
-  check_allocation(double(cells) * 12 + double(kChunkBlocks * kWispBlock) * 2 * sizeof(Child), "a wisp grid of " + domain.describe());
-  const int64_t children = wisps.params().children, per_guide = (children + kWispBlock - 1) / kWispBlock;
-  const int64_t blocks = per_guide * int64_t(wisps.guides());
+  check_allocation(double(cells) * 12 + double(kChunkWalks * kWalkLength) * 2 * sizeof(Child), "a wisp grid of " + domain.describe());
+  const int64_t children = wisps.params().children, per_guide = (children + kWalkLength - 1) / kWalkLength;
+  const int64_t walks = per_guide * int64_t(wisps.guides());
   // Fixed point: the heaviest child is 2^bits units, few enough that all the children
   // in one cell cannot overflow 63 bits.
   double heaviest = 0;
@@ -173,25 +173,25 @@ GridRef rasterize_wisps(const WispGenerator& wisps, const Domain& domain, WispSt
   const int64_t slabs = nz / 2 + 1;  // slab s: children whose lower layer k is 2s - 1 or 2s
   auto slab_of = [](float uz) { return (int64_t(std::floor(uz)) + 1) / 2; };
   std::vector<int64_t> sum(size_t(cells), 0);
-  std::vector<Child> generated(size_t(kChunkBlocks * kWispBlock)), sorted(generated.size());
-  std::vector<uint32_t> counts(size_t(kChunkBlocks * slabs)), start(counts.size()), slab_begin(size_t(slabs) + 1);
-  std::vector<int64_t> clipped(static_cast<size_t>(kChunkBlocks));
+  std::vector<Child> generated(size_t(kChunkWalks * kWalkLength)), sorted(generated.size());
+  std::vector<uint32_t> counts(size_t(kChunkWalks * slabs)), start(counts.size()), slab_begin(size_t(slabs) + 1);
+  std::vector<int64_t> clipped(static_cast<size_t>(kChunkWalks));
   int64_t clipped_total = 0;
   struct None {};
   PerThread<None> none;
-  Progress progress("wisps", blocks);
-  auto block_range = [&](int64_t b, int64_t& first) {
-    first = (b % per_guide) * kWispBlock;
-    return std::min(kWispBlock, children - first);
+  Progress progress("wisps", walks);
+  auto walk_range = [&](int64_t b, int64_t& first) {
+    first = (b % per_guide) * kWalkLength;
+    return std::min(kWalkLength, children - first);
   };
-  for (int64_t chunk = 0; chunk < blocks; chunk += kChunkBlocks) {
-    const int64_t chunk_blocks = std::min(kChunkBlocks, blocks - chunk);
-    for_each_batch(chunk_blocks, 1, none, [&](None&, int64_t cb, int64_t) {
+  for (int64_t chunk = 0; chunk < walks; chunk += kChunkWalks) {
+    const int64_t chunk_walks = std::min(kChunkWalks, walks - chunk);
+    for_each_batch(chunk_walks, 1, none, [&](None&, int64_t cb, int64_t) {
       int64_t first = 0;
-      const int64_t count = block_range(chunk + cb, first);
+      const int64_t count = walk_range(chunk + cb, first);
       const uint32_t g = uint32_t((chunk + cb) / per_guide);
-      Child* out = &generated[size_t(cb * kWispBlock)];
-      std::array<Vec3, kWispBlock> x;
+      Child* out = &generated[size_t(cb * kWalkLength)];
+      std::array<Vec3, kWalkLength> x;
       wisps.children(g, first, count, x.data());
       uint32_t* n = &counts[size_t(cb * slabs)];
       std::fill(n, n + slabs, 0u);
@@ -210,15 +210,15 @@ GridRef rasterize_wisps(const WispGenerator& wisps, const Domain& domain, WispSt
     uint32_t at = 0;
     for (int64_t s = 0; s < slabs; ++s) {
       slab_begin[size_t(s)] = at;
-      for (int64_t cb = 0; cb < chunk_blocks; ++cb) start[size_t(cb * slabs + s)] = at, at += counts[size_t(cb * slabs + s)];
+      for (int64_t cb = 0; cb < chunk_walks; ++cb) start[size_t(cb * slabs + s)] = at, at += counts[size_t(cb * slabs + s)];
     }
     slab_begin[size_t(slabs)] = at;
-    for_each_batch(chunk_blocks, 1, none, [&](None&, int64_t cb, int64_t) {
+    for_each_batch(chunk_walks, 1, none, [&](None&, int64_t cb, int64_t) {
       int64_t first = 0;
-      const int64_t count = block_range(chunk + cb, first);
+      const int64_t count = walk_range(chunk + cb, first);
       uint32_t* next = &start[size_t(cb * slabs)];
       for (int64_t c = 0; c < count; ++c) {
-        const Child& ch = generated[size_t(cb * kWispBlock + c)];
+        const Child& ch = generated[size_t(cb * kWalkLength + c)];
         if (ch.guide != kSkip) sorted[next[slab_of(ch.u.z)]++] = ch;
       }
     });
@@ -243,7 +243,7 @@ GridRef rasterize_wisps(const WispGenerator& wisps, const Domain& domain, WispSt
           }
         }
       });
-    for (int64_t cb = 0; cb < chunk_blocks; ++cb) clipped_total += clipped[size_t(cb)];
+    for (int64_t cb = 0; cb < chunk_walks; ++cb) clipped_total += clipped[size_t(cb)];
   }
   auto grid = std::make_shared<GridData>(domain, 1, 0.0f);
   float* out = grid->mutable_data();

@@ -2,7 +2,7 @@
 // children on a unit sphere, displaced radially and in space by fractal sums of Perlin
 // noise, with heavy-tailed (Levy) radial jumps and a correlated walk from child to
 // child. Children are never stored: each is a pure function of (seed, guide, index),
-// generated in parallel blocks and splatted straight into a grid.
+// generated walk by walk in parallel and splatted straight into a grid.
 #pragma once
 
 #include <array>
@@ -27,8 +27,8 @@ struct WispParams {
   void validate() const;
 };
 
-// Children of a walk share one block; a block starts afresh (an independent direction).
-inline constexpr int64_t kWispBlock = 4096;
+// Children come in walks of kWalkLength; each walk starts afresh (an independent direction).
+inline constexpr int64_t kWalkLength = 4096;
 
 // The guides' attributes a wisp reads: radius (its sphere, required unless the
 // fallback is positive), density (mean density of its children over the sphere, 1),
@@ -39,7 +39,7 @@ class WispGenerator {
 
   size_t guides() const { return centre_.size(); }
   const WispParams& params() const { return p_; }
-  // Child positions first .. first + count - 1 of guide g, within one block.
+  // Child positions first .. first + count - 1 of guide g, within one walk.
   void children(size_t g, int64_t first, int64_t count, Vec3* out) const;
   // The direction and the radial distance of a child before the spatial displacement
   // (for tests: with octaves 0 every radial distance is 1 plus its Levy jump).

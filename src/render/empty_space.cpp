@@ -1,4 +1,4 @@
-// Block classification by interval bounds, and a 3D DDA over the blocks along rays.
+// Zone classification by interval bounds, and a 3D DDA over the zones along rays.
 #include "render/empty_space.h"
 
 #include <algorithm>
@@ -10,26 +10,26 @@
 
 namespace felt {
 
-EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float block_length) : bounds_(bounds) {
+EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float zone_length) : bounds_(bounds) {
   const Vec3 L = bounds.lengths();
-  // Classifying costs one interval evaluation of the whole tape per block: a long tape
-  // (a deep advection chain) gets coarser blocks, so that stays under ~5e7 instructions.
-  const double most_blocks = std::clamp(5e7 / double(std::max<size_t>(density.code.size(), 1)), 1.0, 262144.0);
-  const double shrink = std::max(1.0, std::cbrt(double(L.x / block_length) * double(L.y / block_length) *
-                                                double(L.z / block_length) / most_blocks));
+  // Classifying costs one interval evaluation of the whole tape per zone: a long tape
+  // (a deep advection chain) gets coarser zones, so that stays under ~5e7 instructions.
+  const double most_zones = std::clamp(5e7 / double(std::max<size_t>(density.code.size(), 1)), 1.0, 262144.0);
+  const double shrink = std::max(1.0, std::cbrt(double(L.x / zone_length) * double(L.y / zone_length) *
+                                                double(L.z / zone_length) / most_zones));
   for (int a = 0; a < 3; ++a) {
-    nb_[a] = std::clamp<int64_t>(int64_t(std::ceil(double(L[a] / block_length) / shrink)), 1, 64);
-    block_[a] = L[a] / float(nb_[a]);
+    zones_[a] = std::clamp<int64_t>(int64_t(std::ceil(double(L[a] / zone_length) / shrink)), 1, 64);
+    zone_[a] = L[a] / float(zones_[a]);
   }
-  const int64_t total = nb_[0] * nb_[1] * nb_[2];
+  const int64_t total = zones_[0] * zones_[1] * zones_[2];
   occupied_.assign(size_t(total), 1);
-  // Whether the density may be > 0 in the blocks [i0, i1) x [j0, j1) x [k0, k1).
+  // Whether the density may be > 0 in the zones [i0, i1) x [j0, j1) x [k0, k1).
   auto may_be_occupied = [&](BoxEvaluator& ev, int64_t i0, int64_t j0, int64_t k0, int64_t i1, int64_t j1, int64_t k1) {
-    // The world-space bounding box of the blocks (the bounds may be rotated).
+    // The world-space bounding box of the zones (the bounds may be rotated).
     Vec3 lo(INFINITY, INFINITY, INFINITY), hi(-INFINITY, -INFINITY, -INFINITY);
     for (int c = 0; c < 8; ++c) {
-      const Vec3 local(float(c & 1 ? i1 : i0) * block_.x, float((c >> 1) & 1 ? j1 : j0) * block_.y,
-                       float((c >> 2) & 1 ? k1 : k0) * block_.z);
+      const Vec3 local(float(c & 1 ? i1 : i0) * zone_.x, float((c >> 1) & 1 ? j1 : j0) * zone_.y,
+                       float((c >> 2) & 1 ? k1 : k0) * zone_.z);
       const Vec3 w = bounds_.to_world(local);
       for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], w[a]), hi[a] = std::max(hi[a], w[a]);
     }
@@ -40,41 +40,41 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float block_le
             Interval(lo.z - pad.z, hi.z + pad.z), &bound);
     return !(bound.v.hi <= 0);
   };
-  // Groups of kGroup^3 blocks first: a group proven empty empties all its blocks with one
+  // Groups of kGroup^3 zones first: a group proven empty empties all its zones with one
   // evaluation (bounds over a box hold over every box inside it), so loose bounds
-  // around a small cloud cost a few hundred evaluations, not one per block.
+  // around a small cloud cost a few hundred evaluations, not one per zone.
   constexpr int64_t kGroup = 4;
-  const int64_t gx = (nb_[0] + kGroup - 1) / kGroup, gy = (nb_[1] + kGroup - 1) / kGroup,
-                gz = (nb_[2] + kGroup - 1) / kGroup;
+  const int64_t gx = (zones_[0] + kGroup - 1) / kGroup, gy = (zones_[1] + kGroup - 1) / kGroup,
+                gz = (zones_[2] + kGroup - 1) / kGroup;
   PerThread<std::unique_ptr<BoxEvaluator>> evaluators([&] { return make_box_evaluator(density); });
   for_each_batch(gx * gy * gz, 1, evaluators, [&](std::unique_ptr<BoxEvaluator>& ev, int64_t g, int64_t) {
     const int64_t i0 = g % gx * kGroup, j0 = g / gx % gy * kGroup, k0 = g / (gx * gy) * kGroup;
-    const int64_t i1 = std::min(i0 + kGroup, nb_[0]), j1 = std::min(j0 + kGroup, nb_[1]), k1 = std::min(k0 + kGroup, nb_[2]);
+    const int64_t i1 = std::min(i0 + kGroup, zones_[0]), j1 = std::min(j0 + kGroup, zones_[1]), k1 = std::min(k0 + kGroup, zones_[2]);
     const bool group = may_be_occupied(*ev, i0, j0, k0, i1, j1, k1);
     for (int64_t k = k0; k < k1; ++k)
       for (int64_t j = j0; j < j1; ++j)
         for (int64_t i = i0; i < i1; ++i)
-          occupied_[size_t((k * nb_[1] + j) * nb_[0] + i)] = group && may_be_occupied(*ev, i, j, k, i + 1, j + 1, k + 1);
+          occupied_[size_t((k * zones_[1] + j) * zones_[0] + i)] = group && may_be_occupied(*ev, i, j, k, i + 1, j + 1, k + 1);
   });
   int64_t empty = 0;
   for (uint8_t o : occupied_) empty += !o;
   empty_fraction_ = double(empty) / double(total);
-  distance_ = chessboard_distances(occupied_, nb_[0], nb_[1], nb_[2]);
+  distance_ = chessboard_distances(occupied_, zones_[0], zones_[1], zones_[2]);
 }
 
 // The chessboard (26-neighbour, Chebyshev) distance transform in two raster passes: a
-// forward pass takes each block's 13 neighbours already visited, a backward pass the
+// forward pass takes each zone's 13 neighbours already visited, a backward pass the
 // other 13. With unit steps the two passes are exact for this metric.
 std::vector<uint8_t> chessboard_distances(const std::vector<uint8_t>& occupied, int64_t nx, int64_t ny, int64_t nz) {
-  // On a grid padded by one far block on every side, so no neighbour is out of range.
+  // On a grid padded by one far zone on every side, so no neighbour is out of range.
   const int64_t px = nx + 2, py = ny + 2, pz = nz + 2;
   std::vector<uint8_t> d(size_t(px * py * pz), 255);
   for (int64_t k = 0; k < nz; ++k)
     for (int64_t j = 0; j < ny; ++j)
       for (int64_t i = 0; i < nx; ++i)
         if (occupied[size_t((k * ny + j) * nx + i)]) d[size_t(((k + 1) * py + j + 1) * px + i + 1)] = 0;
-  // The 13 neighbours before a block in raster order (the previous plane, the previous
-  // row of this plane, the previous block of this row), as offsets.
+  // The 13 neighbours before a zone in raster order (the previous plane, the previous
+  // row of this plane, the previous zone of this row), as offsets.
   int64_t before[13];
   int m = 0;
   for (int dk = -1; dk <= 0; ++dk)
@@ -106,9 +106,9 @@ std::vector<uint8_t> chessboard_distances(const std::vector<uint8_t>& occupied, 
 void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std::vector<Span>& out) const {
   if (!(t1 >= t0)) return;
   const size_t first = out.size();
-  // Spans are widened by a thousandth of the smallest block, in t.
+  // Spans are widened by a thousandth of the smallest zone, in t.
   const float speed = std::max(length(d), 1e-30f);
-  const float pad = 1e-3f * std::min({block_.x, block_.y, block_.z}) / speed;
+  const float pad = 1e-3f * std::min({zone_.x, zone_.y, zone_.z}) / speed;
   auto add = [&](float b, float e) {
     if (out.size() > first && b - pad <= out.back().end) out.back().end = std::max(out.back().end, e + pad);
     else out.push_back({b - pad, e + pad});
@@ -121,19 +121,19 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
   }
   if (t0 < ta) add(t0, ta);
   const float s0 = std::max(t0, ta), s1 = std::min(t1, tb);
-  // A 3D DDA over the blocks, in block coordinates q(t) = qo + t qd.
+  // A 3D DDA over the zones, in zone coordinates q(t) = qo + t qd.
   const Vec3 lo = bounds_.to_local(o), ld = d * bounds_.rotation();
-  const Vec3 qo(lo.x / block_.x, lo.y / block_.y, lo.z / block_.z), qd(ld.x / block_.x, ld.y / block_.y, ld.z / block_.z);
+  const Vec3 qo(lo.x / zone_.x, lo.y / zone_.y, lo.z / zone_.z), qd(ld.x / zone_.x, ld.y / zone_.y, ld.z / zone_.z);
   int64_t cell[3];
   float next[3], delta[3];
   int stepdir[3];
   for (int a = 0; a < 3; ++a) {
     const float q = qo[a] + s0 * qd[a];
-    cell[a] = std::clamp<int64_t>(int64_t(std::floor(q)), 0, nb_[a] - 1);
+    cell[a] = std::clamp<int64_t>(int64_t(std::floor(q)), 0, zones_[a] - 1);
     stepdir[a] = qd[a] > 0 ? 1 : (qd[a] < 0 ? -1 : 0);
     delta[a] = stepdir[a] != 0 ? 1 / std::fabs(qd[a]) : INFINITY;
   }
-  // Where the ray crosses into the next block along each axis.
+  // Where the ray crosses into the next zone along each axis.
   auto next_crossings = [&] {
     for (int a = 0; a < 3; ++a)
       next[a] = stepdir[a] > 0 ? (float(cell[a] + 1) - qo[a]) / qd[a] : (stepdir[a] < 0 ? (float(cell[a]) - qo[a]) / qd[a] : INFINITY);
@@ -141,9 +141,9 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
   next_crossings();
   float t = s0;
   for (;;) {
-    const uint8_t far = distance_[size_t((cell[2] * nb_[1] + cell[1]) * nb_[0] + cell[0])];
+    const uint8_t far = distance_[size_t((cell[2] * zones_[1] + cell[1]) * zones_[0] + cell[0])];
     if (far >= 2) {
-      // Every block within far - 1 of this one is empty: cross that cube in one jump,
+      // Every zone within far - 1 of this one is empty: cross that cube in one jump,
       // leaving it through the face the ray meets first.
       const int64_t r = far - 1;
       float out_t = INFINITY;
@@ -162,11 +162,11 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
           cell[a] += stepdir[a] * (r + 1);
         } else {
           const int64_t q = int64_t(std::floor(qo[a] + t * qd[a]));
-          cell[a] = std::clamp(q, std::max<int64_t>(cell[a] - r, 0), std::min(cell[a] + r, nb_[a] - 1));
+          cell[a] = std::clamp(q, std::max<int64_t>(cell[a] - r, 0), std::min(cell[a] + r, zones_[a] - 1));
         }
       }
-      if (cell[out_axis] < 0 || cell[out_axis] >= nb_[out_axis]) {
-        add(t, s1);  // left the blocks early (rounding): the rest counts as occupied
+      if (cell[out_axis] < 0 || cell[out_axis] >= zones_[out_axis]) {
+        add(t, s1);  // left the zones early (rounding): the rest counts as occupied
         break;
       }
       next_crossings();
@@ -178,8 +178,8 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
     if (exit >= s1) break;
     t = exit;
     cell[a] += stepdir[a];
-    if (cell[a] < 0 || cell[a] >= nb_[a]) {
-      add(t, s1);  // left the blocks early (rounding): the rest counts as occupied
+    if (cell[a] < 0 || cell[a] >= zones_[a]) {
+      add(t, s1);  // left the zones early (rounding): the rest counts as occupied
       break;
     }
     next[a] += delta[a];
@@ -189,14 +189,14 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
 
 bool EmptySpace::occupied_near(const Vec3& p, float radius) const {
   // The box of half-size `radius` around p, in the bounds' frame (a rotation keeps it a
-  // box of the same size), in block indices.
+  // box of the same size), in zone indices.
   const Vec3 q = bounds_.to_local(p);
   int64_t lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
-    const float l = std::floor((q[a] - radius) / block_[a]), h = std::floor((q[a] + radius) / block_[a]);
-    if (!(h >= 0 && l < float(nb_[a]))) return false;  // wholly outside the bounds (or NaN)
+    const float l = std::floor((q[a] - radius) / zone_[a]), h = std::floor((q[a] + radius) / zone_[a]);
+    if (!(h >= 0 && l < float(zones_[a]))) return false;  // wholly outside the bounds (or NaN)
     lo[a] = l < 0 ? 0 : int64_t(l);
-    hi[a] = h >= float(nb_[a]) ? nb_[a] - 1 : int64_t(h);
+    hi[a] = h >= float(zones_[a]) ? zones_[a] - 1 : int64_t(h);
   }
   for (int64_t k = lo[2]; k <= hi[2]; ++k)
     for (int64_t j = lo[1]; j <= hi[1]; ++j)

@@ -21,7 +21,7 @@ class PacketIntegrator {
   static constexpr int kTile = 16;  // tiles are kTile x kTile pixels
 
   // `shadow_grids` holds one T_L grid per light when shadows are gridded; `empty`, if
-  // given, lets marches skip empty blocks.
+  // given, lets marches skip empty zones.
   PacketIntegrator(const Camera& camera, const std::vector<Light>& lights, const RenderSettings& settings,
                    const Tapes& tapes, const std::vector<GridRef>& shadow_grids, const EmptySpace* empty);
 

@@ -103,7 +103,7 @@ std::vector<GridRef> bake_shadow_grids(const std::vector<Light>& lights, const R
       for (int64_t cell = begin; cell != end; ++cell) {
         const Vec3 p = grid_domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
         // The grid is read only at lit points, which lie within a step of occupied
-        // blocks, by a kernel one cell wide: other cells keep T = 1, unread.
+        // zones, by a kernel one cell wide: other cells keep T = 1, unread.
         if (empty && !empty->occupied_near(p, read_reach)) continue;
         cells.push_back(cell);
         x.push_back(p.x);

@@ -16,7 +16,7 @@ namespace felt {
 Vec3 toward_light(const Light& light, const Vec3& p);
 
 // T_L toward `light` from n points by marching the density (midpoint rule, step
-// shadow_step or the march step), skipping empty blocks if `empty` is given.
+// shadow_step or the march step), skipping empty zones if `empty` is given.
 void light_transmittance(MarchWorker& w, const Light& light, const RenderSettings& s, const EmptySpace* empty, size_t n,
                          const float* x, const float* y, const float* z, float* t_out);
 

@@ -63,7 +63,7 @@ struct RenderStats {
   double seconds = 0;
   double field_seconds = 0;  // summed over threads: time inside the field evaluator
   uint64_t samples = 0;      // density evaluations (primary and shadow)
-  double empty_fraction = 0; // share of the bounds' blocks proven empty (and skipped)
+  double empty_fraction = 0; // share of the bounds' zones proven empty (and skipped)
 };
 
 }  // namespace felt

@@ -53,7 +53,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
                    "a " + std::to_string(camera.width()) + "x" + std::to_string(camera.height()) + " image");
   const auto start = Clock::now();
   Tapes tapes{compile({in.density}), compile({in.emission, in.scattering})};
-  // Blocks of about eight march steps: fine enough to hug a cloud, coarse enough that a
+  // Zones of about eight march steps: fine enough to hug a cloud, coarse enough that a
   // ray crosses few of them.
   std::optional<EmptySpace> empty;
   if (s.skip_empty) empty.emplace(tapes.density, s.bounds, 8 * s.step);

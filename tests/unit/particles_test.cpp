@@ -169,7 +169,7 @@ TEST(ParticleField, BoundsHoldAndAreExactlyZeroAwayFromParticles) {
   test::Probe probe(f);
   const auto centres = test::random_points(60, -0.1f, 1.1f, 15);
   for (size_t b = 0; b < centres.size(); ++b) {
-    const float half = b % 3 == 0 ? 0.01f : (b % 3 == 1 ? 0.08f : 0.4f);  // per-particle, per-cell and per-block paths
+    const float half = b % 3 == 0 ? 0.01f : (b % 3 == 1 ? 0.08f : 0.4f);  // per-particle, per-cell and per-brick paths
     const Bound x{Interval(centres[b].x - half, centres[b].x + half)}, y{Interval(centres[b].y - half, centres[b].y + half)},
                 z{Interval(centres[b].z - half, centres[b].z + half)};
     Bound out;
@@ -341,9 +341,9 @@ TEST(Wisps, WithoutNoiseOrJumpsChildrenLieOnTheGuidesSphere) {
   w.octaves = 0, w.levy = 0, w.amplitude = 0.7f, w.corr = 0.8f;
   const Vec3 c(1, 2, 3);
   const WispGenerator gen(one_guide(c, 0.5f), w, 0);
-  std::vector<Vec3> x(kWispBlock);
-  for (int64_t first = 0; first < w.children; first += kWispBlock) {
-    const int64_t count = std::min(kWispBlock, w.children - first);
+  std::vector<Vec3> x(kWalkLength);
+  for (int64_t first = 0; first < w.children; first += kWalkLength) {
+    const int64_t count = std::min(kWalkLength, w.children - first);
     gen.children(0, first, count, x.data());
     for (int64_t i = 0; i < count; ++i) ASSERT_NEAR(length(x[size_t(i)] - c) / 0.5f, 1.0f, 1e-5f) << first + i;
   }
@@ -352,15 +352,15 @@ TEST(Wisps, WithoutNoiseOrJumpsChildrenLieOnTheGuidesSphere) {
 TEST(Wisps, ConsecutiveDirectionsHaveMeanCosineCorr) {
   for (const float corr : {0.0f, 0.5f, 0.9f}) {
     WispParams w;
-    w.children = kWispBlock * 8;
+    w.children = kWalkLength * 8;
     w.octaves = 0, w.corr = corr;
     const WispGenerator gen(one_guide(Vec3(0), 1), w, 0);
-    std::vector<Vec3> d(kWispBlock);
-    std::vector<float> r(kWispBlock);
+    std::vector<Vec3> d(kWalkLength);
+    std::vector<float> r(kWalkLength);
     double cosines = 0, mean[3] = {};
     int64_t pairs = 0;
     for (int64_t b = 0; b < 8; ++b) {
-      gen.sphere_points(0, b * kWispBlock, kWispBlock, d.data(), r.data());
+      gen.sphere_points(0, b * kWalkLength, kWalkLength, d.data(), r.data());
       for (size_t i = 0; i < d.size(); ++i) {
         for (int a = 0; a < 3; ++a) mean[a] += d[i][a];
         if (i > 0) cosines += dot(d[i], d[i - 1]), ++pairs;
@@ -378,11 +378,11 @@ TEST(Wisps, LevyJumpsHaveTheParetoTailAskedFor) {
   w.children = 200000;
   w.octaves = 0, w.levy = 0.5f, w.levyalpha = 1.5f, w.seed = 9;
   const WispGenerator gen(one_guide(Vec3(0), 1), w, 0);
-  std::vector<Vec3> d(kWispBlock);
-  std::vector<float> r(kWispBlock);
+  std::vector<Vec3> d(kWalkLength);
+  std::vector<float> r(kWalkLength);
   std::vector<double> jumps;
-  for (int64_t first = 0; first < w.children; first += kWispBlock) {
-    const int64_t count = std::min(kWispBlock, w.children - first);
+  for (int64_t first = 0; first < w.children; first += kWalkLength) {
+    const int64_t count = std::min(kWalkLength, w.children - first);
     gen.sphere_points(0, first, count, d.data(), r.data());
     for (int64_t i = 0; i < count; ++i) jumps.push_back((double(r[size_t(i)]) - 1) / w.levy);
   }

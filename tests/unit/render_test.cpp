@@ -261,7 +261,7 @@ TEST(Render, SkippingEmptySpaceChangesNoBitAndSavesWork) {
 
 // The spans a ray gets cover every point of it where the density is positive: inside
 // rotated bounds, from outside them, and for rays that start inside or leave early.
-// Rays jump across the empty cube a block's distance guarantees, so the distance must
+// Rays jump across the empty cube a zone's distance guarantees, so the distance must
 // never exceed the true one: the two-pass transform against brute force, on sparse and
 // dense random occupancy, odd shapes and an empty grid.
 TEST(EmptySpace, ChessboardDistancesAreExact) {
@@ -325,13 +325,13 @@ TEST(Render, OccupiedSpansCoverEveryPointWithDensity) {
   EXPECT_GT(covered_points, 80);  // the rays do cross the puffs
 }
 
-// A hard-edged cube is bounded tightly, so the blocks next to its faces are empty: the
+// A hard-edged cube is bounded tightly, so the zones next to its faces are empty: the
 // shadow grid must still be computed there, where lit points near the faces read it.
 TEST(Render, SkippingKeepsTheShadowGridWhereItIsRead) {
   const Domain bounds({-1.5f, -1.5f, -1.5f}, {3, 3, 3}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
   const Field x = identity();
   Field cube = Field(6.0f);
-  // Half-size 0.79: the faces lie just inside the blocks (of 3/13) that end at 0.808.
+  // Half-size 0.79: the faces lie just inside the zones (of 3/13) that end at 0.808.
   for (int a = 0; a < 3; ++a) cube = cube * mask(Field(0.79f) - abs(component(x, a)));
   RenderInputs in;
   in.density = cube;

@@ -1,7 +1,7 @@
 // Exact gradients of the level-set primitives (box, cone, torus, plane, sphere) and their
 // unions are finite everywhere and match finite differences wherever the field is smooth
 // at the stencil's scale, inside and outside: the derivatives of sqrt, length, abs, min
-// and max never invent NaN at their kinks (DESIGN.md §3).
+// and max never invent NaN at their kinks (docs/engine.md#derivatives).
 #include <gtest/gtest.h>
 
 #include <cmath>

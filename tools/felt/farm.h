@@ -19,7 +19,7 @@ struct FarmOptions {
   std::string partition;
   int cpus = 0;                       // cpus per task (0: Slurm's default)
   int retries = 2;                    // further attempts of a failed task
-  bool wait = false;                  // block until the job ends (sbatch --wait)
+  bool wait = false;                  // wait until the job ends (sbatch --wait)
   bool dry_run = false;               // write the scripts, print the sbatch lines, submit nothing
 };
 
