@@ -59,11 +59,13 @@ inline void trilinear(const GridData& g, float px, float py, float pz, float out
   const Domain::Affine& t = g.world_to_index();
   const float u = t.a.m[0][0] * px + t.b.x, v = t.a.m[1][1] * py + t.b.y, w = t.a.m[2][2] * pz + t.b.z;
   const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
-  if (!(u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f && v <= float(ny) - 0.5f && w >= -0.5f && w <= float(nz) - 0.5f)) {
+  if (!(u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f && v <= float(ny) - 0.5f && w >= -0.5f &&
+        w <= float(nz) - 0.5f)) {
     out[0] = out[1] = out[2] = 0;
     return;
   }
-  const float cu = std::clamp(u, 0.0f, float(nx - 1)), cv = std::clamp(v, 0.0f, float(ny - 1)), cw = std::clamp(w, 0.0f, float(nz - 1));
+  const float cu = std::clamp(u, 0.0f, float(nx - 1)), cv = std::clamp(v, 0.0f, float(ny - 1)),
+              cw = std::clamp(w, 0.0f, float(nz - 1));
   const int64_t i = std::min(int64_t(cu), nx - 2), j = std::min(int64_t(cv), ny - 2), k = std::min(int64_t(cw), nz - 2);
   const float fx = cu - float(i), fy = cv - float(j), fz = cw - float(k);
   const float* c = g.data() + ((k * ny + j) * nx + i) * 3;
@@ -152,7 +154,8 @@ cachewrite( shapeCache, (2 * sin(pi*x)^2 * sin(2*pi*y) * sin(2*pi*z), -sin(2*pi*
 vectorfield u = cacheread(shapeCache);
 float dt = 0.005;
 vectorfield X = identity();
-for (int step = 0; step < 10; step++) X = )" + call + R"(;
+for (int step = 0; step < 10; step++) X = )" +
+         call + R"(;
 print(evaluate(X, (0.35, 0.35, 0.35)));
 )";
 }
@@ -175,8 +178,8 @@ void S1_Selma2(benchmark::State& state) { run_frames(state, "selma2(X, u, dt, re
 BENCHMARK(S1_Selma)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(S1_Selma2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
-const RegisterRatio s1({"S1", "10 frames of selma2 (BFECC) / 10 of selma, 100^3 (time)", "S1_Selma2/iterations:3/real_time",
-                        "S1_Selma/iterations:3/real_time", "<= 4", 4.0, true});
+const RegisterRatio s1({"S1", "10 frames of selma2 (BFECC) / 10 of selma, 100^3 (time)",
+                        "S1_Selma2/iterations:3/real_time", "S1_Selma/iterations:3/real_time", "<= 4", 4.0, true});
 
 }  // namespace
 }  // namespace felt::bench

@@ -20,11 +20,13 @@ std::string cumulo_script(const std::string& form, const std::string& tail = "")
   return R"(
 domain d((-1.6, -1.6, -1.6), (3.2, 3.2, 3.2), (0, 0, 0), 0.08);   // 40^3 output cells
 scalarfield base = sphere((0, 0, 0), 1);
-scalarfield[] layers = NoiseLayers(perlin(3), 3, scalarfield(0.35), scalarfield(2.2), scalarfield(1.5), scalarfield(0.5));
+scalarfield[] layers = NoiseLayers(perlin(3), 3, scalarfield(0.35), scalarfield(2.2), scalarfield(1.5),
+                                    scalarfield(0.5));
 domain[] doms;
 for (int i = 0; i < 3; i++) doms[i] = d;
 scalarcache out(d);
-cachewrite(out, cumulo(base, layers, 4)" + form + R"());
+cachewrite(out, cumulo(base, layers, 4)" +
+         form + R"());
 )" + tail;
 }
 
@@ -83,8 +85,8 @@ void C1_GriddedCumulo(benchmark::State& state) {
 BENCHMARK(C1_ProceduralCumulo)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(C1_GriddedCumulo)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-const RegisterRatio c1({"C1", "3-layer cumulo into 40^3: gridded layers / procedural (time)", "C1_GriddedCumulo/real_time",
-                        "C1_ProceduralCumulo/real_time", "< 1", 1.0, true});
+const RegisterRatio c1({"C1", "3-layer cumulo into 40^3: gridded layers / procedural (time)",
+                        "C1_GriddedCumulo/real_time", "C1_ProceduralCumulo/real_time", "< 1", 1.0, true});
 
 }  // namespace
 }  // namespace felt::bench

@@ -106,7 +106,8 @@ void B4_FeltGradient(benchmark::State& state) {
   for (size_t i = 0; i < 1000; ++i) {
     const float h = 1e-3f;
     const float d = (pyroclastic_sphere_by_hand(perm, p.x[i] + h, p.y[i], p.z[i]) -
-                     pyroclastic_sphere_by_hand(perm, p.x[i] - h, p.y[i], p.z[i])) / (2 * h);
+                     pyroclastic_sphere_by_hand(perm, p.x[i] - h, p.y[i], p.z[i])) /
+                    (2 * h);
     agree += std::fabs(d - gx[i]) < 2e-2f * (1 + std::fabs(d));
   }
   check(agree > 950, "B4 gradient disagrees with finite differences");

@@ -30,9 +30,8 @@ const Domain& p4_domain() {
 // A cached velocity on the projection's own cells: what fftdivfree samples is then
 // the grid itself (trilinear at cell centres), so the measure is the projection.
 const Field& p4_velocity() {
-  static const Field u = grid_field(sample_to_grid(noisy_velocity(perlin(7), Vec3(0.37f, 1.73f, 2.11f), Vec3(4.19f, 3.07f, 5.71f)) *
-                                                       Field(1.0f),
-                                                   p4_domain()));
+  static const Field u = grid_field(sample_to_grid(
+      noisy_velocity(perlin(7), Vec3(0.37f, 1.73f, 2.11f), Vec3(4.19f, 3.07f, 5.71f)) * Field(1.0f), p4_domain()));
   return u;
 }
 
@@ -96,7 +95,8 @@ void P4_FeltFftDivFree(benchmark::State& state) {
 BENCHMARK(P4_BareFftw)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(P4_FeltFftDivFree)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-const RegisterRatio p4({"P4", "fftdivfree 128^3 / bare FFTW 3 r2c + 3 c2r (time)", "P4_FeltFftDivFree/real_time", "P4_BareFftw/real_time", "<= 1.2", 1.2, true});
+const RegisterRatio p4({"P4", "fftdivfree 128^3 / bare FFTW 3 r2c + 3 c2r (time)", "P4_FeltFftDivFree/real_time",
+                        "P4_BareFftw/real_time", "<= 1.2", 1.2, true});
 
 // ---- P8 -------------------------------------------------------------------------------
 
@@ -115,9 +115,12 @@ struct Plume {
     for (int i = 0; i < 8; ++i) step();
   }
   // The notes' loop (6.4, 6.5, projection), density cached, walls closed.
-  Field advect_density() const { return grid_field(sample_to_grid(advect(density, velocity, Field(dt)) + source, region)); }
+  Field advect_density() const {
+    return grid_field(sample_to_grid(advect(density, velocity, Field(dt)) + source, region));
+  }
   Field project(const Field& rho) const {
-    return grid_field(fft_divergence_free(advect(velocity, velocity, Field(dt)) - Field(dt) * gravity * rho, region, FlowBoundary::Closed));
+    return grid_field(fft_divergence_free(advect(velocity, velocity, Field(dt)) - Field(dt) * gravity * rho, region,
+                                          FlowBoundary::Closed));
   }
   void step() {
     density = advect_density();
@@ -148,7 +151,8 @@ void P8_FeltVelocityStep(benchmark::State& state) {
 void P8_FeltProjectionOnly(benchmark::State& state) {
   // The projection of an already cached velocity: the FFT share of the velocity step.
   const Plume& p = plume();
-  for (auto _ : state) benchmark::DoNotOptimize(fft_divergence_free(p.velocity, p.region, FlowBoundary::Closed)->data());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(fft_divergence_free(p.velocity, p.region, FlowBoundary::Closed)->data());
 }
 
 BENCHMARK(P8_FeltStep)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -158,7 +162,8 @@ BENCHMARK(P8_FeltProjectionOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Mantaflow's plume at 64x96x64 (semi-Lagrangian advection, multigrid pressure):
 // 0.271 s per step, measured on this kind of 2-core machine (issue 11).
-const RegisterRatio p8({"P8", "Mantaflow plume step 0.271 s / FELT buoyant step (speed-up)", "=0.271", "P8_FeltStep/real_time", ">= 3", 3.0, false});
+const RegisterRatio p8({"P8", "Mantaflow plume step 0.271 s / FELT buoyant step (speed-up)", "=0.271",
+                        "P8_FeltStep/real_time", ">= 3", 3.0, false});
 
 }  // namespace
 }  // namespace felt::bench

@@ -35,7 +35,8 @@ struct Cloud {
     // n (4/3) pi r^3 = 30: each point lies inside about 30 kernels.
     radius = float(std::cbrt(30.0 / (double(kParticles) * 4.0 / 3.0 * M_PI)));
     for (uint32_t i = 0; i < kParticles; ++i)
-      p.positions.emplace_back(unit_float(hash32(21, i, 0)), unit_float(hash32(21, i, 1)), unit_float(hash32(21, i, 2)));
+      p.positions.emplace_back(unit_float(hash32(21, i, 0)), unit_float(hash32(21, i, 1)),
+                               unit_float(hash32(21, i, 2)));
     std::vector<float> d(kParticles);
     for (uint32_t i = 0; i < kParticles; ++i) d[i] = 0.5f + unit_float(hash32(21, i, 3));
     p.set_scalar("density", d);
@@ -109,7 +110,9 @@ void P1_FeltParticleFieldCoherent(benchmark::State& state) {
   std::vector<float> x, y, z, out(kQueries);
   for (int k = 0; k < 16; ++k)
     for (int j = 0; j < 16; ++j)
-      for (int i = 0; i < 16; ++i) x.push_back((40.5f + float(i)) / 96), y.push_back((40.5f + float(j)) / 96), z.push_back((40.5f + float(k)) / 96);
+      for (int i = 0; i < 16; ++i)
+        x.push_back((40.5f + float(i)) / 96), y.push_back((40.5f + float(j)) / 96),
+            z.push_back((40.5f + float(k)) / 96);
   float* o = out.data();
   for (auto _ : state) {
     ev.eval(x.data(), y.data(), z.data(), kQueries, &o);
@@ -152,7 +155,8 @@ const Domain& box() {
 
 float fs(const std::array<uint8_t, 512>& perm, const WispParams& p, float x, float y, float z) {
   float sum = 0, f = p.freq, amp = 1;
-  for (int k = 0; k < int(p.octaves); ++k, f *= p.fjump, amp *= p.rough) sum += amp * perlin_noise(perm, x * f, y * f, z * f);
+  for (int k = 0; k < int(p.octaves); ++k, f *= p.fjump, amp *= p.rough)
+    sum += amp * perlin_noise(perm, x * f, y * f, z * f);
   return sum;
 }
 
@@ -184,7 +188,8 @@ void wisps_by_hand(const WispParams& p, std::vector<float>& grid) {
     r += p.levy * (std::pow(1 - unit_float(hash32(h, 3)), -1 / p.levyalpha) - 1);
     Vec3 x = d * r;
     x = x + Vec3(fs(perm, p, x.x + oa.x, x.y + oa.y, x.z + oa.z), fs(perm, p, x.x + ob.x, x.y + ob.y, x.z + ob.z),
-                 fs(perm, p, x.x + oc.x, x.y + oc.y, x.z + oc.z)) * p.amplitude;
+                 fs(perm, p, x.x + oc.x, x.y + oc.y, x.z + oc.z)) *
+                p.amplitude;
     const Vec3 u = t.a * x + t.b;
     const float flx = std::floor(u.x), fly = std::floor(u.y), flz = std::floor(u.z);
     if (!(flx >= -1 && fly >= -1 && flz >= -1 && flx < kCells && fly < kCells && flz < kCells)) continue;
@@ -236,8 +241,8 @@ void W1_FeltWisps(benchmark::State& state) {
 BENCHMARK(W1_HandWrittenWisps)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(W1_FeltWisps)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-const RegisterRatio w1({"W1", "wisps, 2^20 children, one thread: FELT / hand-written loop (time)", "W1_FeltWisps/real_time",
-                        "W1_HandWrittenWisps/real_time", "<= 1.3", 1.3, true});
+const RegisterRatio w1({"W1", "wisps, 2^20 children, one thread: FELT / hand-written loop (time)",
+                        "W1_FeltWisps/real_time", "W1_HandWrittenWisps/real_time", "<= 1.3", 1.3, true});
 
 }  // namespace
 }  // namespace felt::bench

@@ -12,9 +12,9 @@ struct RatioSpec {
   std::string what;       // one line
   std::string numerator;  // benchmark names, as registered
   std::string denominator;
-  std::string goal;       // e.g. "<= 1.5"
+  std::string goal;  // e.g. "<= 1.5"
   double goal_value;
-  bool lower_is_better;   // the ratio should be below goal_value
+  bool lower_is_better;  // the ratio should be below goal_value
 };
 
 // Registered at static-initialisation time by the benchmark files.

@@ -25,9 +25,10 @@ struct Scene {
   float step = 2.0f / 128;
   Scene() {
     const Field x = identity();
-    grid = sample_to_grid(Field(3.0f) * clamp(Field(0.8f) - length(x) + Field(0.3f) * abs(fractal_sum(perlin(), 3, 2, 2, 0.5f)),
-                                              Field(0.0f), Field(1.0f)),
-                          bounds);
+    grid = sample_to_grid(
+        Field(3.0f) * clamp(Field(0.8f) - length(x) + Field(0.3f) * abs(fractal_sum(perlin(), 3, 2, 2, 0.5f)),
+                            Field(0.0f), Field(1.0f)),
+        bounds);
   }
 };
 const Scene& scene() {
@@ -109,8 +110,8 @@ void R1_FeltRender(benchmark::State& state) {
     const Image a = felt_render(sc, stats), b = hand_march(sc, hs);
     for (size_t i = 0; i < a.rgba.size(); ++i)
       if (std::fabs(a.rgba[i] - b.rgba[i]) > 1e-4f) {
-        std::fprintf(stderr, "benchmark self-check failed: R1 pixel value %zu differs: %g vs %g\n", i, double(a.rgba[i]),
-                     double(b.rgba[i]));
+        std::fprintf(stderr, "benchmark self-check failed: R1 pixel value %zu differs: %g vs %g\n", i,
+                     double(a.rgba[i]), double(b.rgba[i]));
         std::exit(1);
       }
   }
@@ -160,8 +161,8 @@ void R3_Render(benchmark::State& state) {
 }
 BENCHMARK(R3_Render)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-const RegisterRatio r3({"R3", "render in loose bounds: marching every step / skipping empty space", "R3_Render/0/real_time",
-                        "R3_Render/1/real_time", ">= 2", 2.0, false});
+const RegisterRatio r3({"R3", "render in loose bounds: marching every step / skipping empty space",
+                        "R3_Render/0/real_time", "R3_Render/1/real_time", ">= 2", 2.0, false});
 
 const RegisterRatio r1({"R1", "render of a 128^3 cache, 1 thread / hand-written march (time)", "R1_FeltRender",
                         "R1_HandWrittenMarch", "<= 1.0", 1.0, true});

@@ -62,7 +62,8 @@ void B2_OpenVdbBoxSampler(benchmark::State& state) {
   std::vector<float> out(kSamples);
   for (auto _ : state) {
     openvdb::FloatGrid::ConstAccessor acc = s.vdb->getConstAccessor();
-    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(acc, s.vdb->transform());
+    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(
+        acc, s.vdb->transform());
     for (size_t i = 0; i < kSamples; ++i) out[i] = vdb_sample(sampler, s.x[i], s.y[i], s.z[i]);
     benchmark::DoNotOptimize(out.data());
   }
@@ -78,11 +79,13 @@ void B2_FeltCacheRead(benchmark::State& state) {
   ev.eval(s.x.data(), s.y.data(), s.z.data(), kSamples, &o);
   {
     openvdb::FloatGrid::ConstAccessor acc = s.vdb->getConstAccessor();
-    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(acc, s.vdb->transform());
+    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(
+        acc, s.vdb->transform());
     for (size_t i = 0; i < kSamples; i += 97) {
       const float v = vdb_sample(sampler, s.x[i], s.y[i], s.z[i]);
       if (std::fabs(v - out[i]) > 1e-5f) {
-        std::fprintf(stderr, "benchmark self-check failed: B2 sample %zu: FELT %g, OpenVDB %g\n", i, double(out[i]), double(v));
+        std::fprintf(stderr, "benchmark self-check failed: B2 sample %zu: FELT %g, OpenVDB %g\n", i, double(out[i]),
+                     double(v));
         std::exit(1);
       }
     }

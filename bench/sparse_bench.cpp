@@ -59,7 +59,8 @@ struct SparseSetup {
           }
           for (int k = 0; k < 8; ++k)
             for (int j = 0; j < 8; ++j)
-              for (int i = 0; i < 8; ++i) acc.setValue(o.offsetBy(i, j, k), sparse->at(o.x() + i, o.y() + j, o.z() + k));
+              for (int i = 0; i < 8; ++i)
+                acc.setValue(o.offsetBy(i, j, k), sparse->at(o.x() + i, o.y() + j, o.z() + k));
         }
     // Random points where the values are stored: near the sphere's surface.
     for (uint32_t i = 0; x.size() < kSamples; ++i) {
@@ -102,7 +103,8 @@ void felt_reads(benchmark::State& state, const GridRef& grid, const std::vector<
     if (!(x[i] >= lo && x[i] <= hi && y[i] >= lo && y[i] <= hi && z[i] >= lo && z[i] <= hi)) continue;
     const float v = float(sampler.wsSample(openvdb::Vec3d(x[i], y[i], z[i])));
     if (std::fabs(v - out[i]) > 1e-6f) {
-      std::fprintf(stderr, "benchmark self-check failed: sparse sample %zu: FELT %g, OpenVDB %g\n", i, double(out[i]), double(v));
+      std::fprintf(stderr, "benchmark self-check failed: sparse sample %zu: FELT %g, OpenVDB %g\n", i, double(out[i]),
+                   double(v));
       std::exit(1);
     }
   }
@@ -114,7 +116,8 @@ void felt_reads(benchmark::State& state, const GridRef& grid, const std::vector<
 }
 
 // OpenVDB's BoxSampler through one accessor, as a renderer would use it, at the points.
-void vdb_reads(benchmark::State& state, const std::vector<float>& x, const std::vector<float>& y, const std::vector<float>& z) {
+void vdb_reads(benchmark::State& state, const std::vector<float>& x, const std::vector<float>& y,
+               const std::vector<float>& z) {
   const SparseSetup& s = setup();
   std::vector<float> out(kSamples);
   for (auto _ : state) {
@@ -130,7 +133,9 @@ void V1_OpenVdbBoxSamplerSparse(benchmark::State& state) { vdb_reads(state, setu
 void V1_FeltSparseRead(benchmark::State& state) { felt_reads(state, setup().sparse, setup().x, setup().y, setup().z); }
 
 void V2_FeltDenseRays(benchmark::State& state) { felt_reads(state, setup().dense, setup().rx, setup().ry, setup().rz); }
-void V2_FeltSparseRays(benchmark::State& state) { felt_reads(state, setup().sparse, setup().rx, setup().ry, setup().rz); }
+void V2_FeltSparseRays(benchmark::State& state) {
+  felt_reads(state, setup().sparse, setup().rx, setup().ry, setup().rz);
+}
 
 void V3_OpenVdbBoxSamplerRays(benchmark::State& state) { vdb_reads(state, setup().rx, setup().ry, setup().rz); }
 
@@ -140,12 +145,13 @@ BENCHMARK(V2_FeltDenseRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(V2_FeltSparseRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(V3_OpenVdbBoxSamplerRays)->Unit(benchmark::kMillisecond);
 
-const RegisterRatio v1({"V1", "random trilinear samples in a sparse narrow band: OpenVDB BoxSampler / FELT sparse (speed-up)",
+const RegisterRatio v1({"V1",
+                        "random trilinear samples in a sparse narrow band: OpenVDB BoxSampler / FELT sparse (speed-up)",
                         "V1_OpenVdbBoxSamplerSparse", "V1_FeltSparseRead", ">= 2", 2.0, false});
-const RegisterRatio v2({"V2", "samples along rays: FELT sparse / FELT dense (time)", "V2_FeltSparseRays", "V2_FeltDenseRays",
-                        "<= 1.5", 1.5, true});
-const RegisterRatio v3({"V3", "samples along rays: OpenVDB BoxSampler / FELT sparse (speed-up)", "V3_OpenVdbBoxSamplerRays",
-                        "V2_FeltSparseRays", ">= 2", 2.0, false});
+const RegisterRatio v2({"V2", "samples along rays: FELT sparse / FELT dense (time)", "V2_FeltSparseRays",
+                        "V2_FeltDenseRays", "<= 1.5", 1.5, true});
+const RegisterRatio v3({"V3", "samples along rays: OpenVDB BoxSampler / FELT sparse (speed-up)",
+                        "V3_OpenVdbBoxSamplerRays", "V2_FeltSparseRays", ">= 2", 2.0, false});
 
 }  // namespace
 }  // namespace felt::bench

@@ -26,7 +26,8 @@ void write_to(const char* stream, const std::string& text) {
 py::array image_array(Image image) {
   auto* pixels = new std::vector<float>(std::move(image.rgba));
   py::capsule owner(pixels, [](void* p) { delete static_cast<std::vector<float>*>(p); });
-  return py::array_t<float>({py::ssize_t(image.height), py::ssize_t(image.width), py::ssize_t(4)}, pixels->data(), owner);
+  return py::array_t<float>({py::ssize_t(image.height), py::ssize_t(image.width), py::ssize_t(4)}, pixels->data(),
+                            owner);
 }
 
 py::object call_builtin(const std::string& name, py::args args, py::kwargs kwargs) {
@@ -80,9 +81,7 @@ py::object call_builtin(const std::string& name, py::args args, py::kwargs kwarg
     py::gil_scoped_release unlocked;
     try {
       result = o->impl(ca);
-    } catch (const Error&) {
-      throw;
-    } catch (const std::bad_alloc&) {
+    } catch (const Error&) { throw; } catch (const std::bad_alloc&) {
       throw;
     } catch (const std::exception& e) {  // a dependency's exception, named by the builtin
       throw Error(name + ": " + e.what());
@@ -119,7 +118,8 @@ py::object call_library(const std::string& name, py::args args) {
   write_to("stderr", err.str());
   if (rc != 0) {
     // The message without the one-line script's position and source line.
-    if (failure.message.find("no overload") != std::string::npos || failure.message.find("no function") != std::string::npos ||
+    if (failure.message.find("no overload") != std::string::npos ||
+        failure.message.find("no function") != std::string::npos ||
         failure.message.find("unknown function") != std::string::npos)
       throw py::type_error("felt." + name + ": " + failure.message);
     // An error inside the library names its line there (lib/felt/*.felt), source shown.
@@ -145,7 +145,8 @@ py::list registry() {
     for (const lang::Overload& o : b.overloads) {
       py::list params;
       for (const lang::Param& p : o.params)
-        params.append(py::make_tuple(p.name, p.type.kind == Kind::Error ? std::string("T[]") : type_name(p.type), p.has_default));
+        params.append(
+            py::make_tuple(p.name, p.type.kind == Kind::Error ? std::string("T[]") : type_name(p.type), p.has_default));
       overloads.append(py::make_tuple(type_name(o.result), params, o.variadic));
     }
     all.append(py::make_tuple(name, b.doc, overloads));

@@ -87,12 +87,12 @@ py::object binary(py::handle a, py::handle b, Op&& op) {
   if (!x || !y) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
   try {
     return py::cast(PyField{op(*x, *y), nullptr});
-  } catch (const Error& e) {
-    throw py::type_error(e.what());
-  }
+  } catch (const Error& e) { throw py::type_error(e.what()); }
 }
 
-const char* kind_name(FieldType t) { return t == FieldType::Scalar ? "scalar" : t == FieldType::Vector ? "vector" : "matrix"; }
+const char* kind_name(FieldType t) {
+  return t == FieldType::Scalar ? "scalar" : t == FieldType::Vector ? "vector" : "matrix";
+}
 
 }  // namespace
 
@@ -104,33 +104,46 @@ and Python operators, which follow FELT: ``a * b`` scales by a scalar, is the in
 product of two vectors and the matrix product of matrices and vectors (``@`` is the same
 for matrices and vectors). Building costs nothing; call the field on points to evaluate:
 ``f(points)`` for points of shape (N, 3) returns (N,), (N, 3) or (N, 3, 3).)doc");
-  c.def_property_readonly("type", [](const PyField& f) { return kind_name(f.field.type()); },
-                          "'scalar', 'vector' or 'matrix'");
+  c.def_property_readonly(
+      "type", [](const PyField& f) { return kind_name(f.field.type()); }, "'scalar', 'vector' or 'matrix'");
   c.def("__call__", &evaluate_at, py::arg("points"),
         "Values at points of shape (N, 3) (or (..., 3)): shape (N,), (N, 3) or (N, 3, 3); a float for one scalar "
         "point. Evaluated on all cores without the GIL; the same bits on any thread count.");
   c.def("bounds", &bounds_over, py::arg("lo"), py::arg("hi"),
         "Guaranteed (lower, upper) bounds of the field over the box [lo, hi] (corners of shape (3,), or (N, 3) for N "
         "boxes), from the interval evaluator; NaN where the field may be NaN there.");
-  c.def("gradient", [](const PyField& f, py::handle points) {
+  c.def(
+      "gradient",
+      [](const PyField& f, py::handle points) {
         Field g;
         try {
           g = grad(f.field);
-        } catch (const Error& e) {
-          throw py::type_error(e.what());
-        }
+        } catch (const Error& e) { throw py::type_error(e.what()); }
         return evaluate_at(PyField{g, nullptr}, points);
-      }, py::arg("points"), "The exact gradient at points: grad(f)(points)");
-  c.def("__add__", [](py::handle a, py::handle b) { return binary(a, b, [](const Field& x, const Field& y) { return x + y; }); });
-  c.def("__radd__", [](py::handle a, py::handle b) { return binary(b, a, [](const Field& x, const Field& y) { return x + y; }); });
-  c.def("__sub__", [](py::handle a, py::handle b) { return binary(a, b, [](const Field& x, const Field& y) { return x - y; }); });
-  c.def("__rsub__", [](py::handle a, py::handle b) { return binary(b, a, [](const Field& x, const Field& y) { return x - y; }); });
-  c.def("__mul__", [](py::handle a, py::handle b) { return binary(a, b, [](const Field& x, const Field& y) { return x * y; }); });
-  c.def("__rmul__", [](py::handle a, py::handle b) { return binary(b, a, [](const Field& x, const Field& y) { return x * y; }); });
-  c.def("__truediv__", [](py::handle a, py::handle b) { return binary(a, b, [](const Field& x, const Field& y) { return x / y; }); });
-  c.def("__rtruediv__", [](py::handle a, py::handle b) { return binary(b, a, [](const Field& x, const Field& y) { return x / y; }); });
-  c.def("__pow__", [](py::handle a, py::handle b) { return binary(a, b, [](const Field& x, const Field& y) { return pow(x, y); }); });
-  c.def("__rpow__", [](py::handle a, py::handle b) { return binary(b, a, [](const Field& x, const Field& y) { return pow(x, y); }); });
+      },
+      py::arg("points"), "The exact gradient at points: grad(f)(points)");
+  c.def("__add__",
+        [](py::handle a, py::handle b) { return binary(a, b, [](const Field& x, const Field& y) { return x + y; }); });
+  c.def("__radd__",
+        [](py::handle a, py::handle b) { return binary(b, a, [](const Field& x, const Field& y) { return x + y; }); });
+  c.def("__sub__",
+        [](py::handle a, py::handle b) { return binary(a, b, [](const Field& x, const Field& y) { return x - y; }); });
+  c.def("__rsub__",
+        [](py::handle a, py::handle b) { return binary(b, a, [](const Field& x, const Field& y) { return x - y; }); });
+  c.def("__mul__",
+        [](py::handle a, py::handle b) { return binary(a, b, [](const Field& x, const Field& y) { return x * y; }); });
+  c.def("__rmul__",
+        [](py::handle a, py::handle b) { return binary(b, a, [](const Field& x, const Field& y) { return x * y; }); });
+  c.def("__truediv__",
+        [](py::handle a, py::handle b) { return binary(a, b, [](const Field& x, const Field& y) { return x / y; }); });
+  c.def("__rtruediv__",
+        [](py::handle a, py::handle b) { return binary(b, a, [](const Field& x, const Field& y) { return x / y; }); });
+  c.def("__pow__", [](py::handle a, py::handle b) {
+    return binary(a, b, [](const Field& x, const Field& y) { return pow(x, y); });
+  });
+  c.def("__rpow__", [](py::handle a, py::handle b) {
+    return binary(b, a, [](const Field& x, const Field& y) { return pow(x, y); });
+  });
   // @: the products of matrices and vectors (FELT's `*` on them); not for scalars.
   auto matmul = [](const Field& x, const Field& y) {
     if (x.type() == FieldType::Scalar || y.type() == FieldType::Scalar)
@@ -141,7 +154,9 @@ for matrices and vectors). Building costs nothing; call the field on points to e
   c.def("__rmatmul__", [matmul](py::handle a, py::handle b) { return binary(b, a, matmul); });
   c.def("__neg__", [](const PyField& f) { return PyField{-f.field, nullptr}; });
   c.def("__pos__", [](const PyField& f) { return f; });
-  c.def("__getitem__", [](const PyField& f, py::handle index) {
+  c.def(
+      "__getitem__",
+      [](const PyField& f, py::handle index) {
         if (f.field.type() == FieldType::Scalar) throw py::type_error("a scalar field has no components");
         try {
           if (py::isinstance<py::tuple>(index)) {
@@ -150,10 +165,9 @@ for matrices and vectors). Building costs nothing; call the field on points to e
           }
           const int i = index.cast<int>();
           return PyField{f.field.type() == FieldType::Matrix ? row(f.field, i) : component(f.field, i), nullptr};
-        } catch (const Error& e) {
-          throw py::index_error(e.what());
-        }
-      }, "v[i] is a component, m[i] a row and m[i, j] (or m[i][j]) an entry");
+        } catch (const Error& e) { throw py::index_error(e.what()); }
+      },
+      "v[i] is a component, m[i] a row and m[i, j] (or m[i][j]) an entry");
   c.def("__bool__", [](const PyField&) -> bool {
     throw py::type_error("a field has no truth value: compare its values, f(points) > 0");
   });
@@ -161,10 +175,17 @@ for matrices and vectors). Building costs nothing; call the field on points to e
   // NumPy defers to the field's reflected operators: array + field is a field.
   c.attr("__array_ufunc__") = py::none();
 
-  m.def("identity", [] { return PyField{identity(), nullptr}; }, "the vectorfield whose value is the position x");
+  m.def(
+      "identity",
+      [] {
+        return PyField{identity(), nullptr};
+      },
+      "the vectorfield whose value is the position x");
   // bench/python_eval_bench.py's baseline: the C++ API's call for the same work, timed in
   // C++ (points already in a std::vector<Vec3>, program already compiled).
-  m.def("_cpp_api_seconds", [](const PyField& f, py::handle obj, int repeats) {
+  m.def(
+      "_cpp_api_seconds",
+      [](const PyField& f, py::handle obj, int repeats) {
         const Points pts = points_array(obj, "_cpp_api_seconds");
         std::vector<Vec3> points(size_t(pts.size() / 3));
         std::memcpy(static_cast<void*>(points.data()), pts.data(), points.size() * sizeof(Vec3));
@@ -178,12 +199,16 @@ for matrices and vectors). Building costs nothing; call the field on points to e
           if (values.size() != points.size() * tape.output_count()) throw Error("evaluate_points: wrong result size");
         }
         return seconds;
-      }, py::arg("field"), py::arg("points"), py::arg("repeats"));
-  m.def("constant", [](py::handle v) {
+      },
+      py::arg("field"), py::arg("points"), py::arg("repeats"));
+  m.def(
+      "constant",
+      [](py::handle v) {
         const auto f = field_operand(v);
         if (!f) throw py::type_error("constant: expected a number, a 3-vector or a 3x3 matrix");
         return PyField{*f, nullptr};
-      }, py::arg("value"), "a constant scalar, vector or matrix field");
+      },
+      py::arg("value"), "a constant scalar, vector or matrix field");
 }
 
 }  // namespace felt::python

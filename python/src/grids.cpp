@@ -54,12 +54,13 @@ py::array_t<float> centres(const Domain& d) {
 GridRef grid_from_array(py::array a, const Domain& domain, Vec3 background) {
   const auto n = domain.cells();
   const bool vector = a.ndim() == 4;
-  if (!(a.ndim() == 3 || (vector && a.shape(3) == 3)) || a.shape(0) != n[0] || a.shape(1) != n[1] || a.shape(2) != n[2]) {
+  if (!(a.ndim() == 3 || (vector && a.shape(3) == 3)) || a.shape(0) != n[0] || a.shape(1) != n[1] ||
+      a.shape(2) != n[2]) {
     std::string got = "(";
     for (py::ssize_t d = 0; d < a.ndim(); ++d) got += (d ? ", " : "") + std::to_string(a.shape(d));
-    throw py::value_error("cache_from_array: expected shape (" + std::to_string(n[0]) + ", " + std::to_string(n[1]) + ", " +
-                          std::to_string(n[2]) + ") or (" + std::to_string(n[0]) + ", " + std::to_string(n[1]) + ", " +
-                          std::to_string(n[2]) + ", 3) for the domain's cells; got " + got + ")");
+    throw py::value_error("cache_from_array: expected shape (" + std::to_string(n[0]) + ", " + std::to_string(n[1]) +
+                          ", " + std::to_string(n[2]) + ") or (" + std::to_string(n[0]) + ", " + std::to_string(n[1]) +
+                          ", " + std::to_string(n[2]) + ", 3) for the domain's cells; got " + got + ")");
   }
   const int nc = vector ? 3 : 1;
   const py::ssize_t f = sizeof(float);
@@ -88,20 +89,24 @@ void bind_grids(py::module_& m) {
 Domain(origin, lengths, orientation=(0, 0, 0), cell_size=h or cells=(nx, ny, nz)):
 origin is a corner, lengths run along the box's own axes, orientation is a rotation
 vector (axis * angle in radians). Samples live at cell centres.)doc");
-  d.def(py::init(&make_domain), py::arg("origin"), py::arg("lengths"), py::arg("orientation") = std::array<float, 3>{0, 0, 0},
-        py::arg("cell_size") = py::none(), py::arg("cells") = py::none());
+  d.def(py::init(&make_domain), py::arg("origin"), py::arg("lengths"),
+        py::arg("orientation") = std::array<float, 3>{0, 0, 0}, py::arg("cell_size") = py::none(),
+        py::arg("cells") = py::none());
   d.def_property_readonly("origin", [](const Domain& x) { return arr(x.origin()); });
   d.def_property_readonly("lengths", [](const Domain& x) { return arr(x.lengths()); });
   d.def_property_readonly("orientation", [](const Domain& x) { return arr(x.orientation()); });
   d.def_property_readonly("cell_size", [](const Domain& x) { return arr(x.cell_size()); });
-  d.def_property_readonly("cells", [](const Domain& x) { return py::make_tuple(x.cells()[0], x.cells()[1], x.cells()[2]); },
-                          "cells per axis (nx, ny, nz)");
+  d.def_property_readonly(
+      "cells", [](const Domain& x) { return py::make_tuple(x.cells()[0], x.cells()[1], x.cells()[2]); },
+      "cells per axis (nx, ny, nz)");
   d.def_property_readonly("cell_count", &Domain::cell_count);
   d.def("centres", &centres, "the cell centres as an array [i, j, k] -> (x, y, z), shape (nx, ny, nz, 3)");
-  d.def("contains", [](const Domain& x, const std::array<float, 3>& p) { return x.contains(vec(p)); }, py::arg("point"));
+  d.def(
+      "contains", [](const Domain& x, const std::array<float, 3>& p) { return x.contains(vec(p)); }, py::arg("point"));
   d.def("__repr__", [](const Domain& x) { return "<felt.Domain " + x.describe() + ">"; });
 
-  py::class_<Cache, std::shared_ptr<Cache>> c(m, "Cache", R"doc(A grid a field is sampled into (cachewrite) and read back from (cacheread).
+  py::class_<Cache, std::shared_ptr<Cache>> c(
+      m, "Cache", R"doc(A grid a field is sampled into (cachewrite) and read back from (cacheread).
 
 Make one with felt.scalarcache(domain) / felt.vectorcache(domain), from a file with
 felt.readcache, or from a NumPy array with felt.cache_from_array. Its contents are
@@ -113,41 +118,54 @@ when the cache is sparse).)doc");
     if (x.type() == FieldType::Scalar) return py::float_(x.background().x);
     return py::make_tuple(x.background().x, x.background().y, x.background().z);
   });
-  c.def("array", [](const Cache& x) { return grid_array(x.grid()); },
-        "the values as a read-only NumPy view [i, j, k] (vector caches [i, j, k, c]), without a copy; it keeps "
-        "these values even after the cache is written again");
-  c.def("write", [](Cache& x, const PyField& f) {
+  c.def(
+      "array", [](const Cache& x) { return grid_array(x.grid()); },
+      "the values as a read-only NumPy view [i, j, k] (vector caches [i, j, k, c]), without a copy; it keeps "
+      "these values even after the cache is written again");
+  c.def(
+      "write",
+      [](Cache& x, const PyField& f) {
         py::gil_scoped_release unlocked;
         x.write(f.field);
-      }, py::arg("field"), "cachewrite: sample the field at every cell centre, on all cores");
-  c.def("read", [](const Cache& x, const std::string& interpolation) {
+      },
+      py::arg("field"), "cachewrite: sample the field at every cell centre, on all cores");
+  c.def(
+      "read",
+      [](const Cache& x, const std::string& interpolation) {
         return PyField{x.read(lang::interpolation_named(interpolation)), nullptr};
-      }, py::arg("interpolation") = "linear", "cacheread: the field interpolating the cache (\"linear\" or \"cubic\")");
+      },
+      py::arg("interpolation") = "linear", "cacheread: the field interpolating the cache (\"linear\" or \"cubic\")");
   c.def("__repr__", [](const Cache& x) {
     return std::string("<felt.Cache ") + (x.type() == FieldType::Scalar ? "scalar" : "vector") + " over " +
            x.domain().describe() + ">";
   });
 
-  m.def("cache_from_array", [](py::array a, const Domain& domain, py::object background, const std::string& outside) {
+  m.def(
+      "cache_from_array",
+      [](py::array a, const Domain& domain, py::object background, const std::string& outside) {
         const Outside out = lang::outside_named(outside);
         const Vec3 bg = background.is_none() ? Vec3(0.0f) : one_or_three(background);
         auto grid = std::const_pointer_cast<GridData>(grid_from_array(a, domain, bg));
         grid->set_outside(out);
         return std::make_shared<Cache>(GridRef(grid));
-      }, py::arg("array"), py::arg("domain"), py::arg("background") = py::none(), py::arg("outside") = "background",
+      },
+      py::arg("array"), py::arg("domain"), py::arg("background") = py::none(), py::arg("outside") = "background",
       R"doc(A cache over `domain` holding `array` [i, j, k] (scalars) or [i, j, k, c] (vectors).
 
 The array's memory is shared, not copied, when it is float32 in FELT's layout (x
 fastest: np.zeros((nx, ny, nz), np.float32, order="F"); for vectors the transpose of a
 C array of shape (nz, ny, nx, 3)); it is then made read-only. Other arrays are copied.)doc");
-  m.def("sample", [](const PyField& f, const Domain& domain) {
+  m.def(
+      "sample",
+      [](const PyField& f, const Domain& domain) {
         GridRef grid;
         {
           py::gil_scoped_release unlocked;
           grid = sample_to_grid(f.field, domain);
         }
         return grid_array(grid);
-      }, py::arg("field"), py::arg("domain"),
+      },
+      py::arg("field"), py::arg("domain"),
       "the field at every cell centre of the domain, as an array [i, j, k] (vectors [i, j, k, c]), on all cores");
 }
 

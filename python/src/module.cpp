@@ -10,7 +10,7 @@ namespace {
 // Owned for the life of the process (never released: the interpreter may be gone when
 // static destructors run).
 py::handle g_error, g_script_error;
-}
+}  // namespace
 
 py::object error_type() { return py::reinterpret_borrow<py::object>(g_error); }
 py::object script_error_type() { return py::reinterpret_borrow<py::object>(g_script_error); }
@@ -31,9 +31,7 @@ PYBIND11_MODULE(_felt, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const felt::Error& e) {
-      PyErr_SetString(g_error.ptr(), e.what());
-    }
+    } catch (const felt::Error& e) { PyErr_SetString(g_error.ptr(), e.what()); }
   });
   bind_fields(m);
   bind_grids(m);

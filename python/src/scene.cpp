@@ -69,7 +69,8 @@ std::shared_ptr<Mesh> make_shape(py::handle vertices, py::handle triangles, py::
       mesh->triangles[i][size_t(c)] = uint32_t(v);
     }
   for (const auto& [name, values] : attributes)
-    mesh->attributes[name.cast<std::string>()] = floats_from(values, mesh->vertices.size(), "Shape attribute '" + name.cast<std::string>() + "'");
+    mesh->attributes[name.cast<std::string>()] =
+        floats_from(values, mesh->vertices.size(), "Shape attribute '" + name.cast<std::string>() + "'");
   return mesh;
 }
 
@@ -78,13 +79,13 @@ std::shared_ptr<ParticleSet> make_particles(py::handle positions, py::dict scala
   p->positions = vectors_from(positions, "Particles positions");
   try {
     for (const auto& [name, values] : scalars)
-      p->set_scalar(name.cast<std::string>(), floats_from(values, p->count(), "Particles scalar '" + name.cast<std::string>() + "'"));
+      p->set_scalar(name.cast<std::string>(),
+                    floats_from(values, p->count(), "Particles scalar '" + name.cast<std::string>() + "'"));
     for (const auto& [name, values] : vectors)
-      p->set_vector(name.cast<std::string>(), vectors_from(values, "Particles vector '" + name.cast<std::string>() + "'"));
+      p->set_vector(name.cast<std::string>(),
+                    vectors_from(values, "Particles vector '" + name.cast<std::string>() + "'"));
     p->validate();
-  } catch (const Error& e) {
-    throw py::value_error(e.what());
-  }
+  } catch (const Error& e) { throw py::value_error(e.what()); }
   return p;
 }
 
@@ -114,14 +115,17 @@ them too; .vertices, .triangles and .attributes are NumPy copies.)doc");
   s.def("volume", &Mesh::volume, "the volume enclosed (positive for outward-facing triangles)");
   s.def("is_closed", &Mesh::is_closed);
   s.def("__repr__", [](const Mesh& x) {
-    return "<felt.Shape " + std::to_string(x.vertices.size()) + " vertices, " + std::to_string(x.triangles.size()) + " triangles>";
+    return "<felt.Shape " + std::to_string(x.vertices.size()) + " vertices, " + std::to_string(x.triangles.size()) +
+           " triangles>";
   });
 
-  py::class_<ParticleSet, std::shared_ptr<ParticleSet>> p(m, "Particles", R"doc(Particles: positions with named scalar and vector attributes.
+  py::class_<ParticleSet, std::shared_ptr<ParticleSet>> p(
+      m, "Particles", R"doc(Particles: positions with named scalar and vector attributes.
 
 Particles(positions (N, 3), scalars={name: (N,)}, vectors={name: (N, 3)}). felt.readparticles,
 felt.scatterparticles and felt.wispchildren make them too; the properties are NumPy copies.)doc");
-  p.def(py::init(&make_particles), py::arg("positions"), py::arg("scalars") = py::dict(), py::arg("vectors") = py::dict());
+  p.def(py::init(&make_particles), py::arg("positions"), py::arg("scalars") = py::dict(),
+        py::arg("vectors") = py::dict());
   p.def_property_readonly("positions", [](const ParticleSet& x) { return vectors_to(x.positions); });
   p.def_property_readonly("scalars", [](const ParticleSet& x) {
     py::dict d;
@@ -145,11 +149,16 @@ felt.scatterparticles and felt.wispchildren make them too; the properties are Nu
   });
 
   py::class_<Light> l(m, "Light", "A light: make one with felt.pointlight(...) or felt.directionallight(...)");
-  l.def_property_readonly("kind", [](const Light& x) { return x.kind == Light::Kind::Point ? "point" : "directional"; });
-  l.def_property_readonly("position", [](const Light& x) { return py::make_tuple(x.position.x, x.position.y, x.position.z); });
-  l.def_property_readonly("direction", [](const Light& x) { return py::make_tuple(x.direction.x, x.direction.y, x.direction.z); });
+  l.def_property_readonly("kind",
+                          [](const Light& x) { return x.kind == Light::Kind::Point ? "point" : "directional"; });
+  l.def_property_readonly("position",
+                          [](const Light& x) { return py::make_tuple(x.position.x, x.position.y, x.position.z); });
+  l.def_property_readonly("direction",
+                          [](const Light& x) { return py::make_tuple(x.direction.x, x.direction.y, x.direction.z); });
   l.def_property_readonly("color", [](const Light& x) { return py::make_tuple(x.color.x, x.color.y, x.color.z); });
-  l.def("__repr__", [](const Light& x) { return std::string("<felt.Light ") + (x.kind == Light::Kind::Point ? "point" : "directional") + ">"; });
+  l.def("__repr__", [](const Light& x) {
+    return std::string("<felt.Light ") + (x.kind == Light::Kind::Point ? "point" : "directional") + ">";
+  });
 }
 
 }  // namespace felt::python

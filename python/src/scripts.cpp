@@ -38,7 +38,8 @@ class PythonStreamBuf : public std::stringbuf {
   const char* name_;
 };
 
-py::dict run_with(const std::string& name, const std::optional<std::string>& text, py::object params, py::object globals) {
+py::dict run_with(const std::string& name, const std::optional<std::string>& text, py::object params,
+                  py::object globals) {
   lang::ScriptOptions options;
   if (!params.is_none())
     for (const auto& [k, v] : params.cast<py::dict>()) options.param_values[k.cast<std::string>()] = to_value(v).value;
@@ -74,28 +75,36 @@ py::dict run_with(const std::string& name, const std::optional<std::string>& tex
 }  // namespace
 
 void bind_scripts(py::module_& m) {
-  m.def("run", [](const std::string& path, py::object params) { return run_with(path, std::nullopt, params, py::none()); },
-        py::arg("path"), py::arg("params") = py::none(),
-        R"doc(Run a .felt script; returns its top-level variables as a dict.
+  m.def(
+      "run",
+      [](const std::string& path, py::object params) { return run_with(path, std::nullopt, params, py::none()); },
+      py::arg("path"), py::arg("params") = py::none(),
+      R"doc(Run a .felt script; returns its top-level variables as a dict.
 
 params={name: value} sets the script's `param` declarations from Python values of any
 type (fields, domains, caches, shapes included), as --set does from the command line.
 A failed run raises felt.ScriptError with .file, .line, .column and .message.)doc");
-  m.def("run_source", [](const std::string& text, py::object params, py::object globals, const std::string& name) {
+  m.def(
+      "run_source",
+      [](const std::string& text, py::object params, py::object globals, const std::string& name) {
         return run_with(name, text, params, globals);
-      }, py::arg("text"), py::arg("params") = py::none(), py::arg("globals") = py::none(), py::arg("name") = "<python>",
+      },
+      py::arg("text"), py::arg("params") = py::none(), py::arg("globals") = py::none(), py::arg("name") = "<python>",
       R"doc(Run FELT source text; returns its top-level variables as a dict.
 
 params as for felt.run; globals={name: value} defines variables the script uses without
 declaring them. `name` names the text in error messages.)doc");
-  m.def("cli", [](std::vector<std::string> argv) {
+  m.def(
+      "cli",
+      [](std::vector<std::string> argv) {
         std::vector<char*> args;
         for (std::string& a : argv) args.push_back(a.data());
         args.push_back(nullptr);
         py::module_::import("sys").attr("stdout").attr("flush")();
         py::gil_scoped_release unlocked;
         return cli_main(int(args.size()) - 1, args.data());
-      }, py::arg("argv"), "run the felt command line with argv (argv[0] the program name); returns the exit status");
+      },
+      py::arg("argv"), "run the felt command line with argv (argv[0] the program name); returns the exit status");
   m.def("set_threads", &set_thread_count, py::arg("threads"),
         "worker threads for evaluation, caching and rendering (0: all cores); results never depend on it");
   m.def("threads", &thread_count, "the number of worker threads in use");

@@ -98,7 +98,9 @@ TypedValue make_array(std::vector<TypedValue> elems) {
 TypedValue array_value(const py::array& a) {
   const auto kind = a.dtype().kind();
   const bool integer = kind == 'i' || kind == 'u', real = kind == 'f';
-  if (!integer && !real) throw py::type_error("FELT takes arrays of numbers; got an array of dtype " + py::str(a.dtype()).cast<std::string>());
+  if (!integer && !real)
+    throw py::type_error("FELT takes arrays of numbers; got an array of dtype " +
+                         py::str(a.dtype()).cast<std::string>());
   auto array = std::make_shared<lang::Array>();
   if (a.ndim() == 1) {
     if (integer) {
@@ -118,7 +120,8 @@ TypedValue array_value(const py::array& a) {
     return {array, Type(Kind::Vector, true)};
   }
   throw py::value_error("expected an array of shape (3,) (a vector), (3, 3) (a matrix), (N,) (numbers) or (N, 3) "
-                        "(vectors); got shape " + shape_text(a));
+                        "(vectors); got shape " +
+                        shape_text(a));
 }
 
 }  // namespace
@@ -211,7 +214,8 @@ py::object from_value(const TypedValue& tv) {
     }
     case Kind::Matrix: {
       const Mat3& m = v.as_matrix();
-      return py::make_tuple(py::make_tuple(m.m[0][0], m.m[0][1], m.m[0][2]), py::make_tuple(m.m[1][0], m.m[1][1], m.m[1][2]),
+      return py::make_tuple(py::make_tuple(m.m[0][0], m.m[0][1], m.m[0][2]),
+                            py::make_tuple(m.m[1][0], m.m[1][1], m.m[1][2]),
                             py::make_tuple(m.m[2][0], m.m[2][1], m.m[2][2]));
     }
     case Kind::ScalarField:
@@ -232,7 +236,8 @@ py::object from_value(const TypedValue& tv) {
 lang::TypedValue to_script_value(py::handle obj) {
   TypedValue v = to_value(obj).value;
   if (v.type.is_error())
-    throw py::type_error("an empty list has no element type here; give a builtin or a param one, or a list with elements");
+    throw py::type_error(
+        "an empty list has no element type here; give a builtin or a param one, or a list with elements");
   return v;
 }
 
@@ -251,12 +256,12 @@ py::array_t<float, py::array::c_style | py::array::forcecast> points_array(py::h
   py::array a;
   try {
     a = py::array::ensure(obj);
-  } catch (const py::error_already_set&) {
-  }
-  if (!a || a.ndim() < 1 || a.shape(a.ndim() - 1) != 3 || !(a.dtype().kind() == 'f' || a.dtype().kind() == 'i' || a.dtype().kind() == 'u'))
-    throw py::value_error(std::string(what) + ": expected points of shape (N, 3) (or (..., 3)) of numbers; got " +
-                          (a ? "shape " + shape_text(a) + " of dtype " + py::str(a.dtype()).cast<std::string>()
-                             : "a " + type_of(obj)));
+  } catch (const py::error_already_set&) {}
+  if (!a || a.ndim() < 1 || a.shape(a.ndim() - 1) != 3 ||
+      !(a.dtype().kind() == 'f' || a.dtype().kind() == 'i' || a.dtype().kind() == 'u'))
+    throw py::value_error(
+        std::string(what) + ": expected points of shape (N, 3) (or (..., 3)) of numbers; got " +
+        (a ? "shape " + shape_text(a) + " of dtype " + py::str(a.dtype()).cast<std::string>() : "a " + type_of(obj)));
   return py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
 }
 

@@ -152,7 +152,7 @@ class Differentiator {
       case FieldOp::Asin: return dk(n, 0, axis) / sqrt(Field(1.0f) - kid(n, 0) * kid(n, 0));
       case FieldOp::Tan: return (Field(1.0f) + f * f) * dk(n, 0, axis);
       case FieldOp::Floor: return zero(T::Scalar);  // flat between its steps
-      case FieldOp::Atan2: {  // d atan2(a, b) = (b da - a db) / (a^2 + b^2); NaN at the origin
+      case FieldOp::Atan2: {                        // d atan2(a, b) = (b da - a db) / (a^2 + b^2); NaN at the origin
         const Field a = kid(n, 0), b = kid(n, 1);
         return (b * dk(n, 0, axis) - a * dk(n, 1, axis)) / (a * a + b * b);
       }

@@ -96,7 +96,9 @@ void BatchEvaluator::eval(const float* x, const float* y, const float* z, size_t
       std::fill(bx + m, bx + L, px[0]);
       std::fill(by + m, by + L, py[0]);
       std::fill(bz + m, bz + L, pz[0]);
-      px = bx; py = by; pz = bz;
+      px = bx;
+      py = by;
+      pz = bz;
     }
     run(px, py, pz);
     for (size_t k = 0; k < p.outputs.size(); ++k)

@@ -78,9 +78,7 @@ Bound acos_bound(const Bound& a) {
   if (a.v.lo > 1 || a.v.hi < -1) return {Interval(0), true};
   return {widened(std::acos(std::min(double(a.v.hi), 1.0)), std::acos(std::max(double(a.v.lo), -1.0))), nan};
 }
-Bound exp_bound(const Bound& a) {
-  return {widened(std::exp(double(a.v.lo)), std::exp(double(a.v.hi))), a.nan};
-}
+Bound exp_bound(const Bound& a) { return {widened(std::exp(double(a.v.lo)), std::exp(double(a.v.hi))), a.nan}; }
 Bound log_bound(const Bound& a) {
   const bool nan = a.nan || a.v.lo < 0;
   if (a.v.hi < 0) return {Interval(0), true};
@@ -208,8 +206,7 @@ Bound mask_bound(const Bound& a) {
 
 }  // namespace
 
-IntervalEvaluator::IntervalEvaluator(const Tape& program)
-    : program_(&program), regs_(program.register_count) {}
+IntervalEvaluator::IntervalEvaluator(const Tape& program) : program_(&program), regs_(program.register_count) {}
 
 void IntervalEvaluator::eval(Interval x, Interval y, Interval z, Bound* out) {
   const Tape& p = *program_;

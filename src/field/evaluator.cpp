@@ -6,7 +6,9 @@
 
 namespace felt {
 
-std::unique_ptr<PointEvaluator> make_point_evaluator(const Tape& tape) { return std::make_unique<BatchEvaluator>(tape); }
+std::unique_ptr<PointEvaluator> make_point_evaluator(const Tape& tape) {
+  return std::make_unique<BatchEvaluator>(tape);
+}
 
 std::unique_ptr<BoxEvaluator> make_box_evaluator(const Tape& tape) { return std::make_unique<IntervalEvaluator>(tape); }
 

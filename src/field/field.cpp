@@ -28,20 +28,16 @@ const std::array<float, 9>& values(const Field& f) { return f.node()->payload().
 
 bool is_zero(const Field& f) { return f.node()->is_constant_value(0.0f); }
 bool is_one(const Field& f) { return f.type() == T::Scalar && f.node()->is_constant_value(1.0f); }
-bool both_constant(const Field& a, const Field& b) {
-  return a.node()->is_constant() && b.node()->is_constant();
-}
+bool both_constant(const Field& a, const Field& b) { return a.node()->is_constant() && b.node()->is_constant(); }
 
 [[noreturn]] void type_error(const char* what, const Field& a, const Field& b) {
-  throw Error(std::string("cannot ") + what + " " + field_type_name(a.type()) + " and " +
-              field_type_name(b.type()));
+  throw Error(std::string("cannot ") + what + " " + field_type_name(a.type()) + " and " + field_type_name(b.type()));
 }
 
 void require(const Field& f, FieldType t, const char* fn) {
   if (!f.valid()) throw Error(std::string(fn) + ": undefined field");
   if (f.type() != t)
-    throw Error(std::string(fn) + " needs a " + field_type_name(t) + ", got a " +
-                field_type_name(f.type()));
+    throw Error(std::string(fn) + " needs a " + field_type_name(t) + ", got a " + field_type_name(f.type()));
 }
 
 void require_valid(const Field& f, const char* fn) {
@@ -51,8 +47,7 @@ void require_valid(const Field& f, const char* fn) {
 template <class F>
 Field fold_elementwise(const Field& a, const Field& b, F f) {
   std::array<float, 9> v{};
-  for (int i = 0; i < component_count(a.type()); ++i)
-    v[size_t(i)] = f(values(a)[size_t(i)], values(b)[size_t(i)]);
+  for (int i = 0; i < component_count(a.type()); ++i) v[size_t(i)] = f(values(a)[size_t(i)], values(b)[size_t(i)]);
   return constant_of(a.type(), v);
 }
 
@@ -67,7 +62,8 @@ Field scale(const Field& s, const Field& a) {
   if (is_one(s)) return a;
   if (s.node()->is_constant() && a.node()->is_constant()) {
     std::array<float, 9> v{};
-    for (int i = 0; i < component_count(a.type()); ++i) v[size_t(i)] = scalar_ops::mul(values(s)[0], values(a)[size_t(i)]);
+    for (int i = 0; i < component_count(a.type()); ++i)
+      v[size_t(i)] = scalar_ops::mul(values(s)[0], values(a)[size_t(i)]);
     return constant_of(a.type(), v);
   }
   if (a.type() == T::Scalar && a.node()->is_constant()) return scale(a, s);  // constant first
@@ -157,7 +153,8 @@ Field operator/(const Field& a, const Field& b) {
   // random-graph fuzzer: a quotient of derivatives folded to 0 where it is NaN).
   if (both_constant(a, b)) {
     std::array<float, 9> v{};
-    for (int i = 0; i < component_count(a.type()); ++i) v[size_t(i)] = scalar_ops::div(values(a)[size_t(i)], values(b)[0]);
+    for (int i = 0; i < component_count(a.type()); ++i)
+      v[size_t(i)] = scalar_ops::div(values(a)[size_t(i)], values(b)[0]);
     return constant_of(a.type(), v);
   }
   return Field(make(FieldOp::Divide, a.type(), {a.node(), b.node()}));
@@ -195,12 +192,8 @@ Field mod(const Field& a, const Field& b) {
   if (both_constant(a, b)) return Field(scalar_ops::mod(values(a)[0], values(b)[0]));
   return Field(make(FieldOp::Mod, T::Scalar, {a.node(), b.node()}));
 }
-Field sign(const Field& a) {
-  return unary_scalar(FieldOp::Sign, a, "sign", scalar_ops::sign);
-}
-Field mask(const Field& a) {
-  return unary_scalar(FieldOp::Mask, a, "mask", scalar_ops::mask);
-}
+Field sign(const Field& a) { return unary_scalar(FieldOp::Sign, a, "sign", scalar_ops::sign); }
+Field mask(const Field& a) { return unary_scalar(FieldOp::Mask, a, "mask", scalar_ops::mask); }
 
 Field min(const Field& a, const Field& b) {
   require(a, T::Scalar, "min");
@@ -280,10 +273,9 @@ Field make_vector(const Field& x, const Field& y, const Field& z) {
     return constant(Vec3(values(x)[0], values(y)[0], values(z)[0]));
   // Reassembling the components of one vector gives that vector back.
   const Node &nx = *x.node(), &ny = *y.node(), &nz = *z.node();
-  if (nx.op() == FieldOp::Component && ny.op() == FieldOp::Component &&
-      nz.op() == FieldOp::Component && nx.child(0) == ny.child(0) && ny.child(0) == nz.child(0) &&
-      nx.child(0)->type() == T::Vector && nx.payload().index == 0 && ny.payload().index == 1 &&
-      nz.payload().index == 2)
+  if (nx.op() == FieldOp::Component && ny.op() == FieldOp::Component && nz.op() == FieldOp::Component &&
+      nx.child(0) == ny.child(0) && ny.child(0) == nz.child(0) && nx.child(0)->type() == T::Vector &&
+      nx.payload().index == 0 && ny.payload().index == 1 && nz.payload().index == 2)
     return Field(nx.child(0));
   return Field(make(FieldOp::MakeVector, T::Vector, {x.node(), y.node(), z.node()}));
 }
@@ -342,8 +334,7 @@ Field trace(const Field& m) {
 Field det(const Field& m) {
   require(m, T::Matrix, "det");
   auto e = [&](int i, int j) { return component(m, i, j); };
-  return e(0, 0) * (e(1, 1) * e(2, 2) - e(1, 2) * e(2, 1)) -
-         e(0, 1) * (e(1, 0) * e(2, 2) - e(1, 2) * e(2, 0)) +
+  return e(0, 0) * (e(1, 1) * e(2, 2) - e(1, 2) * e(2, 1)) - e(0, 1) * (e(1, 0) * e(2, 2) - e(1, 2) * e(2, 0)) +
          e(0, 2) * (e(1, 0) * e(2, 1) - e(1, 1) * e(2, 0));
 }
 
@@ -361,8 +352,7 @@ Field inverse(const Field& m) {
   const Field c21 = e(0, 1) * e(2, 0) - e(0, 0) * e(2, 1);
   const Field c22 = e(0, 0) * e(1, 1) - e(0, 1) * e(1, 0);
   const Field d = e(0, 0) * c00 + e(0, 1) * c10 + e(0, 2) * c20;
-  return make_matrix(make_vector(c00, c01, c02), make_vector(c10, c11, c12),
-                     make_vector(c20, c21, c22)) / d;
+  return make_matrix(make_vector(c00, c01, c02), make_vector(c10, c11, c12), make_vector(c20, c21, c22)) / d;
 }
 
 Field compose(const Field& a, const Field& x) {

@@ -14,7 +14,7 @@ class Field {
  public:
   Field() = default;
   explicit Field(NodeRef node) : node_(std::move(node)) {}
-  Field(float value);  // NOLINT: numbers promote to constant scalar fields
+  Field(float value);        // NOLINT: numbers promote to constant scalar fields
   Field(const Vec3& value);  // NOLINT: as do vectors
   Field(const Mat3& value);  // NOLINT: and matrices
 

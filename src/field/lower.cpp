@@ -63,8 +63,7 @@ class Lowerer {
   SsaValue op(TapeOp o, SsaValue a, SsaValue b = 0, SsaValue c = 0) { return b_.op(o, a, b, c); }
 
   SsaValue dot3(SsaValue a0, SsaValue a1, SsaValue a2, SsaValue b0, SsaValue b1, SsaValue b2) {
-    return op(TapeOp::Add, op(TapeOp::Add, op(TapeOp::Mul, a0, b0), op(TapeOp::Mul, a1, b1)),
-              op(TapeOp::Mul, a2, b2));
+    return op(TapeOp::Add, op(TapeOp::Add, op(TapeOp::Mul, a0, b0), op(TapeOp::Mul, a1, b1)), op(TapeOp::Mul, a2, b2));
   }
 
   uint32_t leaf_index(const std::shared_ptr<const Leaf>& leaf) {
@@ -91,8 +90,8 @@ class Lowerer {
         const Leaf& leaf = *n.payload().leaf;
         const int order = n.payload().index, comps = leaf.components();
         const Pos p = ctx_pos_[size_t(ctx)];
-        const uint32_t ins = b_.multi(TapeOp::Leaf, p.data(), leaf_index(n.payload().leaf), order,
-                                      leaf_output_count(comps, order));
+        const uint32_t ins =
+            b_.multi(TapeOp::Leaf, p.data(), leaf_index(n.payload().leaf), order, leaf_output_count(comps, order));
         for (int i = 0; i < nc; ++i) {
           const int slot = order == 0 ? i : (order == 1 ? comps + i : kHessianSlot[i / 3][i % 3]);
           r[size_t(i)] = make_value(ins, uint32_t(slot));
@@ -147,8 +146,8 @@ class Lowerer {
         const Vals a = kid(0), b = kid(1);
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j)
-            r[size_t(3 * i + j)] = dot3(a[size_t(3 * i)], a[size_t(3 * i + 1)], a[size_t(3 * i + 2)],
-                                        b[size_t(j)], b[size_t(3 + j)], b[size_t(6 + j)]);
+            r[size_t(3 * i + j)] = dot3(a[size_t(3 * i)], a[size_t(3 * i + 1)], a[size_t(3 * i + 2)], b[size_t(j)],
+                                        b[size_t(3 + j)], b[size_t(6 + j)]);
         return r;
       }
       case FieldOp::Abs: r[0] = op(TapeOp::Abs, kid(0)[0]); return r;

@@ -49,12 +49,9 @@ namespace {
 
 std::atomic<size_t> g_live{0};
 
-size_t hash_combine(size_t h, size_t v) {
-  return h ^ (v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2));
-}
+size_t hash_combine(size_t h, size_t v) { return h ^ (v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2)); }
 
-size_t hash_of(FieldOp op, FieldType type, const std::vector<NodeRef>& children,
-               const Payload& p) {
+size_t hash_of(FieldOp op, FieldType type, const std::vector<NodeRef>& children, const Payload& p) {
   size_t h = hash_combine(size_t(op), size_t(type));
   for (const NodeRef& c : children) h = hash_combine(h, std::hash<const void*>()(c.get()));
   for (float v : p.values) {
@@ -88,8 +85,7 @@ class InternTable {
 
  private:
   void sweep() {
-    for (auto it = table_.begin(); it != table_.end();)
-      it = it->second.expired() ? table_.erase(it) : std::next(it);
+    for (auto it = table_.begin(); it != table_.end();) it = it->second.expired() ? table_.erase(it) : std::next(it);
     sweep_at_ = std::max<size_t>(4096, 2 * table_.size());
   }
   std::unordered_multimap<size_t, std::weak_ptr<const Node>> table_;
@@ -102,8 +98,8 @@ InternTable& intern_table() {
 }
 
 bool payload_equal(const Payload& a, const Payload& b) {
-  return std::memcmp(a.values.data(), b.values.data(), sizeof a.values) == 0 &&
-         a.index == b.index && (a.leaf == b.leaf || (a.leaf && b.leaf && a.leaf->same_as(*b.leaf)));
+  return std::memcmp(a.values.data(), b.values.data(), sizeof a.values) == 0 && a.index == b.index &&
+         (a.leaf == b.leaf || (a.leaf && b.leaf && a.leaf->same_as(*b.leaf)));
 }
 
 // Children of nodes being destroyed are parked here instead of being released inside
@@ -112,10 +108,8 @@ thread_local std::vector<NodeRef>* t_pending_release = nullptr;
 
 }  // namespace
 
-Node::Node(FieldOp op, FieldType type, std::vector<NodeRef> children, Payload payload,
-           size_t hash)
-    : op_(op), type_(type), hash_(hash), children_(std::move(children)),
-      payload_(std::move(payload)) {
+Node::Node(FieldOp op, FieldType type, std::vector<NodeRef> children, Payload payload, size_t hash)
+    : op_(op), type_(type), hash_(hash), children_(std::move(children)), payload_(std::move(payload)) {
   // Leaves other than constants depend on position; other nodes when a child does.
   depends_on_position_ = op_ == FieldOp::Identity || op_ == FieldOp::Leaf;
   for (const NodeRef& c : children_) depends_on_position_ |= c->depends_on_position();
@@ -160,8 +154,7 @@ size_t Node::max_live_nodes() {
 
 void Node::set_max_live_nodes(size_t n) { g_max_live.store(n); }
 
-bool Node::same_as(FieldOp op, FieldType type, const std::vector<NodeRef>& children,
-                   const Payload& payload) const {
+bool Node::same_as(FieldOp op, FieldType type, const std::vector<NodeRef>& children, const Payload& payload) const {
   return op_ == op && type_ == type && children_ == children && payload_equal(payload_, payload);
 }
 
@@ -178,9 +171,7 @@ NodeRef Node::make(FieldOp op, FieldType type, std::vector<NodeRef> children, Pa
   const size_t h = hash_of(op, type, children, payload);
   InternTable& table = intern_table();
   std::lock_guard<std::mutex> lock(table.mutex);
-  NodeRef found = table.find(h, [&](const Node& n) {
-    return n.same_as(op, type, children, payload);
-  });
+  NodeRef found = table.find(h, [&](const Node& n) { return n.same_as(op, type, children, payload); });
   if (found) return found;
   if (g_live.load() >= max_live_nodes()) {
     throw Error("field expressions hold " + std::to_string(g_live.load()) +

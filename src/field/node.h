@@ -35,8 +35,7 @@ struct Payload {
 // one node and pointer equality is structural equality.
 class Node {
  public:
-  static NodeRef make(FieldOp op, FieldType type, std::vector<NodeRef> children,
-                      Payload payload = {});
+  static NodeRef make(FieldOp op, FieldType type, std::vector<NodeRef> children, Payload payload = {});
 
   FieldOp op() const { return op_; }
   FieldType type() const { return type_; }
@@ -68,8 +67,7 @@ class Node {
 
  private:
   Node(FieldOp op, FieldType type, std::vector<NodeRef> children, Payload payload, size_t hash);
-  bool same_as(FieldOp op, FieldType type, const std::vector<NodeRef>& children,
-               const Payload& payload) const;
+  bool same_as(FieldOp op, FieldType type, const std::vector<NodeRef>& children, const Payload& payload) const;
 
   FieldOp op_;
   FieldType type_;

@@ -57,7 +57,8 @@ std::string Tape::dump() const {
       out += buf;
     }
     for (int j = 0; j < tape_op_inputs(ins.op); ++j) out += " r" + std::to_string(ins.in[j]);
-    if (ins.op == TapeOp::Leaf) out += "  [" + leaves[ins.aux]->describe() + ", order " + std::to_string(ins.order) + "]";
+    if (ins.op == TapeOp::Leaf)
+      out += "  [" + leaves[ins.aux]->describe() + ", order " + std::to_string(ins.order) + "]";
     out += '\n';
   }
   out += "  outputs:";

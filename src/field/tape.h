@@ -23,13 +23,13 @@ int tape_op_inputs(TapeOp op);
 
 struct Instr {
   TapeOp op;
-  uint8_t order = 0;   // derivative order of a Leaf
-  uint16_t nout = 1;   // outputs; more than one only for a Leaf
+  uint8_t order = 0;           // derivative order of a Leaf
+  uint16_t nout = 1;           // outputs; more than one only for a Leaf
   uint32_t in[3] = {0, 0, 0};  // input registers
-  uint32_t dst = 0;    // output register, or for a Leaf the index of the first of its
-                       // nout registers in Tape::multi_out
-  float imm = 0;       // Const value, Input axis
-  uint32_t aux = 0;    // index into Tape::leaves
+  uint32_t dst = 0;            // output register, or for a Leaf the index of the first of its
+                               // nout registers in Tape::multi_out
+  float imm = 0;               // Const value, Input axis
+  uint32_t aux = 0;            // index into Tape::leaves
 };
 
 // Immutable after compile(); evaluators on many threads may share one.

@@ -47,7 +47,7 @@ struct Layout {
   int64_t nx, ny, nz;
   bool periodic;
   int64_t row() const { return periodic ? 2 * (nx / 2 + 1) : nx; }  // floats
-  int64_t plane() const { return (ny * row() + 15) / 16 * 16; }      // floats
+  int64_t plane() const { return (ny * row() + 15) / 16 * 16; }     // floats
   int64_t slab() const { return nz * row(); }                       // floats: one y row of every plane
 };
 
@@ -62,16 +62,12 @@ struct Plans {
 
   // Component c's xy plane: samples `real` to its spectrum `spec`, and back.
   void forward_plane(int c, float* real, float* spec) const {
-    if (periodic)
-      fftwf_execute_dft_r2c(plane_forward[c], real, reinterpret_cast<fftwf_complex*>(spec));
-    else
-      fftwf_execute_r2r(plane_forward[c], real, spec);
+    if (periodic) fftwf_execute_dft_r2c(plane_forward[c], real, reinterpret_cast<fftwf_complex*>(spec));
+    else fftwf_execute_r2r(plane_forward[c], real, spec);
   }
   void inverse_plane(int c, float* spec, float* real) const {
-    if (periodic)
-      fftwf_execute_dft_c2r(plane_inverse[c], reinterpret_cast<fftwf_complex*>(spec), real);
-    else
-      fftwf_execute_r2r(plane_inverse[c], spec, real);
+    if (periodic) fftwf_execute_dft_c2r(plane_inverse[c], reinterpret_cast<fftwf_complex*>(spec), real);
+    else fftwf_execute_r2r(plane_inverse[c], spec, real);
   }
   // Component c's z columns of one slab, in place.
   void columns(int c, bool forward, float* slab) const {
@@ -88,7 +84,9 @@ struct Plans {
     const int nx = int(l.nx), ny = int(l.ny), nz = int(l.nz);
     FloatBuffer real = alloc_floats(l.nx * l.ny), spec = alloc_floats(l.plane()), slab = alloc_floats(l.slab());
     auto keep = [&](fftwf_plan p) {
-      if (!p) throw Error("fftdivfree: FFTW could not plan a transform of " + std::to_string(nx) + "x" + std::to_string(ny) + "x" + std::to_string(nz));
+      if (!p)
+        throw Error("fftdivfree: FFTW could not plan a transform of " + std::to_string(nx) + "x" + std::to_string(ny) +
+                    "x" + std::to_string(nz));
       owned.push_back(p);
       return p;
     };
@@ -101,8 +99,10 @@ struct Plans {
       const int nxc = nx / 2 + 1;
       fftwf_plan pf = keep(fftwf_plan_dft_r2c_2d(ny, nx, real.get(), cspec, kFlags));
       fftwf_plan pi = keep(fftwf_plan_dft_c2r_2d(ny, nx, cspec, real.get(), kFlags));
-      fftwf_plan cf = keep(fftwf_plan_many_dft(1, &nz, nxc, cslab, nullptr, nxc, 1, cslab, nullptr, nxc, 1, FFTW_FORWARD, kFlags));
-      fftwf_plan ci = keep(fftwf_plan_many_dft(1, &nz, nxc, cslab, nullptr, nxc, 1, cslab, nullptr, nxc, 1, FFTW_BACKWARD, kFlags));
+      fftwf_plan cf =
+          keep(fftwf_plan_many_dft(1, &nz, nxc, cslab, nullptr, nxc, 1, cslab, nullptr, nxc, 1, FFTW_FORWARD, kFlags));
+      fftwf_plan ci =
+          keep(fftwf_plan_many_dft(1, &nz, nxc, cslab, nullptr, nxc, 1, cslab, nullptr, nxc, 1, FFTW_BACKWARD, kFlags));
       for (int c = 0; c < 3; ++c) {
         plane_forward[c] = pf;
         plane_inverse[c] = pi;
@@ -115,11 +115,15 @@ struct Plans {
     auto forward_kind = [](bool normal) { return normal ? FFTW_RODFT10 : FFTW_REDFT10; };
     auto inverse_kind = [](bool normal) { return normal ? FFTW_RODFT01 : FFTW_REDFT01; };
     for (int c = 0; c < 3; ++c) {
-      plane_forward[c] = keep(fftwf_plan_r2r_2d(ny, nx, real.get(), spec.get(), forward_kind(c == 1), forward_kind(c == 0), kFlags));
-      plane_inverse[c] = keep(fftwf_plan_r2r_2d(ny, nx, spec.get(), real.get(), inverse_kind(c == 1), inverse_kind(c == 0), kFlags));
+      plane_forward[c] =
+          keep(fftwf_plan_r2r_2d(ny, nx, real.get(), spec.get(), forward_kind(c == 1), forward_kind(c == 0), kFlags));
+      plane_inverse[c] =
+          keep(fftwf_plan_r2r_2d(ny, nx, spec.get(), real.get(), inverse_kind(c == 1), inverse_kind(c == 0), kFlags));
       const fftw_r2r_kind zf = forward_kind(c == 2), zi = inverse_kind(c == 2);
-      column_forward[c] = keep(fftwf_plan_many_r2r(1, &nz, nx, slab.get(), nullptr, nx, 1, slab.get(), nullptr, nx, 1, &zf, kFlags));
-      column_inverse[c] = keep(fftwf_plan_many_r2r(1, &nz, nx, slab.get(), nullptr, nx, 1, slab.get(), nullptr, nx, 1, &zi, kFlags));
+      column_forward[c] =
+          keep(fftwf_plan_many_r2r(1, &nz, nx, slab.get(), nullptr, nx, 1, slab.get(), nullptr, nx, 1, &zf, kFlags));
+      column_inverse[c] =
+          keep(fftwf_plan_many_r2r(1, &nz, nx, slab.get(), nullptr, nx, 1, slab.get(), nullptr, nx, 1, &zi, kFlags));
     }
   }
   ~Plans() {
@@ -136,7 +140,7 @@ struct Plans {
 struct Shape {
   explicit Shape(const Layout& l) : plans(l) {}
   const Plans plans;
-  std::mutex busy;        // held by the projection using the spectra
+  std::mutex busy;         // held by the projection using the spectra
   FloatBuffer spectra[3];  // allocated on first use
 };
 
@@ -287,23 +291,28 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
     for (int c = 0; c < 3; ++c) s.real[c][q] = along[c];
   };
   auto sample_plane = [&](PlaneState& s, int64_t z) {
-    eval_cell_centres(*s.evaluator, region, z * plane_cells, plane_cells,
-                      [&](int64_t first, int64_t m, float* const* vals, const float* xs, const float* ys, const float* zs) {
-                        for (int64_t q = 0; q < m; ++q)
-                          store(s, first - z * plane_cells + q, Vec3(vals[0][q], vals[1][q], vals[2][q]),
-                                [&] { return Vec3(xs[q], ys[q], zs[q]); });
-                      });
+    eval_cell_centres(
+        *s.evaluator, region, z * plane_cells, plane_cells,
+        [&](int64_t first, int64_t m, float* const* vals, const float* xs, const float* ys, const float* zs) {
+          for (int64_t q = 0; q < m; ++q)
+            store(s, first - z * plane_cells + q, Vec3(vals[0][q], vals[1][q], vals[2][q]),
+                  [&] { return Vec3(xs[q], ys[q], zs[q]); });
+        });
   };
-  for_each_batch(l.nz, 1, plane_state, [&](PlaneState& s, int64_t z, int64_t) {
-    if (cached) {
-      const float* v = cached->data() + z * plane_cells * 3;
-      for (int64_t q = 0; q < plane_cells; ++q)
-        store(s, q, Vec3(v[3 * q], v[3 * q + 1], v[3 * q + 2]), [&] { return region.cell_center(q % l.nx, q / l.nx, z); });
-    } else {
-      sample_plane(s, z);
-    }
-    for (int c = 0; c < 3; ++c) plans->forward_plane(c, s.real[c].get(), spectrum[c].get() + z * l.plane());
-  }, &progress);
+  for_each_batch(
+      l.nz, 1, plane_state,
+      [&](PlaneState& s, int64_t z, int64_t) {
+        if (cached) {
+          const float* v = cached->data() + z * plane_cells * 3;
+          for (int64_t q = 0; q < plane_cells; ++q)
+            store(s, q, Vec3(v[3 * q], v[3 * q + 1], v[3 * q + 2]),
+                  [&] { return region.cell_center(q % l.nx, q / l.nx, z); });
+        } else {
+          sample_plane(s, z);
+        }
+        for (int c = 0; c < 3; ++c) plans->forward_plane(c, s.real[c].get(), spectrum[c].get() + z * l.plane());
+      },
+      &progress);
 
   // 2. For each y row: transform the z columns, project, transform back.
   struct Slabs {
@@ -320,45 +329,52 @@ GridRef fft_divergence_free(const Field& u, const Domain& region, FlowBoundary b
     for (int a = 0; a < 3; ++a)
       for (int64_t i = 0; i < (a == 0 ? l.nx / 2 + 1 : region.cells()[size_t(a)]); ++i)
         waves[a].push_back(periodic_wave(i, region.cells()[size_t(a)], lengths[a]));
-  for_each_batch(l.ny, 1, slab_state, [&](Slabs& b, int64_t y, int64_t) {
-    // The closed y spectrum contributes its row y - 1 (see project_closed_slab).
-    const int64_t source_row[3] = {y, l.periodic ? y : y - 1, y};
-    float* slab[3] = {b.s[0].get(), b.s[1].get(), b.s[2].get()};
-    for (int c = 0; c < 3; ++c) {
-      if (source_row[c] < 0) continue;
-      for (int64_t z = 0; z < l.nz; ++z)
-        std::memcpy(slab[c] + z * row, spectrum[c].get() + z * l.plane() + source_row[c] * row, size_t(row) * sizeof(float));
-      plans->columns(c, true, slab[c]);
-    }
-    if (l.periodic)
-      project_periodic_slab(l, waves, y, slab);
-    else
-      project_closed_slab(l, lengths, y, slab);
-    for (int c = 0; c < 3; ++c) {
-      if (source_row[c] < 0) continue;
-      plans->columns(c, false, slab[c]);
-      for (int64_t z = 0; z < l.nz; ++z)
-        std::memcpy(spectrum[c].get() + z * l.plane() + source_row[c] * row, slab[c] + z * row, size_t(row) * sizeof(float));
-    }
-    // The y spectrum's sine Nyquist row (ny - 1) has no pressure mode: the last task,
-    // the only one that owns it, clears it.
-    if (!l.periodic && y == l.ny - 1)
-      for (int64_t z = 0; z < l.nz; ++z) std::memset(spectrum[1].get() + z * l.plane() + (l.ny - 1) * row, 0, size_t(row) * sizeof(float));
-  }, &progress);
+  for_each_batch(
+      l.ny, 1, slab_state,
+      [&](Slabs& b, int64_t y, int64_t) {
+        // The closed y spectrum contributes its row y - 1 (see project_closed_slab).
+        const int64_t source_row[3] = {y, l.periodic ? y : y - 1, y};
+        float* slab[3] = {b.s[0].get(), b.s[1].get(), b.s[2].get()};
+        for (int c = 0; c < 3; ++c) {
+          if (source_row[c] < 0) continue;
+          for (int64_t z = 0; z < l.nz; ++z)
+            std::memcpy(slab[c] + z * row, spectrum[c].get() + z * l.plane() + source_row[c] * row,
+                        size_t(row) * sizeof(float));
+          plans->columns(c, true, slab[c]);
+        }
+        if (l.periodic) project_periodic_slab(l, waves, y, slab);
+        else project_closed_slab(l, lengths, y, slab);
+        for (int c = 0; c < 3; ++c) {
+          if (source_row[c] < 0) continue;
+          plans->columns(c, false, slab[c]);
+          for (int64_t z = 0; z < l.nz; ++z)
+            std::memcpy(spectrum[c].get() + z * l.plane() + source_row[c] * row, slab[c] + z * row,
+                        size_t(row) * sizeof(float));
+        }
+        // The y spectrum's sine Nyquist row (ny - 1) has no pressure mode: the last task,
+        // the only one that owns it, clears it.
+        if (!l.periodic && y == l.ny - 1)
+          for (int64_t z = 0; z < l.nz; ++z)
+            std::memset(spectrum[1].get() + z * l.plane() + (l.ny - 1) * row, 0, size_t(row) * sizeof(float));
+      },
+      &progress);
 
   // 3. Transform each plane back and store world-space vectors.
   float* out = result->mutable_data();
-  for_each_batch(l.nz, 1, plane_state, [&](PlaneState& s, int64_t z, int64_t) {
-    for (int c = 0; c < 3; ++c) plans->inverse_plane(c, spectrum[c].get() + z * l.plane(), s.real[c].get());
-    float* o = out + z * plane_cells * 3;
-    for (int64_t q = 0; q < plane_cells; ++q) {
-      const Vec3 along(s.real[0][q], s.real[1][q], s.real[2][q]);
-      const Vec3 w = rotated ? axes * along : along;
-      o[3 * q] = w.x;
-      o[3 * q + 1] = w.y;
-      o[3 * q + 2] = w.z;
-    }
-  }, &progress);
+  for_each_batch(
+      l.nz, 1, plane_state,
+      [&](PlaneState& s, int64_t z, int64_t) {
+        for (int c = 0; c < 3; ++c) plans->inverse_plane(c, spectrum[c].get() + z * l.plane(), s.real[c].get());
+        float* o = out + z * plane_cells * 3;
+        for (int64_t q = 0; q < plane_cells; ++q) {
+          const Vec3 along(s.real[0][q], s.real[1][q], s.real[2][q]);
+          const Vec3 w = rotated ? axes * along : along;
+          o[3 * q] = w.x;
+          o[3 * q + 1] = w.y;
+          o[3 * q + 2] = w.z;
+        }
+      },
+      &progress);
   if (l.periodic) result->set_outside(Outside::Periodic);
   return result;
 }

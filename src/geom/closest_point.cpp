@@ -34,7 +34,7 @@ std::array<float, 3> closest_on_triangle(const Vec3& p, const Vec3& a, const Vec
     const float t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
     return {0, 1 - t, t};
   }
-  const float denom = va + vb + vc;  // inside the face
+  const float denom = va + vb + vc;    // inside the face
   if (!(denom > 0)) return {1, 0, 0};  // a degenerate triangle: its first vertex
   const float v = vb / denom, w = vc / denom;
   return {1 - v - w, v, w};
@@ -46,7 +46,8 @@ TriangleLocator::TriangleLocator(const Mesh& mesh) : mesh_(mesh) {
   for (const Vec3& v : mesh.vertices)
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], v[a]), hi[a] = std::max(hi[a], v[a]);
   const Vec3 size = hi - lo;
-  const double volume = std::max(1e-30, double(std::max(size.x, 1e-6f)) * std::max(size.y, 1e-6f) * std::max(size.z, 1e-6f));
+  const double volume =
+      std::max(1e-30, double(std::max(size.x, 1e-6f)) * std::max(size.y, 1e-6f) * std::max(size.z, 1e-6f));
   cell_ = float(std::cbrt(volume / double(mesh.triangles.size())));
   cell_ = std::max({cell_, 1e-6f * std::max({size.x, size.y, size.z, 1.0f})});
   lo_ = lo;
@@ -58,7 +59,8 @@ TriangleLocator::TriangleLocator(const Mesh& mesh) : mesh_(mesh) {
     std::array<int64_t, 6>& s = spans[t];
     for (int a = 0; a < 3; ++a) {
       float mn = INFINITY, mx = -INFINITY;
-      for (uint32_t v : mesh.triangles[t]) mn = std::min(mn, mesh.vertices[v][a]), mx = std::max(mx, mesh.vertices[v][a]);
+      for (uint32_t v : mesh.triangles[t])
+        mn = std::min(mn, mesh.vertices[v][a]), mx = std::max(mx, mesh.vertices[v][a]);
       s[size_t(a)] = cell_of(mn, a);
       s[size_t(a) + 3] = cell_of(mx, a);
     }

@@ -31,7 +31,7 @@ class TriangleLocator {
   Vec3 lo_;
   float cell_ = 1;
   std::array<int64_t, 3> n_{};
-  std::vector<uint32_t> start_;      // triangles of cell c: items_[start_[c] .. start_[c + 1])
+  std::vector<uint32_t> start_;  // triangles of cell c: items_[start_[c] .. start_[c + 1])
   std::vector<uint32_t> items_;
 };
 

@@ -25,17 +25,20 @@ struct CellBox {
 
 class InsideFinder {
  public:
-  InsideFinder(const Field& f, const Domain& region) : tape_(compile({f})), iv_(tape_), batch_(tape_), region_(region) {}
+  InsideFinder(const Field& f, const Domain& region)
+      : tape_(compile({f})), iv_(tape_), batch_(tape_), region_(region) {}
 
   bool any(const CellBox& b) {
     // The world box around the box's cell centres (an affine image: its corners span it).
     Vec3 lo(INFINITY), hi(-INFINITY);
     for (int c = 0; c < 8; ++c) {
-      const Vec3 p = region_.cell_center(c & 1 ? b.hi[0] - 1 : b.lo[0], c & 2 ? b.hi[1] - 1 : b.lo[1], c & 4 ? b.hi[2] - 1 : b.lo[2]);
+      const Vec3 p = region_.cell_center(c & 1 ? b.hi[0] - 1 : b.lo[0], c & 2 ? b.hi[1] - 1 : b.lo[1],
+                                         c & 4 ? b.hi[2] - 1 : b.lo[2]);
       for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
     }
     // A hair wider for the centres' own rounding.
-    const float pad = 1e-5f * (1 + std::max({std::fabs(lo.x), std::fabs(hi.x), std::fabs(lo.y), std::fabs(hi.y), std::fabs(lo.z), std::fabs(hi.z)}));
+    const float pad = 1e-5f * (1 + std::max({std::fabs(lo.x), std::fabs(hi.x), std::fabs(lo.y), std::fabs(hi.y),
+                                             std::fabs(lo.z), std::fabs(hi.z)}));
     Bound r;
     iv_.eval(Interval(lo.x - pad, hi.x + pad), Interval(lo.y - pad, hi.y + pad), Interval(lo.z - pad, hi.z + pad), &r);
     if (!r.nan && r.v.hi <= 0) return false;
@@ -79,7 +82,8 @@ Field cut(const Field& piece, const Field& side, CutForm form) {
 }  // namespace
 
 bool has_inside(const Field& levelset, const Domain& region) {
-  if (!levelset.valid() || levelset.type() != FieldType::Scalar) throw Error("knifecut: level sets must be scalarfields");
+  if (!levelset.valid() || levelset.type() != FieldType::Scalar)
+    throw Error("knifecut: level sets must be scalarfields");
   InsideFinder finder(levelset, region);
   const auto n = region.cells();
   return finder.any({{0, 0, 0}, {n[0], n[1], n[2]}});
@@ -158,7 +162,8 @@ std::vector<Mesh> mesh_components(const Mesh& mesh) {
     }
     m.triangles.push_back(tri);
   }
-  std::stable_sort(parts.begin(), parts.end(), [](const Mesh& a, const Mesh& b) { return a.triangles.size() > b.triangles.size(); });
+  std::stable_sort(parts.begin(), parts.end(),
+                   [](const Mesh& a, const Mesh& b) { return a.triangles.size() > b.triangles.size(); });
   return parts;
 }
 

@@ -18,10 +18,10 @@ namespace felt {
 
 namespace {
 
-constexpr float kReach = 1e4f;         // searched within [-kReach, kReach]^3
-constexpr int kSpanCells = 64;         // refine until a box is this fraction of the span
-constexpr size_t kMostBoxes = 1 << 18; // then stop refining: the span is already tight
-constexpr int kDefaultCells = 128;     // cells along the longest side without caches
+constexpr float kReach = 1e4f;          // searched within [-kReach, kReach]^3
+constexpr int kSpanCells = 64;          // refine until a box is this fraction of the span
+constexpr size_t kMostBoxes = 1 << 18;  // then stop refining: the span is already tight
+constexpr int kDefaultCells = 128;      // cells along the longest side without caches
 
 // The finest of the caches a field reads (null if none), by its smallest cell side.
 const Domain* finest_cache(const Field& f) {
@@ -65,7 +65,8 @@ Domain levelset_domain(const Field& levelset) {
     lo = Vec3(INFINITY), hi = Vec3(-INFINITY);
     for (const Box& b : boxes) {
       Bound r;
-      iv.eval(Interval(b.lo.x, b.lo.x + b.size), Interval(b.lo.y, b.lo.y + b.size), Interval(b.lo.z, b.lo.z + b.size), &r);
+      iv.eval(Interval(b.lo.x, b.lo.x + b.size), Interval(b.lo.y, b.lo.y + b.size), Interval(b.lo.z, b.lo.z + b.size),
+              &r);
       if (!r.nan && r.v.hi < 0) continue;
       kept.push_back(b);
       for (int a = 0; a < 3; ++a) {
@@ -84,8 +85,7 @@ Domain levelset_domain(const Field& levelset) {
     boxes.clear();
     for (const Box& b : kept) {
       const float h = b.size / 2;
-      for (int c = 0; c < 8; ++c)
-        boxes.push_back({b.lo + Vec3(c & 1 ? h : 0, c & 2 ? h : 0, c & 4 ? h : 0), h});
+      for (int c = 0; c < 8; ++c) boxes.push_back({b.lo + Vec3(c & 1 ? h : 0, c & 2 ? h : 0, c & 4 ? h : 0), h});
     }
   }
   const Domain* cache = finest_cache(levelset);
@@ -95,12 +95,13 @@ Domain levelset_domain(const Field& levelset) {
     Vec3 first;
     std::array<int64_t, 3> cells{};
     for (int a = 0; a < 3; ++a) {
-      const double i0 = std::floor((double(lo[a]) - o[a]) / h[a]) - 2, i1 = std::ceil((double(hi[a]) - o[a]) / h[a]) + 2;
+      const double i0 = std::floor((double(lo[a]) - o[a]) / h[a]) - 2,
+                   i1 = std::ceil((double(hi[a]) - o[a]) / h[a]) + 2;
       first[a] = float(o[a] + i0 * h[a]);
       cells[size_t(a)] = int64_t(i1 - i0);
     }
-    return Domain::with_cells(first, Vec3(float(cells[0]) * h.x, float(cells[1]) * h.y, float(cells[2]) * h.z), Vec3(0, 0, 0),
-                              cells);
+    return Domain::with_cells(first, Vec3(float(cells[0]) * h.x, float(cells[1]) * h.y, float(cells[2]) * h.z),
+                              Vec3(0, 0, 0), cells);
   }
   float cell = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}) / kDefaultCells;
   if (cache) cell = std::min({cache->cell_size().x, cache->cell_size().y, cache->cell_size().z});

@@ -25,7 +25,6 @@ void init_vdb() {
   std::call_once(once, [] { openvdb::initialize(); });
 }
 
-
 openvdb::math::Transform::Ptr transform_of(const Domain& d) {
   return openvdb::math::Transform::createLinearTransform(index_to_world_matrix(d));
 }
@@ -49,7 +48,8 @@ double narrow_band_bytes(const Mesh& mesh, float h, float band) {
       e1[a] = double(q[a]) - double(p[a]);
       e2[a] = double(r[a]) - double(p[a]);
     }
-    const double cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2], cz = e1[0] * e2[1] - e1[1] * e2[0];
+    const double cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2],
+                 cz = e1[0] * e2[1] - e1[1] * e2[0];
     area += 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
   }
   const double shell = (area / (double(h) * double(h)) + 1) * (2.0 * double(band) + 1);
@@ -74,7 +74,8 @@ GridRef mesh_to_levelset(const Mesh& mesh, const Domain& domain, float bandwidth
   for (const Vec3& v : mesh.vertices) nearest = std::min(nearest, double(length(v - centre)));
   const double reach = nearest + 0.5 * double(length(domain.lengths()));
   const float band = float(std::min(double(bandwidth), std::ceil(reach / double(h)) + 2));
-  check_allocation(narrow_band_bytes(mesh, h, band), "meshlevelset's narrow band of " + std::to_string(int(band)) + " cells");
+  check_allocation(narrow_band_bytes(mesh, h, band),
+                   "meshlevelset's narrow band of " + std::to_string(int(band)) + " cells");
   std::vector<openvdb::Vec3s> points;
   points.reserve(mesh.vertices.size());
   for (const Vec3& v : mesh.vertices) points.emplace_back(v.x, v.y, v.z);

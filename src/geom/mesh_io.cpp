@@ -55,7 +55,8 @@ Mesh read_obj(const std::string& path, std::istream& in) {
       if (!(s >> x >> y >> z)) bad(path, n, "a vertex needs three numbers");
       const Vec3 v{float(x), float(y), float(z)};
       if (!finite(v))
-        bad(path, n, "vertex " + std::to_string(m.vertices.size() + 1) + " has a coordinate that is not a finite float");
+        bad(path, n,
+            "vertex " + std::to_string(m.vertices.size() + 1) + " has a coordinate that is not a finite float");
       m.vertices.push_back(v);
     } else if (tag == "f") {
       idx.clear();
@@ -65,11 +66,13 @@ Mesh read_obj(const std::string& path, std::istream& in) {
         char* end = nullptr;
         errno = 0;
         const long long v = std::strtoll(item.c_str(), &end, 10);
-        if (end == item.c_str() || errno == ERANGE || (*end && *end != '/')) bad(path, n, "bad face index '" + item + "'");
+        if (end == item.c_str() || errno == ERANGE || (*end && *end != '/'))
+          bad(path, n, "bad face index '" + item + "'");
         const int64_t k = v > 0 ? v - 1 : int64_t(m.vertices.size()) + v;
         if (v == 0 || k < 0 || k >= int64_t(m.vertices.size()))
-          bad(path, n, "face index " + std::to_string(v) + " does not name one of the " +
-                           std::to_string(m.vertices.size()) + " vertices defined so far");
+          bad(path, n,
+              "face index " + std::to_string(v) + " does not name one of the " + std::to_string(m.vertices.size()) +
+                  " vertices defined so far");
         idx.push_back(k);
       }
       add_polygon(m, idx, path, n);
@@ -181,11 +184,13 @@ Mesh read_ply(const std::string& path, std::istream& in) {
         if (std::none_of(e.props.begin(), e.props.end(), [&](const PlyProperty& p) { return p.name == axis; }))
           throw Error(path + ": the vertex element has no property '" + axis + "'");
     for (const PlyProperty& p : e.props)
-      bytes_needed += double(e.count) * double(binary ? ply_size(p.list_count_type.empty() ? p.type : p.list_count_type) : 2);
+      bytes_needed +=
+          double(e.count) * double(binary ? ply_size(p.list_count_type.empty() ? p.type : p.list_count_type) : 2);
   }
   if (bytes_needed > body_bytes + 1)
-    throw Error(path + ": the header promises " + std::to_string(int64_t(bytes_needed)) + " bytes or more of elements, but " +
-                std::to_string(int64_t(body_bytes)) + " follow it (a truncated file, or counts that are wrong)");
+    throw Error(path + ": the header promises " + std::to_string(int64_t(bytes_needed)) +
+                " bytes or more of elements, but " + std::to_string(int64_t(body_bytes)) +
+                " follow it (a truncated file, or counts that are wrong)");
   for (const PlyElement& e : elements) {
     const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
     if (e.props.empty()) continue;  // nothing to read, however many the count says
@@ -193,14 +198,16 @@ Mesh read_ply(const std::string& path, std::istream& in) {
       check_allocation(double(e.count) * 16, "a mesh of " + std::to_string(e.count) + " vertices");
       m.vertices.reserve(e.count);
       for (const PlyProperty& p : e.props)
-        if (p.list_count_type.empty() && p.name != "x" && p.name != "y" && p.name != "z") m.attributes[p.name].reserve(e.count);
+        if (p.list_count_type.empty() && p.name != "x" && p.name != "y" && p.name != "z")
+          m.attributes[p.name].reserve(e.count);
     }
     for (size_t i = 0; i < e.count; ++i) {
       Vec3 v;
       for (const PlyProperty& p : e.props) {
         if (!p.list_count_type.empty()) {
           const double cnt = read_value(p.list_count_type, e.name, i);
-          if (!(cnt >= 0 && cnt <= 1000)) throw Error(path + ": bad list length in " + e.name + " " + std::to_string(i));
+          if (!(cnt >= 0 && cnt <= 1000))
+            throw Error(path + ": bad list length in " + e.name + " " + std::to_string(i));
           std::vector<int64_t> idx;
           for (int k = 0; k < int(cnt); ++k) {
             const double x = read_value(p.type, e.name, i);
@@ -249,7 +256,8 @@ Mesh read_mesh(const std::string& path) {
 
 void write_mesh(const std::string& path, const Mesh& m) {
   const bool obj = has_extension(path, ".obj");
-  if (!obj && !has_extension(path, ".ply")) throw Error("cannot write '" + path + "': shapes are written as .obj or .ply");
+  if (!obj && !has_extension(path, ".ply"))
+    throw Error("cannot write '" + path + "': shapes are written as .obj or .ply");
   write_atomically(path, [&](const std::string& temp) {
     std::ofstream out(temp, std::ios::binary);
     if (!out) throw Error("cannot write '" + path + "': " + std::strerror(errno));
@@ -270,9 +278,9 @@ void write_mesh(const std::string& path, const Mesh& m) {
         }
       for (const auto& t : m.triangles) {
         if (uv)
-          out << "f " << t[0] + 1 << '/' << t[0] + 1 << ' ' << t[1] + 1 << '/' << t[1] + 1 << ' ' << t[2] + 1 << '/' << t[2] + 1 << '\n';
-        else
-          out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+          out << "f " << t[0] + 1 << '/' << t[0] + 1 << ' ' << t[1] + 1 << '/' << t[1] + 1 << ' ' << t[2] + 1 << '/'
+              << t[2] + 1 << '\n';
+        else out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
       }
     } else {
       out << "ply\nformat binary_little_endian 1.0\ncomment written by felt\nelement vertex " << m.vertices.size()

@@ -26,10 +26,13 @@ GridRef splat_attribute(const Mesh& mesh, const std::string& attribute, const Do
   // Vertices in order, cells in order: the sums are the same on every run.
   for (size_t v = 0; v < mesh.vertices.size() && v < values.size(); ++v) {
     const Vec3 c = domain.to_index(mesh.vertices[v]);
-    const int64_t r[3] = {int64_t(std::ceil(radius / h.x)), int64_t(std::ceil(radius / h.y)), int64_t(std::ceil(radius / h.z))};
-    const int64_t lo[3] = {std::max<int64_t>(0, int64_t(std::floor(c.x)) - r[0]), std::max<int64_t>(0, int64_t(std::floor(c.y)) - r[1]),
+    const int64_t r[3] = {int64_t(std::ceil(radius / h.x)), int64_t(std::ceil(radius / h.y)),
+                          int64_t(std::ceil(radius / h.z))};
+    const int64_t lo[3] = {std::max<int64_t>(0, int64_t(std::floor(c.x)) - r[0]),
+                           std::max<int64_t>(0, int64_t(std::floor(c.y)) - r[1]),
                            std::max<int64_t>(0, int64_t(std::floor(c.z)) - r[2])};
-    const int64_t hi[3] = {std::min<int64_t>(nx - 1, int64_t(std::ceil(c.x)) + r[0]), std::min<int64_t>(ny - 1, int64_t(std::ceil(c.y)) + r[1]),
+    const int64_t hi[3] = {std::min<int64_t>(nx - 1, int64_t(std::ceil(c.x)) + r[0]),
+                           std::min<int64_t>(ny - 1, int64_t(std::ceil(c.y)) + r[1]),
                            std::min<int64_t>(nz - 1, int64_t(std::ceil(c.z)) + r[2])};
     for (int64_t k = lo[2]; k <= hi[2]; ++k)
       for (int64_t j = lo[1]; j <= hi[1]; ++j)

@@ -31,7 +31,8 @@ struct Planner {
     }
     const Vec3 h = domain.cell_size();
     const float pad = 1e-3f * std::min({h.x, h.y, h.z});
-    for (int i = 0; i < 3; ++i) out[i] = Interval(a[i] - pad - 1e-6f * std::fabs(a[i]), b[i] + pad + 1e-6f * std::fabs(b[i]));
+    for (int i = 0; i < 3; ++i)
+      out[i] = Interval(a[i] - pad - 1e-6f * std::fabs(a[i]), b[i] + pad + 1e-6f * std::fabs(b[i]));
   }
 
   // The value every component holds over a box, if its bounds say so.
@@ -76,7 +77,8 @@ struct Planner {
       return;
     }
     const int64_t half = size / 2;
-    for (int d = 0; d < 8; ++d) classify(iv, bi + (d & 1 ? half : 0), bj + (d & 2 ? half : 0), bk + (d & 4 ? half : 0), half);
+    for (int d = 0; d < 8; ++d)
+      classify(iv, bi + (d & 1 ? half : 0), bj + (d & 2 ? half : 0), bk + (d & 4 ? half : 0), half);
   }
 };
 
@@ -95,7 +97,8 @@ BrickPlan plan_bricks(const Tape& program, const Domain& domain, int components,
   // The top groups in parallel; each writes only its own bricks.
   const int64_t tx = (plan.bx + kTop - 1) / kTop, ty = (plan.by + kTop - 1) / kTop, tz = (plan.bz + kTop - 1) / kTop;
   Planner planner{domain, components, clamp, plan};
-  PerThread<std::unique_ptr<IntervalEvaluator>> evaluators([&] { return std::make_unique<IntervalEvaluator>(program); });
+  PerThread<std::unique_ptr<IntervalEvaluator>> evaluators(
+      [&] { return std::make_unique<IntervalEvaluator>(program); });
   for_each_batch(tx * ty * tz, 1, evaluators, [&](std::unique_ptr<IntervalEvaluator>& iv, int64_t begin, int64_t) {
     planner.classify(*iv, (begin % tx) * kTop, ((begin / tx) % ty) * kTop, (begin / (tx * ty)) * kTop, kTop);
   });

@@ -29,10 +29,15 @@ template <class Consume>
 void evaluate_cells(const Field& f, const Domain& domain, Progress* progress, Consume&& consume) {
   const Tape prog = compile({f});
   PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(prog); });
-  for_each_batch(domain.cell_count(), kBatch, evaluators, [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t end) {
-    eval_cell_centres(*ev, domain, begin, end - begin,
-                      [&](int64_t first, int64_t m, float* const* vals, const float*, const float*, const float*) { consume(first, m, vals); });
-  }, progress);
+  for_each_batch(
+      domain.cell_count(), kBatch, evaluators,
+      [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t end) {
+        eval_cell_centres(*ev, domain, begin, end - begin,
+                          [&](int64_t first, int64_t m, float* const* vals, const float*, const float*, const float*) {
+                            consume(first, m, vals);
+                          });
+      },
+      progress);
 }
 
 }  // namespace
@@ -56,7 +61,8 @@ double maximum_over_cells(const Field& f, const Domain& domain) {
   std::vector<float> partial(size_t((domain.cell_count() + kBatch - 1) / kBatch), 0.0f);
   evaluate_cells(f, domain, nullptr, [&](int64_t begin, int64_t m, float* const* vals) {
     float most = vals[0][0];
-    for (int64_t q = 0; q < m; ++q) most = std::isnan(vals[0][q]) || std::isnan(most) ? NAN : std::max(most, vals[0][q]);
+    for (int64_t q = 0; q < m; ++q)
+      most = std::isnan(vals[0][q]) || std::isnan(most) ? NAN : std::max(most, vals[0][q]);
     partial[size_t(begin / kBatch)] = most;
   });
   float most = partial[0];

@@ -79,7 +79,7 @@ class Cache {
   const GridOptions& options() const { return options_; }
   const GridRef& grid() const { return grid_; }
 
-  void write(const Field& f);  // cachewrite
+  void write(const Field& f);                                             // cachewrite
   Field read(Interpolation interpolation = Interpolation::Linear) const;  // cacheread
   // Replaces the contents with an existing grid of the same kind (e.g. from a file).
   void assign(GridRef grid);

@@ -31,31 +31,34 @@ void evaluate_bricks(const Tape& program, const Domain& domain, int nc, const Va
   PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(program); });
   Progress progress("cachewrite", int64_t(bricks.size()));
   const int64_t n[3] = {domain.cells()[0], domain.cells()[1], domain.cells()[2]};
-  for_each_batch(int64_t(bricks.size()), 1, evaluators, [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t) {
-    const int64_t b = bricks[size_t(begin)];
-    const int64_t i0 = (b % bx) * kSide, j0 = ((b / bx) % by) * kSide, k0 = (b / (bx * by)) * kSide;
-    const int64_t mx = std::min(kSide, n[0] - i0), my = std::min(kSide, n[1] - j0), mz = std::min(kSide, n[2] - k0);
-    float xs[kBlock], ys[kBlock], zs[kBlock], vals[3][kBlock];
-    int64_t m = 0;
-    for (int64_t k = 0; k < mz; ++k)
-      for (int64_t j = 0; j < my; ++j)
-        for (int64_t i = 0; i < mx; ++i, ++m) {
-          const Vec3 p = domain.cell_center(i0 + i, j0 + j, k0 + k);
-          xs[m] = p.x, ys[m] = p.y, zs[m] = p.z;
+  for_each_batch(
+      int64_t(bricks.size()), 1, evaluators,
+      [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t) {
+        const int64_t b = bricks[size_t(begin)];
+        const int64_t i0 = (b % bx) * kSide, j0 = ((b / bx) % by) * kSide, k0 = (b / (bx * by)) * kSide;
+        const int64_t mx = std::min(kSide, n[0] - i0), my = std::min(kSide, n[1] - j0), mz = std::min(kSide, n[2] - k0);
+        float xs[kBlock], ys[kBlock], zs[kBlock], vals[3][kBlock];
+        int64_t m = 0;
+        for (int64_t k = 0; k < mz; ++k)
+          for (int64_t j = 0; j < my; ++j)
+            for (int64_t i = 0; i < mx; ++i, ++m) {
+              const Vec3 p = domain.cell_center(i0 + i, j0 + j, k0 + k);
+              xs[m] = p.x, ys[m] = p.y, zs[m] = p.z;
+            }
+        for (int64_t q = 0; q < m; q += kLanes) {
+          float* outs[3] = {vals[0] + q, vals[1] + q, vals[2] + q};
+          ev->eval(xs + q, ys + q, zs + q, size_t(std::min(kLanes, m - q)), outs);
         }
-    for (int64_t q = 0; q < m; q += kLanes) {
-      float* outs[3] = {vals[0] + q, vals[1] + q, vals[2] + q};
-      ev->eval(xs + q, ys + q, zs + q, size_t(std::min(kLanes, m - q)), outs);
-    }
-    m = 0;
-    for (int64_t k = 0; k < mz; ++k)
-      for (int64_t j = 0; j < my; ++j)
-        for (int64_t i = 0; i < mx; ++i, ++m) {
-          float v[3];
-          for (int c = 0; c < nc; ++c) v[c] = clamp.apply(vals[c][m]);
-          put(i0 + i, j0 + j, k0 + k, v);
-        }
-  }, &progress);
+        m = 0;
+        for (int64_t k = 0; k < mz; ++k)
+          for (int64_t j = 0; j < my; ++j)
+            for (int64_t i = 0; i < mx; ++i, ++m) {
+              float v[3];
+              for (int c = 0; c < nc; ++c) v[c] = clamp.apply(vals[c][m]);
+              put(i0 + i, j0 + j, k0 + k, v);
+            }
+      },
+      &progress);
 }
 
 bool fits_dense(const Domain& domain, int nc) {
@@ -66,14 +69,16 @@ bool fits_dense(const Domain& domain, int nc) {
 
 bool stores_sparse(Storage storage, int64_t stored_bricks, const Domain& domain, int components) {
   if (storage != Storage::Auto) return storage == Storage::Sparse;
-  const double bricks = double((domain.cells()[0] + kSide - 1) / kSide) * double((domain.cells()[1] + kSide - 1) / kSide) *
+  const double bricks = double((domain.cells()[0] + kSide - 1) / kSide) *
+                        double((domain.cells()[1] + kSide - 1) / kSide) *
                         double((domain.cells()[2] + kSide - 1) / kSide);
   const double share = double(stored_bricks) / bricks;
   const double dense_bytes = double(domain.cell_count()) * components * sizeof(float);
   return share <= 0.25 || (share <= 0.5 && dense_bytes > double(1 << 30)) || !fits_dense(domain, components);
 }
 
-GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Outside outside, const GridOptions& options) {
+GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Outside outside,
+                       const GridOptions& options) {
   if (!f.valid()) throw Error("cachewrite: undefined field");
   if (f.type() == FieldType::Matrix)
     throw Error("cachewrite: matrix fields cannot be cached yet; cache their rows as vectorfields");
@@ -104,16 +109,18 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Ou
     const int64_t nx = domain.cells()[0], ny = domain.cells()[1], nz = domain.cells()[2];
     for (int64_t b = 0; b < plan.bricks(); ++b) {  // the decided bricks hold their values
       if (plan.evaluate[size_t(b)]) continue;
-      const int64_t i0 = (b % plan.bx) * kSide, j0 = ((b / plan.bx) % plan.by) * kSide, k0 = (b / (plan.bx * plan.by)) * kSide;
+      const int64_t i0 = (b % plan.bx) * kSide, j0 = ((b / plan.bx) % plan.by) * kSide,
+                    k0 = (b / (plan.bx * plan.by)) * kSide;
       const float* v = &plan.constant[size_t(b) * size_t(nc)];
       for (int64_t k = k0; k < std::min(k0 + kSide, nz); ++k)
         for (int64_t j = j0; j < std::min(j0 + kSide, ny); ++j)
           for (int64_t i = i0; i < std::min(i0 + kSide, nx); ++i)
             for (int c = 0; c < nc; ++c) out[grid->offset(i, j, k) + size_t(c)] = v[c];
     }
-    evaluate_bricks(program, domain, nc, clamp, evaluated, plan.bx, plan.by, [&](int64_t i, int64_t j, int64_t k, const float* v) {
-      for (int c = 0; c < nc; ++c) out[grid->offset(i, j, k) + size_t(c)] = v[c];
-    });
+    evaluate_bricks(program, domain, nc, clamp, evaluated, plan.bx, plan.by,
+                    [&](int64_t i, int64_t j, int64_t k, const float* v) {
+                      for (int c = 0; c < nc; ++c) out[grid->offset(i, j, k) + size_t(c)] = v[c];
+                    });
     grid->set_outside(outside);
     return grid;
   }
@@ -134,11 +141,12 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Ou
   float* pool = s.pool.get();
   const uint32_t* table = s.table.data();
   const int64_t bx = s.bx, by = s.by;
-  evaluate_bricks(program, domain, nc, clamp, evaluated, plan.bx, plan.by, [&](int64_t i, int64_t j, int64_t k, const float* v) {
-    const size_t brick = size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
-    float* cell = pool + (size_t(table[brick]) * size_t(kBlock) + SparseBricks::in_brick(i, j, k)) * size_t(nc);
-    for (int c = 0; c < nc; ++c) cell[c] = v[c];
-  });
+  evaluate_bricks(
+      program, domain, nc, clamp, evaluated, plan.bx, plan.by, [&](int64_t i, int64_t j, int64_t k, const float* v) {
+        const size_t brick = size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
+        float* cell = pool + (size_t(table[brick]) * size_t(kBlock) + SparseBricks::in_brick(i, j, k)) * size_t(nc);
+        for (int c = 0; c < nc; ++c) cell[c] = v[c];
+      });
   auto grid = std::make_shared<GridData>(domain, nc, background, std::move(s));
   grid->set_outside(outside);
   return grid;
@@ -152,7 +160,8 @@ GridRef background_grid(const Domain& domain, int components, Vec3 background, O
     SparseBricks s = SparseBricks::over(domain);
     ConstantBlocks constants(components);
     constants.block_of(&background.x);
-    s.allocate(constants, 0, components, std::string("a sparse ") + kind_name(components) + " over " + domain.describe());
+    s.allocate(constants, 0, components,
+               std::string("a sparse ") + kind_name(components) + " over " + domain.describe());
     s.table.assign(size_t(s.bx * s.by * s.bz), 0);
     grid = std::make_shared<GridData>(domain, components, background, std::move(s));
   }
@@ -162,12 +171,14 @@ GridRef background_grid(const Domain& domain, int components, Vec3 background, O
 
 GridRef densified(const GridRef& grid) {
   if (!grid->sparse()) return grid;
-  auto dense = std::make_shared<GridData>(grid->domain(), grid->components(), grid->background_vector(), GridData::Unset{});
+  auto dense =
+      std::make_shared<GridData>(grid->domain(), grid->components(), grid->background_vector(), GridData::Unset{});
   float* out = dense->mutable_data();
   const size_t nc = size_t(grid->components());
   for (int64_t k = 0; k < grid->nz(); ++k)
     for (int64_t j = 0; j < grid->ny(); ++j)
-      for (int64_t i = 0; i < grid->nx(); ++i) std::memcpy(out + dense->offset(i, j, k), grid->cell(i, j, k), nc * sizeof(float));
+      for (int64_t i = 0; i < grid->nx(); ++i)
+        std::memcpy(out + dense->offset(i, j, k), grid->cell(i, j, k), nc * sizeof(float));
   dense->set_outside(grid->outside());
   return dense;
 }

@@ -18,7 +18,8 @@ template <class Consume>
 void eval_cell_centres(PointEvaluator& ev, const Domain& domain, int64_t first, int64_t count, Consume&& consume) {
   constexpr int64_t kLanes = int64_t(BatchEvaluator::kLanes);
   const int64_t nx = domain.cells()[0], ny = domain.cells()[1];
-  float xs[kLanes] = {}, ys[kLanes] = {}, zs[kLanes] = {}, vals[3][kLanes] = {};  // = {}: for GCC 12's -Wmaybe-uninitialized
+  float xs[kLanes] = {}, ys[kLanes] = {}, zs[kLanes] = {},
+        vals[3][kLanes] = {};  // = {}: for GCC 12's -Wmaybe-uninitialized
   float* outs[3] = {vals[0], vals[1], vals[2]};
   for (int64_t begin = first; begin < first + count; begin += kLanes) {
     const int64_t m = std::min(kLanes, first + count - begin);

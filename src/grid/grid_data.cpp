@@ -13,8 +13,7 @@
 namespace felt {
 
 GridData::GridData(const Domain& domain, int components, Vec3 background, Unset)
-    : domain_(domain), components_(components), background_(background),
-      to_index_(domain.world_to_index()) {
+    : domain_(domain), components_(components), background_(background), to_index_(domain.world_to_index()) {
   FELT_ASSERT(components == 1 || components == 3 || components == 9);
   const double count = double(domain.cell_count()) * components;
   const char* kind = components == 1 ? "scalarcache" : (components == 3 ? "vectorcache" : "matrixcache");
@@ -31,19 +30,28 @@ GridData::GridData(const Domain& domain, int components, Vec3 background)
 
 GridData::GridData(const Domain& domain, int components, Vec3 background, const float* values,
                    std::shared_ptr<const void> owner)
-    : domain_(domain), components_(components), background_(background), to_index_(domain.world_to_index()),
-      count_(size_t(domain.cell_count()) * size_t(components)), owner_(std::move(owner)), values_(values) {
+    : domain_(domain),
+      components_(components),
+      background_(background),
+      to_index_(domain.world_to_index()),
+      count_(size_t(domain.cell_count()) * size_t(components)),
+      owner_(std::move(owner)),
+      values_(values) {
   FELT_ASSERT(components == 1 || components == 3 || components == 9);
   FELT_ASSERT(values != nullptr);
 }
 
 GridData::GridData(const Domain& domain, int components, Vec3 background, SparseBricks bricks)
-    : domain_(domain), components_(components), background_(background), to_index_(domain.world_to_index()),
+    : domain_(domain),
+      components_(components),
+      background_(background),
+      to_index_(domain.world_to_index()),
       count_(size_t(domain.cell_count()) * size_t(components)),
       sparse_(std::make_unique<const SparseBricks>(std::move(bricks))) {
   FELT_ASSERT(components == 1 || components == 3 || components == 9);
   FELT_ASSERT(sparse_->bx == (nx() + kBrick - 1) / kBrick && sparse_->by == (ny() + kBrick - 1) / kBrick &&
-              sparse_->bz == (nz() + kBrick - 1) / kBrick && sparse_->table.size() == size_t(sparse_->bx * sparse_->by * sparse_->bz));
+              sparse_->bz == (nz() + kBrick - 1) / kBrick &&
+              sparse_->table.size() == size_t(sparse_->bx * sparse_->by * sparse_->bz));
 }
 
 uint32_t ConstantBlocks::block_of(const float* value) {
@@ -64,8 +72,8 @@ void SparseBricks::allocate(const ConstantBlocks& constants, size_t stored, int 
   const double bricks = double(bx) * double(by) * double(bz);
   const double count = double(constants.count()) + double(stored);
   if (count >= 4294967295.0) throw Error("too many bricks for " + what);
-  check_allocation(bytes(bricks, count, components),
-                   what + " (" + std::to_string(stored) + " of its " + std::to_string(int64_t(bricks)) + " bricks stored)");
+  check_allocation(bytes(bricks, count, components), what + " (" + std::to_string(stored) + " of its " +
+                                                         std::to_string(int64_t(bricks)) + " bricks stored)");
   constant_blocks = constants.count();
   blocks = uint32_t(count);
   pool.reset(new float[size_t(blocks) * size_t(kCells) * size_t(components)]);
@@ -124,8 +132,8 @@ inline void to_bernstein(const float* p, size_t stride, float* b, size_t out_str
 
 // Minimum and maximum of each component of one sparse block over the cells of its brick
 // inside the domain (a constant block's first cell stands for all of them).
-void block_bounds(const float* block, int64_t mx, int64_t my, int64_t mz, size_t nc, bool constant, float* lo, float* hi,
-                  bool& nan) {
+void block_bounds(const float* block, int64_t mx, int64_t my, int64_t mz, size_t nc, bool constant, float* lo,
+                  float* hi, bool& nan) {
   for (int64_t k = 0; k < (constant ? 1 : mz); ++k)
     for (int64_t j = 0; j < (constant ? 1 : my); ++j)
       for (int64_t i = 0; i < (constant ? 1 : mx); ++i) {
@@ -173,9 +181,10 @@ const GridData::Bricks& GridData::patch_bricks() const {
                 for (int tj = 0; tj < 4; ++tj)
                   for (int ti = 0; ti < 4; ++ti)
                     taps[(tk * 4 + tj) * 4 + ti] = at(tap(0, pi, ti), tap(1, pj, tj), tap(2, pk, tk), int(c));
-              for (int r = 0; r < 16; ++r) to_bernstein(taps + 4 * r, 1, bx_ + 4 * r, 1);                    // along x
-              for (int r = 0; r < 16; ++r) to_bernstein(bx_ + (r / 4) * 16 + r % 4, 4, by_ + (r / 4) * 16 + r % 4, 4);  // y
-              for (int r = 0; r < 16; ++r) to_bernstein(by_ + r, 16, bz_ + r, 16);                            // z
+              for (int r = 0; r < 16; ++r) to_bernstein(taps + 4 * r, 1, bx_ + 4 * r, 1);  // along x
+              for (int r = 0; r < 16; ++r)
+                to_bernstein(bx_ + (r / 4) * 16 + r % 4, 4, by_ + (r / 4) * 16 + r % 4, 4);  // y
+              for (int r = 0; r < 16; ++r) to_bernstein(by_ + r, 16, bz_ + r, 16);           // z
               float lo = fine.lo[brick + c], hi = fine.hi[brick + c];
               for (const float b : bz_) {
                 if (std::isnan(b)) nan = true;
@@ -216,8 +225,8 @@ const GridData::Bricks& GridData::bricks() const {
             const size_t b = size_t((bk * fine.ny + bj) * fine.nx + bi);
             const uint32_t block = s.table[b];
             block_bounds(s.pool.get() + size_t(block) * SparseBricks::kCells * nc, std::min(kBrick, nx() - bi * kBrick),
-                         std::min(kBrick, ny() - bj * kBrick), std::min(kBrick, nz() - bk * kBrick), nc, block < s.constant_blocks,
-                         &fine.lo[b * nc], &fine.hi[b * nc], bricks_.has_nan);
+                         std::min(kBrick, ny() - bj * kBrick), std::min(kBrick, nz() - bk * kBrick), nc,
+                         block < s.constant_blocks, &fine.lo[b * nc], &fine.hi[b * nc], bricks_.has_nan);
           }
     }
     for (int64_t k = 0; k < (sparse_ ? 0 : nz()); ++k)

@@ -2,11 +2,11 @@
 // sparse bricks.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
-#include <cstdint>
 #include <vector>
 
 #include "math/domain.h"
@@ -45,7 +45,9 @@ struct SparseBricks {
   size_t brick_index(int64_t i, int64_t j, int64_t k) const {
     return size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
   }
-  static size_t in_brick(int64_t i, int64_t j, int64_t k) { return size_t(((k & 7) * kSide + (j & 7)) * kSide + (i & 7)); }
+  static size_t in_brick(int64_t i, int64_t j, int64_t k) {
+    return size_t(((k & 7) * kSide + (j & 7)) * kSide + (i & 7));
+  }
   size_t stored() const { return blocks - constant_blocks; }
   // Checks the memory limit for the table and the constant blocks plus `stored` more
   // (an error naming `what` and the bricks stored if over it), then allocates the pool
@@ -90,8 +92,7 @@ class GridData {
   // A vector grid's background is a vector; a scalar grid's is background.x, a matrix
   // grid's background.x in every entry.
   GridData(const Domain& domain, int components, Vec3 background);
-  GridData(const Domain& domain, int components, float background)
-      : GridData(domain, components, Vec3(background)) {}
+  GridData(const Domain& domain, int components, float background) : GridData(domain, components, Vec3(background)) {}
   // The same, values left unset: for a producer that writes every one of them before
   // the grid is read (saves a pass over memory that is about to be overwritten).
   struct Unset {};
@@ -101,7 +102,8 @@ class GridData {
   // Values in memory another owner keeps alive (a NumPy array, through `owner`), in the
   // layout below: nothing is allocated or copied. The owner must not change them while
   // the grid lives.
-  GridData(const Domain& domain, int components, Vec3 background, const float* values, std::shared_ptr<const void> owner);
+  GridData(const Domain& domain, int components, Vec3 background, const float* values,
+           std::shared_ptr<const void> owner);
   // A sparse grid over these bricks (allocated, and checked, by their producer).
   GridData(const Domain& domain, int components, Vec3 background, SparseBricks bricks);
 
@@ -127,15 +129,14 @@ class GridData {
   // "dense, 1.00 MiB" or "sparse, 12 of 512 bricks stored, 25.1 KiB".
   std::string describe_storage() const;
 
-  size_t offset(int64_t i, int64_t j, int64_t k) const {
-    return size_t(((k * ny() + j) * nx() + i) * components_);
-  }
+  size_t offset(int64_t i, int64_t j, int64_t k) const { return size_t(((k * ny() + j) * nx() + i) * components_); }
   // The components of cell (i, j, k), dense or sparse.
   const float* cell(int64_t i, int64_t j, int64_t k) const {
     if (!sparse_) return values_ + offset(i, j, k);
     const SparseBricks& s = *sparse_;
-    return s.pool.get() + (size_t(s.table[s.brick_index(i, j, k)]) * SparseBricks::kCells + SparseBricks::in_brick(i, j, k)) *
-                              size_t(components_);
+    return s.pool.get() +
+           (size_t(s.table[s.brick_index(i, j, k)]) * SparseBricks::kCells + SparseBricks::in_brick(i, j, k)) *
+               size_t(components_);
   }
   float at(int64_t i, int64_t j, int64_t k, int c = 0) const { return cell(i, j, k)[c]; }
   const float* data() const {
@@ -180,7 +181,7 @@ class GridData {
   Outside outside_ = Outside::Background;
   Domain::Affine to_index_;
   size_t count_ = 0;
-  std::unique_ptr<float[]> owned_;  // the values, unless borrowed
+  std::unique_ptr<float[]> owned_;     // the values, unless borrowed
   std::shared_ptr<const void> owner_;  // keeps borrowed values alive
   const float* values_ = nullptr;
   std::unique_ptr<const SparseBricks> sparse_;  // the values, if sparse

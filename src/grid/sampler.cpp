@@ -20,7 +20,8 @@ struct Axis {
 inline void linear_axis(float u, int64_t n, Axis<2>& a) {
   if (n == 1) {
     a.idx[0] = a.idx[1] = 0;
-    a.w[0] = 1; a.w[1] = 0;
+    a.w[0] = 1;
+    a.w[1] = 0;
     a.dw[0] = a.dw[1] = 0;
     return;
   }
@@ -145,7 +146,9 @@ struct SparseCells {
   const float* pool;
   int64_t bx, by;
   explicit SparseCells(const GridData& g)
-      : table(g.sparse_bricks().table.data()), pool(g.sparse_bricks().pool.get()), bx(g.sparse_bricks().bx),
+      : table(g.sparse_bricks().table.data()),
+        pool(g.sparse_bricks().pool.get()),
+        bx(g.sparse_bricks().bx),
         by(g.sparse_bricks().by) {}
   const float* operator()(int64_t i, int64_t j, int64_t k) const {
     const size_t brick = size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
@@ -180,7 +183,8 @@ inline void interpolate(const Cells& cells, const Domain::Affine& t, int order, 
   if (order > 0) {
     // World gradient: d/dx_i = sum_k A[k][i] d/du_k.
     for (int c = 0; c < NC; ++c)
-      for (int i = 0; i < 3; ++i) out[NC + i * NC + c][p] = t.a.m[0][i] * du[c] + t.a.m[1][i] * dv[c] + t.a.m[2][i] * dw[c];
+      for (int i = 0; i < 3; ++i)
+        out[NC + i * NC + c][p] = t.a.m[0][i] * du[c] + t.a.m[1][i] * dv[c] + t.a.m[2][i] * dw[c];
   }
 }
 
@@ -203,8 +207,8 @@ inline void put_background(const GridData& g, int order, float* const* out, size
 }
 
 template <int Taps, int NC, class Cells>
-void sample_points(const GridData& g, int order, const float* x, const float* y, const float* z,
-                   size_t n, float* const* out) {
+void sample_points(const GridData& g, int order, const float* x, const float* y, const float* z, size_t n,
+                   float* const* out) {
   const Domain::Affine& t = g.world_to_index();
   const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
   const Cells cells(g);
@@ -214,8 +218,8 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
     // Written so NaN (and, for a periodic grid, infinity) fails the test and reads as
     // background.
     const bool inside = periodic ? std::isfinite(u) && std::isfinite(v) && std::isfinite(w)
-                            : u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f && v <= float(ny) - 0.5f &&
-                                  w >= -0.5f && w <= float(nz) - 0.5f;
+                                 : u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f && v <= float(ny) - 0.5f &&
+                                       w >= -0.5f && w <= float(nz) - 0.5f;
     if (!inside) {
       put_background<NC>(g, order, out, p);
       continue;
@@ -236,8 +240,8 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
 // product). Its gradient: along an axis beyond the hull the slope at q; along one
 // inside, the interpolant's derivative plus the d-weighted mixed derivatives.
 template <int Taps, int NC, class Cells>
-void sample_extrapolating(const GridData& g, int order, const float* x, const float* y, const float* z,
-                          size_t n, float* const* out) {
+void sample_extrapolating(const GridData& g, int order, const float* x, const float* y, const float* z, size_t n,
+                          float* const* out) {
   const Domain::Affine& t = g.world_to_index();
   const int64_t nx = g.nx(), ny = g.ny(), nz = g.nz();
   const Cells cells(g);
@@ -248,7 +252,8 @@ void sample_extrapolating(const GridData& g, int order, const float* x, const fl
       continue;
     }
     Axis<Taps> ax, ay, az;
-    const float dx = extrapolating_axis(u, nx, ax), dy = extrapolating_axis(v, ny, ay), dz = extrapolating_axis(w, nz, az);
+    const float dx = extrapolating_axis(u, nx, ax), dy = extrapolating_axis(v, ny, ay),
+                dz = extrapolating_axis(w, nz, az);
     if (dx == 0 && dy == 0 && dz == 0) {  // inside the hull (most points): the interpolant itself
       interpolate<Taps, NC>(cells, t, order, ax, ay, az, out, p);
       continue;
@@ -320,7 +325,8 @@ void sample_linear_scalar(const GridData& g, const float* x, const float* y, con
   }
 }
 
-void sample_linear_scalar_dense(const GridData& g, const float* x, const float* y, const float* z, size_t n, float* out) {
+void sample_linear_scalar_dense(const GridData& g, const float* x, const float* y, const float* z, size_t n,
+                                float* out) {
   const int64_t nx = g.nx(), ny = g.ny();
   const int64_t sx = nx > 1 ? 1 : 0, sy = ny > 1 ? nx : 0, sz = g.nz() > 1 ? nx * ny : 0;
   const float* data = g.data();
@@ -334,7 +340,8 @@ void sample_linear_scalar_dense(const GridData& g, const float* x, const float* 
 // A sparse grid's taps. Most samples (343 in 512 of a uniform spread) have all eight in
 // one brick: one table look-up, then strides inside its block; the others look up the
 // brick each tap steps into.
-void sample_linear_scalar_sparse(const GridData& g, const float* x, const float* y, const float* z, size_t n, float* out) {
+void sample_linear_scalar_sparse(const GridData& g, const float* x, const float* y, const float* z, size_t n,
+                                 float* out) {
   const int64_t ax = g.nx() > 1, ay = g.ny() > 1, az = g.nz() > 1;
   const SparseCells<1> cells(g);
   const size_t step[3] = {1, size_t(cells.bx), size_t(cells.bx * cells.by)};
@@ -351,14 +358,15 @@ void sample_linear_scalar_sparse(const GridData& g, const float* x, const float*
     for (int d = 0; d < 8; ++d) {
       const int64_t ui = li + (d & 1 ? ax : 0), uj = lj + (d & 2 ? ay : 0), uk = lk + (d & 4 ? az : 0);
       const size_t b = brick + size_t(ui >> 3) * step[0] + size_t(uj >> 3) * step[1] + size_t(uk >> 3) * step[2];
-      c[d] = cells.pool[size_t(cells.table[b]) * SparseBricks::kCells + size_t(((uk & 7) * 8 + (uj & 7)) * 8 + (ui & 7))];
+      c[d] =
+          cells.pool[size_t(cells.table[b]) * SparseBricks::kCells + size_t(((uk & 7) * 8 + (uj & 7)) * 8 + (ui & 7))];
     }
   });
 }
 
 template <int Taps, template <int> class Cells>
-void sample_taps(const GridData& g, int order, const float* x, const float* y, const float* z,
-                 size_t n, float* const* out) {
+void sample_taps(const GridData& g, int order, const float* x, const float* y, const float* z, size_t n,
+                 float* const* out) {
   if (g.outside() == Outside::Extrapolate) {
     switch (g.components()) {
       case 1: sample_extrapolating<Taps, 1, Cells<1>>(g, order, x, y, z, n, out); return;
@@ -376,16 +384,16 @@ void sample_taps(const GridData& g, int order, const float* x, const float* y, c
 }
 
 template <int Taps>
-void sample_taps(const GridData& g, int order, const float* x, const float* y, const float* z,
-                 size_t n, float* const* out) {
+void sample_taps(const GridData& g, int order, const float* x, const float* y, const float* z, size_t n,
+                 float* const* out) {
   if (g.sparse()) sample_taps<Taps, SparseCells>(g, order, x, y, z, n, out);
   else sample_taps<Taps, DenseCells>(g, order, x, y, z, n, out);
 }
 
 }  // namespace
 
-void sample_grid(const GridData& grid, Interpolation interpolation, int order, const float* x,
-                 const float* y, const float* z, size_t n, float* const* out) {
+void sample_grid(const GridData& grid, Interpolation interpolation, int order, const float* x, const float* y,
+                 const float* z, size_t n, float* const* out) {
   switch (interpolation) {
     case Interpolation::Linear:
       if (order == 0 && grid.components() == 1 && grid.outside() == Outside::Background) {

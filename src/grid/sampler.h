@@ -20,7 +20,7 @@ namespace felt {
 // continues beyond its outermost centres as the interpolant's first-order expansion
 // about the nearest point of their hull (Catmull-Rom with linear ghost cells), so an
 // affine field cached reads back exactly everywhere.
-void sample_grid(const GridData& grid, Interpolation interpolation, int order, const float* x,
-                 const float* y, const float* z, size_t n, float* const* out);
+void sample_grid(const GridData& grid, Interpolation interpolation, int order, const float* x, const float* y,
+                 const float* z, size_t n, float* const* out);
 
 }  // namespace felt

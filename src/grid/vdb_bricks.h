@@ -24,7 +24,8 @@ template <class GridT>
 SparseBricks sparse_layout(const GridT& grid, const Domain& domain, openvdb::Coord first) {
   SparseBricks s = SparseBricks::over(domain);
   constexpr int64_t K = SparseBricks::kSide;
-  check_allocation(double(s.bx) * double(s.by) * double(s.bz) * sizeof(uint32_t), "the brick table of a grid over " + domain.describe());
+  check_allocation(double(s.bx) * double(s.by) * double(s.bz) * sizeof(uint32_t),
+                   "the brick table of a grid over " + domain.describe());
   s.table.assign(size_t(s.bx * s.by * s.bz), 0);
   auto acc = grid.getConstAccessor();
   const int64_t n[3] = {domain.cells()[0], domain.cells()[1], domain.cells()[2]};
@@ -85,7 +86,8 @@ inline std::shared_ptr<GridData> read_sparse(SparseBricks& s, const Domain& doma
         std::fill(block, block + block_floats, background.x);  // cells beyond the domain: never read
         for (int64_t k = bk * K; k < std::min(bk * K + K, n[2]); ++k)
           for (int64_t j = bj * K; j < std::min(bj * K + K, n[1]); ++j)
-            for (int64_t i = bi * K; i < std::min(bi * K + K, n[0]); ++i) get(i, j, k, block + SparseBricks::in_brick(i, j, k) * size_t(nc));
+            for (int64_t i = bi * K; i < std::min(bi * K + K, n[0]); ++i)
+              get(i, j, k, block + SparseBricks::in_brick(i, j, k) * size_t(nc));
       }
   return std::make_shared<GridData>(domain, nc, background, std::move(s));
 }

@@ -52,14 +52,18 @@ class Reader {
   std::string string(const char* what, uint32_t most) {
     const uint32_t n = value<uint32_t>(what);
     if (int64_t(n) > left())
-      throw Corrupt{std::string(what) + " claims " + std::to_string(n) + " bytes, more than the file has left (it is truncated or corrupt)"};
-    if (n > most) throw Corrupt{std::string(what) + " claims " + std::to_string(n) + " bytes, more than any name takes (it is corrupt)"};
+      throw Corrupt{std::string(what) + " claims " + std::to_string(n) +
+                    " bytes, more than the file has left (it is truncated or corrupt)"};
+    if (n > most)
+      throw Corrupt{std::string(what) + " claims " + std::to_string(n) +
+                    " bytes, more than any name takes (it is corrupt)"};
     std::string s = bytes_.substr(size_t(pos_), n);
     pos_ += n;
     return s;
   }
   void skip(int64_t n, const char* what) {
-    if (n < 0 || n > left()) throw Corrupt{std::string(what) + " runs past the end of the file (it is truncated or corrupt)"};
+    if (n < 0 || n > left())
+      throw Corrupt{std::string(what) + " runs past the end of the file (it is truncated or corrupt)"};
     pos_ += n;
   }
 
@@ -70,8 +74,8 @@ class Reader {
 
 // What the copy changes: byte ranges left out, and metadata counts rewritten.
 struct Edits {
-  std::vector<std::pair<int64_t, int64_t>> dropped;          // [from, to)
-  std::vector<std::pair<int64_t, uint32_t>> counts;          // offset of a count, new value
+  std::vector<std::pair<int64_t, int64_t>> dropped;  // [from, to)
+  std::vector<std::pair<int64_t, uint32_t>> counts;  // offset of a count, new value
 };
 
 void check_metadata(Reader& r, Edits* edits) {
@@ -79,7 +83,8 @@ void check_metadata(Reader& r, Edits* edits) {
   const uint32_t count = r.value<uint32_t>("the metadata count");
   // Each entry takes at least three 4-byte lengths.
   if (int64_t(count) * 12 > r.left())
-    throw Corrupt{"it claims " + std::to_string(count) + " metadata entries, more than the file can hold (it is truncated or corrupt)"};
+    throw Corrupt{"it claims " + std::to_string(count) +
+                  " metadata entries, more than the file can hold (it is truncated or corrupt)"};
   uint32_t kept = count;
   for (uint32_t i = 0; i < count; ++i) {
     const int64_t entry = r.at();
@@ -116,7 +121,8 @@ void check(Reader& r, Edits& edits) {
   const int32_t grids = r.value<int32_t>("the grid count");
   // A descriptor takes at least three 4-byte lengths and three 8-byte offsets.
   if (grids < 0 || int64_t(grids) * 36 > r.left())
-    throw Corrupt{"it claims " + std::to_string(grids) + " grids, more than the file can hold (it is truncated or corrupt)"};
+    throw Corrupt{"it claims " + std::to_string(grids) +
+                  " grids, more than the file can hold (it is truncated or corrupt)"};
   for (int32_t g = 0; g < grids; ++g) {
     const std::string name = r.string("a grid name", kLongestName);
     const std::string type = r.string("a grid type", kLongestName);
@@ -155,9 +161,7 @@ std::string checked_vdb_bytes(const std::string& path) {
   Edits edits;
   try {
     check(r, edits);
-  } catch (const Corrupt& c) {
-    throw Error("cannot read '" + path + "': " + c.why);
-  }
+  } catch (const Corrupt& c) { throw Error("cannot read '" + path + "': " + c.why); }
   if (edits.dropped.empty()) return bytes;
   for (const auto& [at, count] : edits.counts) std::memcpy(bytes.data() + at, &count, sizeof count);
   std::string out;

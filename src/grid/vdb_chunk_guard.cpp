@@ -40,8 +40,8 @@ void check_uncompressed_length(std::istream& is, size_t expected) {
   if (!is.good()) OPENVDB_THROW(openvdb::IoError, "the file ends inside a chunk's length (it is truncated)");
   is.seekg(at);
   if (length <= 0 && openvdb::Int64(expected) != -length)
-    OPENVDB_THROW(openvdb::RuntimeError, "expected a " << expected << "-byte uncompressed chunk, found a "
-                                                       << -length << "-byte one (the file is corrupt)");
+    OPENVDB_THROW(openvdb::RuntimeError, "expected a " << expected << "-byte uncompressed chunk, found a " << -length
+                                                       << "-byte one (the file is corrupt)");
 }
 
 // A Blosc chunk whose header claims more compressed bytes than the chunk holds makes
@@ -53,7 +53,8 @@ void check_blosc_chunk(std::istream& is, size_t expected) {
   if (!is.good()) OPENVDB_THROW(openvdb::IoError, "the file ends inside a chunk's length (it is truncated)");
   if (length > 0) {
     if (size_t(length) > expected + BLOSC_MAX_OVERHEAD)
-      OPENVDB_THROW(openvdb::RuntimeError, "a " << length << "-byte compressed chunk for " << expected << " bytes (the file is corrupt)");
+      OPENVDB_THROW(openvdb::RuntimeError,
+                    "a " << length << "-byte compressed chunk for " << expected << " bytes (the file is corrupt)");
     std::vector<char> chunk(static_cast<size_t>(length));
     is.read(chunk.data(), length);
     if (!is.good()) OPENVDB_THROW(openvdb::IoError, "the file ends inside a compressed chunk (it is truncated)");

@@ -10,9 +10,9 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
-#include <vector>
 #include <mutex>
 #include <sstream>
+#include <vector>
 
 #include "grid/cache.h"
 #include "grid/vdb_bricks.h"
@@ -81,8 +81,8 @@ typename GridT::Ptr to_vdb(const GridData& g, typename GridT::ValueType backgrou
   grid->insertMeta("felt_lengths", openvdb::Vec3DMetadata(openvdb::Vec3d(d.lengths().x, d.lengths().y, d.lengths().z)));
   grid->insertMeta("felt_orientation",
                    openvdb::Vec3DMetadata(openvdb::Vec3d(d.orientation().x, d.orientation().y, d.orientation().z)));
-  grid->insertMeta("felt_cells", openvdb::Vec3IMetadata(openvdb::Vec3i(int(d.cells()[0]), int(d.cells()[1]),
-                                                                        int(d.cells()[2]))));
+  grid->insertMeta("felt_cells",
+                   openvdb::Vec3IMetadata(openvdb::Vec3i(int(d.cells()[0]), int(d.cells()[1]), int(d.cells()[2]))));
   // A grid that repeats across space (fftdivfree's periodic velocities, fftnoise) reads back
   // tiling, an extrapolating one (a SELMA map) extrapolating.
   if (g.periodic()) grid->insertMeta("felt_periodic", openvdb::BoolMetadata(true));
@@ -105,7 +105,8 @@ Domain domain_of(const openvdb::GridBase& grid, openvdb::Coord& first, const std
                               Vec3(float(r[0]), float(r[1]), float(r[2])), {c[0], c[1], c[2]});
   }
   const auto map = grid.transform().baseMap();
-  if (!map->isLinear()) throw Error("'" + path + "': grid '" + grid.getName() + "' has a non-linear (frustum) transform");
+  if (!map->isLinear())
+    throw Error("'" + path + "': grid '" + grid.getName() + "' has a non-linear (frustum) transform");
   const openvdb::Mat4d m = map->getAffineMap()->getMat4();
   Mat3 rot;
   Vec3 h;
@@ -119,7 +120,8 @@ Domain domain_of(const openvdb::GridBase& grid, openvdb::Coord& first, const std
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       if (std::fabs(rtr.m[i][j] - (i == j ? 1.0f : 0.0f)) > 1e-4f)
-        throw Error("'" + path + "': grid '" + grid.getName() + "' has a sheared transform, which FELT domains cannot represent");
+        throw Error("'" + path + "': grid '" + grid.getName() +
+                    "' has a sheared transform, which FELT domains cannot represent");
   const openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
   if (box.empty()) throw Error("'" + path + "': grid '" + grid.getName() + "' has no active voxels");
   first = box.min();
@@ -171,7 +173,8 @@ openvdb::GridPtrVecPtr read_vdb_grids(const std::string& path) {
     return stream.getGrids();
   } catch (const std::bad_alloc&) {
     if (!budget.exceeded()) throw;
-    throw Error("cannot read '" + path + "': it is corrupt (reading it asked for more memory than a file of its size can explain)");
+    throw Error("cannot read '" + path +
+                "': it is corrupt (reading it asked for more memory than a file of its size can explain)");
   } catch (const std::ios_base::failure&) {
     throw Error("cannot read '" + path + "': it is corrupt (its grid data ends before its counts say)");
   } catch (const openvdb::Exception& e) {
@@ -187,9 +190,7 @@ void write_vdb_grids(const std::string& path, const openvdb::GridPtrVec& grids) 
       openvdb::io::File file(temp);
       file.write(grids);
       file.close();
-    } catch (const openvdb::Exception& e) {
-      throw Error("cannot write '" + path + "': " + e.what());
-    }
+    } catch (const openvdb::Exception& e) { throw Error("cannot write '" + path + "': " + e.what()); }
   });
 }
 
@@ -210,11 +211,12 @@ void write_vdb(const std::string& path, const std::vector<std::pair<std::string,
       });
     } else if (g->components() == 3) {
       const Vec3 bg = g->background_vector();
-      base = to_vdb<openvdb::Vec3SGrid>(*g, openvdb::Vec3s(bg.x, bg.y, bg.z), [&](int64_t i, int64_t j, int64_t k, bool& differs) {
-        const openvdb::Vec3s v(g->at(i, j, k, 0), g->at(i, j, k, 1), g->at(i, j, k, 2));
-        differs = !same_bits(v[0], bg.x) || !same_bits(v[1], bg.y) || !same_bits(v[2], bg.z);
-        return v;
-      });
+      base = to_vdb<openvdb::Vec3SGrid>(
+          *g, openvdb::Vec3s(bg.x, bg.y, bg.z), [&](int64_t i, int64_t j, int64_t k, bool& differs) {
+            const openvdb::Vec3s v(g->at(i, j, k, 0), g->at(i, j, k, 1), g->at(i, j, k, 2));
+            differs = !same_bits(v[0], bg.x) || !same_bits(v[1], bg.y) || !same_bits(v[2], bg.z);
+            return v;
+          });
       // Velocities as Houdini writes them, so its solvers and Blender read them as such.
       base->setVectorType(openvdb::VEC_CONTRAVARIANT_RELATIVE);
     } else {
@@ -287,11 +289,12 @@ GridRef read_vdb(const std::string& path, const std::string& name) {
   if (auto fg = openvdb::gridPtrCast<openvdb::FloatGrid>(base))
     return fill(*fg, 1, Vec3(fg->background()), [](float* o, float v) { o[0] = v; });
   if (auto vg = openvdb::gridPtrCast<openvdb::Vec3SGrid>(base))
-    return fill(*vg, 3, Vec3(vg->background()[0], vg->background()[1], vg->background()[2]), [](float* o, const openvdb::Vec3s& v) {
-      o[0] = v[0];
-      o[1] = v[1];
-      o[2] = v[2];
-    });
+    return fill(*vg, 3, Vec3(vg->background()[0], vg->background()[1], vg->background()[2]),
+                [](float* o, const openvdb::Vec3s& v) {
+                  o[0] = v[0];
+                  o[1] = v[1];
+                  o[2] = v[2];
+                });
   if (auto dg = openvdb::gridPtrCast<openvdb::DoubleGrid>(base))
     return fill(*dg, 1, Vec3(float(dg->background())), [](float* o, double v) { o[0] = float(v); });
   throw Error("'" + path + "': grid '" + base->getName() + "' holds " + base->valueType() +

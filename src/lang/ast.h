@@ -35,21 +35,21 @@ struct Expr {
   enum class K { Int, Float, Bool, String, Name, Unary, Binary, Assign, IncDec, Call, Index, Tuple };
   K k;
   Loc loc;
-  std::string text;    // Name, Call callee, String contents
+  std::string text;  // Name, Call callee, String contents
   int64_t ival = 0;
   float fval = 0;
   bool bval = false;
-  Tok op = Tok::End;   // Unary, Binary, Assign (= += ...), IncDec (++ --)
-  bool prefix = false; // IncDec
+  Tok op = Tok::End;          // Unary, Binary, Assign (= += ...), IncDec (++ --)
+  bool prefix = false;        // IncDec
   std::vector<ExprPtr> args;  // operands, call arguments, tuple elements, [array, index]
   std::vector<NamedArg> named;
 
   // Annotations (checker)
   Type type;
-  VarRef var;                      // Name
+  VarRef var;                          // Name
   const Overload* overload = nullptr;  // Call of a builtin
   const FuncDecl* func = nullptr;      // Call of a user function
-  std::vector<int> arg_order;      // builtin call: for each parameter, the argument index or -1
+  std::vector<int> arg_order;          // builtin call: for each parameter, the argument index or -1
 
   Expr(K kind, Loc l) : k(kind), loc(l) {}
   ~Expr();  // iterative: a 10^5-term chain must not recurse 10^5 destructors deep
@@ -66,13 +66,13 @@ struct VarDecl {
   std::string name;
   Loc loc;
   Loc type_loc;
-  ExprPtr init;                  // `= expr`
-  bool constructor = false;      // `name(args)`
+  ExprPtr init;              // `= expr`
+  bool constructor = false;  // `name(args)`
   std::vector<ExprPtr> ctor_args;
   std::vector<NamedArg> ctor_named;
   std::vector<int> ctor_order;     // checker: parameter -> argument index
-  bool param = false;            // `param type name = expr;`
-  VarRef var;                    // checker
+  bool param = false;              // `param type name = expr;`
+  VarRef var;                      // checker
   const Overload* ctor = nullptr;  // checker: the constructor builtin
   bool used = false;
 };
@@ -82,10 +82,10 @@ struct Stmt {
   K k;
   Loc loc;
   std::unique_ptr<VarDecl> decl;
-  ExprPtr expr;          // Expr, If/While condition, Return value, For condition
-  StmtPtr init;          // For
-  ExprPtr step;          // For
-  std::vector<StmtPtr> body;  // Block statements
+  ExprPtr expr;                      // Expr, If/While condition, Return value, For condition
+  StmtPtr init;                      // For
+  ExprPtr step;                      // For
+  std::vector<StmtPtr> body;         // Block statements
   StmtPtr then_branch, else_branch;  // If; loop body in then_branch
   // If: the `else if` arms between then_branch and else_branch, in order. A chain is
   // one statement, not a nest, so a long chain costs no depth.
@@ -105,8 +105,8 @@ struct FuncDecl {
 struct Script {
   std::vector<std::unique_ptr<SourceFile>> files;  // the main script and its includes
   std::vector<std::unique_ptr<FuncDecl>> funcs;
-  std::vector<StmtPtr> statements;                  // top level, in order
-  int global_count = 0;                             // checker
+  std::vector<StmtPtr> statements;  // top level, in order
+  int global_count = 0;             // checker
   // Variables a host program (the Python module) defines before the script runs, with
   // their types; RunOptions::host_values gives their values.
   std::vector<std::unique_ptr<VarDecl>> host_globals;

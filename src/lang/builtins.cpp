@@ -2,11 +2,11 @@
 #include "lang/builtins.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <charconv>
-#include <iostream>
 #include <cstdio>
+#include <iostream>
 
 #include "field/evaluate.h"
 #include "grid/vdb_io.h"
@@ -21,9 +21,9 @@ namespace felt::lang {
 
 namespace {
 
-constexpr Kind I = Kind::Int, F = Kind::Float, B = Kind::Bool, S = Kind::String, V = Kind::Vector,
-               M = Kind::Matrix, SF = Kind::ScalarField, VF = Kind::VectorField, MF = Kind::MatrixField,
-               D = Kind::Domain, SC = Kind::ScalarCache, VC = Kind::VectorCache, VOID = Kind::Void;
+constexpr Kind I = Kind::Int, F = Kind::Float, B = Kind::Bool, S = Kind::String, V = Kind::Vector, M = Kind::Matrix,
+               SF = Kind::ScalarField, VF = Kind::VectorField, MF = Kind::MatrixField, D = Kind::Domain,
+               SC = Kind::ScalarCache, VC = Kind::VectorCache, VOID = Kind::Void;
 
 Param p(const std::string& name, Type t) { return {name, t, false, {}, {}}; }
 Param opt(const std::string& name, Type t, Value def) { return {name, t, true, std::move(def), {}}; }
@@ -149,11 +149,12 @@ Registry make_registry() {
   unary_scalar("asin", "arc sine in radians, [-pi/2, pi/2] (NaN outside [-1, 1])", asin);
   unary_scalar("tan", "tangent (radians)", tan);
   unary_scalar("floor", "the largest integer not above x", floor);
-  lifted(r.add("fract", "x - floor(x), in [0, 1] (1 only by rounding, for tiny negative x)"), {p("x", SF)}, SF, [](const std::vector<Field>& f) { return f[0] - floor(f[0]); });
-  lifted(r.add("atan2", "atan2(y, x): the angle of the point (x, y) in radians, [-pi, pi]"), {p("y", SF), p("x", SF)}, SF,
-         [](const std::vector<Field>& f) { return atan2(f[0], f[1]); });
-  lifted(r.add("mod", "a - b floor(a / b): in [0, b) for b > 0 (unlike %, which truncates like C)"), {p("a", SF), p("b", SF)}, SF,
-         [](const std::vector<Field>& f) { return mod(f[0], f[1]); });
+  lifted(r.add("fract", "x - floor(x), in [0, 1] (1 only by rounding, for tiny negative x)"), {p("x", SF)}, SF,
+         [](const std::vector<Field>& f) { return f[0] - floor(f[0]); });
+  lifted(r.add("atan2", "atan2(y, x): the angle of the point (x, y) in radians, [-pi, pi]"), {p("y", SF), p("x", SF)},
+         SF, [](const std::vector<Field>& f) { return atan2(f[0], f[1]); });
+  lifted(r.add("mod", "a - b floor(a / b): in [0, b) for b > 0 (unlike %, which truncates like C)"),
+         {p("a", SF), p("b", SF)}, SF, [](const std::vector<Field>& f) { return mod(f[0], f[1]); });
   unary_scalar("sign", "-1, 0 or 1", sign);
   unary_scalar("mask", "1 where x >= 0, else 0 (eq. 5.3)", mask);
   lifted(r.add("pow", "x to the power y (also written x ^ y)"), {p("x", SF), p("y", SF)}, SF,
@@ -167,7 +168,8 @@ Registry make_registry() {
   {
     Builtin& b = r.add("select", "a where c >= 0, else b, point by point");
     for (Kind k : {SF, VF, MF})
-      lifted(b, {p("c", SF), p("a", k), p("b", k)}, k, [](const std::vector<Field>& f) { return select(f[0], f[1], f[2]); });
+      lifted(b, {p("c", SF), p("a", k), p("b", k)}, k,
+             [](const std::vector<Field>& f) { return select(f[0], f[1], f[2]); });
   }
   lifted(r.add("dot", "inner product (same as a * b)"), {p("a", VF), p("b", VF)}, SF,
          [](const std::vector<Field>& f) { return dot(f[0], f[1]); });
@@ -175,12 +177,17 @@ Registry make_registry() {
          [](const std::vector<Field>& f) { return cross(f[0], f[1]); });
   lifted(r.add("outer", "outer product: outer(a, b)[i][j] = a_i b_j"), {p("a", VF), p("b", VF)}, MF,
          [](const std::vector<Field>& f) { return outer(f[0], f[1]); });
-  lifted(r.add("length", "Euclidean length"), {p("v", VF)}, SF, [](const std::vector<Field>& f) { return length(f[0]); });
-  lifted(r.add("normalize", "v / length(v)"), {p("v", VF)}, VF, [](const std::vector<Field>& f) { return normalize(f[0]); });
-  lifted(r.add("transpose", "matrix transpose"), {p("m", MF)}, MF, [](const std::vector<Field>& f) { return transpose(f[0]); });
+  lifted(r.add("length", "Euclidean length"), {p("v", VF)}, SF,
+         [](const std::vector<Field>& f) { return length(f[0]); });
+  lifted(r.add("normalize", "v / length(v)"), {p("v", VF)}, VF,
+         [](const std::vector<Field>& f) { return normalize(f[0]); });
+  lifted(r.add("transpose", "matrix transpose"), {p("m", MF)}, MF,
+         [](const std::vector<Field>& f) { return transpose(f[0]); });
   lifted(r.add("det", "determinant"), {p("m", MF)}, SF, [](const std::vector<Field>& f) { return det(f[0]); });
-  lifted(r.add("inverse", "matrix inverse"), {p("m", MF)}, MF, [](const std::vector<Field>& f) { return inverse(f[0]); });
-  lifted(r.add("trace", "sum of the diagonal"), {p("m", MF)}, SF, [](const std::vector<Field>& f) { return trace(f[0]); });
+  lifted(r.add("inverse", "matrix inverse"), {p("m", MF)}, MF,
+         [](const std::vector<Field>& f) { return inverse(f[0]); });
+  lifted(r.add("trace", "sum of the diagonal"), {p("m", MF)}, SF,
+         [](const std::vector<Field>& f) { return trace(f[0]); });
   {
     Builtin& b = r.add("component", "component i of a vector, or entry (i, j) of a matrix (also v[i], m[i][j])");
     add_overload(b, {p("v", V), p("i", I)}, F, [](const CallArgs& a) {
@@ -194,7 +201,8 @@ Registry make_registry() {
       return Value(component(a.field("v"), int(i)));
     });
     add_overload(b, {p("m", MF), p("i", I), p("j", I)}, SF, [](const CallArgs& a) {
-      if (a.integer("i") < 0 || a.integer("i") > 2 || a.integer("j") < 0 || a.integer("j") > 2) throw Error("matrix indices must be 0, 1 or 2");
+      if (a.integer("i") < 0 || a.integer("i") > 2 || a.integer("j") < 0 || a.integer("j") > 2)
+        throw Error("matrix indices must be 0, 1 or 2");
       return Value(component(a.field("m"), int(a.integer("i")), int(a.integer("j"))));
     });
   }
@@ -202,12 +210,14 @@ Registry make_registry() {
   // Fields
   add_overload(r.add("identity", "the vectorfield whose value is the position x"), {}, VF,
                [](const CallArgs&) { return Value(identity()); });
-  add_overload(r.add("scalarfield", "a constant scalarfield (numbers also promote by themselves)"), {p("value", SF)}, SF,
+  add_overload(r.add("scalarfield", "a constant scalarfield (numbers also promote by themselves)"), {p("value", SF)},
+               SF, [](const CallArgs& a) { return a.get("value"); });
+  add_overload(r.add("vectorfield", "a constant vectorfield"), {p("value", VF)}, VF,
                [](const CallArgs& a) { return a.get("value"); });
-  add_overload(r.add("vectorfield", "a constant vectorfield"), {p("value", VF)}, VF, [](const CallArgs& a) { return a.get("value"); });
   add_overload(r.add("colorfield", "a constant colorfield (a vectorfield holding RGB)"), {p("value", VF)}, VF,
                [](const CallArgs& a) { return a.get("value"); });
-  add_overload(r.add("matrixfield", "a constant matrixfield"), {p("value", MF)}, MF, [](const CallArgs& a) { return a.get("value"); });
+  add_overload(r.add("matrixfield", "a constant matrixfield"), {p("value", MF)}, MF,
+               [](const CallArgs& a) { return a.get("value"); });
   {
     Builtin& b = r.add("float", "convert to float");
     add_overload(b, {p("x", F)}, F, [](const CallArgs& a) { return Value(a.number("x")); });
@@ -230,12 +240,15 @@ Registry make_registry() {
     add_overload(b, {p("f", SF)}, VF, [](const CallArgs& a) { return Value(grad(a.field("f"))); });
     add_overload(b, {p("f", VF)}, MF, [](const CallArgs& a) { return Value(grad(a.field("f"))); });
   }
-  add_overload(r.add("div", "divergence of a vectorfield"), {p("v", VF)}, SF, [](const CallArgs& a) { return Value(div(a.field("v"))); });
-  add_overload(r.add("curl", "curl of a vectorfield"), {p("v", VF)}, VF, [](const CallArgs& a) { return Value(curl(a.field("v"))); });
+  add_overload(r.add("div", "divergence of a vectorfield"), {p("v", VF)}, SF,
+               [](const CallArgs& a) { return Value(div(a.field("v"))); });
+  add_overload(r.add("curl", "curl of a vectorfield"), {p("v", VF)}, VF,
+               [](const CallArgs& a) { return Value(curl(a.field("v"))); });
   {
     Builtin& b = r.add("compose", "compose(A, X): A evaluated at the positions X(x)");
     for (Kind k : {SF, VF, MF})
-      add_overload(b, {p("a", k), p("x", VF)}, k, [](const CallArgs& a) { return Value(compose(a.field("a"), a.field("x"))); });
+      add_overload(b, {p("a", k), p("x", VF)}, k,
+                   [](const CallArgs& a) { return Value(compose(a.field("a"), a.field("x"))); });
   }
   {
     Builtin& b = r.add("advect", "advect(A, u, dt) = compose(A, identity() - dt * u), eq. 6.4");
@@ -245,9 +258,12 @@ Registry make_registry() {
   }
   {
     Builtin& b = r.add("evaluate", "the value of a field at a point");
-    add_overload(b, {p("f", SF), p("point", V)}, F, [](const CallArgs& a) { return Value(evaluate(a.field("f"), a.vector("point")).scalar()); });
-    add_overload(b, {p("f", VF), p("point", V)}, V, [](const CallArgs& a) { return Value(evaluate(a.field("f"), a.vector("point")).vector()); });
-    add_overload(b, {p("f", MF), p("point", V)}, M, [](const CallArgs& a) { return Value(evaluate(a.field("f"), a.vector("point")).matrix()); });
+    add_overload(b, {p("f", SF), p("point", V)}, F,
+                 [](const CallArgs& a) { return Value(evaluate(a.field("f"), a.vector("point")).scalar()); });
+    add_overload(b, {p("f", VF), p("point", V)}, V,
+                 [](const CallArgs& a) { return Value(evaluate(a.field("f"), a.vector("point")).vector()); });
+    add_overload(b, {p("f", MF), p("point", V)}, M,
+                 [](const CallArgs& a) { return Value(evaluate(a.field("f"), a.vector("point")).matrix()); });
   }
 
   // Domains and caches
@@ -255,7 +271,8 @@ Registry make_registry() {
     Builtin& b = r.add("domain", "an oriented box: domain d(origin, lengths, orientation, dx, dy, dz)");
     add_overload(b, {p("origin", V), p("lengths", V), p("orientation", V), p("dx", F), p("dy", F), p("dz", F)}, D,
                  [](const CallArgs& a) {
-                   return Value(Domain(a.vector("origin"), a.vector("lengths"), a.vector("orientation"), Vec3(a.number("dx"), a.number("dy"), a.number("dz"))));
+                   return Value(Domain(a.vector("origin"), a.vector("lengths"), a.vector("orientation"),
+                                       Vec3(a.number("dx"), a.number("dy"), a.number("dz"))));
                  });
     add_overload(b, {p("origin", V), p("lengths", V), p("orientation", V), p("cellsize", F)}, D, [](const CallArgs& a) {
       const float h = a.number("cellsize");
@@ -287,20 +304,26 @@ Registry make_registry() {
           if (!(options.clamp.lowest <= options.clamp.highest))
             throw Error("scalarcache: lowest must not exceed highest");
         }
-        return Value(std::make_shared<Cache>(a.domain("domain"), t, background, outside_named(a.string("outside")), options));
+        return Value(
+            std::make_shared<Cache>(a.domain("domain"), t, background, outside_named(a.string("outside")), options));
       };
     };
-    Builtin& s = r.add("scalarcache", "a grid of scalars over a domain: scalarcache c(d, background = 0, outside = \"background\", "
-                                      "storage = \"auto\", lowest = -inf, highest = inf)");
+    Builtin& s = r.add("scalarcache",
+                       "a grid of scalars over a domain: scalarcache c(d, background = 0, outside = \"background\", "
+                       "storage = \"auto\", lowest = -inf, highest = inf)");
     s.details = std::string(outside_details) + clamp_details;
-    add_overload(s, {p("domain", D), opt("background", F, 0.0), opt("outside", S, std::string("background")),
-                     opt("storage", S, std::string("auto")), opt("lowest", F, -double(INFINITY)), opt("highest", F, double(INFINITY))},
+    add_overload(s,
+                 {p("domain", D), opt("background", F, 0.0), opt("outside", S, std::string("background")),
+                  opt("storage", S, std::string("auto")), opt("lowest", F, -double(INFINITY)),
+                  opt("highest", F, double(INFINITY))},
                  SC, cache_of(FieldType::Scalar));
-    Builtin& v = r.add("vectorcache", "a grid of vectors over a domain: vectorcache c(d, background = (0, 0, 0), outside = "
-                                      "\"background\", storage = \"auto\")");
+    Builtin& v =
+        r.add("vectorcache", "a grid of vectors over a domain: vectorcache c(d, background = (0, 0, 0), outside = "
+                             "\"background\", storage = \"auto\")");
     v.details = outside_details;
-    add_overload(v, {p("domain", D), opt("background", V, Vec3(0, 0, 0)), opt("outside", S, std::string("background")),
-                     opt("storage", S, std::string("auto"))},
+    add_overload(v,
+                 {p("domain", D), opt("background", V, Vec3(0, 0, 0)), opt("outside", S, std::string("background")),
+                  opt("storage", S, std::string("auto"))},
                  VC, cache_of(FieldType::Vector));
   }
   {
@@ -317,8 +340,8 @@ Registry make_registry() {
       if (seconds > 2.0) {
         char line[160];
         std::snprintf(line, sizeof line, " in %.2f s\n", seconds);
-        (a.err ? *a.err : std::cerr) << "cachewrite: " << c->domain().describe() << ", " << c->grid()->describe_storage() << line
-                                     << std::flush;
+        (a.err ? *a.err : std::cerr) << "cachewrite: " << c->domain().describe() << ", "
+                                     << c->grid()->describe_storage() << line << std::flush;
       }
       return Value();
     };
@@ -327,13 +350,16 @@ Registry make_registry() {
   }
   {
     Builtin& b = r.add("cacheread", "the field interpolating a cache (interpolation = \"linear\" or \"cubic\")");
-    add_overload(b, {p("cache", SC), opt("interpolation", S, std::string("linear"))}, SF,
-                 [](const CallArgs& a) { return Value(a.cache("cache")->read(interpolation_named(a.string("interpolation")))); });
-    add_overload(b, {p("cache", VC), opt("interpolation", S, std::string("linear"))}, VF,
-                 [](const CallArgs& a) { return Value(a.cache("cache")->read(interpolation_named(a.string("interpolation")))); });
+    add_overload(b, {p("cache", SC), opt("interpolation", S, std::string("linear"))}, SF, [](const CallArgs& a) {
+      return Value(a.cache("cache")->read(interpolation_named(a.string("interpolation"))));
+    });
+    add_overload(b, {p("cache", VC), opt("interpolation", S, std::string("linear"))}, VF, [](const CallArgs& a) {
+      return Value(a.cache("cache")->read(interpolation_named(a.string("interpolation"))));
+    });
   }
   {
-    Builtin& b = r.add("writecache", "save a cache as an OpenVDB grid: writecache(c, \"f.%04d.vdb\", name = \"density\", frame = 12)");
+    Builtin& b = r.add(
+        "writecache", "save a cache as an OpenVDB grid: writecache(c, \"f.%04d.vdb\", name = \"density\", frame = 12)");
     b.details =
         "writecache(cache, path, name = \"density\" | \"vel\", frame = F (fills %04d in path), append = false)\n"
         "Scalar caches are FloatGrids (of class fog volume when their background is 0), vector caches Vec3SGrids of\n"
@@ -341,15 +367,17 @@ Registry make_registry() {
         "append = true adds the grid to the file this run last wrote at that path (a frame's grids in one\n"
         "file: density, then vel); without it, or for a file of an earlier run, the file is replaced.";
     for (Kind k : {SC, VC})
-      add_overload(b, {p("cache", k), p("path", S), opt("name", S, std::string(k == SC ? "density" : "vel")),
-                       unset_param("frame", I, "none"), opt("append", B, false)},
+      add_overload(b,
+                   {p("cache", k), p("path", S), opt("name", S, std::string(k == SC ? "density" : "vel")),
+                    unset_param("frame", I, "none"), opt("append", B, false)},
                    VOID, [](const CallArgs& a) {
                      const std::string path = a.output_path(framed_path(a, "writecache"));
                      RunLog* log = a.render ? a.render->log.get() : nullptr;
                      std::vector<std::pair<std::string, GridRef>> grids;
                      if (log) {
                        auto& recent = log->vdb_files;
-                       auto it = std::find_if(recent.begin(), recent.end(), [&](const auto& f) { return f.first == path; });
+                       auto it =
+                           std::find_if(recent.begin(), recent.end(), [&](const auto& f) { return f.first == path; });
                        if (it != recent.end()) {
                          if (a.get("append").as_bool()) grids = std::move(it->second);
                          recent.erase(it);
@@ -360,7 +388,8 @@ Registry make_registry() {
                      write_vdb(path, grids);
                      if (log) {
                        log->vdb_files.emplace_back(path, std::move(grids));
-                       if (log->vdb_files.size() > RunLog::kRecentVdbFiles) log->vdb_files.erase(log->vdb_files.begin());
+                       if (log->vdb_files.size() > RunLog::kRecentVdbFiles)
+                         log->vdb_files.erase(log->vdb_files.begin());
                      }
                      return Value();
                    });
@@ -371,52 +400,65 @@ Registry make_registry() {
         const std::string path = framed_path(a, "readcache");
         GridRef g = read_vdb(path, a.string("name"));
         if (g->components() != component_count(t))
-          throw Error("'" + path + "': grid '" + a.string("name") + "' is not a " + (t == FieldType::Scalar ? "scalar" : "vector") + " grid");
+          throw Error("'" + path + "': grid '" + a.string("name") + "' is not a " +
+                      (t == FieldType::Scalar ? "scalar" : "vector") + " grid");
         auto c = std::make_shared<Cache>(g->domain(), t, g->background_vector());
         c->assign(g);
         return Value(c);
       };
     };
-    add_overload(r.add("readcache", "load a scalar grid from a .vdb file: readcache(\"f.%04d.vdb\", \"gridname\", frame = 12)"),
-                 {p("path", S), opt("name", S, std::string("")), unset_param("frame", I, "none")}, SC, reader(FieldType::Scalar));
+    add_overload(
+        r.add("readcache", "load a scalar grid from a .vdb file: readcache(\"f.%04d.vdb\", \"gridname\", frame = 12)"),
+        {p("path", S), opt("name", S, std::string("")), unset_param("frame", I, "none")}, SC,
+        reader(FieldType::Scalar));
     add_overload(r.add("readvectorcache", "load a vector grid from a .vdb file (frame = F fills %04d)"),
-                 {p("path", S), opt("name", S, std::string("")), unset_param("frame", I, "none")}, VC, reader(FieldType::Vector));
+                 {p("path", S), opt("name", S, std::string("")), unset_param("frame", I, "none")}, VC,
+                 reader(FieldType::Vector));
   }
 
   // Noise
-  add_overload(r.add("random", "a uniform number in [0, 1), a pure function of (seed, index): the same on any thread count or run"),
-               {p("seed", I), opt("index", I, int64_t(0))}, F, [](const CallArgs& a) {
-                 const uint64_t i = uint64_t(a.integer("index"));
-                 return Value(double(unit_float(hash32(seed_of(a.integer("seed")), uint32_t(i), uint32_t(i >> 32)))));
-               });
+  add_overload(
+      r.add("random",
+            "a uniform number in [0, 1), a pure function of (seed, index): the same on any thread count or run"),
+      {p("seed", I), opt("index", I, int64_t(0))}, F, [](const CallArgs& a) {
+        const uint64_t i = uint64_t(a.integer("index"));
+        return Value(double(unit_float(hash32(seed_of(a.integer("seed")), uint32_t(i), uint32_t(i >> 32)))));
+      });
   add_overload(r.add("perlin", "Perlin's improved noise (2002), range about [-1, 1]"), {opt("seed", I, int64_t(0))}, SF,
                [](const CallArgs& a) { return Value(perlin(seed_of(a.integer("seed")))); });
-  add_overload(r.add("worley", "cellular noise: distance to the nearest feature point"), {opt("seed", I, int64_t(0))}, SF,
-               [](const CallArgs& a) { return Value(worley(seed_of(a.integer("seed")))); });
-  add_overload(r.add("fractalsum", "eq. 3.6: sum of rough^i noise(x freq fjump^i), fractional octaves allowed"),
-               {p("noise", SF), opt("octaves", F, 4.0), opt("freq", F, 1.0), opt("fjump", F, 2.0), opt("rough", F, 0.5)}, SF,
-               [](const CallArgs& a) {
-                 return Value(fractal_sum(a.field("noise"), a.number("octaves"), a.number("freq"), a.number("fjump"), a.number("rough")));
-               });
-  add_overload(r.add("fftnoise", "Gaussian noise with a Gaussian spectrum (fig. 3.4): zero mean, unit variance, tiling space with the domain as its period"),
+  add_overload(r.add("worley", "cellular noise: distance to the nearest feature point"), {opt("seed", I, int64_t(0))},
+               SF, [](const CallArgs& a) { return Value(worley(seed_of(a.integer("seed")))); });
+  add_overload(
+      r.add("fractalsum", "eq. 3.6: sum of rough^i noise(x freq fjump^i), fractional octaves allowed"),
+      {p("noise", SF), opt("octaves", F, 4.0), opt("freq", F, 1.0), opt("fjump", F, 2.0), opt("rough", F, 0.5)}, SF,
+      [](const CallArgs& a) {
+        return Value(
+            fractal_sum(a.field("noise"), a.number("octaves"), a.number("freq"), a.number("fjump"), a.number("rough")));
+      });
+  add_overload(r.add("fftnoise", "Gaussian noise with a Gaussian spectrum (fig. 3.4): zero mean, unit variance, tiling "
+                                 "space with the domain as its period"),
                {p("domain", D), opt("length", F, 0.25), opt("seed", I, int64_t(0))}, SF, [](const CallArgs& a) {
-                 return Value(grid_field(fft_noise(a.domain("domain"), a.number("length"), seed_of(a.integer("seed"))), Interpolation::Cubic));
+                 return Value(grid_field(fft_noise(a.domain("domain"), a.number("length"), seed_of(a.integer("seed"))),
+                                         Interpolation::Cubic));
                });
-  add_overload(r.add("noisyvelocity", "eq. 3.9: (N(x), N(x + dx1), N(x + dx2))"),
-               {p("noise", SF), opt("dx1", V, Vec3(0.37f, 1.73f, 2.11f)), opt("dx2", V, Vec3(4.19f, 3.07f, 5.71f))}, VF,
-               [](const CallArgs& a) { return Value(noisy_velocity(a.field("noise"), a.vector("dx1"), a.vector("dx2"))); });
+  add_overload(
+      r.add("noisyvelocity", "eq. 3.9: (N(x), N(x + dx1), N(x + dx2))"),
+      {p("noise", SF), opt("dx1", V, Vec3(0.37f, 1.73f, 2.11f)), opt("dx2", V, Vec3(4.19f, 3.07f, 5.71f))}, VF,
+      [](const CallArgs& a) { return Value(noisy_velocity(a.field("noise"), a.vector("dx1"), a.vector("dx2"))); });
 
   // Level sets, positive inside
   add_overload(r.add("sphere", "level set of a sphere: radius - |x - center|"), {p("center", V), p("radius", F)}, SF,
-               [](const CallArgs& a) { return Value(Field(a.number("radius")) - length(identity() - Field(a.vector("center")))); });
+               [](const CallArgs& a) {
+                 return Value(Field(a.number("radius")) - length(identity() - Field(a.vector("center"))));
+               });
   add_overload(r.add("plane", "level set of a half space: positive on the side the normal points away from"),
                {p("point", V), p("normal", V)}, SF, [](const CallArgs& a) {
                  const float n = length(a.vector("normal"));
                  if (!(n > 0)) throw Error("plane normal must not be zero");
                  return Value((Field(a.vector("point")) - identity()) * Field(a.vector("normal") / n));
                });
-  add_overload(r.add("box", "level set of an axis-aligned box (exact signed distance)"), {p("center", V), p("size", V)}, SF,
-               [](const CallArgs& a) {
+  add_overload(r.add("box", "level set of an axis-aligned box (exact signed distance)"), {p("center", V), p("size", V)},
+               SF, [](const CallArgs& a) {
                  const Field d = identity() - Field(a.vector("center"));
                  Field q[3];
                  for (int i = 0; i < 3; ++i) q[i] = abs(component(d, i)) - Field(0.5f * a.vector("size")[i]);
@@ -455,15 +497,16 @@ Registry make_registry() {
     b.overloads.push_back(std::move(o));
   }
   {
-    Builtin& b = r.add("print", "print values on one line: floats as the shortest decimal that reads back as the same float, vectors as (x, y, z)");
+    Builtin& b = r.add("print", "print values on one line: floats as the shortest decimal that reads back as the same "
+                                "float, vectors as (x, y, z)");
     Overload o;
     o.variadic = true;
     o.result = VOID;
     o.impl = [](const CallArgs&) { return Value(); };  // formatted by the interpreter, which knows the types
     b.overloads.push_back(std::move(o));
   }
-  add_overload(r.add("error", "stop the script with an error at this line: error(\"scheme must be ...\")"), {p("message", S)}, VOID,
-               [](const CallArgs& a) -> Value { throw Error(a.string("message")); });
+  add_overload(r.add("error", "stop the script with an error at this line: error(\"scheme must be ...\")"),
+               {p("message", S)}, VOID, [](const CallArgs& a) -> Value { throw Error(a.string("message")); });
   return r;
 }
 
@@ -489,7 +532,8 @@ bool CallArgs::given(std::string_view name) const {
 const Value& CallArgs::get(std::string_view name) const {
   const Value& v = values[param_index(params, name)];
   if (std::holds_alternative<std::monostate>(v.v))
-    internal_error(__FILE__, __LINE__, ("an argument without a default was read unchecked: " + std::string(name)).c_str());
+    internal_error(__FILE__, __LINE__,
+                   ("an argument without a default was read unchecked: " + std::string(name)).c_str());
   return v;
 }
 
@@ -527,8 +571,9 @@ std::string Overload::signature(const std::string& name) const {
       // A constant field default shows its value: emission = (0, 0, 0).
       const Value& d = params[i].default_value;
       const bool constant_field = std::holds_alternative<Field>(d.v) && !d.as_field().node()->depends_on_position();
-      const std::string v = constant_field ? format_value(plain_value(d.as_field()), Type(plain_of(params[i].type.kind)))
-                                           : format_value(d, params[i].type);
+      const std::string v = constant_field
+                                ? format_value(plain_value(d.as_field()), Type(plain_of(params[i].type.kind)))
+                                : format_value(d, params[i].type);
       s += " = " + (params[i].type.kind == Kind::String ? "\"" + v + "\"" : v);
     }
   }
@@ -552,7 +597,8 @@ const Overload* resolve_overload(const Builtin& b, const std::vector<Type>& posi
     bool ok = true;
     for (size_t i = 0; i < positional.size(); ++i) ord[i] = int(i);
     for (size_t k = 0; k < named.size() && ok; ++k) {
-      auto it = std::find_if(o.params.begin(), o.params.end(), [&](const Param& p) { return p.name == named[k].first; });
+      auto it =
+          std::find_if(o.params.begin(), o.params.end(), [&](const Param& p) { return p.name == named[k].first; });
       if (it == o.params.end() || ord[size_t(it - o.params.begin())] != -1) ok = false;
       else ord[size_t(it - o.params.begin())] = int(positional.size() + k);
     }
@@ -677,8 +723,10 @@ std::string format_value(const Value& v, const Type& t) {
     case Kind::Domain: return "<domain " + v.as_domain().describe() + ">";
     case Kind::ScalarCache:
     case Kind::VectorCache:
-      return "<" + type_name(t) + " " + v.as_cache()->domain().describe() + ", " + v.as_cache()->grid()->describe_storage() + ">";
-    case Kind::Camera: return "<camera " + std::to_string(v.as_camera().width()) + "x" + std::to_string(v.as_camera().height()) + ">";
+      return "<" + type_name(t) + " " + v.as_cache()->domain().describe() + ", " +
+             v.as_cache()->grid()->describe_storage() + ">";
+    case Kind::Camera:
+      return "<camera " + std::to_string(v.as_camera().width()) + "x" + std::to_string(v.as_camera().height()) + ">";
     case Kind::Light: return v.as_light().kind == Light::Kind::Point ? "<point light>" : "<directional light>";
     case Kind::Shape:
       return "<shape " + std::to_string(v.as_shape().vertices.size()) + " vertices, " +

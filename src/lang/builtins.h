@@ -6,8 +6,8 @@
 #include <functional>
 #include <map>
 #include <memory>
-#include <set>
 #include <ostream>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -50,7 +50,7 @@ struct RenderOverrides {
   int width = 0, height = 0;
   float step = 0;
   std::string output;
-  int frame = -1;  // fills %04d in output names when set
+  int frame = -1;      // fills %04d in output names when set
   std::string suffix;  // inserted before the extension of every file written (wedges)
   // felt run --strip K/N: render() makes strip K of N of its image (RenderSettings::strip),
   // written as an EXR strip named NAME.stripKofN.exr (felt assemble joins them).
@@ -69,7 +69,7 @@ struct RenderOverrides {
 // unless the script passes it: test `a.given("shadowstep")` rather than a sentinel.
 struct CallArgs {
   const std::vector<Param>* params = nullptr;
-  std::vector<Value> values;  // in parameter order; std::monostate where not given
+  std::vector<Value> values;    // in parameter order; std::monostate where not given
   std::ostream* out = nullptr;  // print's destination
   std::ostream* err = nullptr;  // the driver's error stream: statistics, warnings
   const RenderOverrides* render = nullptr;
@@ -124,9 +124,9 @@ Param optional_param(const std::string& name, Type t, Value def);
 // passed; `doc` says what omitting it means, for `felt help` ("step", "bounds", "none").
 Param unset_param(const std::string& name, Type t, std::string doc);
 void add_overload(Builtin& b, std::vector<Param> params, Type result, std::function<Value(const CallArgs&)> impl);
-void register_render_builtins(Registry& r);  // builtins_render.cpp
-void register_shape_builtins(Registry& r);   // builtins_shape.cpp
-void register_fluid_builtins(Registry& r);   // builtins_fluid.cpp
+void register_render_builtins(Registry& r);    // builtins_render.cpp
+void register_shape_builtins(Registry& r);     // builtins_shape.cpp
+void register_fluid_builtins(Registry& r);     // builtins_fluid.cpp
 void register_particle_builtins(Registry& r);  // builtins_particles.cpp
 
 // Overload resolution, one rule for the checker and the Python module: the cheapest

@@ -22,10 +22,8 @@ constexpr Kind I = Kind::Int, F = Kind::Float, S = Kind::String, SF = Kind::Scal
 
 std::string bytes_text(double bytes) {
   char b[32];
-  if (bytes >= 1024.0 * 1024 * 1024)
-    std::snprintf(b, sizeof b, "%.2f GiB", bytes / (1024.0 * 1024 * 1024));
-  else
-    std::snprintf(b, sizeof b, "%.0f MiB", bytes / (1024.0 * 1024));
+  if (bytes >= 1024.0 * 1024 * 1024) std::snprintf(b, sizeof b, "%.2f GiB", bytes / (1024.0 * 1024 * 1024));
+  else std::snprintf(b, sizeof b, "%.0f MiB", bytes / (1024.0 * 1024));
   return b;
 }
 
@@ -45,10 +43,8 @@ double peak_resident_bytes() {
 
 std::string seconds_text(double s) {
   char b[32];
-  if (s < 120)
-    std::snprintf(b, sizeof b, "%.2f s", s);
-  else
-    std::snprintf(b, sizeof b, "%dm%02ds", int(s / 60), int(std::fmod(s, 60.0)));
+  if (s < 120) std::snprintf(b, sizeof b, "%.2f s", s);
+  else std::snprintf(b, sizeof b, "%dm%02ds", int(s / 60), int(std::fmod(s, 60.0)));
   return b;
 }
 
@@ -56,11 +52,13 @@ std::string seconds_text(double s) {
 
 void register_fluid_builtins(Registry& r) {
   {
-    Builtin& b = r.add("fftdivfree", "the divergence-free part of u, sampled on the region's cells and projected by FFT (ch. 6.1)");
+    Builtin& b = r.add("fftdivfree",
+                       "the divergence-free part of u, sampled on the region's cells and projected by FFT (ch. 6.1)");
     b.details =
         "fftdivfree(u, region, boundary = \"periodic\" | \"closed\")\n"
         "Samples u at the cell centres of region, removes its gradient part and returns the result as a cached\n"
-        "vectorfield (trilinear, like cacheread). \"periodic\": the flow repeats across space with the region as its period (the notes); the mean\n"
+        "vectorfield (trilinear, like cacheread). \"periodic\": the flow repeats across space with the region as its "
+        "period (the notes); the mean\n"
         "velocity is kept. \"closed\": the region's faces are walls with zero normal velocity (smoke in a box);\n"
         "outside the region the velocity is 0. The divergence of the result's Fourier (periodic) or sine/cosine\n"
         "(closed) series is zero to round-off; the result is bit-identical on any thread count. See docs/fluids.md.";
@@ -73,9 +71,10 @@ void register_fluid_builtins(Registry& r) {
                    return Value(grid_field(fft_divergence_free(a.field("u"), a.domain("region"), boundary)));
                  });
   }
-  add_overload(r.add("integral", "the integral of a scalarfield over a domain (midpoint rule on its cells): mass, centroids"),
-               {param("f", SF), param("domain", D)}, F,
-               [](const CallArgs& a) { return Value(float(integrate(a.field("f"), a.domain("domain")))); });
+  add_overload(
+      r.add("integral", "the integral of a scalarfield over a domain (midpoint rule on its cells): mass, centroids"),
+      {param("f", SF), param("domain", D)}, F,
+      [](const CallArgs& a) { return Value(float(integrate(a.field("f"), a.domain("domain")))); });
   add_overload(r.add("maximum", "the largest value of a scalarfield at a domain's cell centres (NaN if any is NaN)"),
                {param("f", SF), param("domain", D)}, F,
                [](const CallArgs& a) { return Value(float(maximum_over_cells(a.field("f"), a.domain("domain")))); });
@@ -88,7 +87,8 @@ void register_fluid_builtins(Registry& r) {
         const Domain& d = a.domain("domain");
         lo = Vec3(INFINITY), hi = Vec3(-INFINITY);
         for (int c = 0; c < 8; ++c) {
-          const Vec3 p = d.to_world(Vec3(c & 1 ? d.lengths().x : 0, c & 2 ? d.lengths().y : 0, c & 4 ? d.lengths().z : 0));
+          const Vec3 p =
+              d.to_world(Vec3(c & 1 ? d.lengths().x : 0, c & 2 ? d.lengths().y : 0, c & 4 ? d.lengths().z : 0));
           for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], p[i]), hi[i] = std::max(hi[i], p[i]);
         }
       }
@@ -102,12 +102,15 @@ void register_fluid_builtins(Registry& r) {
     Builtin& upper = r.add("upperbound", "a guaranteed upper bound of a scalarfield over a domain's box, or all space");
     Builtin& lower = r.add("lowerbound", "a guaranteed lower bound of a scalarfield over a domain's box, or all space");
     upper.details = lower.details =
-        "upperbound(f, domain), upperbound(f): from interval arithmetic over the box (a rotated domain's world-aligned\n"
+        "upperbound(f, domain), upperbound(f): from interval arithmetic over the box (a rotated domain's "
+        "world-aligned\n"
         "hull), so as tight as the field's bounds: exact for a constant, the cells' range for a linear cache, the\n"
         "Bernstein hull for a cubic one. NaN where the field may be NaN.";
-    add_overload(upper, {param("f", SF), param("domain", D)}, F, [bound_over](const CallArgs& a) { return bound_over(a, true, false); });
+    add_overload(upper, {param("f", SF), param("domain", D)}, F,
+                 [bound_over](const CallArgs& a) { return bound_over(a, true, false); });
     add_overload(upper, {param("f", SF)}, F, [bound_over](const CallArgs& a) { return bound_over(a, true, true); });
-    add_overload(lower, {param("f", SF), param("domain", D)}, F, [bound_over](const CallArgs& a) { return bound_over(a, false, false); });
+    add_overload(lower, {param("f", SF), param("domain", D)}, F,
+                 [bound_over](const CallArgs& a) { return bound_over(a, false, false); });
     add_overload(lower, {param("f", SF)}, F, [bound_over](const CallArgs& a) { return bound_over(a, false, true); });
   }
   {
@@ -120,7 +123,8 @@ void register_fluid_builtins(Registry& r) {
         "  for (int frame = firstframe; frame <= lastframe; frame++) { ...; endframe(frame, firstframe, lastframe); }";
     add_overload(b, {param("frame", I), param("first", I), param("last", I)}, VOID, [](const CallArgs& a) {
       const int64_t frame = a.integer("frame"), first = a.integer("first"), last = a.integer("last");
-      if (last < first) throw Error("endframe: last frame " + std::to_string(last) + " is before the first, " + std::to_string(first));
+      if (last < first)
+        throw Error("endframe: last frame " + std::to_string(last) + " is before the first, " + std::to_string(first));
       RunLog fallback;
       RunLog& log = a.render && a.render->log ? *a.render->log : fallback;
       const auto now = RunLog::Clock::now();
@@ -132,15 +136,16 @@ void register_fluid_builtins(Registry& r) {
       // A bar of 20 marks over the run's frames, so the lines read as progress too.
       const int marks = int(20 * done / total);
       const std::string bar = "[" + std::string(size_t(marks), '#') + std::string(size_t(20 - marks), '.') + "]";
-      std::string line = "frame " + std::to_string(frame) + " " + bar + " (" + std::to_string(done) + " of " + std::to_string(total) +
-                         ", " + std::to_string(int(100.0 * double(done) / double(total))) + "%): " + seconds_text(frame_s) + ", " +
-                         seconds_text(run_s) + " in all";
+      std::string line = "frame " + std::to_string(frame) + " " + bar + " (" + std::to_string(done) + " of " +
+                         std::to_string(total) + ", " + std::to_string(int(100.0 * double(done) / double(total))) +
+                         "%): " + seconds_text(frame_s) + ", " + seconds_text(run_s) + " in all";
       if (done < total) line += ", about " + seconds_text(run_s / log.frames_done * double(total - done)) + " to go";
       line += "; " + bytes_text(resident_bytes()) + " resident, peak " + bytes_text(peak_resident_bytes());
       if (!log.frame_files.empty()) {
         line += "; wrote";
         for (size_t i = 0; i < log.frame_files.size(); ++i)  // once each, in order
-          if (std::find(log.frame_files.begin(), log.frame_files.begin() + long(i), log.frame_files[i]) == log.frame_files.begin() + long(i))
+          if (std::find(log.frame_files.begin(), log.frame_files.begin() + long(i), log.frame_files[i]) ==
+              log.frame_files.begin() + long(i))
             line += " " + log.frame_files[i];
       }
       (a.err ? *a.err : std::cerr) << line << "\n" << std::flush;

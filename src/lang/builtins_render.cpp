@@ -38,7 +38,8 @@ Phase phase_named(const std::string& s, float g, float n, float mu) {
 
 // Fournier-Forand given its backscatter fraction B instead of mu (A.12).
 Phase phase_by_backscatter(const std::string& s, float n, float backscatter) {
-  if (s != "ff" && s != "fournier-forand") throw Error("backscatter = ... is a parameter of phase = \"ff\", not \"" + s + "\"");
+  if (s != "ff" && s != "fournier-forand")
+    throw Error("backscatter = ... is a parameter of phase = \"ff\", not \"" + s + "\"");
   return Phase::fournier_forand_backscatter(n, backscatter);
 }
 
@@ -50,19 +51,22 @@ int checked_int(int64_t v, const char* what) {
 }  // namespace
 
 void register_render_builtins(Registry& r) {
-  add_overload(r.add("camera", "a pinhole camera: camera(eye, lookat, up, fov_degrees, width, height)"),
-               {param("eye", V), param("lookat", V), optional_param("up", V, Vec3(0, 1, 0)), optional_param("fov", F, 40.0),
-                optional_param("width", I, int64_t(640)), optional_param("height", I, int64_t(480))},
-               C, [](const CallArgs& a) {
-                 return Value(Camera::perspective(a.vector("eye"), a.vector("lookat"), a.vector("up"), a.number("fov"), checked_int(a.integer("width"), "width"),
-                                                  checked_int(a.integer("height"), "height")));
-               });
+  add_overload(
+      r.add("camera", "a pinhole camera: camera(eye, lookat, up, fov_degrees, width, height)"),
+      {param("eye", V), param("lookat", V), optional_param("up", V, Vec3(0, 1, 0)), optional_param("fov", F, 40.0),
+       optional_param("width", I, int64_t(640)), optional_param("height", I, int64_t(480))},
+      C, [](const CallArgs& a) {
+        return Value(Camera::perspective(a.vector("eye"), a.vector("lookat"), a.vector("up"), a.number("fov"),
+                                         checked_int(a.integer("width"), "width"),
+                                         checked_int(a.integer("height"), "height")));
+      });
   add_overload(r.add("orthocamera", "an orthographic camera: orthocamera(eye, lookat, up, view_height, width, height)"),
                {param("eye", V), param("lookat", V), optional_param("up", V, Vec3(0, 1, 0)), param("viewheight", F),
                 optional_param("width", I, int64_t(640)), optional_param("height", I, int64_t(480))},
                C, [](const CallArgs& a) {
-                 return Value(Camera::orthographic(a.vector("eye"), a.vector("lookat"), a.vector("up"), a.number("viewheight"),
-                                                   checked_int(a.integer("width"), "width"), checked_int(a.integer("height"), "height")));
+                 return Value(Camera::orthographic(a.vector("eye"), a.vector("lookat"), a.vector("up"),
+                                                   a.number("viewheight"), checked_int(a.integer("width"), "width"),
+                                                   checked_int(a.integer("height"), "height")));
                });
   add_overload(r.add("pointlight", "a point light: pointlight(position, rgb intensity)"),
                {param("position", V), optional_param("color", V, Vec3(1, 1, 1))}, L, [](const CallArgs& a) {
@@ -83,10 +87,12 @@ void register_render_builtins(Registry& r) {
                });
   Builtin& b = r.add("render", "ray-march density and colour fields into an image (.exr or .png), eqs. 1.1-1.4");
   b.details =
-      "render(path, camera, density, bounds, emission = (0,0,0), scattering = (1,1,1), lights = light[], light = one light,\n"
+      "render(path, camera, density, bounds, emission = (0,0,0), scattering = (1,1,1), lights = light[], light = one "
+      "light,\n"
       "       kappa = 1, step = 0.01, sampling = \"constant\" | \"linear\" | \"jittered\" | \"subdivide\",\n"
       "       samples = 4, shadows = \"exact\" | \"grid\", shadowstep = step, shadowres = 64, shadowdomain = bounds,\n"
-      "       phase = \"isotropic\" | \"hg\" | \"ff\", g = 0, n = 1.1, mu = 3.5, backscatter = B (ff by (n, B) instead of mu),\n"
+      "       phase = \"isotropic\" | \"hg\" | \"ff\", g = 0, n = 1.1, mu = 3.5, backscatter = B (ff by (n, B) instead "
+      "of mu),\n"
       "       threshold = 0.001, frame = F (fills %04d in path), background = (0,0,0) (png only), seed = 0)\n"
       "The march runs where camera rays cross `bounds`. EXR holds premultiplied RGBA (A = 1 - T).\n"
       "felt run --width W --height H --step S -o PATH override the script; -o names one image, so a second\n"
@@ -94,17 +100,30 @@ void register_render_builtins(Registry& r) {
       "Statistics of each render go to the error stream.";
   add_overload(
       b,
-      {param("path", S), param("camera", C), param("density", SF), param("bounds", D),
-       optional_param("emission", VF, Field(Vec3(0, 0, 0))), optional_param("scattering", VF, Field(Vec3(1, 1, 1))),
+      {param("path", S),
+       param("camera", C),
+       param("density", SF),
+       param("bounds", D),
+       optional_param("emission", VF, Field(Vec3(0, 0, 0))),
+       optional_param("scattering", VF, Field(Vec3(1, 1, 1))),
        optional_param("lights", Type(L, true), std::make_shared<Array>()),
-       optional_param("kappa", F, 1.0), optional_param("step", F, 0.01),
-       optional_param("sampling", S, std::string("constant")), optional_param("samples", I, int64_t(4)),
-       optional_param("shadows", S, std::string("exact")), unset_param("shadowstep", F, "step"),
-       optional_param("shadowres", I, int64_t(64)), unset_param("shadowdomain", D, "bounds"),
-       optional_param("phase", S, std::string("isotropic")), optional_param("g", F, 0.0), optional_param("n", F, 1.1),
-       optional_param("mu", F, 3.5), unset_param("backscatter", F, "none (ff by n and mu)"),
-       optional_param("threshold", F, 0.001), unset_param("frame", I, "none"),
-       optional_param("background", V, Vec3(0, 0, 0)), optional_param("seed", I, int64_t(0)),
+       optional_param("kappa", F, 1.0),
+       optional_param("step", F, 0.01),
+       optional_param("sampling", S, std::string("constant")),
+       optional_param("samples", I, int64_t(4)),
+       optional_param("shadows", S, std::string("exact")),
+       unset_param("shadowstep", F, "step"),
+       optional_param("shadowres", I, int64_t(64)),
+       unset_param("shadowdomain", D, "bounds"),
+       optional_param("phase", S, std::string("isotropic")),
+       optional_param("g", F, 0.0),
+       optional_param("n", F, 1.1),
+       optional_param("mu", F, 3.5),
+       unset_param("backscatter", F, "none (ff by n and mu)"),
+       optional_param("threshold", F, 0.001),
+       unset_param("frame", I, "none"),
+       optional_param("background", V, Vec3(0, 0, 0)),
+       optional_param("seed", I, int64_t(0)),
        unset_param("light", L, "none")},
       Kind::Void, [](const CallArgs& a) {
         const RenderOverrides ov = a.render ? *a.render : RenderOverrides{};
@@ -128,8 +147,9 @@ void register_render_builtins(Registry& r) {
         if (a.given("shadowstep")) s.shadow_step = a.number("shadowstep");
         s.shadow_resolution = int(std::clamp<int64_t>(a.integer("shadowres"), 0, 100000));
         if (a.given("shadowdomain")) s.shadow_domain = a.domain("shadowdomain");
-        s.phase = a.given("backscatter") ? phase_by_backscatter(a.string("phase"), a.number("n"), a.number("backscatter"))
-                                         : phase_named(a.string("phase"), a.number("g"), a.number("n"), a.number("mu"));
+        s.phase = a.given("backscatter")
+                      ? phase_by_backscatter(a.string("phase"), a.number("n"), a.number("backscatter"))
+                      : phase_named(a.string("phase"), a.number("g"), a.number("n"), a.number("mu"));
         s.threshold = a.number("threshold");
         s.seed = uint32_t(a.integer("seed") & 0xffffffff);
         s.progress = progress_enabled();
@@ -164,9 +184,9 @@ void register_render_builtins(Registry& r) {
         std::snprintf(line, sizeof line,
                       "render: %s (%dx%d) in %.2f s, %.2f M samples, %.2f M samples/s, %.0f%% in field evaluation, "
                       "%.0f%% of the bounds skipped as empty\n",
-                      to_file ? ("wrote " + path).c_str() : "rendered", img.width, img.height, stats.seconds, double(stats.samples) * 1e-6,
-                      double(stats.samples) * 1e-6 / std::max(stats.seconds, 1e-9), 100.0 * std::min(share, 1.0),
-                      100.0 * stats.empty_fraction);
+                      to_file ? ("wrote " + path).c_str() : "rendered", img.width, img.height, stats.seconds,
+                      double(stats.samples) * 1e-6, double(stats.samples) * 1e-6 / std::max(stats.seconds, 1e-9),
+                      100.0 * std::min(share, 1.0), 100.0 * stats.empty_fraction);
         (a.err ? *a.err : std::cerr) << line << std::flush;
         if (ov.images) ov.images->push_back(std::move(img));
         return Value();

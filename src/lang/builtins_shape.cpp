@@ -32,11 +32,13 @@ void register_shape_builtins(Registry& r) {
                  write_mesh(a.output_path(a.string("path")), a.shape("shape"));
                  return Value();
                });
-  add_overload(r.add("meshlevelset", "signed distance to a closed shape, positive inside, cached over a domain"),
-               {param("shape", SH), param("domain", D), optional_param("bandwidth", F, 3.0)}, SF, [](const CallArgs& a) {
-                 return Value(grid_field(mesh_to_levelset(a.shape("shape"), a.domain("domain"), a.number("bandwidth"))));
-               });
-  Builtin& ls2shape = r.add("ls2shape", "the zero surface of a level set (positive inside) sampled over a domain, as a shape");
+  add_overload(
+      r.add("meshlevelset", "signed distance to a closed shape, positive inside, cached over a domain"),
+      {param("shape", SH), param("domain", D), optional_param("bandwidth", F, 3.0)}, SF, [](const CallArgs& a) {
+        return Value(grid_field(mesh_to_levelset(a.shape("shape"), a.domain("domain"), a.number("bandwidth"))));
+      });
+  Builtin& ls2shape =
+      r.add("ls2shape", "the zero surface of a level set (positive inside) sampled over a domain, as a shape");
   ls2shape.details =
       "ls2shape(levelset, domain), or ls2shape(levelset): the domain is found from the level set's interval bounds\n"
       "(the box where it can be >= 0, to a 64th of its size, within 10^4 of the origin), with the cells of the\n"
@@ -47,12 +49,15 @@ void register_shape_builtins(Registry& r) {
     const Field& f = a.field("levelset");
     return shape(levelset_to_mesh(f, levelset_domain(f)));
   });
-  add_overload(r.add("splat", "ch. 3.6: a cached field from a vertex attribute, spheres of `radius` averaged where they overlap"),
-               {param("shape", SH), param("attribute", S), param("domain", D), param("radius", F),
-                optional_param("fallback", F, 0.0)},
-               SF, [](const CallArgs& a) {
-                 return Value(grid_field(splat_attribute(a.shape("shape"), a.string("attribute"), a.domain("domain"), a.number("radius"), a.number("fallback"))));
-               });
+  add_overload(
+      r.add("splat",
+            "ch. 3.6: a cached field from a vertex attribute, spheres of `radius` averaged where they overlap"),
+      {param("shape", SH), param("attribute", S), param("domain", D), param("radius", F),
+       optional_param("fallback", F, 0.0)},
+      SF, [](const CallArgs& a) {
+        return Value(grid_field(splat_attribute(a.shape("shape"), a.string("attribute"), a.domain("domain"),
+                                                a.number("radius"), a.number("fallback"))));
+      });
   add_overload(r.add("setattribute", "a copy of a shape whose vertices carry a field's values as a named attribute"),
                {param("shape", SH), param("attribute", S), param("values", SF)}, SH, [](const CallArgs& a) {
                  Mesh m = a.shape("shape");
@@ -70,26 +75,30 @@ void register_shape_builtins(Registry& r) {
         "interval bounds and cell centres show no inside on the region prunes all its completions, and no empty\n"
         "piece is returned (prune = false returns all 2^N, empty ones too). A piece may still have several\n"
         "connected parts: pieces(levelset, region) splits them.";
-    add_overload(b, {param("l0", SF), param("knives", Type(SF, true)), param("region", D), optional_param("form", S, std::string("min")),
-                     optional_param("prune", Kind::Bool, true)},
+    add_overload(b,
+                 {param("l0", SF), param("knives", Type(SF, true)), param("region", D),
+                  optional_param("form", S, std::string("min")), optional_param("prune", Kind::Bool, true)},
                  Type(SF, true), [](const CallArgs& a) {
                    const std::string& form = a.string("form");
-                   if (form != "min" && form != "product") throw Error("knifecut: form must be \"min\" or \"product\", got \"" + form + "\"");
+                   if (form != "min" && form != "product")
+                     throw Error("knifecut: form must be \"min\" or \"product\", got \"" + form + "\"");
                    std::vector<Field> knives;
                    for (const Value& k : *a.get("knives").as_array()) knives.push_back(k.as_field());
                    CutStats stats;
-                   const std::vector<Field> pieces = knife_cut(a.field("l0"), knives, a.domain("region"),
-                                                               form == "min" ? CutForm::Min : CutForm::Product, &stats,
-                                                               a.get("prune").as_bool());
-                   (a.err ? *a.err : std::cerr) << "knifecut: " << stats.pieces << " of " << stats.patterns
-                                                << " sign patterns kept, " << stats.tested << " partial pieces tested\n";
+                   const std::vector<Field> pieces =
+                       knife_cut(a.field("l0"), knives, a.domain("region"),
+                                 form == "min" ? CutForm::Min : CutForm::Product, &stats, a.get("prune").as_bool());
+                   (a.err ? *a.err : std::cerr)
+                       << "knifecut: " << stats.pieces << " of " << stats.patterns << " sign patterns kept, "
+                       << stats.tested << " partial pieces tested\n";
                    auto out = std::make_shared<Array>();
                    for (const Field& f : pieces) out->push_back(Value(f));
                    return Value(out);
                  });
   }
   {
-    Builtin& b = r.add("pieces", "the connected parts of a level set's inside, meshed over a region: one shape each, largest first");
+    Builtin& b = r.add(
+        "pieces", "the connected parts of a level set's inside, meshed over a region: one shape each, largest first");
     b.details =
         "Besides the largest, parts enclosing less than a cell of the region are dropped: below its resolution,\n"
         "they are the slivers marching cubes leaves at creases and thin edges (min() of a level set and a knife).";
@@ -103,7 +112,9 @@ void register_shape_builtins(Registry& r) {
     });
   }
   {
-    Builtin& b = r.add("translate", "a shape moved by an offset, or a level set moved by it (compose(f, identity() - offset)): exploded views");
+    Builtin& b = r.add(
+        "translate",
+        "a shape moved by an offset, or a level set moved by it (compose(f, identity() - offset)): exploded views");
     add_overload(b, {param("shape", SH), param("offset", V)}, SH, [](const CallArgs& a) {
       Mesh m = a.shape("shape");
       for (Vec3& v : m.vertices) v = v + a.vector("offset");
@@ -114,28 +125,33 @@ void register_shape_builtins(Registry& r) {
     });
   }
   {
-    Builtin& b = r.add("transferattribute", "ch. 4.3: a copy of a shape whose vertices carry a reference's attributes, sampled at X(vertex)");
+    Builtin& b =
+        r.add("transferattribute",
+              "ch. 4.3: a copy of a shape whose vertices carry a reference's attributes, sampled at X(vertex)");
     b.details =
         "transferattribute(object, reference, X): each vertex x of the object takes every attribute of the reference\n"
         "at the reference's closest surface point to X(x), interpolated over its triangle (X: a nacelle warp, which\n"
         "maps the object's surface onto the reference's). Attributes \"u\" and \"v\" are texture coordinates: .obj\n"
         "files get them as vt, .ply files as properties u and v (Blender reads both).";
-    add_overload(b, {param("object", SH), param("reference", SH), param("X", Kind::VectorField)}, SH, [](const CallArgs& a) {
-      Mesh object = a.shape("object");
-      const Mesh& reference = a.shape("reference");
-      if (reference.attributes.empty()) throw Error("transferattribute: the reference shape has no attributes to transfer");
-      const TriangleLocator locator(reference);
-      const std::vector<float> mapped = evaluate_points(compile({a.field("X")}), object.vertices);
-      const size_t n = object.vertices.size();
-      for (const auto& [name, values] : reference.attributes) object.attributes[name].assign(n, 0.0f);
-      for (size_t i = 0; i < n; ++i) {
-        const SurfacePoint s = locator.closest(Vec3(mapped[i], mapped[n + i], mapped[2 * n + i]));
-        const auto& tri = reference.triangles[s.triangle];
-        for (const auto& [name, values] : reference.attributes)
-          object.attributes[name][i] = s.weights[0] * values[tri[0]] + s.weights[1] * values[tri[1]] + s.weights[2] * values[tri[2]];
-      }
-      return shape(std::move(object));
-    });
+    add_overload(
+        b, {param("object", SH), param("reference", SH), param("X", Kind::VectorField)}, SH, [](const CallArgs& a) {
+          Mesh object = a.shape("object");
+          const Mesh& reference = a.shape("reference");
+          if (reference.attributes.empty())
+            throw Error("transferattribute: the reference shape has no attributes to transfer");
+          const TriangleLocator locator(reference);
+          const std::vector<float> mapped = evaluate_points(compile({a.field("X")}), object.vertices);
+          const size_t n = object.vertices.size();
+          for (const auto& [name, values] : reference.attributes) object.attributes[name].assign(n, 0.0f);
+          for (size_t i = 0; i < n; ++i) {
+            const SurfacePoint s = locator.closest(Vec3(mapped[i], mapped[n + i], mapped[2 * n + i]));
+            const auto& tri = reference.triangles[s.triangle];
+            for (const auto& [name, values] : reference.attributes)
+              object.attributes[name][i] =
+                  s.weights[0] * values[tri[0]] + s.weights[1] * values[tri[1]] + s.weights[2] * values[tri[2]];
+          }
+          return shape(std::move(object));
+        });
   }
   add_overload(r.add("area", "surface area of a shape"), {param("shape", SH)}, F,
                [](const CallArgs& a) { return Value(a.shape("shape").area()); });

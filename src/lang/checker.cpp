@@ -72,7 +72,7 @@ Type binary_result(Tok op, const Type& a, const Type& b) {
     case Tok::AndAnd:
     case Tok::OrOr:
       return (ka == Kind::Bool || is_number(ka)) && (kb == Kind::Bool || is_number(kb)) ? Type(Kind::Bool)
-                                                                                         : Type(Kind::Error);
+                                                                                        : Type(Kind::Error);
     default: return Kind::Error;
   }
 }
@@ -124,7 +124,8 @@ class Checker {
         diags_.error(Loc{}, "--set " + name + "=" + value + ": the script has no param '" + name + "'" +
                                 (known.empty() ? std::string(" (it declares none)") : " (its params: " + known + ")") +
                                 (name == "firstframe" || name == "lastframe"
-                                     ? "; --frames A-B sets params firstframe and lastframe: declare them, e.g. param int firstframe = 1;"
+                                     ? "; --frames A-B sets params firstframe and lastframe: declare them, e.g. param "
+                                       "int firstframe = 1;"
                                      : ""));
         continue;
       }
@@ -141,9 +142,10 @@ class Checker {
         for (const auto& [n, d] : params_) known += (known.empty() ? "" : ", ") + n;
         diags_.error(Loc{}, "params: the script has no param '" + name + "'" +
                                 (known.empty() ? std::string(" (it declares none)") : " (its params: " + known + ")"));
-      } else if (conversion_cost(type, it->second->type) < 0 || (type.is_error() && type.array != it->second->type.array)) {
-        diags_.error(Loc{}, "params: '" + name + "' is a " + type_name(it->second->type) + " param; the value given is a " +
-                                type_name(type));
+      } else if (conversion_cost(type, it->second->type) < 0 ||
+                 (type.is_error() && type.array != it->second->type.array)) {
+        diags_.error(Loc{}, "params: '" + name + "' is a " + type_name(it->second->type) +
+                                " param; the value given is a " + type_name(type));
       }
     }
   }
@@ -235,7 +237,7 @@ class Checker {
 
   void check_condition(Expr& e, const char* what) {
     const Type t = check_expr(e);
-    if (!t.is_error() && !(t.kind == Kind::Bool || is_number(t.kind)) )
+    if (!t.is_error() && !(t.kind == Kind::Bool || is_number(t.kind)))
       diags_.error(e.loc, std::string("the condition of ") + what + " must be a bool or a number, not " + type_name(t));
     if (t.array) diags_.error(e.loc, std::string("the condition of ") + what + " cannot be an array");
   }
@@ -249,7 +251,8 @@ class Checker {
         const bool effect = e.k == Expr::K::Assign || e.k == Expr::K::IncDec;
         const bool read_by_host = host_reads_results_ && !current_ && scopes_.size() == 1;
         if (!effect && !t.is_error() && t.kind != Kind::Void && !read_by_host)
-          diags_.warning(e.loc, e.k == Expr::K::Call ? "result of '" + e.text + "' is unused" : "result of expression is unused");
+          diags_.warning(
+              e.loc, e.k == Expr::K::Call ? "result of '" + e.text + "' is unused" : "result of expression is unused");
         return;
       }
       case Stmt::K::Block: check_block(s.body); return;
@@ -301,7 +304,8 @@ class Checker {
       }
       case Stmt::K::Break:
       case Stmt::K::Continue:
-        if (loops_ == 0) diags_.error(s.loc, std::string("'") + (s.k == Stmt::K::Break ? "break" : "continue") + "' outside a loop");
+        if (loops_ == 0)
+          diags_.error(s.loc, std::string("'") + (s.k == Stmt::K::Break ? "break" : "continue") + "' outside a loop");
         return;
     }
   }
@@ -324,14 +328,16 @@ class Checker {
       d.type = Kind::Error;
     }
     if (d.param) {
-      if (current_ || scopes_.size() > 1) diags_.error(d.loc, "'param' declarations must be at the top level of the script");
+      if (current_ || scopes_.size() > 1)
+        diags_.error(d.loc, "'param' declarations must be at the top level of the script");
       if (params_.count(d.name)) diags_.error(d.loc, "param '" + d.name + "' is declared twice");
       params_[d.name] = &d;
     }
     if (d.init) {
       const Type t = check_expr(*d.init);
       if (conversion_cost(t, d.type) < 0 && !d.type.is_error())
-        diags_.error(d.init->loc, "cannot initialise " + type_name(d.type) + " '" + d.name + "' with a " + type_name(t));
+        diags_.error(d.init->loc,
+                     "cannot initialise " + type_name(d.type) + " '" + d.name + "' with a " + type_name(t));
       d.init->type = t;
     } else if (d.constructor) {
       std::vector<Type> types;
@@ -344,20 +350,21 @@ class Checker {
       } else {
         d.ctor = resolve_builtin(*b, d.ctor_args, d.ctor_named, types, d.loc, d.ctor_order, "constructor of " + ctor);
         if (d.ctor && conversion_cost(d.ctor->result, d.type) < 0) {
-          diags_.error(d.loc, "the constructor of " + ctor + " makes a " + type_name(d.ctor->result) + ", not a " + type_name(d.type));
+          diags_.error(d.loc, "the constructor of " + ctor + " makes a " + type_name(d.ctor->result) + ", not a " +
+                                  type_name(d.type));
           d.ctor = nullptr;
         }
       }
     } else if (!d.type.array) {
       const Kind k = d.type.kind;
-      if (k == Kind::Domain || k == Kind::ScalarCache || k == Kind::VectorCache || k == Kind::Camera || k == Kind::Light ||
-          k == Kind::Shape || k == Kind::Particles) {
-        const char* hint = k == Kind::Domain   ? "domain d(origin, lengths, orientation, dx, dy, dz)"
-                           : k == Kind::Camera ? "camera cam(eye, lookat, up, fov, width, height)"
-                           : k == Kind::Light  ? "light sun = directionallight(direction, color)"
-                           : k == Kind::Shape  ? "shape s = readshape(\"model.obj\")"
+      if (k == Kind::Domain || k == Kind::ScalarCache || k == Kind::VectorCache || k == Kind::Camera ||
+          k == Kind::Light || k == Kind::Shape || k == Kind::Particles) {
+        const char* hint = k == Kind::Domain      ? "domain d(origin, lengths, orientation, dx, dy, dz)"
+                           : k == Kind::Camera    ? "camera cam(eye, lookat, up, fov, width, height)"
+                           : k == Kind::Light     ? "light sun = directionallight(direction, color)"
+                           : k == Kind::Shape     ? "shape s = readshape(\"model.obj\")"
                            : k == Kind::Particles ? "particles p = readparticles(\"points.vdb\")"
-                                               : "scalarcache c(d)";
+                                                  : "scalarcache c(d)";
         diags_.error(d.loc, type_name(d.type) + " '" + d.name + "' needs constructor arguments, as in " + hint);
       }
     }
@@ -449,7 +456,8 @@ class Checker {
         }
         if (err) return Kind::Error;
         if (ts.size() != 3) {
-          diags_.error(e.loc, "a tuple must have 3 elements (a vector, or a matrix of 3 rows), not " + std::to_string(ts.size()));
+          diags_.error(e.loc, "a tuple must have 3 elements (a vector, or a matrix of 3 rows), not " +
+                                  std::to_string(ts.size()));
           return Kind::Error;
         }
         bool scalars = true, vectors = true, field = false;
@@ -485,7 +493,8 @@ class Checker {
     const Type r = binary_result(e.op, a, b);
     if (r.is_error()) {
       if (e.op == Tok::Caret)
-        diags_.error(e.loc, "'^' raises a number or scalarfield to a power; cannot raise " + type_name(a) + " to " + type_name(b));
+        diags_.error(e.loc, "'^' raises a number or scalarfield to a power; cannot raise " + type_name(a) + " to " +
+                                type_name(b));
       else
         diags_.error(e.loc, std::string("cannot ") + op_verb(e.op) + " " + type_name(a) + " and " + type_name(b) +
                                 " with " + tok_name(e.op));
@@ -533,9 +542,9 @@ class Checker {
   }
 
   // The registry's overload resolution, reported at the call.
-  const Overload* resolve_builtin(const Builtin& b, const std::vector<ExprPtr>& args, const std::vector<NamedArg>& named,
-                                  const std::vector<Type>& types, const Loc& loc, std::vector<int>& order,
-                                  const std::string& what) {
+  const Overload* resolve_builtin(const Builtin& b, const std::vector<ExprPtr>& args,
+                                  const std::vector<NamedArg>& named, const std::vector<Type>& types, const Loc& loc,
+                                  std::vector<int>& order, const std::string& what) {
     std::vector<std::pair<std::string, Type>> named_types;
     for (size_t k = 0; k < named.size(); ++k) named_types.emplace_back(named[k].name, types[args.size() + k]);
     const std::vector<Type> positional(types.begin(), types.begin() + std::ptrdiff_t(args.size()));
@@ -582,7 +591,8 @@ class Checker {
         for (size_t i = 0; i < types.size(); ++i) got += (i ? ", " : "") + type_name(types[i]);
         for (const FuncDecl* f : uf->second) {
           cands += "\n    " + type_name(f->result) + " " + f->name + "(";
-          for (size_t i = 0; i < f->params.size(); ++i) cands += (i ? ", " : "") + type_name(f->params[i].type) + " " + f->params[i].name;
+          for (size_t i = 0; i < f->params.size(); ++i)
+            cands += (i ? ", " : "") + type_name(f->params[i].type) + " " + f->params[i].name;
           cands += ")";
         }
         diags_.error(e.loc, "no function '" + e.text + "' takes (" + got + "); candidates are:" + cands);

@@ -36,8 +36,8 @@ std::optional<std::string> read_file(const std::string& path) {
 
 }  // namespace
 
-int run_script_text(const std::string& path, const std::string& text, const ScriptOptions& options,
-                    std::ostream& out, std::ostream& err) {
+int run_script_text(const std::string& path, const std::string& text, const ScriptOptions& options, std::ostream& out,
+                    std::ostream& err) {
   Diagnostics diags;
   Script prog = parse_script(path, text, diags, read_file);
   for (const auto& [name, hv] : options.host_values) {
@@ -48,7 +48,8 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   }
   std::map<std::string, Type> param_types;
   for (const auto& [name, pv] : options.param_values) param_types[name] = pv.type;
-  if (!diags.has_errors()) check_script(prog, diags, options.overrides, param_types, options.variables || options.last_value);
+  if (!diags.has_errors())
+    check_script(prog, diags, options.overrides, param_types, options.variables || options.last_value);
   // Errors go to `err`, or to options.failure when the caller reports them itself.
   auto report = [&](const Loc& loc, const std::string& message, const std::string& formatted) {
     if (!options.failure) {
@@ -136,7 +137,8 @@ const std::vector<LibraryFunction>& library_functions() {
           sig = sig.substr(0, sig.find(')') + 1);
           std::string clean;  // collapse runs of whitespace
           for (char c : sig)
-            if (!(std::isspace(static_cast<unsigned char>(c)) && (clean.empty() || clean.back() == ' ' || clean.back() == '(')))
+            if (!(std::isspace(static_cast<unsigned char>(c)) &&
+                  (clean.empty() || clean.back() == ' ' || clean.back() == '(')))
               clean += std::isspace(static_cast<unsigned char>(c)) ? ' ' : c;
           while (clean.find(" )") != std::string::npos) clean.erase(clean.find(" )"), 1);
           const size_t paren = clean.find('('), space = clean.rfind(' ', paren);

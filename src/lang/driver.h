@@ -46,8 +46,8 @@ constexpr uint64_t kSandboxMemory = uint64_t(1) << 30;
 int run_script(const std::string& path, const ScriptOptions& options, std::ostream& out, std::ostream& err);
 
 // The same for script text held in memory (tests, fuzzing); `path` names it in messages.
-int run_script_text(const std::string& path, const std::string& text, const ScriptOptions& options,
-                    std::ostream& out, std::ostream& err);
+int run_script_text(const std::string& path, const std::string& text, const ScriptOptions& options, std::ostream& out,
+                    std::ostream& err);
 
 // The functions of the standard library (lib/felt/*.felt), each overload once, in file
 // order, with the comment above it.
@@ -55,7 +55,7 @@ struct LibraryFunction {
   std::string name;
   std::string signature;  // "vectorfield nacelle(scalarfield Lo, scalarfield Lr, int iterations)"
   std::string comment;
-  std::string file;       // "nacelle.felt"
+  std::string file;  // "nacelle.felt"
 };
 const std::vector<LibraryFunction>& library_functions();
 

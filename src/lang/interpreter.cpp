@@ -47,7 +47,8 @@ Field to_field(const Value& v) { return convert(v, Type(Kind::Error), Type(Kind:
 
 class Interpreter {
  public:
-  Interpreter(const Script& prog, const RunOptions& opt) : prog_(prog), opt_(opt), globals_(size_t(prog.global_count)) {}
+  Interpreter(const Script& prog, const RunOptions& opt)
+      : prog_(prog), opt_(opt), globals_(size_t(prog.global_count)) {}
 
   void run() {
     frame_ = &globals_;
@@ -86,9 +87,7 @@ class Interpreter {
   Flow exec(const Stmt& s) {
     try {
       return exec_unguarded(s);
-    } catch (const Error& err) {
-      fail(s.loc, err.what());
-    } catch (const std::bad_alloc&) {
+    } catch (const Error& err) { fail(s.loc, err.what()); } catch (const std::bad_alloc&) {
       fail(s.loc, "out of memory (FELT_MEMORY_LIMIT bounds what FELT allocates)");
     }
   }
@@ -206,7 +205,8 @@ class Interpreter {
         if (t.array) {
           const Array& arr = *a.as_array();
           if (i < 0 || size_t(i) >= arr.size())
-            fail(e.loc, "index " + std::to_string(i) + " is out of range for an array of " + std::to_string(arr.size()) + " elements");
+            fail(e.loc, "index " + std::to_string(i) + " is out of range for an array of " +
+                            std::to_string(arr.size()) + " elements");
           return arr[size_t(i)];
         }
         if (i < 0 || i > 2) fail(e.loc, "index " + std::to_string(i) + " is not 0, 1 or 2");
@@ -220,7 +220,8 @@ class Interpreter {
       case Expr::K::Tuple: {
         Value v[3];
         for (int i = 0; i < 3; ++i) v[i] = eval(*e.args[size_t(i)]);
-        if (e.type.kind == Kind::Vector) return Vec3(float(v[0].as_float()), float(v[1].as_float()), float(v[2].as_float()));
+        if (e.type.kind == Kind::Vector)
+          return Vec3(float(v[0].as_float()), float(v[1].as_float()), float(v[2].as_float()));
         if (e.type.kind == Kind::Matrix) return Mat3::from_rows(v[0].as_vector(), v[1].as_vector(), v[2].as_vector());
         Field f[3];
         for (int i = 0; i < 3; ++i) f[i] = to_field(v[i]);
@@ -255,16 +256,18 @@ class Interpreter {
   Value binary(Tok op, const Value& a, const Type& ta, const Value& b, const Type& tb, const Type& r, const Loc& loc) {
     const Kind ka = ta.kind, kb = tb.kind;
     if (r.kind == Kind::String) {
-      const std::string tail = kb == Kind::String ? std::string() : kb == Kind::Int ? std::to_string(b.as_int()) : format_value(b, tb);
+      const std::string tail = kb == Kind::String ? std::string()
+                               : kb == Kind::Int  ? std::to_string(b.as_int())
+                                                  : format_value(b, tb);
       const std::string& rest = kb == Kind::String ? b.as_string() : tail;
       if (a.as_string().size() + rest.size() > kMostStringBytes)
-        fail(loc, "a string of " + std::to_string(a.as_string().size() + rest.size()) + " characters is longer than strings may be (" +
-                      format_bytes(double(kMostStringBytes)) + ")");
+        fail(loc, "a string of " + std::to_string(a.as_string().size() + rest.size()) +
+                      " characters is longer than strings may be (" + format_bytes(double(kMostStringBytes)) + ")");
       return a.as_string() + rest;
     }
     if (r.kind == Kind::Bool) {
       if (ka == Kind::Bool || ka == Kind::String || ka == Kind::Vector) {
-        const bool eq = ka == Kind::Bool ? a.as_bool() == b.as_bool()
+        const bool eq = ka == Kind::Bool     ? a.as_bool() == b.as_bool()
                         : ka == Kind::String ? a.as_string() == b.as_string()
                                              : a.as_vector() == b.as_vector();
         return op == Tok::Eq ? eq : !eq;
@@ -350,9 +353,7 @@ class Interpreter {
       if (i < 0) fail(target.loc, "negative array index " + std::to_string(i));
       try {
         check_allocation(double(i + 1) * sizeof(Value), "an array of " + std::to_string(i + 1) + " elements");
-      } catch (const Error& err) {
-        fail(target.loc, err.what());
-      }
+      } catch (const Error& err) { fail(target.loc, err.what()); }
       // Detach from other holders before writing (value semantics).
       auto& arr = std::get<std::shared_ptr<Array>>(arr_v.v);
       if (arr.use_count() > 1) arr = std::make_shared<Array>(*arr);
@@ -428,18 +429,15 @@ class Interpreter {
     // Whatever a builtin (or a library under it) throws becomes an error at the call.
     try {
       return o.impl(ca);
-    } catch (const Error& err) {
-      fail(loc, err.what());
-    } catch (const std::bad_alloc&) {
+    } catch (const Error& err) { fail(loc, err.what()); } catch (const std::bad_alloc&) {
       fail(loc, name + ": out of memory (FELT_MEMORY_LIMIT bounds what FELT allocates; coarser domains need less)");
-    } catch (const std::exception& err) {
-      fail(loc, name + ": " + err.what());
-    }
+    } catch (const std::exception& err) { fail(loc, name + ": " + err.what()); }
   }
 
   Value call_user(const FuncDecl& f, const Expr& e) {
     if (depth_ >= opt_.max_call_depth)
-      fail(e.loc, "recursion is too deep: more than " + std::to_string(opt_.max_call_depth) + " nested calls (in '" + f.name + "')");
+      fail(e.loc, "recursion is too deep: more than " + std::to_string(opt_.max_call_depth) + " nested calls (in '" +
+                      f.name + "')");
     std::vector<Value> frame(size_t(f.frame_size));
     for (size_t i = 0; i < f.params.size(); ++i)
       frame[size_t(f.params[i].var.slot)] = convert(copy_value(eval(*e.args[i])), e.args[i]->type, f.params[i].type);

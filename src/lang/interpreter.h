@@ -13,8 +13,8 @@
 namespace felt::lang {
 
 struct RunOptions {
-  std::ostream* out = nullptr;                  // print's destination
-  std::ostream* err = nullptr;                  // statistics and warnings of builtins
+  std::ostream* out = nullptr;                   // print's destination
+  std::ostream* err = nullptr;                   // statistics and warnings of builtins
   std::map<std::string, std::string> overrides;  // --set name=value
   int max_call_depth = 2000;
   // Statements a run may execute before it is stopped (0: no limit). For fuzzing and

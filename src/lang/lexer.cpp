@@ -61,10 +61,9 @@ const char* tok_name(Tok t) {
 
 std::vector<Token> lex(const SourceFile& file, Diagnostics& diags) {
   static const std::unordered_map<std::string, Tok> keywords = {
-      {"func", Tok::KwFunc},   {"return", Tok::KwReturn},     {"if", Tok::KwIf},
-      {"else", Tok::KwElse},   {"for", Tok::KwFor},           {"while", Tok::KwWhile},
-      {"break", Tok::KwBreak}, {"continue", Tok::KwContinue}, {"true", Tok::KwTrue},
-      {"false", Tok::KwFalse}, {"include", Tok::KwInclude},   {"param", Tok::KwParam}};
+      {"func", Tok::KwFunc}, {"return", Tok::KwReturn}, {"if", Tok::KwIf},           {"else", Tok::KwElse},
+      {"for", Tok::KwFor},   {"while", Tok::KwWhile},   {"break", Tok::KwBreak},     {"continue", Tok::KwContinue},
+      {"true", Tok::KwTrue}, {"false", Tok::KwFalse},   {"include", Tok::KwInclude}, {"param", Tok::KwParam}};
   const std::string& s = file.text;
   std::vector<Token> out;
   size_t i = 0;
@@ -118,7 +117,8 @@ std::vector<Token> lex(const SourceFile& file, Diagnostics& diags) {
       out.push_back(std::move(t));
       continue;
     }
-    if (std::isdigit(static_cast<unsigned char>(c)) || (c == '.' && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])))) {
+    if (std::isdigit(static_cast<unsigned char>(c)) ||
+        (c == '.' && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])))) {
       size_t j = i;
       bool is_float = false;
       while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;

@@ -69,12 +69,14 @@ bool parse_param_value(const Type& type, const std::string& text, Value& out, st
     case Kind::ScalarField:  // a constant field
     case Kind::VectorField: {
       Value plain;
-      if (!parse_param_value(Type(type.kind == Kind::ScalarField ? Kind::Float : Kind::Vector), text, plain, why)) return false;
+      if (!parse_param_value(Type(type.kind == Kind::ScalarField ? Kind::Float : Kind::Vector), text, plain, why))
+        return false;
       out = type.kind == Kind::ScalarField ? Field(plain.as_float()) : Field(plain.as_vector());
       return true;
     }
     default:
-      why = "a " + type_name(type) + " param cannot be set from the command line (Python's felt.run(params=...) can set it)";
+      why = "a " + type_name(type) +
+            " param cannot be set from the command line (Python's felt.run(params=...) can set it)";
       return false;
   }
 }

@@ -19,8 +19,7 @@ struct SyntaxError {};  // unwinds to the statement level after a diagnostic
 
 class Parser {
  public:
-  Parser(Script& prog, Diagnostics& diags, const FileReader& reader)
-      : prog_(prog), diags_(diags), reader_(reader) {}
+  Parser(Script& prog, Diagnostics& diags, const FileReader& reader) : prog_(prog), diags_(diags), reader_(reader) {}
 
   // file := { include | funcdecl | statement }
   void parse_file(const std::string& path, const std::string& text, const Loc& included_from) {
@@ -50,9 +49,7 @@ class Parser {
         } else {
           prog_.statements.push_back(parse_statement());
         }
-      } catch (const SyntaxError&) {
-        synchronize();
-      }
+      } catch (const SyntaxError&) { synchronize(); }
     }
     stack_.pop_back();
     toks_ = std::move(saved_toks);
@@ -86,7 +83,8 @@ class Parser {
     }
   }
   Token expect(Tok k, const char* context) {
-    if (!at(k)) fail(peek().loc, std::string("expected ") + tok_name(k) + " " + context + ", found " + describe(peek()));
+    if (!at(k))
+      fail(peek().loc, std::string("expected ") + tok_name(k) + " " + context + ", found " + describe(peek()));
     return advance();
   }
   // Skips to just past the next ';' or to a '}' / start of a declaration, so one mistake
@@ -194,9 +192,7 @@ class Parser {
       if (at(Tok::End)) fail(open.loc, "unclosed '{'");
       try {
         s->body.push_back(parse_statement());
-      } catch (const SyntaxError&) {
-        synchronize_in_block();
-      }
+      } catch (const SyntaxError&) { synchronize_in_block(); }
     }
     advance();
     return s;
@@ -479,7 +475,8 @@ class Parser {
         auto e = std::make_unique<Expr>(Expr::K::Float, t.loc);
         // Rounded once, to the float32 every FELT float is.
         e->fval = std::strtof(t.text.c_str(), nullptr);
-        if (!std::isfinite(e->fval)) fail(t.loc, "number " + t.text + " is too large for a float (at most about 3.4e38)");
+        if (!std::isfinite(e->fval))
+          fail(t.loc, "number " + t.text + " is too large for a float (at most about 3.4e38)");
         e->text = t.text;
         return e;
       }
@@ -558,8 +555,8 @@ class Parser {
 
 }  // namespace
 
-Script parse_script(const std::string& path, const std::string& text, Diagnostics& diags,
-                    const FileReader& reader, bool with_prelude) {
+Script parse_script(const std::string& path, const std::string& text, Diagnostics& diags, const FileReader& reader,
+                    bool with_prelude) {
   Script prog;
   Parser parser(prog, diags, reader);
   if (with_prelude) {

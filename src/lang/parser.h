@@ -16,7 +16,7 @@ using FileReader = std::function<std::optional<std::string>(const std::string& p
 // functions), then `path` (its text given) and everything it includes (paths relative
 // to the including file). Errors are collected; the returned script is complete where
 // parsing succeeded.
-Script parse_script(const std::string& path, const std::string& text, Diagnostics& diags,
-                    const FileReader& reader, bool with_prelude = true);
+Script parse_script(const std::string& path, const std::string& text, Diagnostics& diags, const FileReader& reader,
+                    bool with_prelude = true);
 
 }  // namespace felt::lang

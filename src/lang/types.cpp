@@ -31,14 +31,24 @@ std::string type_name(const Type& t) {
 }
 
 bool parse_type_name(const std::string& name, Kind& out) {
-  static const std::unordered_map<std::string, Kind> names = {
-      {"int", Kind::Int},           {"float", Kind::Float},           {"bool", Kind::Bool},
-      {"string", Kind::String},     {"vector", Kind::Vector},         {"matrix", Kind::Matrix},
-      {"scalarfield", Kind::ScalarField}, {"vectorfield", Kind::VectorField},
-      {"colorfield", Kind::VectorField},  {"matrixfield", Kind::MatrixField},
-      {"domain", Kind::Domain},     {"scalarcache", Kind::ScalarCache}, {"vectorcache", Kind::VectorCache},
-      {"camera", Kind::Camera}, {"light", Kind::Light}, {"shape", Kind::Shape}, {"particles", Kind::Particles},
-      {"void", Kind::Void}};
+  static const std::unordered_map<std::string, Kind> names = {{"int", Kind::Int},
+                                                              {"float", Kind::Float},
+                                                              {"bool", Kind::Bool},
+                                                              {"string", Kind::String},
+                                                              {"vector", Kind::Vector},
+                                                              {"matrix", Kind::Matrix},
+                                                              {"scalarfield", Kind::ScalarField},
+                                                              {"vectorfield", Kind::VectorField},
+                                                              {"colorfield", Kind::VectorField},
+                                                              {"matrixfield", Kind::MatrixField},
+                                                              {"domain", Kind::Domain},
+                                                              {"scalarcache", Kind::ScalarCache},
+                                                              {"vectorcache", Kind::VectorCache},
+                                                              {"camera", Kind::Camera},
+                                                              {"light", Kind::Light},
+                                                              {"shape", Kind::Shape},
+                                                              {"particles", Kind::Particles},
+                                                              {"void", Kind::Void}};
   auto it = names.find(name);
   if (it == names.end()) return false;
   out = it->second;

@@ -6,8 +6,24 @@
 namespace felt::lang {
 
 enum class Kind {
-  Void, Int, Float, Bool, String, Vector, Matrix, ScalarField, VectorField, MatrixField,
-  Domain, ScalarCache, VectorCache, Camera, Light, Shape, Particles, Error,  // Error: already reported; suppresses cascades
+  Void,
+  Int,
+  Float,
+  Bool,
+  String,
+  Vector,
+  Matrix,
+  ScalarField,
+  VectorField,
+  MatrixField,
+  Domain,
+  ScalarCache,
+  VectorCache,
+  Camera,
+  Light,
+  Shape,
+  Particles,
+  Error,  // Error: already reported; suppresses cascades
 };
 
 struct Type {

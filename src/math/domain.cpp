@@ -15,8 +15,8 @@ void check_positive(const char* what, const Vec3& v) {
   for (int i = 0; i < 3; ++i) {
     if (!(std::isfinite(v[i]) && v[i] > 0)) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "domain %s must be positive and finite, got (%g, %g, %g)",
-                    what, double(v.x), double(v.y), double(v.z));
+      std::snprintf(buf, sizeof buf, "domain %s must be positive and finite, got (%g, %g, %g)", what, double(v.x),
+                    double(v.y), double(v.z));
       throw Error(buf);
     }
   }
@@ -29,10 +29,8 @@ void check_finite(const char* what, const Vec3& v) {
 
 }  // namespace
 
-Domain::Domain(const Vec3& origin, const Vec3& lengths, const Vec3& orientation,
-               const Vec3& cell_size)
-    : origin_(origin), lengths_(lengths), orientation_(orientation),
-      rotation_(rotation_matrix(orientation)) {
+Domain::Domain(const Vec3& origin, const Vec3& lengths, const Vec3& orientation, const Vec3& cell_size)
+    : origin_(origin), lengths_(lengths), orientation_(orientation), rotation_(rotation_matrix(orientation)) {
   check_finite("origin", origin);
   check_finite("orientation", orientation);
   check_positive("lengths", lengths);
@@ -67,14 +65,12 @@ Vec3 Domain::to_index(const Vec3& world) const {
 }
 
 Vec3 Domain::index_to_world(const Vec3& index) const {
-  return to_world({(index.x + 0.5f) * cell_size_.x, (index.y + 0.5f) * cell_size_.y,
-                   (index.z + 0.5f) * cell_size_.z});
+  return to_world({(index.x + 0.5f) * cell_size_.x, (index.y + 0.5f) * cell_size_.y, (index.z + 0.5f) * cell_size_.z});
 }
 
 bool Domain::contains(const Vec3& world) const {
   const Vec3 l = to_local(world);
-  return l.x >= 0 && l.y >= 0 && l.z >= 0 && l.x <= lengths_.x && l.y <= lengths_.y &&
-         l.z <= lengths_.z;
+  return l.x >= 0 && l.y >= 0 && l.z >= 0 && l.x <= lengths_.x && l.y <= lengths_.y && l.z <= lengths_.z;
 }
 
 Domain::Affine Domain::world_to_index() const {
@@ -90,10 +86,9 @@ Domain::Affine Domain::world_to_index() const {
 
 std::string Domain::describe() const {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%lldx%lldx%lld cells of (%g, %g, %g)",
-                static_cast<long long>(cells_[0]), static_cast<long long>(cells_[1]),
-                static_cast<long long>(cells_[2]), double(cell_size_.x), double(cell_size_.y),
-                double(cell_size_.z));
+  std::snprintf(buf, sizeof buf, "%lldx%lldx%lld cells of (%g, %g, %g)", static_cast<long long>(cells_[0]),
+                static_cast<long long>(cells_[1]), static_cast<long long>(cells_[2]), double(cell_size_.x),
+                double(cell_size_.y), double(cell_size_.z));
   return buf;
 }
 

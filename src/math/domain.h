@@ -18,8 +18,7 @@ class Domain {
  public:
   Domain() = default;
   // Throws felt::Error for non-positive or non-finite lengths or cell sizes.
-  Domain(const Vec3& origin, const Vec3& lengths, const Vec3& orientation,
-         const Vec3& cell_size);
+  Domain(const Vec3& origin, const Vec3& lengths, const Vec3& orientation, const Vec3& cell_size);
   // A domain with a given number of cells per axis.
   static Domain with_cells(const Vec3& origin, const Vec3& lengths, const Vec3& orientation,
                            const std::array<int64_t, 3>& cells);
@@ -39,9 +38,7 @@ class Domain {
   // Continuous index coordinates: cell (i,j,k)'s centre is at (i,j,k).
   Vec3 to_index(const Vec3& world) const;
   Vec3 index_to_world(const Vec3& index) const;
-  Vec3 cell_center(int64_t i, int64_t j, int64_t k) const {
-    return index_to_world(Vec3(float(i), float(j), float(k)));
-  }
+  Vec3 cell_center(int64_t i, int64_t j, int64_t k) const { return index_to_world(Vec3(float(i), float(j), float(k))); }
   // Inside the closed box (boundary included).
   bool contains(const Vec3& world) const;
 

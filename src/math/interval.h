@@ -43,8 +43,7 @@ inline Interval operator-(Interval a, Interval b) {
 inline Interval operator-(Interval a) { return {-a.hi, -a.lo}; }
 inline Interval operator*(Interval a, Interval b) {
   const float p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
-  return {interval_detail::down(*std::min_element(p, p + 4)),
-          interval_detail::up(*std::max_element(p, p + 4))};
+  return {interval_detail::down(*std::min_element(p, p + 4)), interval_detail::up(*std::max_element(p, p + 4))};
 }
 // Division by an interval containing zero is everything.
 inline Interval operator/(Interval a, Interval b) {
@@ -65,8 +64,7 @@ inline Interval square(Interval a) {
 }
 // sqrt of the non-negative part; an entirely negative interval gives NaN bounds.
 inline Interval sqrt(Interval a) {
-  return {interval_detail::down(std::sqrt(std::max(a.lo, 0.0f))),
-          interval_detail::up(std::sqrt(a.hi))};
+  return {interval_detail::down(std::sqrt(std::max(a.lo, 0.0f))), interval_detail::up(std::sqrt(a.hi))};
 }
 
 }  // namespace felt

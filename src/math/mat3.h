@@ -15,7 +15,11 @@ struct Mat3 {
   }
   static constexpr Mat3 from_rows(const Vec3& a, const Vec3& b, const Vec3& c) {
     Mat3 r;
-    for (int j = 0; j < 3; ++j) { r.m[0][j] = a[j]; r.m[1][j] = b[j]; r.m[2][j] = c[j]; }
+    for (int j = 0; j < 3; ++j) {
+      r.m[0][j] = a[j];
+      r.m[1][j] = b[j];
+      r.m[2][j] = c[j];
+    }
     return r;
   }
   static constexpr Mat3 from_columns(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -32,8 +36,7 @@ struct Mat3 {
   }
   constexpr float trace() const { return m[0][0] + m[1][1] + m[2][2]; }
   constexpr float det() const {
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
            m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
   }
   // Inverse by cofactors. A singular matrix gives infinities/NaN, as division by zero.
@@ -85,8 +88,7 @@ constexpr Mat3 operator/(const Mat3& a, float s) {
 constexpr Mat3 operator*(const Mat3& a, const Mat3& b) {
   Mat3 r;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      r.m[i][j] = a.m[i][0] * b.m[0][j] + a.m[i][1] * b.m[1][j] + a.m[i][2] * b.m[2][j];
+    for (int j = 0; j < 3; ++j) r.m[i][j] = a.m[i][0] * b.m[0][j] + a.m[i][1] * b.m[1][j] + a.m[i][2] * b.m[2][j];
   return r;
 }
 constexpr Vec3 operator*(const Mat3& a, const Vec3& v) {

@@ -78,12 +78,11 @@ GridRef fft_noise(const Domain& domain, float l, uint32_t seed) {
   }
   fftwf_free(real);
   fftwf_free(spec);
-  if (flat)
-  {
+  if (flat) {
     char length[32];
     std::snprintf(length, sizeof length, "%g", double(l));
-    throw Error(std::string("fftnoise: correlation length ") + length + " leaves no variation over " + domain.describe() +
-                "; use a length below the domain's size");
+    throw Error(std::string("fftnoise: correlation length ") + length + " leaves no variation over " +
+                domain.describe() + "; use a length below the domain's size");
   }
   return grid;
 }

@@ -9,21 +9,18 @@ namespace felt {
 namespace {
 
 constexpr uint8_t kReference[256] = {
-    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,
-    103, 30,  69,  142, 8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,
-    0,   26,  197, 62,  94,  252, 219, 203, 117, 35,  11,  32,  57,  177, 33,  88,  237, 149,
-    56,  87,  174, 20,  125, 136, 171, 168, 68,  175, 74,  165, 71,  134, 139, 48,  27,  166,
-    77,  146, 158, 231, 83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,  55,  46,
-    245, 40,  244, 102, 143, 54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187,
-    208, 89,  18,  169, 200, 196, 135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186,
-    3,   64,  52,  217, 226, 250, 124, 123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212,
-    207, 206, 59,  227, 47,  16,  58,  17,  182, 189, 28,  42,  223, 183, 170, 213, 119, 248,
-    152, 2,   44,  154, 163, 70,  221, 153, 101, 155, 167, 43,  172, 9,   129, 22,  39,  253,
-    19,  98,  108, 110, 79,  113, 224, 232, 178, 185, 112, 104, 218, 246, 97,  228, 251, 34,
-    242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,  51,  145, 235, 249, 14,  239, 107,
-    49,  192, 214, 31,  181, 199, 106, 157, 184, 84,  204, 176, 115, 121, 50,  45,  127, 4,
-    150, 254, 138, 236, 205, 93,  222, 114, 67,  29,  24,  72,  243, 141, 128, 195, 78,  66,
-    215, 61,  156, 180};
+    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,  103, 30,  69,  142,
+    8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,  0,   26,  197, 62,  94,  252, 219, 203,
+    117, 35,  11,  32,  57,  177, 33,  88,  237, 149, 56,  87,  174, 20,  125, 136, 171, 168, 68,  175, 74,  165,
+    71,  134, 139, 48,  27,  166, 77,  146, 158, 231, 83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,
+    55,  46,  245, 40,  244, 102, 143, 54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187, 208, 89,
+    18,  169, 200, 196, 135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186, 3,   64,  52,  217, 226, 250,
+    124, 123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212, 207, 206, 59,  227, 47,  16,  58,  17,  182, 189,
+    28,  42,  223, 183, 170, 213, 119, 248, 152, 2,   44,  154, 163, 70,  221, 153, 101, 155, 167, 43,  172, 9,
+    129, 22,  39,  253, 19,  98,  108, 110, 79,  113, 224, 232, 178, 185, 112, 104, 218, 246, 97,  228, 251, 34,
+    242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,  51,  145, 235, 249, 14,  239, 107, 49,  192, 214, 31,
+    181, 199, 106, 157, 184, 84,  204, 176, 115, 121, 50,  45,  127, 4,   150, 254, 138, 236, 205, 93,  222, 114,
+    67,  29,  24,  72,  243, 141, 128, 195, 78,  66,  215, 61,  156, 180};
 
 inline float fade(float t) { return t * t * t * (t * (t * 6 - 15) + 10); }
 inline float dfade(float t) { return 30 * t * t * (t * (t - 2) + 1); }
@@ -34,9 +31,9 @@ inline float lerp(float t, float a, float b) { return a + t * (b - a); }
 // table. The reference computes (+-u) + (+-v) with u, v two of x, y, z; the table's dot
 // product adds the same two terms and exact zeros, so it rounds identically, without
 // the reference's data-dependent branches.
-constexpr float kGradients[16][3] = {
-    {1, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {-1, -1, 0}, {1, 0, 1}, {-1, 0, 1}, {1, 0, -1}, {-1, 0, -1},
-    {0, 1, 1}, {0, -1, 1}, {0, 1, -1}, {0, -1, -1}, {1, 1, 0}, {0, -1, 1}, {-1, 1, 0}, {0, -1, -1}};
+constexpr float kGradients[16][3] = {{1, 1, 0},  {-1, 1, 0},  {1, -1, 0}, {-1, -1, 0}, {1, 0, 1},  {-1, 0, 1},
+                                     {1, 0, -1}, {-1, 0, -1}, {0, 1, 1},  {0, -1, 1},  {0, 1, -1}, {0, -1, -1},
+                                     {1, 1, 0},  {0, -1, 1},  {-1, 1, 0}, {0, -1, -1}};
 
 inline float grad_dot(int hash, float x, float y, float z) {
   const float* g = kGradients[hash & 15];
@@ -80,20 +77,21 @@ const std::array<uint8_t, 512>& perlin_reference_permutation() {
 float perlin_noise(const std::array<uint8_t, 512>& p, float x, float y, float z) {
   if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) return 0.0f;
   const Cell c = locate(x, y, z);
-  x = c.fx; y = c.fy; z = c.fz;
+  x = c.fx;
+  y = c.fy;
+  z = c.fz;
   const float u = fade(x), v = fade(y), w = fade(z);
   const int A = p[size_t(c.X)] + c.Y, AA = p[size_t(A)] + c.Z, AB = p[size_t(A + 1)] + c.Z;
   const int B = p[size_t(c.X + 1)] + c.Y, BA = p[size_t(B)] + c.Z, BB = p[size_t(B + 1)] + c.Z;
-  return lerp(w,
-              lerp(v, lerp(u, grad_dot(p[size_t(AA)], x, y, z), grad_dot(p[size_t(BA)], x - 1, y, z)),
-                   lerp(u, grad_dot(p[size_t(AB)], x, y - 1, z), grad_dot(p[size_t(BB)], x - 1, y - 1, z))),
-              lerp(v, lerp(u, grad_dot(p[size_t(AA + 1)], x, y, z - 1), grad_dot(p[size_t(BA + 1)], x - 1, y, z - 1)),
-                   lerp(u, grad_dot(p[size_t(AB + 1)], x, y - 1, z - 1),
-                        grad_dot(p[size_t(BB + 1)], x - 1, y - 1, z - 1))));
+  return lerp(
+      w,
+      lerp(v, lerp(u, grad_dot(p[size_t(AA)], x, y, z), grad_dot(p[size_t(BA)], x - 1, y, z)),
+           lerp(u, grad_dot(p[size_t(AB)], x, y - 1, z), grad_dot(p[size_t(BB)], x - 1, y - 1, z))),
+      lerp(v, lerp(u, grad_dot(p[size_t(AA + 1)], x, y, z - 1), grad_dot(p[size_t(BA + 1)], x - 1, y, z - 1)),
+           lerp(u, grad_dot(p[size_t(AB + 1)], x, y - 1, z - 1), grad_dot(p[size_t(BB + 1)], x - 1, y - 1, z - 1))));
 }
 
-void perlin_noise(const std::array<uint8_t, 512>& p, float x, float y, float z, int order,
-                  float* out) {
+void perlin_noise(const std::array<uint8_t, 512>& p, float x, float y, float z, int order, float* out) {
   if (order == 0) {
     out[0] = perlin_noise(p, x, y, z);
     return;

@@ -10,8 +10,8 @@ namespace felt {
 void worley_noise(uint32_t seed, float x, float y, float z, int order, float* out) {
   const int n = order == 0 ? 1 : (order == 1 ? 4 : 10);
   for (int i = 0; i < n; ++i) out[i] = 0;
-  if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) || std::fabs(x) > 1e7f ||
-      std::fabs(y) > 1e7f || std::fabs(z) > 1e7f)
+  if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) || std::fabs(x) > 1e7f || std::fabs(y) > 1e7f ||
+      std::fabs(z) > 1e7f)
     return;
   const int cx = int(std::floor(x)), cy = int(std::floor(y)), cz = int(std::floor(z));
   const float fx = x - float(cx), fy = y - float(cy), fz = z - float(cz);
@@ -39,7 +39,9 @@ void worley_noise(uint32_t seed, float x, float y, float z, int order, float* ou
         const float d2 = ex * ex + ey * ey + ez * ez;
         if (d2 < best) {
           best = d2;
-          px = ex; py = ey; pz = ez;
+          px = ex;
+          py = ey;
+          pz = ez;
         }
       }
     }

@@ -8,8 +8,8 @@
 #include <limits>
 
 #include "particles/kernel.h"
-#include "util/memory_limit.h"
 #include "util/error.h"
+#include "util/memory_limit.h"
 
 // clang spells "built with a sanitizer" with __has_feature.
 #if defined(__has_feature)
@@ -30,7 +30,7 @@ namespace {
 using Lanes = float __attribute__((vector_size(32)));
 constexpr int kLanes = 8;
 
-constexpr int64_t kBrick = 8;     // cells per brick edge, for bounds over large boxes
+constexpr int64_t kBrick = 8;        // cells per brick edge, for bounds over large boxes
 constexpr int64_t kExactCells = 64;  // boxes of at most this many cells get per-particle bounds
 
 // A double sum rounded outward to float (exact zeros stay zero: no support, no value).
@@ -115,7 +115,8 @@ ParticleField::ParticleField(const std::vector<Vec3>& positions, const std::vect
   // support's box reaches.
   std::vector<double> sum_hi(size_t(cells) * size_t(components), 0.0), sum_lo(sum_hi.size(), 0.0);
   for (size_t s = 0; s < n; ++s) {
-    const float plo[3] = {px_[s] - h_[s], py_[s] - h_[s], pz_[s] - h_[s]}, phi[3] = {px_[s] + h_[s], py_[s] + h_[s], pz_[s] + h_[s]};
+    const float plo[3] = {px_[s] - h_[s], py_[s] - h_[s], pz_[s] - h_[s]},
+                phi[3] = {px_[s] + h_[s], py_[s] + h_[s], pz_[s] + h_[s]};
     const Range r = cells_near(plo, phi);
     for (int c = 0; c < components; ++c) {
       const double v = value_[size_t(c) * n + s];
@@ -137,7 +138,8 @@ ParticleField::ParticleField(const std::vector<Vec3>& positions, const std::vect
       for (int64_t j = 0; j < dims_[1]; ++j)
         for (int64_t i = 0; i < dims_[0]; ++i) {
           const size_t cell = size_t(c) * size_t(cells) + size_t((k * dims_[1] + j) * dims_[0] + i);
-          const size_t b = size_t(c) * size_t(bricks) + size_t(((k / kBrick) * brick_dims_[1] + j / kBrick) * brick_dims_[0] + i / kBrick);
+          const size_t b = size_t(c) * size_t(bricks) +
+                           size_t(((k / kBrick) * brick_dims_[1] + j / kBrick) * brick_dims_[0] + i / kBrick);
           brick_hi_[b] = std::max(brick_hi_[b], cell_hi_[cell]);
           brick_lo_[b] = std::min(brick_lo_[b], cell_lo_[cell]);
         }
@@ -165,8 +167,8 @@ ParticleField::Range ParticleField::cells_near(const float lo[3], const float hi
 // of the cell sums them eight at a time. A point's sum depends only on its cell's
 // candidate list, so it has the same bits however the points are batched.
 template <int Order>
-__attribute__((always_inline)) inline void sum_kernels(const ParticleField::Index& ix, const float* x, const float* y, const float* z,
-                                                       size_t n, float* const* out) {
+__attribute__((always_inline)) inline void sum_kernels(const ParticleField::Index& ix, const float* x, const float* y,
+                                                       const float* z, size_t n, float* const* out) {
   constexpr int kOut = Order == 0 ? 1 : (Order == 1 ? 4 : 10);
   struct Keyed {
     int64_t cell;
@@ -191,7 +193,8 @@ __attribute__((always_inline)) inline void sum_kernels(const ParticleField::Inde
       for (int o = 0; o < kOut; ++o) out[o][q] = 0;
     }
   }
-  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) { return a.cell < b.cell || (a.cell == b.cell && a.q < b.q); });
+  std::sort(keyed.begin(), keyed.end(),
+            [](const Keyed& a, const Keyed& b) { return a.cell < b.cell || (a.cell == b.cell && a.q < b.q); });
   const Lanes zero = {};
   for (size_t g = 0; g < keyed.size();) {
     const int64_t cell = keyed[g].cell;
@@ -220,7 +223,8 @@ __attribute__((always_inline)) inline void sum_kernels(const ParticleField::Inde
       std::fill(to, cand[a].data() + padded, 0.0f);
     }
     m = padded;
-    const float *px = cand[0].data(), *py = cand[1].data(), *pz = cand[2].data(), *ih = cand[3].data(), *val = cand[4].data();
+    const float *px = cand[0].data(), *py = cand[1].data(), *pz = cand[2].data(), *ih = cand[3].data(),
+                *val = cand[4].data();
     for (size_t t = g; t < g_end; ++t) {
       const size_t q = keyed[t].q;
       Lanes acc[kOut];
@@ -264,22 +268,31 @@ __attribute__((always_inline)) inline void sum_kernels(const ParticleField::Inde
 #else
 #define FELT_KERNEL_CLONES __attribute__((target_clones("avx2", "default")))
 #endif
-FELT_KERNEL_CLONES void sum_kernels_0(const ParticleField::Index& ix, const float* x, const float* y, const float* z, size_t n,
-                                      float* const* out) {
+FELT_KERNEL_CLONES void sum_kernels_0(const ParticleField::Index& ix, const float* x, const float* y, const float* z,
+                                      size_t n, float* const* out) {
   sum_kernels<0>(ix, x, y, z, n, out);
 }
-FELT_KERNEL_CLONES void sum_kernels_1(const ParticleField::Index& ix, const float* x, const float* y, const float* z, size_t n,
-                                      float* const* out) {
+FELT_KERNEL_CLONES void sum_kernels_1(const ParticleField::Index& ix, const float* x, const float* y, const float* z,
+                                      size_t n, float* const* out) {
   sum_kernels<1>(ix, x, y, z, n, out);
 }
-FELT_KERNEL_CLONES void sum_kernels_2(const ParticleField::Index& ix, const float* x, const float* y, const float* z, size_t n,
-                                      float* const* out) {
+FELT_KERNEL_CLONES void sum_kernels_2(const ParticleField::Index& ix, const float* x, const float* y, const float* z,
+                                      size_t n, float* const* out) {
   sum_kernels<2>(ix, x, y, z, n, out);
 }
 
 ParticleField::Index ParticleField::index() const {
-  return Index{px_.data(), py_.data(), pz_.data(), inv_h2_.data(), value_.data(), cell_start_.data(), h_.size(), max_radius_, cell_,
-               origin_, {dims_[0], dims_[1], dims_[2]}};
+  return Index{px_.data(),
+               py_.data(),
+               pz_.data(),
+               inv_h2_.data(),
+               value_.data(),
+               cell_start_.data(),
+               h_.size(),
+               max_radius_,
+               cell_,
+               origin_,
+               {dims_[0], dims_[1], dims_[2]}};
 }
 
 void ParticleField::eval(int order, const float* x, const float* y, const float* z, size_t n, float* const* out) const {
@@ -318,7 +331,8 @@ void ParticleField::bound_box(const Interval b[3], Bound* out) const {
   const Range r = cells_near(lo, hi);
   double covered = 1;
   for (int a = 0; a < 3; ++a) {
-    if (r.lo[a] > r.hi[a] || !(hi[a] >= origin_[a]) || !(lo[a] <= origin_[a] + float(dims_[size_t(a)]) * cell_)) return;  // no support
+    if (r.lo[a] > r.hi[a] || !(hi[a] >= origin_[a]) || !(lo[a] <= origin_[a] + float(dims_[size_t(a)]) * cell_))
+      return;  // no support
     covered *= double(r.hi[a] - r.lo[a] + 1);
   }
   const int64_t cells = dims_[0] * dims_[1] * dims_[2];
@@ -333,7 +347,8 @@ void ParticleField::bound_box(const Interval b[3], Bound* out) const {
     for (int64_t k = e.lo[2]; k <= e.hi[2]; ++k)
       for (int64_t j = e.lo[1]; j <= e.hi[1]; ++j) {
         const int64_t row = (k * dims_[1] + j) * dims_[0];
-        for (size_t p = cell_start_[size_t(row + e.lo[0])], end = cell_start_[size_t(row + e.hi[0] + 1)]; p < end; ++p) {
+        for (size_t p = cell_start_[size_t(row + e.lo[0])], end = cell_start_[size_t(row + e.hi[0] + 1)]; p < end;
+             ++p) {
           const float pp[3] = {px_[p], py_[p], pz_[p]};
           double near2 = 0, far2 = 0;
           for (int a = 0; a < 3; ++a) {

@@ -32,7 +32,8 @@ bool has_extension(const std::string& path, const std::string& ext) {
 }
 
 // Houdini's point attribute names and FELT's.
-constexpr std::pair<const char*, const char*> kHoudiniNames[] = {{"radius", "pscale"}, {"velocity", "v"}, {"color", "Cd"}};
+constexpr std::pair<const char*, const char*> kHoudiniNames[] = {
+    {"radius", "pscale"}, {"velocity", "v"}, {"color", "Cd"}};
 constexpr const char* kOrder = "felt_order";  // the particles' order, which a point grid's voxels do not keep
 
 std::string to_houdini(const std::string& n) {
@@ -53,7 +54,8 @@ ParticleSet read_ply_particles(const std::string& path) {
   ParticleSet p;
   p.positions = std::move(m.vertices);
   // Vector attributes from their components' properties.
-  const std::pair<std::string, std::array<std::string, 3>> conventional[] = {{"N", {"nx", "ny", "nz"}}, {"color", {"red", "green", "blue"}}};
+  const std::pair<std::string, std::array<std::string, 3>> conventional[] = {{"N", {"nx", "ny", "nz"}},
+                                                                             {"color", {"red", "green", "blue"}}};
   auto take = [&](const std::string& name, const std::array<std::string, 3>& parts) {
     for (const std::string& c : parts)
       if (!m.attributes.count(c)) return;
@@ -68,7 +70,8 @@ ParticleSet read_ply_particles(const std::string& path) {
   for (const auto& [name, parts] : conventional) take(name, parts);
   std::vector<std::string> stems;
   for (const auto& [name, values] : m.attributes)
-    if (name.size() > 2 && name.compare(name.size() - 2, 2, "_x") == 0) stems.push_back(name.substr(0, name.size() - 2));
+    if (name.size() > 2 && name.compare(name.size() - 2, 2, "_x") == 0)
+      stems.push_back(name.substr(0, name.size() - 2));
   for (const std::string& s : stems) take(s, {s + "_x", s + "_y", s + "_z"});
   for (auto& [name, values] : m.attributes) p.scalars[name] = std::move(values);
   return p;
@@ -94,18 +97,21 @@ void write_ply_particles(const std::string& path, const ParticleSet& p) {
 using openvdb::points::PointDataGrid;
 
 template <class T>
-void append(PointDataGrid& grid, const openvdb::tools::PointIndexGrid& index, const std::string& name, const std::vector<T>& values) {
+void append(PointDataGrid& grid, const openvdb::tools::PointIndexGrid& index, const std::string& name,
+            const std::vector<T>& values) {
   openvdb::points::appendAttribute<T>(grid.tree(), name);
   const openvdb::points::PointAttributeVector<T> wrapper(values);
   openvdb::points::populateAttribute<openvdb::points::PointDataTree, openvdb::tools::PointIndexTree,
-                                     openvdb::points::PointAttributeVector<T>>(grid.tree(), index.tree(), name, wrapper);
+                                     openvdb::points::PointAttributeVector<T>>(grid.tree(), index.tree(), name,
+                                                                               wrapper);
 }
 
 void write_vdb_particles(const std::string& path, const ParticleSet& p, const std::string& grid_name) {
   p.validate();
   init_vdb();
   std::vector<openvdb::Vec3R> positions(p.count());
-  for (size_t i = 0; i < p.count(); ++i) positions[i] = openvdb::Vec3R(p.positions[i].x, p.positions[i].y, p.positions[i].z);
+  for (size_t i = 0; i < p.count(); ++i)
+    positions[i] = openvdb::Vec3R(p.positions[i].x, p.positions[i].y, p.positions[i].z);
   const openvdb::points::PointAttributeVector<openvdb::Vec3R> wrapper(positions);
   const float voxel = p.count() > 1 ? openvdb::points::computeVoxelSize(wrapper, 8) : 1.0f;
   const auto transform = openvdb::math::Transform::createLinearTransform(voxel);
@@ -134,7 +140,8 @@ ParticleSet read_vdb_particles_here(const std::string& path, const std::string& 
     if (!grid && (grid_name.empty() || g->getName() == grid_name)) grid = openvdb::gridPtrCast<PointDataGrid>(g);
   }
   if (!grid)
-    throw Error("'" + path + "' has no point grid" + (grid_name.empty() ? std::string() : " named '" + grid_name + "'") +
+    throw Error("'" + path + "' has no point grid" +
+                (grid_name.empty() ? std::string() : " named '" + grid_name + "'") +
                 (present.empty() ? std::string(" (it has no grids)") : " (it has " + present + ")"));
   try {
     const uint64_t n = openvdb::points::pointCount(grid->tree());
@@ -156,7 +163,11 @@ ParticleSet read_vdb_particles_here(const std::string& path, const std::string& 
     for (const auto& [name, pos] : descriptor.map()) {
       if (name == "P") continue;
       const std::string type = descriptor.valueType(pos);
-      const int kind = type == "float" || type == "half" ? 1 : type == "int32" ? 2 : type == "vec3s" ? 3 : type == "int64" ? 4 : 0;
+      const int kind = type == "float" || type == "half" ? 1
+                       : type == "int32"                 ? 2
+                       : type == "vec3s"                 ? 3
+                       : type == "int64"                 ? 4
+                                                         : 0;
       if (kind) wanted.emplace_back(name, kind);
     }
     std::vector<std::vector<float>> scalars(wanted.size());
@@ -195,14 +206,18 @@ ParticleSet read_vdb_particles_here(const std::string& path, const std::string& 
           for (auto it = leaf->beginIndexOn(); it; ++it) put(handle.get(array.isUniform() ? 0 : *it));
         };
         switch (wanted[a].second) {
-          case 1: each(openvdb::points::AttributeHandle<float>(array), [&](float v) { scalars[a].push_back(v); }); break;
+          case 1:
+            each(openvdb::points::AttributeHandle<float>(array), [&](float v) { scalars[a].push_back(v); });
+            break;
           case 2:
             each(openvdb::points::AttributeHandle<int32_t>(array), [&](int32_t v) {
               if (wanted[a].first == kOrder) order.push_back(v);
               else scalars[a].push_back(float(v));
             });
             break;
-          case 4: each(openvdb::points::AttributeHandle<int64_t>(array), [&](int64_t v) { scalars[a].push_back(float(v)); }); break;
+          case 4:
+            each(openvdb::points::AttributeHandle<int64_t>(array), [&](int64_t v) { scalars[a].push_back(float(v)); });
+            break;
           default:
             each(openvdb::points::AttributeHandle<openvdb::Vec3f>(array),
                  [&](const openvdb::Vec3f& v) { vectors[a].emplace_back(v.x(), v.y(), v.z()); });

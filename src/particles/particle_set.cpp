@@ -18,11 +18,12 @@ std::string attribute_names(const ParticleSet& p) {
 }
 
 template <class T>
-const std::vector<T>& find(const std::map<std::string, std::vector<T>>& m, const ParticleSet& p, const std::string& name,
-                           const char* kind) {
+const std::vector<T>& find(const std::map<std::string, std::vector<T>>& m, const ParticleSet& p,
+                           const std::string& name, const char* kind) {
   const auto it = m.find(name);
   if (it != m.end()) return it->second;
-  throw Error("the particles have no " + std::string(kind) + " attribute '" + name + "' (they have " + attribute_names(p) + ")");
+  throw Error("the particles have no " + std::string(kind) + " attribute '" + name + "' (they have " +
+              attribute_names(p) + ")");
 }
 
 void check_name(const ParticleSet& p, const std::string& name, size_t size, bool vector) {
@@ -31,9 +32,11 @@ void check_name(const ParticleSet& p, const std::string& name, size_t size, bool
   for (const char c : name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
       throw Error("attribute name '" + name + "': use letters, digits and '_' only");
-  if (name == "position" || name == "P") throw Error("'" + name + "' is the particles' position, not an attribute: move them with advect");
+  if (name == "position" || name == "P")
+    throw Error("'" + name + "' is the particles' position, not an attribute: move them with advect");
   if (size != p.count())
-    throw Error("attribute '" + name + "' has " + std::to_string(size) + " values for " + std::to_string(p.count()) + " particles");
+    throw Error("attribute '" + name + "' has " + std::to_string(size) + " values for " + std::to_string(p.count()) +
+                " particles");
   if (vector ? p.scalars.count(name) : p.vectors.count(name))
     throw Error("attribute '" + name + "' is already a " + (vector ? "scalar" : "vector") + " attribute");
 }
@@ -42,8 +45,12 @@ bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && 
 
 }  // namespace
 
-const std::vector<float>& ParticleSet::scalar(const std::string& name) const { return find(scalars, *this, name, "scalar"); }
-const std::vector<Vec3>& ParticleSet::vector(const std::string& name) const { return find(vectors, *this, name, "vector"); }
+const std::vector<float>& ParticleSet::scalar(const std::string& name) const {
+  return find(scalars, *this, name, "scalar");
+}
+const std::vector<Vec3>& ParticleSet::vector(const std::string& name) const {
+  return find(vectors, *this, name, "vector");
+}
 
 void ParticleSet::set_scalar(const std::string& name, std::vector<float> values) {
   check_name(*this, name, values.size(), false);
@@ -98,7 +105,8 @@ std::vector<float> particle_radii(const ParticleSet& p, float radius, const std:
   r = p.scalars.at("radius");
   for (size_t i = 0; i < r.size(); ++i)
     if (!(r[i] > 0) || !std::isfinite(r[i]))
-      throw Error(who + ": particle " + std::to_string(i) + " has radius " + std::to_string(r[i]) + "; radii must be positive and finite");
+      throw Error(who + ": particle " + std::to_string(i) + " has radius " + std::to_string(r[i]) +
+                  "; radii must be positive and finite");
   return r;
 }
 

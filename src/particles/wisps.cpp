@@ -81,7 +81,8 @@ WispGenerator::WispGenerator(const ParticleSet& guides, const WispParams& params
   id_.resize(guides.count());
   const std::vector<float>* id = guides.scalars.count("id") ? &guides.scalars.at("id") : nullptr;
   for (size_t g = 0; g < guides.count(); ++g) {
-    if (!std::isfinite(density_[g])) throw Error("wisps: guide " + std::to_string(g) + " has a density that is not finite");
+    if (!std::isfinite(density_[g]))
+      throw Error("wisps: guide " + std::to_string(g) + " has a density that is not finite");
     id_[g] = id ? uint32_t(int64_t(std::llround((*id)[g]))) : uint32_t(g);
   }
   perm_ = &NoiseSource::get(NoiseKind::Perlin, p_.seed)->permutation();
@@ -104,7 +105,8 @@ void WispGenerator::sphere_points(size_t g, int64_t first, int64_t count, Vec3* 
     const uint32_t h = hash32(key, uint32_t(uint64_t(i)), uint32_t(uint64_t(i) >> 32));
     const float u1 = unit_float(hash32(h, 1)), u2 = unit_float(hash32(h, 2));
     // cos of the step uniform on [2 corr - 1, 1]: mean corr; corr = 0 is a fresh uniform direction.
-    d = (i % kWalkLength == 0 || p_.corr == 0) ? uniform_direction(u1, u2) : step_from(d, 1 - 2 * (1 - p_.corr) * u1, 6.2831853f * u2);
+    d = (i % kWalkLength == 0 || p_.corr == 0) ? uniform_direction(u1, u2)
+                                               : step_from(d, 1 - 2 * (1 - p_.corr) * u1, 6.2831853f * u2);
     if (i < first) continue;
     float r = 1 + fractal(perm, p_, d.x + o1.x, d.y + o1.y, d.z + o1.z);
     r = p_.clump == 1 ? std::fabs(r) : std::pow(std::fabs(r), p_.clump);
@@ -130,7 +132,8 @@ void WispGenerator::children(size_t g, int64_t first, int64_t count, Vec3* out) 
       // Displacement by noise in space, in units of the guide's radius: a moving guide's
       // children flow through it.
       const Vec3 w = x * inv_r;
-      x = x + Vec3(fractal(perm, p_, w.x + oa.x, w.y + oa.y, w.z + oa.z), fractal(perm, p_, w.x + ob.x, w.y + ob.y, w.z + ob.z),
+      x = x + Vec3(fractal(perm, p_, w.x + oa.x, w.y + oa.y, w.z + oa.z),
+                   fractal(perm, p_, w.x + ob.x, w.y + ob.y, w.z + ob.z),
                    fractal(perm, p_, w.x + oc.x, w.y + oc.y, w.z + oc.z)) *
                   amp;
     }
@@ -155,7 +158,8 @@ GridRef rasterize_wisps(const WispGenerator& wisps, const Domain& domain, WispSt
     uint32_t guide;  // kSkip: wholly outside the domain
   };
   const int64_t cells = domain.cell_count();
-  check_allocation(double(cells) * 12 + double(kChunkWalks * kWalkLength) * 2 * sizeof(Child), "a wisp grid of " + domain.describe());
+  check_allocation(double(cells) * 12 + double(kChunkWalks * kWalkLength) * 2 * sizeof(Child),
+                   "a wisp grid of " + domain.describe());
   const int64_t children = wisps.params().children, per_guide = (children + kWalkLength - 1) / kWalkLength;
   const int64_t walks = per_guide * int64_t(wisps.guides());
   // Fixed point: the heaviest child is 2^bits units, few enough that all the children
@@ -186,31 +190,36 @@ GridRef rasterize_wisps(const WispGenerator& wisps, const Domain& domain, WispSt
   };
   for (int64_t chunk = 0; chunk < walks; chunk += kChunkWalks) {
     const int64_t chunk_walks = std::min(kChunkWalks, walks - chunk);
-    for_each_batch(chunk_walks, 1, none, [&](None&, int64_t cb, int64_t) {
-      int64_t first = 0;
-      const int64_t count = walk_range(chunk + cb, first);
-      const uint32_t g = uint32_t((chunk + cb) / per_guide);
-      Child* out = &generated[size_t(cb * kWalkLength)];
-      std::array<Vec3, kWalkLength> x;
-      wisps.children(g, first, count, x.data());
-      uint32_t* n = &counts[size_t(cb * slabs)];
-      std::fill(n, n + slabs, 0u);
-      int64_t outside = 0;
-      for (int64_t c = 0; c < count; ++c) {
-        const Vec3 u = to_index.a * x[size_t(c)] + to_index.b;
-        // Partly outside (a corner beyond the last cell centre) loses mass; wholly outside
-        // (or not finite) has nothing to splat.
-        outside += !(u.x >= 0 && u.y >= 0 && u.z >= 0 && u.x <= float(nx - 1) && u.y <= float(ny - 1) && u.z <= float(nz - 1));
-        const bool some = u.x > -1 && u.y > -1 && u.z > -1 && u.x < float(nx) && u.y < float(ny) && u.z < float(nz);
-        out[c] = Child{u, some ? g : kSkip};
-        if (some) ++n[slab_of(u.z)];
-      }
-      clipped[size_t(cb)] = outside;
-    }, &progress);
+    for_each_batch(
+        chunk_walks, 1, none,
+        [&](None&, int64_t cb, int64_t) {
+          int64_t first = 0;
+          const int64_t count = walk_range(chunk + cb, first);
+          const uint32_t g = uint32_t((chunk + cb) / per_guide);
+          Child* out = &generated[size_t(cb * kWalkLength)];
+          std::array<Vec3, kWalkLength> x;
+          wisps.children(g, first, count, x.data());
+          uint32_t* n = &counts[size_t(cb * slabs)];
+          std::fill(n, n + slabs, 0u);
+          int64_t outside = 0;
+          for (int64_t c = 0; c < count; ++c) {
+            const Vec3 u = to_index.a * x[size_t(c)] + to_index.b;
+            // Partly outside (a corner beyond the last cell centre) loses mass; wholly outside
+            // (or not finite) has nothing to splat.
+            outside += !(u.x >= 0 && u.y >= 0 && u.z >= 0 && u.x <= float(nx - 1) && u.y <= float(ny - 1) &&
+                         u.z <= float(nz - 1));
+            const bool some = u.x > -1 && u.y > -1 && u.z > -1 && u.x < float(nx) && u.y < float(ny) && u.z < float(nz);
+            out[c] = Child{u, some ? g : kSkip};
+            if (some) ++n[slab_of(u.z)];
+          }
+          clipped[size_t(cb)] = outside;
+        },
+        &progress);
     uint32_t at = 0;
     for (int64_t s = 0; s < slabs; ++s) {
       slab_begin[size_t(s)] = at;
-      for (int64_t cb = 0; cb < chunk_walks; ++cb) start[size_t(cb * slabs + s)] = at, at += counts[size_t(cb * slabs + s)];
+      for (int64_t cb = 0; cb < chunk_walks; ++cb)
+        start[size_t(cb * slabs + s)] = at, at += counts[size_t(cb * slabs + s)];
     }
     slab_begin[size_t(slabs)] = at;
     for_each_batch(chunk_walks, 1, none, [&](None&, int64_t cb, int64_t) {
@@ -235,11 +244,13 @@ GridRef rasterize_wisps(const WispGenerator& wisps, const Domain& domain, WispSt
           for (int corner = 7; corner >= 0; --corner) {
             int64_t part = rest;
             if (corner > 0) {
-              const double w = ((corner & 1) ? tx : 1 - tx) * ((corner & 2) ? ty : 1 - ty) * ((corner & 4) ? tz : 1 - tz);
+              const double w =
+                  ((corner & 1) ? tx : 1 - tx) * ((corner & 2) ? ty : 1 - ty) * ((corner & 4) ? tz : 1 - tz);
               rest -= (part = std::llround(double(m) * w));
             }
             const int64_t ci = i + (corner & 1), cj = j + ((corner >> 1) & 1), ck = k + ((corner >> 2) & 1);
-            if (ci >= 0 && cj >= 0 && ck >= 0 && ci < nx && cj < ny && ck < nz) sum[size_t((ck * ny + cj) * nx + ci)] += part;
+            if (ci >= 0 && cj >= 0 && ck >= 0 && ci < nx && cj < ny && ck < nz)
+              sum[size_t((ck * ny + cj) * nx + ci)] += part;
           }
         }
       });

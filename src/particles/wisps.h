@@ -17,11 +17,11 @@ namespace felt {
 struct WispParams {
   int64_t children = 100000;  // per guide
   float octaves = 3, freq = 1, fjump = 2, rough = 0.5f;
-  float clump = 1;        // exponent of the radial displacement |1 + FS|^clump
-  float amplitude = 0.5f; // spatial displacement, in guide radii
-  float levy = 0;         // scale of the heavy-tailed radial jumps, in guide radii
-  float levyalpha = 1.5f; // their tail index: P(jump > levy x) = (1 + x)^-levyalpha
-  float corr = 0;         // mean cosine between consecutive children's directions, in [0, 1]
+  float clump = 1;         // exponent of the radial displacement |1 + FS|^clump
+  float amplitude = 0.5f;  // spatial displacement, in guide radii
+  float levy = 0;          // scale of the heavy-tailed radial jumps, in guide radii
+  float levyalpha = 1.5f;  // their tail index: P(jump > levy x) = (1 + x)^-levyalpha
+  float corr = 0;          // mean cosine between consecutive children's directions, in [0, 1]
   uint32_t seed = 0;
   // Throws felt::Error naming a parameter out of range.
   void validate() const;

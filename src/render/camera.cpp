@@ -14,7 +14,8 @@ void frame(const Vec3& eye, const Vec3& look_at, const Vec3& up, Vec3& f, Vec3& 
   if (!(length(d) > 0)) throw Error("camera: eye and look-at point are the same");
   f = normalize(d);
   const Vec3 side = cross(f, up);
-  if (!(length(side) > 1e-6f * length(up)) || !(length(up) > 0)) throw Error("camera: the up vector is parallel to the view direction");
+  if (!(length(side) > 1e-6f * length(up)) || !(length(up) > 0))
+    throw Error("camera: the up vector is parallel to the view direction");
   r = normalize(side);
   u = cross(r, f);
 }

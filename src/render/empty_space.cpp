@@ -15,8 +15,8 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float zone_len
   // Classifying costs one interval evaluation of the whole tape per zone: a long tape
   // (a deep advection chain) gets coarser zones, so that stays under ~5e7 instructions.
   const double most_zones = std::clamp(5e7 / double(std::max<size_t>(density.code.size(), 1)), 1.0, 262144.0);
-  const double shrink = std::max(1.0, std::cbrt(double(L.x / zone_length) * double(L.y / zone_length) *
-                                                double(L.z / zone_length) / most_zones));
+  const double shrink = std::max(
+      1.0, std::cbrt(double(L.x / zone_length) * double(L.y / zone_length) * double(L.z / zone_length) / most_zones));
   for (int a = 0; a < 3; ++a) {
     zones_[a] = std::clamp<int64_t>(int64_t(std::ceil(double(L[a] / zone_length) / shrink)), 1, 64);
     zone_[a] = L[a] / float(zones_[a]);
@@ -49,12 +49,14 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float zone_len
   PerThread<std::unique_ptr<BoxEvaluator>> evaluators([&] { return make_box_evaluator(density); });
   for_each_batch(gx * gy * gz, 1, evaluators, [&](std::unique_ptr<BoxEvaluator>& ev, int64_t g, int64_t) {
     const int64_t i0 = g % gx * kGroup, j0 = g / gx % gy * kGroup, k0 = g / (gx * gy) * kGroup;
-    const int64_t i1 = std::min(i0 + kGroup, zones_[0]), j1 = std::min(j0 + kGroup, zones_[1]), k1 = std::min(k0 + kGroup, zones_[2]);
+    const int64_t i1 = std::min(i0 + kGroup, zones_[0]), j1 = std::min(j0 + kGroup, zones_[1]),
+                  k1 = std::min(k0 + kGroup, zones_[2]);
     const bool group = may_be_occupied(*ev, i0, j0, k0, i1, j1, k1);
     for (int64_t k = k0; k < k1; ++k)
       for (int64_t j = j0; j < j1; ++j)
         for (int64_t i = i0; i < i1; ++i)
-          occupied_[size_t((k * zones_[1] + j) * zones_[0] + i)] = group && may_be_occupied(*ev, i, j, k, i + 1, j + 1, k + 1);
+          occupied_[size_t((k * zones_[1] + j) * zones_[0] + i)] =
+              group && may_be_occupied(*ev, i, j, k, i + 1, j + 1, k + 1);
   });
   int64_t empty = 0;
   for (uint8_t o : occupied_) empty += !o;
@@ -99,7 +101,8 @@ std::vector<uint8_t> chessboard_distances(const std::vector<uint8_t>& occupied, 
   std::vector<uint8_t> out(occupied.size());
   for (int64_t k = 0; k < nz; ++k)
     for (int64_t j = 0; j < ny; ++j)
-      for (int64_t i = 0; i < nx; ++i) out[size_t((k * ny + j) * nx + i)] = d[size_t(((k + 1) * py + j + 1) * px + i + 1)];
+      for (int64_t i = 0; i < nx; ++i)
+        out[size_t((k * ny + j) * nx + i)] = d[size_t(((k + 1) * py + j + 1) * px + i + 1)];
   return out;
 }
 
@@ -136,7 +139,8 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
   // Where the ray crosses into the next zone along each axis.
   auto next_crossings = [&] {
     for (int a = 0; a < 3; ++a)
-      next[a] = stepdir[a] > 0 ? (float(cell[a] + 1) - qo[a]) / qd[a] : (stepdir[a] < 0 ? (float(cell[a]) - qo[a]) / qd[a] : INFINITY);
+      next[a] = stepdir[a] > 0 ? (float(cell[a] + 1) - qo[a]) / qd[a]
+                               : (stepdir[a] < 0 ? (float(cell[a]) - qo[a]) / qd[a] : INFINITY);
   };
   next_crossings();
   float t = s0;

@@ -39,11 +39,13 @@ class EmptySpace {
   double empty_fraction() const { return empty_fraction_; }
 
  private:
-  bool is_occupied(int64_t i, int64_t j, int64_t k) const { return occupied_[size_t((k * zones_[1] + j) * zones_[0] + i)] != 0; }
+  bool is_occupied(int64_t i, int64_t j, int64_t k) const {
+    return occupied_[size_t((k * zones_[1] + j) * zones_[0] + i)] != 0;
+  }
 
   Domain bounds_;
   int64_t zones_[3];  // zones along each axis
-  Vec3 zone_;  // zone lengths along the bounds' axes
+  Vec3 zone_;         // zone lengths along the bounds' axes
   std::vector<uint8_t> occupied_;
   // Chebyshev distance, in zones, to the nearest occupied zone (0: occupied): rays
   // jump across the empty cube it guarantees instead of stepping zone by zone.

@@ -7,8 +7,8 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 
-#include <cstdio>
 #include <cctype>
+#include <cstdio>
 
 #include "image/png_io.h"
 #include "util/atomic_file.h"
@@ -45,9 +45,7 @@ void write_exr(const std::string& path, const Image& img) {
       for (int c = 0; c < 4; ++c) fb.insert(kChannels[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
       file.setFrameBuffer(fb);
       file.writePixels(img.height);
-    } catch (const std::exception& e) {
-      throw Error("cannot write '" + path + "': " + e.what());
-    }
+    } catch (const std::exception& e) { throw Error("cannot write '" + path + "': " + e.what()); }
   });
 }
 
@@ -58,8 +56,8 @@ Image read_strip(const std::string& path) {
     const Imath::Box2i display = file.header().displayWindow(), data = file.header().dataWindow();
     for (const char* n : kChannels)
       if (!file.header().channels().findChannel(n)) throw Error("'" + path + "' has no channel " + n);
-    if (display.min.x != 0 || display.min.y != 0 || data.min.x != 0 || data.max.x != display.max.x ||
-        data.min.y < 0 || data.max.y > display.max.y || data.max.y < data.min.y)
+    if (display.min.x != 0 || display.min.y != 0 || data.min.x != 0 || data.max.x != display.max.x || data.min.y < 0 ||
+        data.max.y > display.max.y || data.max.y < data.min.y)
       throw Error("'" + path + "' is not a strip of whole rows of an image (felt run --strip K/N writes them)");
     Image img;
     img.width = display.max.x + 1;
@@ -75,9 +73,7 @@ Image read_strip(const std::string& path) {
     file.setFrameBuffer(fb);
     file.readPixels(data.min.y, data.max.y);
     return img;
-  } catch (const Error&) {
-    throw;
-  } catch (const std::exception& e) {
+  } catch (const Error&) { throw; } catch (const std::exception& e) {
     throw Error("cannot read the strip '" + path + "': " + e.what());
   }
 }
@@ -87,18 +83,20 @@ Image read_strip(const std::string& path) {
 std::pair<int, int> strip_rows(int height, int strip, int strips, int tile) {
   const int tile_rows = (height + tile - 1) / tile;
   if (strips < 1 || strip < 0 || strip >= strips)
-    throw Error("strip " + std::to_string(strip) + "/" + std::to_string(strips) + ": the strip must be K/N with 0 <= K < N");
+    throw Error("strip " + std::to_string(strip) + "/" + std::to_string(strips) +
+                ": the strip must be K/N with 0 <= K < N");
   if (strips > tile_rows)
     throw Error("an image " + std::to_string(height) + " pixels tall has " + std::to_string(tile_rows) + " rows of " +
-                std::to_string(tile) + "-pixel tiles: it splits into at most " + std::to_string(tile_rows) + " strips, not " +
-                std::to_string(strips));
+                std::to_string(tile) + "-pixel tiles: it splits into at most " + std::to_string(tile_rows) +
+                " strips, not " + std::to_string(strips));
   const int a = int(int64_t(strip) * tile_rows / strips), b = int(int64_t(strip + 1) * tile_rows / strips);
   return {a * tile, std::min(height, b * tile)};
 }
 
 std::string strip_path(const std::string& path, int strip, int strips) {
   if (!ends_with(path, ".exr"))
-    throw Error("render: --strip renders strips of an EXR image; '" + path + "' is not one (render to .exr, or give -o NAME.exr)");
+    throw Error("render: --strip renders strips of an EXR image; '" + path +
+                "' is not one (render to .exr, or give -o NAME.exr)");
   const size_t dot = path.size() - 4;
   return path.substr(0, dot) + ".strip" + std::to_string(strip) + "of" + std::to_string(strips) + path.substr(dot);
 }
@@ -130,7 +128,8 @@ void assemble_strips(const std::vector<std::string>& strips, const std::string& 
     std::copy(strip.rgba.begin(), strip.rgba.end(), whole.rgba.begin() + ptrdiff_t(strip.y0) * whole.width * 4);
   }
   for (int y = 0; y < whole.height; ++y)
-    if (owner[size_t(y)].empty()) throw Error("assemble: no strip holds row " + std::to_string(y) + " (a strip is missing)");
+    if (owner[size_t(y)].empty())
+      throw Error("assemble: no strip holds row " + std::to_string(y) + " (a strip is missing)");
   write_exr(path, whole);
 }
 

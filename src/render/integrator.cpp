@@ -20,9 +20,14 @@ inline float one_minus_dt_over_kappa(float x, float kappa, float rho_ds) {
 
 }  // namespace
 
-PacketIntegrator::PacketIntegrator(const Camera& camera, const std::vector<Light>& lights, const RenderSettings& settings,
-                                   const Tapes& tapes, const std::vector<GridRef>& shadow_grids, const EmptySpace* empty)
-    : cam_(camera), lights_(lights), s_(settings), shadow_grids_(shadow_grids), empty_(empty),
+PacketIntegrator::PacketIntegrator(const Camera& camera, const std::vector<Light>& lights,
+                                   const RenderSettings& settings, const Tapes& tapes,
+                                   const std::vector<GridRef>& shadow_grids, const EmptySpace* empty)
+    : cam_(camera),
+      lights_(lights),
+      s_(settings),
+      shadow_grids_(shadow_grids),
+      empty_(empty),
       sampler_(settings.sampling, settings.samples, settings.seed) {
   // Colours that do not vary are evaluated once here, not at every lit point.
   if (!tapes.colors.reads_position()) {
@@ -81,7 +86,8 @@ void PacketIntegrator::shade_tile(MarchWorker& w, int tx, int ty, Image& img) co
     size_t n = 0, still = 0;
     for (const uint32_t r : live) {
       RayState& st = rays[r];
-      if (st.T < s_.threshold || !next_occupied_step(spans, st.span, st.span_end, st.t0, st.t1, s_.step, st.k)) continue;
+      if (st.T < s_.threshold || !next_occupied_step(spans, st.span, st.span_end, st.t0, st.t1, s_.step, st.k))
+        continue;
       live[still++] = r;
       st.step = st.k++;
       st.start = st.t0 + float(st.step) * s_.step;

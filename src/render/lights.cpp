@@ -81,8 +81,8 @@ void light_transmittance(MarchWorker& w, const Light& l, const RenderSettings& s
   for (size_t i = 0; i < n; ++i) t_out[i] = std::exp(-w.tau[i]);
 }
 
-std::vector<GridRef> bake_shadow_grids(const std::vector<Light>& lights, const RenderSettings& s, const EmptySpace* empty,
-                                       PerThread<MarchWorker>& workers) {
+std::vector<GridRef> bake_shadow_grids(const std::vector<Light>& lights, const RenderSettings& s,
+                                       const EmptySpace* empty, PerThread<MarchWorker>& workers) {
   std::vector<GridRef> shadow_grids;
   const Domain& sd = s.shadow_domain ? *s.shadow_domain : s.bounds;
   const Vec3 l = sd.lengths();
@@ -97,23 +97,26 @@ std::vector<GridRef> bake_shadow_grids(const std::vector<Light>& lights, const R
     const int64_t total = grid_domain.cell_count();
     const int64_t nx = grid_domain.cells()[0], ny = grid_domain.cells()[1];
     float* out = g->mutable_data();
-    for_each_batch(total, kChunk, workers, [&](MarchWorker& w, int64_t begin, int64_t end) {
-      std::vector<float> x, y, z, t;
-      std::vector<int64_t> cells;
-      for (int64_t cell = begin; cell != end; ++cell) {
-        const Vec3 p = grid_domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
-        // The grid is read only at lit points, which lie within a step of occupied
-        // zones, by a kernel one cell wide: other cells keep T = 1, unread.
-        if (empty && !empty->occupied_near(p, read_reach)) continue;
-        cells.push_back(cell);
-        x.push_back(p.x);
-        y.push_back(p.y);
-        z.push_back(p.z);
-      }
-      t.resize(cells.size());
-      light_transmittance(w, light, s, empty, cells.size(), x.data(), y.data(), z.data(), t.data());
-      for (size_t q = 0; q < cells.size(); ++q) out[cells[size_t(q)]] = t[q];
-    }, &progress);
+    for_each_batch(
+        total, kChunk, workers,
+        [&](MarchWorker& w, int64_t begin, int64_t end) {
+          std::vector<float> x, y, z, t;
+          std::vector<int64_t> cells;
+          for (int64_t cell = begin; cell != end; ++cell) {
+            const Vec3 p = grid_domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
+            // The grid is read only at lit points, which lie within a step of occupied
+            // zones, by a kernel one cell wide: other cells keep T = 1, unread.
+            if (empty && !empty->occupied_near(p, read_reach)) continue;
+            cells.push_back(cell);
+            x.push_back(p.x);
+            y.push_back(p.y);
+            z.push_back(p.z);
+          }
+          t.resize(cells.size());
+          light_transmittance(w, light, s, empty, cells.size(), x.data(), y.data(), z.data(), t.data());
+          for (size_t q = 0; q < cells.size(); ++q) out[cells[size_t(q)]] = t[q];
+        },
+        &progress);
     shadow_grids.push_back(g);
   }
   return shadow_grids;

@@ -23,7 +23,7 @@ void light_transmittance(MarchWorker& w, const Light& light, const RenderSetting
 // One T_L grid per light over the shadow domain (the bounds by default), with cubic
 // cells of 1/shadow_resolution of its longest side. With `empty`, only cells a lit
 // point can read are marched (others keep T = 1, unread).
-std::vector<GridRef> bake_shadow_grids(const std::vector<Light>& lights, const RenderSettings& s, const EmptySpace* empty,
-                                       PerThread<MarchWorker>& workers);
+std::vector<GridRef> bake_shadow_grids(const std::vector<Light>& lights, const RenderSettings& s,
+                                       const EmptySpace* empty, PerThread<MarchWorker>& workers);
 
 }  // namespace felt

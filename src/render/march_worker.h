@@ -42,8 +42,8 @@ struct RayState {
   float t0 = 0, t1 = 0, T = 1;  // the march's extent; transmissivity so far
   Vec3 L;                       // light gathered so far
   int px = 0, py = 0;
-  int k = 0;                        // the next step
-  int step = 0;                     // the step being evaluated, its start and length
+  int k = 0;     // the next step
+  int step = 0;  // the step being evaluated, its start and length
   float start = 0, len = 0;
   uint32_t span = 0, span_end = 0;  // its occupied spans in MarchWorker::spans
 };

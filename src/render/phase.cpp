@@ -41,7 +41,8 @@ double ff(double n, double nu, double s) {
 Phase Phase::isotropic() { return Phase(); }
 
 Phase Phase::henyey_greenstein(double g) {
-  if (!(g > -1 && g < 1)) throw Error("Henyey-Greenstein g must be between -1 and 1 (exclusive), got " + std::to_string(g));
+  if (!(g > -1 && g < 1))
+    throw Error("Henyey-Greenstein g must be between -1 and 1 (exclusive), got " + std::to_string(g));
   Phase p;
   p.kind_ = PhaseKind::HenyeyGreenstein;
   p.g_ = g;
@@ -63,8 +64,10 @@ Phase Phase::fournier_forand_backscatter(double n, double backscatter) {
     throw Error("Fournier-Forand backscatter fraction must be between 0 and 0.5, got " + std::to_string(backscatter));
   // The backscatter fraction grows monotonically with mu: bisect.
   double lo = 3.0001, hi = 5.4999;
-  if (fournier_forand(n, lo).backscatter_fraction() > backscatter || fournier_forand(n, hi).backscatter_fraction() < backscatter)
-    throw Error("no Fournier-Forand mu in (3, 5.5) gives backscatter " + std::to_string(backscatter) + " for n = " + std::to_string(n));
+  if (fournier_forand(n, lo).backscatter_fraction() > backscatter ||
+      fournier_forand(n, hi).backscatter_fraction() < backscatter)
+    throw Error("no Fournier-Forand mu in (3, 5.5) gives backscatter " + std::to_string(backscatter) +
+                " for n = " + std::to_string(n));
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (lo + hi);
     (fournier_forand(n, mid).backscatter_fraction() < backscatter ? lo : hi) = mid;

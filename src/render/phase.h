@@ -13,7 +13,7 @@ enum class PhaseKind { Isotropic, HenyeyGreenstein, FournierForand };
 class Phase {
  public:
   static Phase isotropic();
-  static Phase henyey_greenstein(double g);        // -1 < g < 1
+  static Phase henyey_greenstein(double g);           // -1 < g < 1
   static Phase fournier_forand(double n, double mu);  // n > 1 refractive index, mu slope (3 < mu <= 5 physically)
   // The (n, B) parameterisation: mu chosen so the backscattered fraction is B.
   static Phase fournier_forand_backscatter(double n, double backscatter);

@@ -32,38 +32,38 @@ enum class Shadows {
 };
 
 struct RenderSettings {
-  float kappa = 1;       // extinction coefficient
-  float step = 0.01f;    // march step Delta s
+  float kappa = 1;     // extinction coefficient
+  float step = 0.01f;  // march step Delta s
   Sampling sampling = Sampling::Constant;
-  int samples = 4;       // for Jittered and Subdivide
+  int samples = 4;  // for Jittered and Subdivide
   Shadows shadows = Shadows::Exact;
-  std::optional<float> shadow_step;  // default: the march step
-  int shadow_resolution = 64;     // cells along the longest side of the shadow grid
+  std::optional<float> shadow_step;     // default: the march step
+  int shadow_resolution = 64;           // cells along the longest side of the shadow grid
   std::optional<Domain> shadow_domain;  // default: the bounds
   Phase phase = Phase::isotropic();
-  float threshold = 1e-3f;        // stop a ray when T falls below this
-  Domain bounds;                  // the march runs where rays cross this box
-  bool progress = false;          // a progress bar on stderr
+  float threshold = 1e-3f;  // stop a ray when T falls below this
+  Domain bounds;            // the march runs where rays cross this box
+  bool progress = false;    // a progress bar on stderr
   // Skip steps where the interval evaluator proves the density <= 0; the image is
   // the same bits either way.
   bool skip_empty = true;
-  uint32_t seed = 0;              // jitter
+  uint32_t seed = 0;  // jitter
   // Render only strip `strip` of `strips`: horizontal strips of whole tile rows (16
   // pixels), the pieces of a farm render; each pixel has the bits of the whole render.
   int strip = 0, strips = 1;
 };
 
 struct RenderInputs {
-  Field density;                      // scalar, >= 0
+  Field density;                            // scalar, >= 0
   Field emission = Field(Vec3(0, 0, 0));    // C_E, RGB
   Field scattering = Field(Vec3(1, 1, 1));  // C_S, RGB
 };
 
 struct RenderStats {
   double seconds = 0;
-  double field_seconds = 0;  // summed over threads: time inside the field evaluator
-  uint64_t samples = 0;      // density evaluations (primary and shadow)
-  double empty_fraction = 0; // share of the bounds' zones proven empty (and skipped)
+  double field_seconds = 0;   // summed over threads: time inside the field evaluator
+  uint64_t samples = 0;       // density evaluations (primary and shadow)
+  double empty_fraction = 0;  // share of the bounds' zones proven empty (and skipped)
 };
 
 }  // namespace felt

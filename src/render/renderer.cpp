@@ -23,26 +23,32 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 void check_settings(const RenderSettings& s, const RenderInputs& in) {
-  if (!in.density.valid() || in.density.type() != FieldType::Scalar) throw Error("render: density must be a scalarfield");
-  if (!in.emission.valid() || in.emission.type() != FieldType::Vector) throw Error("render: emission must be a colorfield");
-  if (!in.scattering.valid() || in.scattering.type() != FieldType::Vector) throw Error("render: scattering must be a colorfield");
+  if (!in.density.valid() || in.density.type() != FieldType::Scalar)
+    throw Error("render: density must be a scalarfield");
+  if (!in.emission.valid() || in.emission.type() != FieldType::Vector)
+    throw Error("render: emission must be a colorfield");
+  if (!in.scattering.valid() || in.scattering.type() != FieldType::Vector)
+    throw Error("render: scattering must be a colorfield");
   if (!(s.kappa >= 0) || !std::isfinite(s.kappa)) throw Error("render: kappa must be finite and non-negative");
   if (!(s.step > 0) || !std::isfinite(s.step)) throw Error("render: step must be positive");
-  if (s.shadow_step && !(*s.shadow_step > 0 && std::isfinite(*s.shadow_step))) throw Error("render: shadow step must be positive");
+  if (s.shadow_step && !(*s.shadow_step > 0 && std::isfinite(*s.shadow_step)))
+    throw Error("render: shadow step must be positive");
   if (s.samples < 1 || s.samples > 256) throw Error("render: samples must be between 1 and 256");
-  if (s.shadow_resolution < 2 || s.shadow_resolution > 2048) throw Error("render: shadow resolution must be between 2 and 2048");
+  if (s.shadow_resolution < 2 || s.shadow_resolution > 2048)
+    throw Error("render: shadow resolution must be between 2 and 2048");
   if (!(s.threshold >= 0 && s.threshold < 1)) throw Error("render: threshold must be in [0, 1)");
   // A march longer than 10^7 steps per ray is a mistake, not a render.
   const Vec3 l = s.bounds.lengths();
-  if (double(length(l)) / double(s.step) > 1e7) throw Error("render: step is absurdly small for the bounds (more than 10^7 steps per ray)");
+  if (double(length(l)) / double(s.step) > 1e7)
+    throw Error("render: step is absurdly small for the bounds (more than 10^7 steps per ray)");
   if (s.shadow_step && double(length(l)) / double(*s.shadow_step) > 1e7)
     throw Error("render: shadow step is absurdly small for the bounds (more than 10^7 steps per light ray)");
 }
 
 }  // namespace
 
-Image render(const Camera& camera, const RenderInputs& in, const std::vector<Light>& lights,
-             const RenderSettings& s, RenderStats* stats) {
+Image render(const Camera& camera, const RenderInputs& in, const std::vector<Light>& lights, const RenderSettings& s,
+             RenderStats* stats) {
   check_settings(s, in);
   constexpr int kTile = PacketIntegrator::kTile;
   // A strip marches the same tiles as the whole image does (so each pixel has the same
@@ -72,9 +78,12 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   const int tiles_x = (img.width + kTile - 1) / kTile, first_tile_row = row_begin / kTile;
   const int tiles = tiles_x * ((row_end - row_begin + kTile - 1) / kTile);
   Progress progress("render", tiles, s.progress);
-  for_each_batch(tiles, 1, workers, [&](MarchWorker& w, int64_t t, int64_t) {
-    integrator.shade_tile(w, int(t % tiles_x), first_tile_row + int(t / tiles_x), img);
-  }, &progress);
+  for_each_batch(
+      tiles, 1, workers,
+      [&](MarchWorker& w, int64_t t, int64_t) {
+        integrator.shade_tile(w, int(t % tiles_x), first_tile_row + int(t / tiles_x), img);
+      },
+      &progress);
   if (s.strips > 1) {  // keep the strip's rows only
     img.rgba.erase(img.rgba.begin() + ptrdiff_t(row_end) * img.width * 4, img.rgba.end());
     img.rgba.erase(img.rgba.begin(), img.rgba.begin() + ptrdiff_t(row_begin) * img.width * 4);

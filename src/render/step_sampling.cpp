@@ -20,8 +20,14 @@ StepSampler::StepSampler(Sampling mode, int samples, uint32_t seed)
 void StepSampler::offsets(int px, int py, int k, float* off, float* len) const {
   const uint32_t pixel = uint32_t(py * 65536 + px);
   switch (mode_) {
-    case Sampling::Constant: off[0] = 0; len[0] = 1; return;
-    case Sampling::Linear: off[0] = 0; off[1] = 1; return;
+    case Sampling::Constant:
+      off[0] = 0;
+      len[0] = 1;
+      return;
+    case Sampling::Linear:
+      off[0] = 0;
+      off[1] = 1;
+      return;
     case Sampling::Jittered:
       off[0] = 0;
       for (int j = 0; j < samples_; ++j) off[1 + j] = unit_float(hash32(seed_, pixel, uint32_t(k), uint32_t(j)));

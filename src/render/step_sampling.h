@@ -42,8 +42,8 @@ class StepSampler {
 // occupied span, skipping spans that end before it; false when none is left. The
 // spans [span, end) are sorted; without skipping (`spans` null) every step is next.
 // (Inline: it runs once per ray and step.)
-inline bool next_occupied_step(const EmptySpace::Span* spans, uint32_t& span, uint32_t end, float t0, float t1, float ds,
-                               int& k) {
+inline bool next_occupied_step(const EmptySpace::Span* spans, uint32_t& span, uint32_t end, float t0, float t1,
+                               float ds, int& k) {
   for (;;) {
     const float start = t0 + float(k) * ds;
     if (start >= t1) return false;

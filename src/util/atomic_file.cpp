@@ -58,7 +58,8 @@ void install_handlers() {
   std::call_once(once, [] {
     for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
       struct sigaction old {};
-      if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_DFL) std::signal(sig, remove_temporaries_and_reraise);
+      if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_DFL)
+        std::signal(sig, remove_temporaries_and_reraise);
     }
   });
 }

@@ -18,5 +18,4 @@ class Error : public std::runtime_error {
 
 }  // namespace felt
 
-#define FELT_ASSERT(cond) \
-  ((cond) ? static_cast<void>(0) : ::felt::internal_error(__FILE__, __LINE__, #cond))
+#define FELT_ASSERT(cond) ((cond) ? static_cast<void>(0) : ::felt::internal_error(__FILE__, __LINE__, #cond))

@@ -18,7 +18,8 @@ std::string unreadable_reason(const std::string& path, uint64_t max_bytes) {
   if (st.type() != fs::file_type::regular) return "it is not a regular file (a device, pipe or socket)";
   const uintmax_t size = fs::file_size(path, ec);
   if (ec) return ec.message();
-  if (size > max_bytes) return "it is " + std::to_string(size) + " bytes, more than the " + std::to_string(max_bytes) + " allowed";
+  if (size > max_bytes)
+    return "it is " + std::to_string(size) + " bytes, more than the " + std::to_string(max_bytes) + " allowed";
   return "";
 }
 

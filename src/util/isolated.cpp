@@ -46,9 +46,7 @@ std::string run_isolated(const std::string& what, const std::function<std::strin
     char status = 0;
     try {
       out = work();
-    } catch (const Error& e) {
-      status = 1, out = e.what();
-    } catch (const std::exception& e) {
+    } catch (const Error& e) { status = 1, out = e.what(); } catch (const std::exception& e) {
       status = 1, out = what + ": " + e.what();
     }
     const bool ok = write_all(fds[1], &status, 1) && write_all(fds[1], out.data(), out.size());
@@ -66,8 +64,7 @@ std::string run_isolated(const std::string& what, const std::function<std::strin
   }
   ::close(fds[0]);
   int wstatus = 0;
-  while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
-  }
+  while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {}
   if (WIFSIGNALED(wstatus))
     throw Error(what + ": it is corrupt (reading it crashed the reader: " + strsignal(WTERMSIG(wstatus)) + ")");
   if (!WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0 || bytes.empty())

@@ -20,9 +20,7 @@ void* trampoline(void* arg) {
   Job* job = static_cast<Job*>(arg);
   try {
     (*job->fn)();
-  } catch (...) {
-    job->error = std::current_exception();
-  }
+  } catch (...) { job->error = std::current_exception(); }
   return nullptr;
 }
 

@@ -25,10 +25,14 @@ uint64_t parse_size(const char* s) {
   if (end == s || !(v > 0)) return 0;
   double mult = 1;
   switch (*end) {
-    case 'k': case 'K': mult = 1024.0; break;
-    case 'm': case 'M': mult = 1024.0 * 1024; break;
-    case 'g': case 'G': mult = 1024.0 * 1024 * 1024; break;
-    case 't': case 'T': mult = 1024.0 * 1024 * 1024 * 1024; break;
+    case 'k':
+    case 'K': mult = 1024.0; break;
+    case 'm':
+    case 'M': mult = 1024.0 * 1024; break;
+    case 'g':
+    case 'G': mult = 1024.0 * 1024 * 1024; break;
+    case 't':
+    case 'T': mult = 1024.0 * 1024 * 1024 * 1024; break;
     default: break;
   }
   return uint64_t(v * mult);
@@ -117,8 +121,8 @@ std::string format_bytes(double bytes) {
 void check_allocation(double bytes, const std::string& what) {
   const double limit = double(memory_limit_bytes());
   if (bytes > limit)
-    throw Error(what + " needs " + format_bytes(bytes) + ", more than the memory limit of " +
-                format_bytes(limit) + " (set FELT_MEMORY_LIMIT to change it)");
+    throw Error(what + " needs " + format_bytes(bytes) + ", more than the memory limit of " + format_bytes(limit) +
+                " (set FELT_MEMORY_LIMIT to change it)");
 }
 
 }  // namespace felt

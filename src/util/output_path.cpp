@@ -35,8 +35,7 @@ void confine_writes_to(const std::string& dir) {
   if (!dir.empty()) {
     std::error_code ec;
     const fs::path canonical = fs::canonical(dir, ec);
-    if (ec || !fs::is_directory(canonical))
-      throw Error("the sandbox '" + dir + "' is not an existing directory");
+    if (ec || !fs::is_directory(canonical)) throw Error("the sandbox '" + dir + "' is not an existing directory");
     root = canonical.string();
   }
   std::lock_guard<std::mutex> lock(g_mutex);

@@ -20,8 +20,7 @@ void set_thread_count(int threads) {
   g_control.reset();
   g_threads = threads > 0 ? threads : 0;
   if (g_threads > 0)
-    g_control = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                      size_t(g_threads));
+    g_control = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(g_threads));
 }
 
 int thread_count() {

@@ -33,8 +33,8 @@ void Progress::advance(int64_t units) {
   shown_ = pct;
   drawn_ = true;
   const int bar = pct * 40 / 100;
-  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), bar, "########################################", 40 - bar, "",
-               pct);
+  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), bar, "########################################",
+               40 - bar, "", pct);
   std::fflush(stderr);
 }
 

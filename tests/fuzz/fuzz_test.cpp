@@ -13,8 +13,8 @@
 
 #include "lang/driver.h"
 #include "math/hash_rng.h"
-#include "util/memory_limit.h"
 #include "test_paths.h"
+#include "util/memory_limit.h"
 
 namespace felt {
 namespace {
@@ -32,13 +32,19 @@ class Rng {
 
 const std::vector<std::string>& vocabulary() {
   static const std::vector<std::string> v = {
-      "int", "float", "bool", "string", "vector", "matrix", "scalarfield", "vectorfield", "matrixfield", "domain",
-      "scalarcache", "vectorcache", "func", "return", "if", "else", "for", "while", "break", "continue", "param",
-      "include", "true", "false", "x", "y", "f", "a", "i", "identity", "grad", "compose", "advect", "sqrt", "print",
-      "evaluate", "cachewrite", "cacheread", "perlin", "fractalsum", "cumulo", "levelsetsurface", "size", "mask",
-      "0", "1", "2.5", "-3", "1e30", "0.1", "\"s\"", "(", ")", "{", "}", "[", "]", ",", ";", "+", "-", "*", "/",
-      "%", "^", "=", "+=", "-=", "*=", "/=", "++", "--", "==", "!=", "<", "<=", ">", ">=", "&&", "||", "!", "[]",
-      "\n", "//", "/*", "*/", "@", "\""};
+      "int",         "float",       "bool",      "string",      "vector",      "matrix",   "scalarfield",
+      "vectorfield", "matrixfield", "domain",    "scalarcache", "vectorcache", "func",     "return",
+      "if",          "else",        "for",       "while",       "break",       "continue", "param",
+      "include",     "true",        "false",     "x",           "y",           "f",        "a",
+      "i",           "identity",    "grad",      "compose",     "advect",      "sqrt",     "print",
+      "evaluate",    "cachewrite",  "cacheread", "perlin",      "fractalsum",  "cumulo",   "levelsetsurface",
+      "size",        "mask",        "0",         "1",           "2.5",         "-3",       "1e30",
+      "0.1",         "\"s\"",       "(",         ")",           "{",           "}",        "[",
+      "]",           ",",           ";",         "+",           "-",           "*",        "/",
+      "%",           "^",           "=",         "+=",          "-=",          "*=",       "/=",
+      "++",          "--",          "==",        "!=",          "<",           "<=",       ">",
+      ">=",          "&&",          "||",        "!",           "[]",          "\n",       "//",
+      "/*",          "*/",          "@",         "\""};
   return v;
 }
 
@@ -55,10 +61,10 @@ std::string mutate(const std::string& text, Rng& rng) {
   for (size_t e = 0; e < edits && !s.empty(); ++e) {
     const size_t at = rng.below(s.size());
     switch (rng.below(5)) {
-      case 0: s.erase(at, 1 + rng.below(8)); break;                                   // delete
-      case 1: s.insert(at, vocabulary()[rng.below(vocabulary().size())]); break;      // insert a token
-      case 2: s[at] = char(rng.below(256)); break;                                    // any byte
-      case 3: s.insert(at, s.substr(rng.below(s.size()), rng.below(40))); break;      // duplicate a piece
+      case 0: s.erase(at, 1 + rng.below(8)); break;                                         // delete
+      case 1: s.insert(at, vocabulary()[rng.below(vocabulary().size())]); break;            // insert a token
+      case 2: s[at] = char(rng.below(256)); break;                                          // any byte
+      case 3: s.insert(at, s.substr(rng.below(s.size()), rng.below(40))); break;            // duplicate a piece
       case 4: s.insert(at, std::string(1 + rng.below(300), "({[-!"[rng.below(5)])); break;  // deep nesting
     }
   }

@@ -46,18 +46,18 @@ struct OpShape {
 };
 const std::vector<OpShape>& shapes(T t) {
   static const std::vector<OpShape> s = {
-      {"add", "SS"}, {"sub", "SS"}, {"mul", "SS"}, {"div", "SS"}, {"neg", "S"}, {"abs", "S"}, {"sqrt", "S"},
-      {"exp", "S"}, {"log", "S"}, {"sin", "S"}, {"cos", "S"}, {"sign", "S"}, {"mask", "S"}, {"pow", "SS"},
-      {"min", "SS"}, {"max", "SS"}, {"clamp", "SSS"}, {"select", "SSS"}, {"dot", "VV"}, {"length", "V"},
-      {"comp", "V"}, {"entry", "M"}, {"trace", "M"}, {"det", "M"}, {"perlin", "V"}, {"worley", "V"},
-      {"cache", "V"}, {"cubiccache", "V"}, {"compose", "SV"}, {"div_v", "V"}};
-  static const std::vector<OpShape> v = {
-      {"add", "VV"}, {"sub", "VV"}, {"neg", "V"}, {"scale", "SV"}, {"divide", "VS"}, {"vec", "SSS"},
-      {"cross", "VV"}, {"matvec", "MV"}, {"vecmat", "VM"}, {"normalize", "V"}, {"row", "M"}, {"grad", "S"},
-      {"curl", "V"}, {"compose", "VV"}, {"select", "SVV"}, {"vcache", "V"}};
-  static const std::vector<OpShape> m = {
-      {"add", "MM"}, {"sub", "MM"}, {"neg", "M"}, {"scale", "SM"}, {"divide", "MS"}, {"mat", "VVV"},
-      {"outer", "VV"}, {"transpose", "M"}, {"inverse", "M"}, {"matmul", "MM"}, {"grad", "V"}, {"select", "SMM"}};
+      {"add", "SS"},   {"sub", "SS"},   {"mul", "SS"},  {"div", "SS"},       {"neg", "S"},      {"abs", "S"},
+      {"sqrt", "S"},   {"exp", "S"},    {"log", "S"},   {"sin", "S"},        {"cos", "S"},      {"sign", "S"},
+      {"mask", "S"},   {"pow", "SS"},   {"min", "SS"},  {"max", "SS"},       {"clamp", "SSS"},  {"select", "SSS"},
+      {"dot", "VV"},   {"length", "V"}, {"comp", "V"},  {"entry", "M"},      {"trace", "M"},    {"det", "M"},
+      {"perlin", "V"}, {"worley", "V"}, {"cache", "V"}, {"cubiccache", "V"}, {"compose", "SV"}, {"div_v", "V"}};
+  static const std::vector<OpShape> v = {{"add", "VV"},    {"sub", "VV"},      {"neg", "V"},      {"scale", "SV"},
+                                         {"divide", "VS"}, {"vec", "SSS"},     {"cross", "VV"},   {"matvec", "MV"},
+                                         {"vecmat", "VM"}, {"normalize", "V"}, {"row", "M"},      {"grad", "S"},
+                                         {"curl", "V"},    {"compose", "VV"},  {"select", "SVV"}, {"vcache", "V"}};
+  static const std::vector<OpShape> m = {{"add", "MM"},    {"sub", "MM"},    {"neg", "M"},    {"scale", "SM"},
+                                         {"divide", "MS"}, {"mat", "VVV"},   {"outer", "VV"}, {"transpose", "M"},
+                                         {"inverse", "M"}, {"matmul", "MM"}, {"grad", "V"},   {"select", "SMM"}};
   return t == T::Scalar ? s : t == T::Vector ? v : m;
 }
 
@@ -109,7 +109,8 @@ const GridRef& vector_cache() {
   return g;
 }
 const GridRef& zero_cache() {
-  static const GridRef g = sample_to_grid(constant(0.0f), Domain({-1e4f, -1e4f, -1e4f}, {2e4f, 2e4f, 2e4f}, {0, 0, 0}, {5e3f, 5e3f, 5e3f}));
+  static const GridRef g =
+      sample_to_grid(constant(0.0f), Domain({-1e4f, -1e4f, -1e4f}, {2e4f, 2e4f, 2e4f}, {0, 0, 0}, {5e3f, 5e3f, 5e3f}));
   return g;
 }
 const char* kCachePrelude =
@@ -211,7 +212,9 @@ std::string felt_source(const Gen& g, std::string& prelude) {
   auto infix = [&](const char* o) { return "(" + k[0] + " " + o + " " + k[1] + ")"; };
   if (op == "const") {
     if (g.type == T::Scalar) return "scalarfield(" + number(g.c[0]) + ")";
-    auto vec = [&](int at) { return "(" + number(g.c[at]) + ", " + number(g.c[at + 1]) + ", " + number(g.c[at + 2]) + ")"; };
+    auto vec = [&](int at) {
+      return "(" + number(g.c[at]) + ", " + number(g.c[at + 1]) + ", " + number(g.c[at + 2]) + ")";
+    };
     if (g.type == T::Vector) return "vectorfield(" + vec(0) + ")";
     return "matrixfield((" + vec(0) + ", " + vec(3) + ", " + vec(6) + "))";
   }
@@ -255,9 +258,7 @@ struct Compiled {
 
 bool same_value(float a, float b) { return a == b || (std::isnan(a) && std::isnan(b)); }
 
-std::string describe(const Vec3& p) {
-  return "(" + number(p.x) + ", " + number(p.y) + ", " + number(p.z) + ")";
-}
+std::string describe(const Vec3& p) { return "(" + number(p.x) + ", " + number(p.y) + ", " + number(p.z) + ")"; }
 
 }  // namespace
 
@@ -328,8 +329,8 @@ std::string check_folding(const Gen& g, uint64_t seed) {
   for (size_t i = 0; i < a.size(); ++i) {
     const bool close = std::fabs(double(a[i]) - double(b[i])) <= tolerance * std::fabs(double(b[i]));
     if (!same_value(a[i], b[i]) && !close)
-      return "folding: component " + std::to_string(i) + " at " + describe(p) + " is " + number(a[i]) +
-             " folded but " + number(b[i]) + " evaluated";
+      return "folding: component " + std::to_string(i) + " at " + describe(p) + " is " + number(a[i]) + " folded but " +
+             number(b[i]) + " evaluated";
   }
   return "";
 }

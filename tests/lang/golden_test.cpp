@@ -109,7 +109,8 @@ TEST_P(Golden, Script) {
   }
   for (const std::string& w : want.warnings) {
     const std::string needle = name + ":" + w.substr(0, w.find(": ")) + ": warning: " + w.substr(w.find(": ") + 2);
-    EXPECT_NE(stderr_text.find(needle + "\n"), std::string::npos) << "missing: " << needle << "\nstderr:\n" << stderr_text;
+    EXPECT_NE(stderr_text.find(needle + "\n"), std::string::npos) << "missing: " << needle << "\nstderr:\n"
+                                                                  << stderr_text;
   }
   EXPECT_EQ(errors, int(want.errors.size())) << "stderr:\n" << stderr_text;
   EXPECT_EQ(warnings, int(want.warnings.size())) << "stderr:\n" << stderr_text;

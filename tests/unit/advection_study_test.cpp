@@ -14,8 +14,8 @@
 #include <sstream>
 
 #include "lang/driver.h"
-#include "test_util.h"
 #include "test_paths.h"
+#include "test_util.h"
 
 namespace felt {
 namespace {
@@ -38,7 +38,8 @@ Measures study(const std::map<std::string, std::string>& set) {
   lang::ScriptOptions o;
   o.overrides = set;
   std::ostringstream out, err;
-  EXPECT_EQ(lang::run_script_text("examples/enright.felt", source("examples/enright.felt"), o, out, err), 0) << err.str();
+  EXPECT_EQ(lang::run_script_text("examples/enright.felt", source("examples/enright.felt"), o, out, err), 0)
+      << err.str();
   Measures m;
   std::stringstream s(out.str());
   for (std::string name; s >> name;) {

@@ -37,7 +37,8 @@ Outcome run(const std::string& script, const std::string& output = "") {
 using BuiltinArgs = test::ScratchTest;
 
 TEST_F(BuiltinArgs, EachRenderWritesItsOwnPathAndStatisticsGoToTheErrorStream) {
-  const Outcome r = run("render(\"" + at("a.png") + "\", cam, d, box);\nrender(\"" + at("b.png") + "\", cam, d, box, step = 0.05);\n");
+  const Outcome r = run("render(\"" + at("a.png") + "\", cam, d, box);\nrender(\"" + at("b.png") +
+                        "\", cam, d, box, step = 0.05);\n");
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_TRUE(fs::exists(at("a.png")));
   EXPECT_TRUE(fs::exists(at("b.png")));
@@ -50,8 +51,9 @@ TEST_F(BuiltinArgs, DashOWithTwoRendersOntoOneFileIsAnError) {
   const std::string two = "render(\"a.png\", cam, d, box);\nrender(\"b.png\", cam, d, box);\n";
   const Outcome r = run(two, at("o.png"));
   EXPECT_EQ(r.rc, 1);
-  EXPECT_NE(r.err.find("args.felt:6:1: error: -o " + at("o.png") + " names one image, but this script renders more than one"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("args.felt:6:1: error: -o " + at("o.png") + " names one image, but this script renders more than one"),
+      std::string::npos)
       << r.err;
   EXPECT_TRUE(fs::exists(at("o.png")));  // the first image stays as written
   EXPECT_FALSE(fs::exists("a.png"));
@@ -59,7 +61,8 @@ TEST_F(BuiltinArgs, DashOWithTwoRendersOntoOneFileIsAnError) {
 }
 
 TEST_F(BuiltinArgs, DashOWithAFramePatternKeepsEveryFrame) {
-  const Outcome r = run("render(\"a.png\", cam, d, box, frame = 1);\nrender(\"b.png\", cam, d, box, frame = 2);\n", at("o.%04d.png"));
+  const Outcome r =
+      run("render(\"a.png\", cam, d, box, frame = 1);\nrender(\"b.png\", cam, d, box, frame = 2);\n", at("o.%04d.png"));
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_TRUE(fs::exists(at("o.0001.png")));
   EXPECT_TRUE(fs::exists(at("o.0002.png")));
@@ -76,7 +79,8 @@ TEST_F(BuiltinArgs, OptionalArgumentsWithoutDefaultsAreCheckedWhenGiven) {
   EXPECT_NE(r.err.find("error: render: frame must be 0 or more"), std::string::npos) << r.err;
   r = run("render(\"" + at("p.png") + "\", cam, d, box, phase = \"hg\", backscatter = 0.02);\n");
   EXPECT_EQ(r.rc, 1);
-  EXPECT_NE(r.err.find("error: backscatter = ... is a parameter of phase = \"ff\", not \"hg\""), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("error: backscatter = ... is a parameter of phase = \"ff\", not \"hg\""), std::string::npos)
+      << r.err;
   r = run("render(\"" + at("ok.png") + "\", cam, d, box, phase = \"ff\", backscatter = 0.02, shadowstep = 0.05);\n");
   EXPECT_EQ(r.rc, 0) << r.err;
 }

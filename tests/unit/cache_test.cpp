@@ -21,8 +21,8 @@ Field x2() { return component(identity(), 2); }
 
 // A trilinear function: every monomial of degree <= 1 in each coordinate.
 Field trilinear() {
-  return Field(0.5f) + Field(2.0f) * x0() - x1() + Field(0.25f) * x2() + x0() * x1() -
-         Field(1.5f) * x1() * x2() + Field(0.75f) * x0() * x2() + Field(2.0f) * x0() * x1() * x2();
+  return Field(0.5f) + Field(2.0f) * x0() - x1() + Field(0.25f) * x2() + x0() * x1() - Field(1.5f) * x1() * x2() +
+         Field(0.75f) * x0() * x2() + Field(2.0f) * x0() * x1() * x2();
 }
 
 TEST(Cache, TrilinearReadReproducesTrilinearFunctionExactly) {
@@ -127,7 +127,8 @@ TEST(Cache, PeriodicGridsTileSpaceAndInterpolateAcrossTheSeam) {
     for (int64_t j = 0; j < grid->ny(); ++j)
       for (int64_t i = 0; i < grid->nx(); ++i) {
         const Vec3 c = d.cell_center(i, j, k);
-        grid->mutable_data()[grid->offset(i, j, k)] = std::sin(twopi * c.x / 2) + std::cos(twopi * c.y) * std::sin(twopi * c.z);
+        grid->mutable_data()[grid->offset(i, j, k)] =
+            std::sin(twopi * c.x / 2) + std::cos(twopi * c.y) * std::sin(twopi * c.z);
       }
   grid->set_outside(Outside::Periodic);
   for (Interpolation interp : {Interpolation::Linear, Interpolation::Cubic}) {
@@ -164,9 +165,10 @@ TEST(Cache, ExtrapolatingCachesReproduceAffineMapsEverywhere) {
   const Domain d({-1, -0.5f, 0}, {2, 1.5f, 1}, {0.2f, -0.4f, 0.3f}, {0.1f, 0.125f, 0.1f});
   const Mat3 m = Mat3::from_rows({0.8f, -0.6f, 0.1f}, {0.6f, 0.8f, -0.2f}, {0.05f, 0.1f, 1.1f});
   const Vec3 b(0.3f, -1.2f, 0.7f);
-  const Field affine = make_vector(Field(m.row(0).x) * x0() + Field(m.row(0).y) * x1() + Field(m.row(0).z) * x2() + Field(b.x),
-                                   Field(m.row(1).x) * x0() + Field(m.row(1).y) * x1() + Field(m.row(1).z) * x2() + Field(b.y),
-                                   Field(m.row(2).x) * x0() + Field(m.row(2).y) * x1() + Field(m.row(2).z) * x2() + Field(b.z));
+  const Field affine =
+      make_vector(Field(m.row(0).x) * x0() + Field(m.row(0).y) * x1() + Field(m.row(0).z) * x2() + Field(b.x),
+                  Field(m.row(1).x) * x0() + Field(m.row(1).y) * x1() + Field(m.row(1).z) * x2() + Field(b.y),
+                  Field(m.row(2).x) * x0() + Field(m.row(2).y) * x1() + Field(m.row(2).z) * x2() + Field(b.z));
   const GridRef grid = sample_to_grid(affine, d, 0.0f, Outside::Extrapolate);
   EXPECT_EQ(grid->outside(), Outside::Extrapolate);
   for (Interpolation interp : {Interpolation::Linear, Interpolation::Cubic}) {
@@ -177,7 +179,9 @@ TEST(Cache, ExtrapolatingCachesReproduceAffineMapsEverywhere) {
     for (const Vec3& p : test::random_points(300, -4, 4, 21)) {
       const Vec3 want = m * p + b;
       const Vec3 got = v.v(p);
-      for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 2e-5f * (1 + std::fabs(want[c]))) << p.x << "," << p.y << "," << p.z << " " << int(interp);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(got[c], want[c], 2e-5f * (1 + std::fabs(want[c])))
+            << p.x << "," << p.y << "," << p.z << " " << int(interp);
       const Mat3 j = g.m(p);  // grad(v)[i][c] = d v_c / d x_i = m[c][i]
       for (int i = 0; i < 3; ++i)
         for (int c = 0; c < 3; ++c) EXPECT_NEAR(j.m[i][c], m.m[c][i], 1e-3f);  // mixed terms: rounding times d
@@ -210,8 +214,8 @@ TEST(Cache, ExtrapolatingCachesReproduceAffineMapsEverywhere) {
 
 TEST(Cache, CachewriteIsBitIdenticalOnOneAndTwoThreads) {
   const Domain d({-1, -1, -1}, {2, 2, 2}, {0.1f, 0.2f, 0.3f}, {0.05f, 0.05f, 0.05f});
-  const Field f = Field(0.7f) - length(identity()) +
-                  abs(compose(fractal_sum(perlin(), 4, 2, 2, 0.5f), normalize(identity())));
+  const Field f =
+      Field(0.7f) - length(identity()) + abs(compose(fractal_sum(perlin(), 4, 2, 2, 0.5f), normalize(identity())));
   set_thread_count(1);
   const GridRef a = sample_to_grid(f, d);
   set_thread_count(2);

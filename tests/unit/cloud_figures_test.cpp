@@ -25,7 +25,8 @@ const std::string kSource = FELT_SOURCE_DIR, kTmp = FELT_TEST_TMPDIR;
 // Runs an example at test size (coarse level sets, tiny images) with extra params.
 void run_example(const std::string& name, std::map<std::string, std::string> params) {
   lang::ScriptOptions options;
-  options.overrides = {{"mesh", kSource + "/data/bunny.obj"}, {"cell", "0.4"}, {"width", "24"}, {"height", "18"}, {"shadowres", "16"}};
+  options.overrides = {
+      {"mesh", kSource + "/data/bunny.obj"}, {"cell", "0.4"}, {"width", "24"}, {"height", "18"}, {"shadowres", "16"}};
   for (const auto& [k, v] : params) options.overrides[k] = v;
   std::ostringstream out, err;
   const int rc = lang::run_script(kSource + "/examples/" + name, options, out, err);
@@ -48,7 +49,8 @@ TEST(CloudFigures, LayersOnlyAddVolume) {  // fig. 3.3
   const double bunny = read_mesh(kSource + "/data/bunny.obj").volume();
   double previous = 0;
   for (int layers = 0; layers <= 3; ++layers) {
-    const double v = cloud_volume("layers" + std::to_string(layers), {{"layers", std::to_string(layers)}, {"billow", "0"}});
+    const double v =
+        cloud_volume("layers" + std::to_string(layers), {{"layers", std::to_string(layers)}, {"billow", "0"}});
     if (layers == 0) EXPECT_NEAR(v / bunny, 1.0, 0.1);  // the bare level set, at 0.4 cells
     else EXPECT_GT(v, previous * 1.02) << layers;
     previous = v;
@@ -89,7 +91,7 @@ TEST(CloudFigures, AdvectionMovesTheCloud) {  // fig. 3.7
     moved += std::fabs(alpha[0][p] - alpha[1][p]) > 0.2f;
   }
   EXPECT_GT(covered, 0.05 * double(alpha[0].size()));  // the cloud is in the picture
-  EXPECT_GT(moved, 0.1 * covered);                       // and strong advection reshapes it
+  EXPECT_GT(moved, 0.1 * covered);                     // and strong advection reshapes it
 }
 
 TEST(CloudFigures, SpatialControlLeavesTheTailOnTheBaseSurface) {  // fig. 3.8

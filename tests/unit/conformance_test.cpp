@@ -36,106 +36,249 @@ struct OpCase {
   const char* name;
   std::function<Field(const Field&, const Field&, const Field&)> build;
   std::function<double(double, double, double)> reference;
-  float lo, hi;  // random inputs in [lo, hi]^3
+  float lo, hi;                              // random inputs in [lo, hi]^3
   std::vector<std::array<double, 4>> edges;  // (a, b, c) -> expected
   bool differentiable = true;
 };
 
 const std::vector<OpCase>& table() {
   static const std::vector<OpCase> t = {
-      {"add", [](auto& a, auto& b, auto&) { return a + b; }, [](double a, double b, double) { return a + b; }, -9, 9,
+      {"add",
+       [](auto& a, auto& b, auto&) { return a + b; },
+       [](double a, double b, double) { return a + b; },
+       -9,
+       9,
        {{kInf, -kInf, 0, kNaN}}},
-      {"sub", [](auto& a, auto& b, auto&) { return a - b; }, [](double a, double b, double) { return a - b; }, -9, 9,
+      {"sub",
+       [](auto& a, auto& b, auto&) { return a - b; },
+       [](double a, double b, double) { return a - b; },
+       -9,
+       9,
        {{kInf, kInf, 0, kNaN}}},
-      {"neg", [](auto& a, auto&, auto&) { return -a; }, [](double a, double, double) { return -a; }, -9, 9,
+      {"neg",
+       [](auto& a, auto&, auto&) { return -a; },
+       [](double a, double, double) { return -a; },
+       -9,
+       9,
        {{0, 0, 0, -0.0}}},
-      {"mul", [](auto& a, auto& b, auto&) { return a * b; }, [](double a, double b, double) { return a * b; }, -9, 9,
+      {"mul",
+       [](auto& a, auto& b, auto&) { return a * b; },
+       [](double a, double b, double) { return a * b; },
+       -9,
+       9,
        {{1e30, 1e30, 0, kInf}}},
-      {"div", [](auto& a, auto& b, auto&) { return a / b; }, [](double a, double b, double) { return a / b; }, 0.5, 4,
+      {"div",
+       [](auto& a, auto& b, auto&) { return a / b; },
+       [](double a, double b, double) { return a / b; },
+       0.5,
+       4,
        {{1, 0, 0, kInf}, {-1, 0, 0, -kInf}, {0, 0, 0, kNaN}}},
-      {"abs", [](auto& a, auto&, auto&) { return abs(a); }, [](double a, double, double) { return std::fabs(a); }, -9, 9,
-       {{-0.0, 0, 0, 0}, {-kInf, 0, 0, kInf}}, false},
-      {"sqrt", [](auto& a, auto&, auto&) { return sqrt(a); }, [](double a, double, double) { return std::sqrt(a); }, 0.1, 9,
+      {"abs",
+       [](auto& a, auto&, auto&) { return abs(a); },
+       [](double a, double, double) { return std::fabs(a); },
+       -9,
+       9,
+       {{-0.0, 0, 0, 0}, {-kInf, 0, 0, kInf}},
+       false},
+      {"sqrt",
+       [](auto& a, auto&, auto&) { return sqrt(a); },
+       [](double a, double, double) { return std::sqrt(a); },
+       0.1,
+       9,
        {{-1, 0, 0, kNaN}, {0, 0, 0, 0}, {kInf, 0, 0, kInf}}},
-      {"exp", [](auto& a, auto&, auto&) { return exp(a); }, [](double a, double, double) { return std::exp(a); }, -5, 5,
+      {"exp",
+       [](auto& a, auto&, auto&) { return exp(a); },
+       [](double a, double, double) { return std::exp(a); },
+       -5,
+       5,
        {{-kInf, 0, 0, 0}, {100, 0, 0, kInf}}},
-      {"log", [](auto& a, auto&, auto&) { return log(a); }, [](double a, double, double) { return std::log(a); }, 0.1, 9,
+      {"log",
+       [](auto& a, auto&, auto&) { return log(a); },
+       [](double a, double, double) { return std::log(a); },
+       0.1,
+       9,
        {{0, 0, 0, -kInf}, {-1, 0, 0, kNaN}}},
-      {"sin", [](auto& a, auto&, auto&) { return sin(a); }, [](double a, double, double) { return std::sin(a); }, -6, 6,
+      {"sin",
+       [](auto& a, auto&, auto&) { return sin(a); },
+       [](double a, double, double) { return std::sin(a); },
+       -6,
+       6,
        {{0, 0, 0, 0}}},
-      {"cos", [](auto& a, auto&, auto&) { return cos(a); }, [](double a, double, double) { return std::cos(a); }, -6, 6,
+      {"cos",
+       [](auto& a, auto&, auto&) { return cos(a); },
+       [](double a, double, double) { return std::cos(a); },
+       -6,
+       6,
        {{0, 0, 0, 1}}},
-      {"acos", [](auto& a, auto&, auto&) { return acos(a); }, [](double a, double, double) { return std::acos(a); }, -0.95,
-       0.95, {{1, 0, 0, 0}, {-1, 0, 0, 3.14159274}, {1.5, 0, 0, kNaN}, {-kInf, 0, 0, kNaN}}},
-      {"asin", [](auto& a, auto&, auto&) { return asin(a); }, [](double a, double, double) { return std::asin(a); }, -0.95,
-       0.95, {{0, 0, 0, 0}, {1, 0, 0, 1.57079637}, {-1.5, 0, 0, kNaN}}},
-      {"tan", [](auto& a, auto&, auto&) { return tan(a); }, [](double a, double, double) { return std::tan(a); }, -1.4, 1.4,
+      {"acos",
+       [](auto& a, auto&, auto&) { return acos(a); },
+       [](double a, double, double) { return std::acos(a); },
+       -0.95,
+       0.95,
+       {{1, 0, 0, 0}, {-1, 0, 0, 3.14159274}, {1.5, 0, 0, kNaN}, {-kInf, 0, 0, kNaN}}},
+      {"asin",
+       [](auto& a, auto&, auto&) { return asin(a); },
+       [](double a, double, double) { return std::asin(a); },
+       -0.95,
+       0.95,
+       {{0, 0, 0, 0}, {1, 0, 0, 1.57079637}, {-1.5, 0, 0, kNaN}}},
+      {"tan",
+       [](auto& a, auto&, auto&) { return tan(a); },
+       [](double a, double, double) { return std::tan(a); },
+       -1.4,
+       1.4,
        {{0, 0, 0, 0}, {kInf, 0, 0, kNaN}}},
-      {"floor", [](auto& a, auto&, auto&) { return floor(a); }, [](double a, double, double) { return std::floor(a); }, -9, 9,
+      {"floor",
+       [](auto& a, auto&, auto&) { return floor(a); },
+       [](double a, double, double) { return std::floor(a); },
+       -9,
+       9,
        {{-0.5, 0, 0, -1}, {2, 0, 0, 2}, {-0.0, 0, 0, 0}, {kNaN, 0, 0, kNaN}, {-kInf, 0, 0, -kInf}}},
-      {"atan2", [](auto& a, auto& b, auto&) { return atan2(a, b); }, [](double a, double b, double) { return std::atan2(a, b); },
-       -9, 9, {{0, 0, 0, 0}, {1, 0, 0, 1.57079637}, {0, -1, 0, 3.14159274}, {-1, -1, 0, -2.3561945}, {kInf, 1, 0, 1.57079637}}},
-      {"mod", [](auto& a, auto& b, auto&) { return mod(a, b); },
-       [](double a, double b, double) { return a - b * std::floor(a / b); }, -9, 9,
+      {"atan2",
+       [](auto& a, auto& b, auto&) { return atan2(a, b); },
+       [](double a, double b, double) { return std::atan2(a, b); },
+       -9,
+       9,
+       {{0, 0, 0, 0},
+        {1, 0, 0, 1.57079637},
+        {0, -1, 0, 3.14159274},
+        {-1, -1, 0, -2.3561945},
+        {kInf, 1, 0, 1.57079637}}},
+      {"mod",
+       [](auto& a, auto& b, auto&) { return mod(a, b); },
+       [](double a, double b, double) { return a - b * std::floor(a / b); },
+       -9,
+       9,
        {{5.5, 2, 0, 1.5}, {-1, 3, 0, 2}, {-5.5, -2, 0, -1.5}, {1, 0, 0, kNaN}, {kInf, 2, 0, kNaN}}},
-      {"sign", [](auto& a, auto&, auto&) { return sign(a); },
-       [](double a, double, double) { return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0); }, -9, 9,
+      {"sign",
+       [](auto& a, auto&, auto&) { return sign(a); },
+       [](double a, double, double) { return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0); },
+       -9,
+       9,
        {{0, 0, 0, 0}, {kNaN, 0, 0, 0}, {-1e-30, 0, 0, -1}}},
-      {"mask", [](auto& a, auto&, auto&) { return mask(a); }, [](double a, double, double) { return a >= 0 ? 1.0 : 0.0; },
-       -9, 9, {{0, 0, 0, 1}, {-0.0, 0, 0, 1}, {kNaN, 0, 0, 0}, {-1e-30, 0, 0, 0}}},
-      {"pow", [](auto& a, auto& b, auto&) { return pow(a, b); }, [](double a, double b, double) { return std::pow(a, b); },
-       0.2, 3, {{-8, 1.0 / 3, 0, kNaN}, {0, -1, 0, kInf}, {-2, 3, 0, -8}, {kNaN, 0, 0, 1}}},
-      {"min", [](auto& a, auto& b, auto&) { return min(a, b); }, [](double a, double b, double) { return b < a ? b : a; },
-       -9, 9, {{kNaN, 1, 0, kNaN}, {1, kNaN, 0, 1}}},
-      {"max", [](auto& a, auto& b, auto&) { return max(a, b); }, [](double a, double b, double) { return b > a ? b : a; },
-       -9, 9, {{kNaN, 1, 0, kNaN}, {1, kNaN, 0, 1}}},
-      {"clamp", [](auto& a, auto& b, auto& c) { return clamp(a, b, c); },
+      {"mask",
+       [](auto& a, auto&, auto&) { return mask(a); },
+       [](double a, double, double) { return a >= 0 ? 1.0 : 0.0; },
+       -9,
+       9,
+       {{0, 0, 0, 1}, {-0.0, 0, 0, 1}, {kNaN, 0, 0, 0}, {-1e-30, 0, 0, 0}}},
+      {"pow",
+       [](auto& a, auto& b, auto&) { return pow(a, b); },
+       [](double a, double b, double) { return std::pow(a, b); },
+       0.2,
+       3,
+       {{-8, 1.0 / 3, 0, kNaN}, {0, -1, 0, kInf}, {-2, 3, 0, -8}, {kNaN, 0, 0, 1}}},
+      {"min",
+       [](auto& a, auto& b, auto&) { return min(a, b); },
+       [](double a, double b, double) { return b < a ? b : a; },
+       -9,
+       9,
+       {{kNaN, 1, 0, kNaN}, {1, kNaN, 0, 1}}},
+      {"max",
+       [](auto& a, auto& b, auto&) { return max(a, b); },
+       [](double a, double b, double) { return b > a ? b : a; },
+       -9,
+       9,
+       {{kNaN, 1, 0, kNaN}, {1, kNaN, 0, 1}}},
+      {"clamp",
+       [](auto& a, auto& b, auto& c) { return clamp(a, b, c); },
        [](double a, double b, double c) {
          const double m = b > a ? b : a;
          return c < m ? c : m;
        },
-       -9, 9, {{5, 0, 1, 1}, {-5, 0, 1, 0}, {0.5, 2, 1, 1}}},
-      {"select", [](auto& a, auto& b, auto& c) { return select(a, b, c); },
-       [](double a, double b, double c) { return a >= 0 ? b : c; }, -9, 9, {{0, 1, 2, 1}, {kNaN, 1, 2, 2}}},
-      {"dot", [](auto& a, auto& b, auto& c) { return make_vector(a, b, c) * make_vector(c, a, b); },
-       [](double a, double b, double c) { return a * c + b * a + c * b; }, -3, 3, {}},
-      {"length", [](auto& a, auto& b, auto& c) { return length(make_vector(a, b, c)); },
-       [](double a, double b, double c) { return std::sqrt(a * a + b * b + c * c); }, -3, 3, {{0, 0, 0, 0}}},
-      {"normalize_y", [](auto& a, auto& b, auto& c) { return component(normalize(make_vector(a, b, c)), 1); },
-       [](double a, double b, double c) { return b / std::sqrt(a * a + b * b + c * c); }, -3, 3, {{0, 0, 0, kNaN}}},
-      {"cross_z", [](auto& a, auto& b, auto& c) { return component(cross(make_vector(a, b, c), make_vector(c, Field(1.0f), a)), 2); },
-       [](double a, double b, double c) { return a * 1 - b * c; }, -3, 3, {}},
-      {"outer_01", [](auto& a, auto& b, auto& c) { return component(outer(make_vector(a, b, c), make_vector(c, b, a)), 0, 1); },
-       [](double a, double b, double) { return a * b; }, -3, 3, {}},
-      {"matvec_1", [](auto& a, auto& b, auto& c) {
+       -9,
+       9,
+       {{5, 0, 1, 1}, {-5, 0, 1, 0}, {0.5, 2, 1, 1}}},
+      {"select",
+       [](auto& a, auto& b, auto& c) { return select(a, b, c); },
+       [](double a, double b, double c) { return a >= 0 ? b : c; },
+       -9,
+       9,
+       {{0, 1, 2, 1}, {kNaN, 1, 2, 2}}},
+      {"dot",
+       [](auto& a, auto& b, auto& c) { return make_vector(a, b, c) * make_vector(c, a, b); },
+       [](double a, double b, double c) { return a * c + b * a + c * b; },
+       -3,
+       3,
+       {}},
+      {"length",
+       [](auto& a, auto& b, auto& c) { return length(make_vector(a, b, c)); },
+       [](double a, double b, double c) { return std::sqrt(a * a + b * b + c * c); },
+       -3,
+       3,
+       {{0, 0, 0, 0}}},
+      {"normalize_y",
+       [](auto& a, auto& b, auto& c) { return component(normalize(make_vector(a, b, c)), 1); },
+       [](double a, double b, double c) { return b / std::sqrt(a * a + b * b + c * c); },
+       -3,
+       3,
+       {{0, 0, 0, kNaN}}},
+      {"cross_z",
+       [](auto& a, auto& b, auto& c) {
+         return component(cross(make_vector(a, b, c), make_vector(c, Field(1.0f), a)), 2);
+       },
+       [](double a, double b, double c) { return a * 1 - b * c; },
+       -3,
+       3,
+       {}},
+      {"outer_01",
+       [](auto& a, auto& b, auto& c) { return component(outer(make_vector(a, b, c), make_vector(c, b, a)), 0, 1); },
+       [](double a, double b, double) { return a * b; },
+       -3,
+       3,
+       {}},
+      {"matvec_1",
+       [](auto& a, auto& b, auto& c) {
          const Field m = make_matrix(make_vector(a, b, c), make_vector(b, c, a), make_vector(c, a, b));
          return component(m * make_vector(Field(1.0f), Field(2.0f), Field(3.0f)), 1);
        },
-       [](double a, double b, double c) { return b + 2 * c + 3 * a; }, -3, 3, {}},
-      {"vecmat_1", [](auto& a, auto& b, auto& c) {
+       [](double a, double b, double c) { return b + 2 * c + 3 * a; },
+       -3,
+       3,
+       {}},
+      {"vecmat_1",
+       [](auto& a, auto& b, auto& c) {
          const Field m = make_matrix(make_vector(a, b, c), make_vector(b, b, a), make_vector(c, a, c));
          return component(make_vector(Field(1.0f), Field(2.0f), Field(3.0f)) * m, 1);
        },
-       [](double a, double b, double) { return b + 2 * b + 3 * a; }, -3, 3, {}},
-      {"matmul_trace", [](auto& a, auto& b, auto& c) {
-         const Field m = make_matrix(make_vector(a, b, Field(0.0f)), make_vector(Field(0.0f), c, a), make_vector(b, Field(1.0f), c));
+       [](double a, double b, double) { return b + 2 * b + 3 * a; },
+       -3,
+       3,
+       {}},
+      {"matmul_trace",
+       [](auto& a, auto& b, auto& c) {
+         const Field m = make_matrix(make_vector(a, b, Field(0.0f)), make_vector(Field(0.0f), c, a),
+                                     make_vector(b, Field(1.0f), c));
          return trace(m * transpose(m));
        },
-       [](double a, double b, double c) { return (a * a + b * b) + (c * c + a * a) + (b * b + 1 + c * c); }, -3, 3, {}},
-      {"det", [](auto& a, auto& b, auto& c) {
-         return det(make_matrix(make_vector(a, b, Field(1.0f)), make_vector(Field(0.0f), c, a), make_vector(b, Field(2.0f), c)));
+       [](double a, double b, double c) { return (a * a + b * b) + (c * c + a * a) + (b * b + 1 + c * c); },
+       -3,
+       3,
+       {}},
+      {"det",
+       [](auto& a, auto& b, auto& c) {
+         return det(make_matrix(make_vector(a, b, Field(1.0f)), make_vector(Field(0.0f), c, a),
+                                make_vector(b, Field(2.0f), c)));
        },
-       [](double a, double b, double c) { return a * (c * c - 2 * a) - b * (0 * c - a * b) + 1 * (0 * 2 - c * b); }, -3, 3, {}},
-      {"inverse_12", [](auto& a, auto& b, auto& c) {
+       [](double a, double b, double c) { return a * (c * c - 2 * a) - b * (0 * c - a * b) + 1 * (0 * 2 - c * b); },
+       -3,
+       3,
+       {}},
+      {"inverse_12",
+       [](auto& a, auto& b, auto& c) {
          return component(inverse(make_matrix(make_vector(Field(4.0f) + a, b, Field(1.0f)),
                                               make_vector(Field(0.0f), Field(4.0f) + c, a),
-                                              make_vector(b, Field(2.0f), Field(5.0f) + c))), 1, 2);
+                                              make_vector(b, Field(2.0f), Field(5.0f) + c))),
+                          1, 2);
        },
        [](double a, double b, double c) {
-         Mat3 m = Mat3::from_rows({float(4 + a), float(b), 1}, {0, float(4 + c), float(a)}, {float(b), 2, float(5 + c)});
+         Mat3 m =
+             Mat3::from_rows({float(4 + a), float(b), 1}, {0, float(4 + c), float(a)}, {float(b), 2, float(5 + c)});
          return double(m.inverse().m[1][2]);
        },
-       -1, 1, {}},
+       -1,
+       1,
+       {}},
   };
   return t;
 }
@@ -152,8 +295,8 @@ TEST(Conformance, BatchEvaluatorMatchesReferenceAtRandomInputs) {
     Probe p(op.build(x0, x1, x2));
     for (const Vec3& q : test::random_points(200, op.lo, op.hi, 31)) {
       const double want = op.reference(q.x, q.y, q.z);
-      EXPECT_TRUE(same(want, p.s(q), 2e-6)) << op.name << "(" << q.x << ", " << q.y << ", " << q.z << ") = "
-                                            << p.s(q) << ", reference " << want;
+      EXPECT_TRUE(same(want, p.s(q), 2e-6))
+          << op.name << "(" << q.x << ", " << q.y << ", " << q.z << ") = " << p.s(q) << ", reference " << want;
     }
   }
 }
@@ -201,8 +344,8 @@ TEST(Conformance, ExactDerivativesMatchReferenceFiniteDifferences) {
         auto fd = [&](double h) { return (-f(2 * h) + 8 * f(h) - 8 * f(-h) + f(-2 * h)) / (12 * h); };
         const double d1 = fd(1e-3), d2 = fd(5e-4);
         if (std::fabs(d1 - d2) > 1e-6 * (1 + std::fabs(d1))) continue;  // a kink of min/max/clamp/select
-        EXPECT_TRUE(same(d2, exact[axis], 1e-4)) << op.name << " d/dx" << axis << " = " << exact[axis]
-                                                 << ", reference " << d2;
+        EXPECT_TRUE(same(d2, exact[axis], 1e-4))
+            << op.name << " d/dx" << axis << " = " << exact[axis] << ", reference " << d2;
       }
     }
   }
@@ -296,9 +439,11 @@ TEST(Conformance, IntervalBoundsOfNoiseAndCachesContainEveryValue) {
   expect_bounds_contain_values(grid_field(g), -1.6f, 1.6f, {}, "linear cache");
   expect_bounds_contain_values(grid_field(g, Interpolation::Cubic), -1.6f, 1.6f, {}, "cubic cache");
   const GridRef v = sample_to_grid(make_vector(wavy, component(x, 2), Field(1.0f)), d);
-  expect_bounds_contain_values(component(grid_field(v), 0) + component(grid_field(v), 1), -1.6f, 1.6f, {}, "vector cache");
+  expect_bounds_contain_values(component(grid_field(v), 0) + component(grid_field(v), 1), -1.6f, 1.6f, {},
+                               "vector cache");
   const GridRef vb = sample_to_grid(make_vector(wavy, component(x, 2), Field(1.0f)), d, Vec3(2, -3, 0.5f));
-  expect_bounds_contain_values(component(grid_field(vb), 0) - component(grid_field(vb), 1), -5, 5, {}, "vector background");
+  expect_bounds_contain_values(component(grid_field(vb), 0) - component(grid_field(vb), 1), -5, 5, {},
+                               "vector background");
   auto periodic = std::make_shared<GridData>(d, 1, 0.0f);
   std::copy(g->data(), g->data() + g->value_count(), periodic->mutable_data());
   periodic->set_outside(Outside::Periodic);
@@ -310,7 +455,8 @@ TEST(Conformance, IntervalBoundsOfNoiseAndCachesContainEveryValue) {
     expect_bounds_contain_values(grid_field(e, interp), -6, 6, {}, "extrapolating cache (wide)");
   }
   // Composition: a cache read at positions moved by another cache.
-  expect_bounds_contain_values(compose(grid_field(g), x - Field(0.3f) * grid_field(v)), -1.6f, 1.6f, {}, "advected cache");
+  expect_bounds_contain_values(compose(grid_field(g), x - Field(0.3f) * grid_field(v)), -1.6f, 1.6f, {},
+                               "advected cache");
 }
 
 TEST(Conformance, IntervalBoundsAreTightEnoughToCull) {

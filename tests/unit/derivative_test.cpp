@@ -38,21 +38,25 @@ std::vector<Case> scalar_cases() {
       {"compose_chain_rule", [] { return compose(sin(x0()) * x1() + x2() * x2(), warp()); }},
       {"compose_twice", [] { return compose(compose(x0() * x1() * x2(), warp()), Field(0.5f) * warp()); }},
       {"det_of_jacobian", [] { return det(grad(warp()) + Field(Mat3::identity())); }},
-      {"inverse", [] {
+      {"inverse",
+       [] {
          const Field m = grad(warp()) + Field(Mat3::identity()) * Field(3.0f);
          return x() * (inverse(m) * x());
        }},
       {"cross_dot", [] { return dot(cross(x(), Field(Vec3(1, 2, 3))), x() + Field(Vec3(0.5f, -1, 2))); }},
       {"normalize", [] { return normalize(x() + Field(Vec3(3, 0, 0))) * Field(Vec3(1, 2, -1)); }},
       {"quadratic_form", [] { return warp() * (grad(warp()) * warp()); }},
-      {"min_max_clamp", [] { return min(x0(), x1()) + max(x1() * x2(), x0()) + clamp(x2(), Field(-0.3f), Field(0.4f)); }},
+      {"min_max_clamp",
+       [] { return min(x0(), x1()) + max(x1() * x2(), x0()) + clamp(x2(), Field(-0.3f), Field(0.4f)); }},
       {"abs_select", [] { return abs(x0() - x1()) + select(x2(), x0() * x0(), x1()); }},
       {"advect", [] { return advect(x() * x(), warp(), Field(0.1f)); }},
       {"perlin", [] { return perlin(); }, 2e-3f},
       {"fractal_sum", [] { return fractal_sum(perlin(3), 3.5f, 1.3f, 2.0f, 0.5f); }, 2e-3f},
-      {"pyroclastic_sphere", [] {
+      {"pyroclastic_sphere",
+       [] {
          return Field(1.0f) - length(x()) + abs(compose(fractal_sum(perlin(), 4, 1.0f, 2.0f, 0.5f), normalize(x())));
-       }, 2e-3f},
+       },
+       2e-3f},
       {"worley", [] { return worley(5); }, 2e-3f},
       {"noise_composed", [] { return compose(perlin(1), warp()) * x0(); }, 2e-3f},
   };
@@ -61,7 +65,11 @@ std::vector<Case> scalar_cases() {
 std::vector<Case> vector_cases() {
   return {
       {"warp", [] { return warp(); }},
-      {"noisy_velocity", [] { return noisy_velocity(perlin(), {0.3f, 0.1f, 0.7f}, {1.3f, 2.1f, 0.2f}); }, 2e-3f},
+      {"noisy_velocity",
+       [] {
+         return noisy_velocity(perlin(), {0.3f, 0.1f, 0.7f}, {1.3f, 2.1f, 0.2f});
+       },
+       2e-3f},
       {"matvec", [] { return grad(warp()) * x(); }},
       {"vecmat", [] { return x() * grad(warp()); }},
       {"cross", [] { return cross(x(), warp()); }},
@@ -88,8 +96,8 @@ void check_gradient(const Case& c, FieldType expect_type) {
         ++checked;
         // grad(s)[i] = ds/dx_i; grad(v)[i][j] = dv_j/dx_i
         const float exact = g.v[size_t(f.type() == FieldType::Scalar ? i : 3 * i + j)];
-        EXPECT_TRUE(test::near_rel(exact, d2, 2e-3f, 2e-3f)) << c.name << " d/dx" << i << " component " << j
-                                                            << " at (" << p.x << ", " << p.y << ", " << p.z << ")";
+        EXPECT_TRUE(test::near_rel(exact, d2, 2e-3f, 2e-3f))
+            << c.name << " d/dx" << i << " component " << j << " at (" << p.x << ", " << p.y << ", " << p.z << ")";
       }
     }
   }

@@ -88,12 +88,15 @@ Divergence periodic_divergence(const GridData& g) {
         for (int64_t k = 0; k < n[2]; ++k)
           for (int64_t j = 0; j < n[1]; ++j)
             for (int64_t i = 0; i < n[0]; ++i) {
-              const double phase = -2 * kPi * (double(kx * i) / double(n[0]) + double(ky * j) / double(n[1]) + double(kz * k) / double(n[2]));
+              const double phase =
+                  -2 * kPi *
+                  (double(kx * i) / double(n[0]) + double(ky * j) / double(n[1]) + double(kz * k) / double(n[2]));
               const std::complex<double> e(std::cos(phase), std::sin(phase));
               const Vec3 v = local_value(g, i, j, k);
               for (int c = 0; c < 3; ++c) u[c] += double(v[c]) * e;
             }
-        const double w[3] = {wave(kx, n[0], d.lengths().x), wave(ky, n[1], d.lengths().y), wave(kz, n[2], d.lengths().z)};
+        const double w[3] = {wave(kx, n[0], d.lengths().x), wave(ky, n[1], d.lengths().y),
+                             wave(kz, n[2], d.lengths().z)};
         const std::complex<double> div = w[0] * u[0] + w[1] * u[1] + w[2] * u[2];
         worst = std::max(worst, std::abs(div));
         scale = std::max(scale, std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) *
@@ -130,7 +133,8 @@ Divergence closed_divergence(const GridData& g) {
               }
           coef[c] = sum / norm;
         }
-        const double w[3] = {kPi * double(m) / d.lengths().x, kPi * double(p) / d.lengths().y, kPi * double(q) / d.lengths().z};
+        const double w[3] = {kPi * double(m) / d.lengths().x, kPi * double(p) / d.lengths().y,
+                             kPi * double(q) / d.lengths().z};
         worst = std::max(worst, std::fabs(w[0] * coef[0] + w[1] * coef[1] + w[2] * coef[2]));
         scale = std::max(scale, std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) *
                                     std::sqrt(coef[0] * coef[0] + coef[1] * coef[1] + coef[2] * coef[2]));
@@ -139,7 +143,8 @@ Divergence closed_divergence(const GridData& g) {
 }
 
 const Domain kBox = Domain::with_cells(Vec3(0.3f, -0.2f, 0.1f), Vec3(2, 1.5f, 2.5f), Vec3(0, 0, 0), {8, 6, 10});
-const Domain kTilted = Domain::with_cells(Vec3(-0.4f, 0.2f, 0.3f), Vec3(1.8f, 2.2f, 1.6f), Vec3(0.3f, -0.5f, 0.7f), {7, 8, 6});
+const Domain kTilted =
+    Domain::with_cells(Vec3(-0.4f, 0.2f, 0.3f), Vec3(1.8f, 2.2f, 1.6f), Vec3(0.3f, -0.5f, 0.7f), {7, 8, 6});
 
 Field periodic_potential(const Domain& d) {
   const auto x = local_coordinates(d);
@@ -162,7 +167,8 @@ Field closed_potential(const Domain& d) {
   const auto x = local_coordinates(d);
   const Vec3 L = d.lengths();
   const float a = float(kPi) / L.x, b = float(kPi) / L.y, c = float(kPi) / L.z;
-  return cos(Field(a) * x[0]) * cos(Field(2 * b) * x[1]) * cos(Field(c) * x[2]) + Field(0.7f) * cos(Field(3 * a) * x[0]) * cos(Field(c) * x[2]);
+  return cos(Field(a) * x[0]) * cos(Field(2 * b) * x[1]) * cos(Field(c) * x[2]) +
+         Field(0.7f) * cos(Field(3 * a) * x[0]) * cos(Field(c) * x[2]);
 }
 
 // Streamfunctions vanishing on the walls they cross, so their curl has no normal flow.
@@ -197,27 +203,32 @@ TEST_P(Projection, GradientProjectsToZero) {
 
 TEST_P(Projection, CurlIsKept) {
   const Case& c = GetParam();
-  const Field a = c.boundary == FlowBoundary::Periodic ? periodic_potential_vector(*c.domain) : closed_potential_vector(*c.domain);
+  const Field a =
+      c.boundary == FlowBoundary::Periodic ? periodic_potential_vector(*c.domain) : closed_potential_vector(*c.domain);
   const Field u = curl(a);
   EXPECT_LT(relative_difference(*fft_divergence_free(u, *c.domain, c.boundary), u), 2e-6) << c.name;
 }
 
 TEST_P(Projection, IsIdempotentAndDivergenceFree) {
   const Case& c = GetParam();
-  const Field u = noisy_velocity(perlin(3), Vec3(0.37f, 1.73f, 2.11f), Vec3(4.19f, 3.07f, 5.71f)) + Field(Vec3(0.2f, -0.1f, 0.3f));
+  const Field u =
+      noisy_velocity(perlin(3), Vec3(0.37f, 1.73f, 2.11f), Vec3(4.19f, 3.07f, 5.71f)) + Field(Vec3(0.2f, -0.1f, 0.3f));
   const GridRef once = fft_divergence_free(u, *c.domain, c.boundary);
   const GridRef twice = fft_divergence_free(grid_field(once), *c.domain, c.boundary);
   EXPECT_LT(grid_difference(*once, *twice), 3e-6) << c.name;
-  const double div = (c.boundary == FlowBoundary::Periodic ? periodic_divergence(*once) : closed_divergence(*once)).relative();
+  const double div =
+      (c.boundary == FlowBoundary::Periodic ? periodic_divergence(*once) : closed_divergence(*once)).relative();
   EXPECT_LT(div, 2e-6) << c.name;
   // And the input was far from divergence-free, so the projection did something.
   const GridRef sampled = sample_to_grid(u, *c.domain);
-  const double before = (c.boundary == FlowBoundary::Periodic ? periodic_divergence(*sampled) : closed_divergence(*sampled)).relative();
+  const double before =
+      (c.boundary == FlowBoundary::Periodic ? periodic_divergence(*sampled) : closed_divergence(*sampled)).relative();
   EXPECT_GT(before, 0.05) << c.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Boxes, Projection,
-                         ::testing::Values(Case{"periodic", &kBox, FlowBoundary::Periodic}, Case{"closed", &kBox, FlowBoundary::Closed},
+                         ::testing::Values(Case{"periodic", &kBox, FlowBoundary::Periodic},
+                                           Case{"closed", &kBox, FlowBoundary::Closed},
                                            Case{"periodic rotated", &kTilted, FlowBoundary::Periodic},
                                            Case{"closed rotated", &kTilted, FlowBoundary::Closed}),
                          [](const auto& test_info) {
@@ -238,7 +249,8 @@ TEST(FftDivFree, PeriodicKeepsTheMeanFlow) {
 // other; for any velocity, on both kinds of box.
 TEST(FftDivFree, ClosedWallsHaveNoFluxThroughAnyCrossSection) {
   for (const Domain* d : {&kBox, &kTilted})
-    for (const Field& u : {Field(Vec3(1, 0.5f, -2)), noisy_velocity(perlin(2), Vec3(0.37f, 1.73f, 2.11f), Vec3(4.19f, 3.07f, 5.71f))}) {
+    for (const Field& u :
+         {Field(Vec3(1, 0.5f, -2)), noisy_velocity(perlin(2), Vec3(0.37f, 1.73f, 2.11f), Vec3(4.19f, 3.07f, 5.71f))}) {
       const GridRef p = fft_divergence_free(u, *d, FlowBoundary::Closed);
       const auto n = d->cells();
       for (int axis = 0; axis < 3; ++axis)
@@ -278,18 +290,18 @@ TEST(FftDivFree, SameBitsOnAnyThreadCount) {
 TEST(FftDivFree, NotFiniteVelocityIsAnError) {
   const Field u = make_vector(sqrt(component(identity(), 0)), Field(0.0f), Field(0.0f));  // NaN where x < 0
   try {
-    fft_divergence_free(u, Domain::with_cells(Vec3(-1, 0, 0), Vec3(2, 1, 1), Vec3(0, 0, 0), {4, 4, 4}), FlowBoundary::Periodic);
+    fft_divergence_free(u, Domain::with_cells(Vec3(-1, 0, 0), Vec3(2, 1, 1), Vec3(0, 0, 0), {4, 4, 4}),
+                        FlowBoundary::Periodic);
     FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("not finite at ("), std::string::npos) << e.what();
-  }
+  } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find("not finite at ("), std::string::npos) << e.what(); }
 }
 
 TEST(FftDivFree, OddAndTinyShapes) {
   // One cell along an axis, odd counts: still a projection. (Along a single-cell axis a
   // closed box allows no flow, so 9x1x1 projects to zero: errors are relative to the
   // input's size.)
-  for (const auto& cells : {std::array<int64_t, 3>{1, 5, 7}, std::array<int64_t, 3>{9, 1, 1}, std::array<int64_t, 3>{3, 3, 3}})
+  for (const auto& cells :
+       {std::array<int64_t, 3>{1, 5, 7}, std::array<int64_t, 3>{9, 1, 1}, std::array<int64_t, 3>{3, 3, 3}})
     for (FlowBoundary b : {FlowBoundary::Periodic, FlowBoundary::Closed}) {
       const Domain d = Domain::with_cells(Vec3(0, 0, 0), Vec3(1, 1.3f, 0.7f), Vec3(0, 0, 0), cells);
       const Field u = noisy_velocity(perlin(1), Vec3(0.37f, 1.73f, 2.11f), Vec3(4.19f, 3.07f, 5.71f));
@@ -297,9 +309,12 @@ TEST(FftDivFree, OddAndTinyShapes) {
       double size = 0;
       for (size_t q = 0; q < sampled->value_count(); ++q) size = std::max(size, double(std::fabs(sampled->data()[q])));
       const GridRef once = fft_divergence_free(u, d, b);
-      const std::string what = std::to_string(cells[0]) + "x" + std::to_string(cells[1]) + "x" + std::to_string(cells[2]) + (b == FlowBoundary::Periodic ? " periodic" : " closed");
+      const std::string what = std::to_string(cells[0]) + "x" + std::to_string(cells[1]) + "x" +
+                               std::to_string(cells[2]) + (b == FlowBoundary::Periodic ? " periodic" : " closed");
       EXPECT_LT(grid_difference(*once, *fft_divergence_free(grid_field(once), d, b), size), 3e-6) << what;
-      auto divergence = [&](const GridData& g) { return b == FlowBoundary::Periodic ? periodic_divergence(g) : closed_divergence(g); };
+      auto divergence = [&](const GridData& g) {
+        return b == FlowBoundary::Periodic ? periodic_divergence(g) : closed_divergence(g);
+      };
       EXPECT_LT(divergence(*once).worst / divergence(*sampled).scale, 2e-6) << what;
     }
 }

@@ -52,9 +52,7 @@ TEST(FieldBuild, TypeErrorsNameBothTypes) {
   try {
     (void)(x + Field(1.0f));
     FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "cannot add vectorfield and scalarfield");
-  }
+  } catch (const Error& e) { EXPECT_STREQ(e.what(), "cannot add vectorfield and scalarfield"); }
   EXPECT_THROW((void)(Field(1.0f) / x), Error);
   EXPECT_THROW((void)sqrt(x), Error);
   EXPECT_THROW((void)grad(grad(x)), Error);  // grad of a matrixfield

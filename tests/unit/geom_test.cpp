@@ -25,12 +25,13 @@ std::string tmp(const std::string& name) { return std::string(FELT_TEST_TMPDIR) 
 Mesh icosphere(const Vec3& c, float r, int levels) {
   const float t = (1 + std::sqrt(5.0f)) / 2;
   Mesh m;
-  for (const Vec3& v : {Vec3(-1, t, 0), Vec3(1, t, 0), Vec3(-1, -t, 0), Vec3(1, -t, 0), Vec3(0, -1, t), Vec3(0, 1, t),
-                        Vec3(0, -1, -t), Vec3(0, 1, -t), Vec3(t, 0, -1), Vec3(t, 0, 1), Vec3(-t, 0, -1), Vec3(-t, 0, 1)})
+  for (const Vec3& v :
+       {Vec3(-1, t, 0), Vec3(1, t, 0), Vec3(-1, -t, 0), Vec3(1, -t, 0), Vec3(0, -1, t), Vec3(0, 1, t), Vec3(0, -1, -t),
+        Vec3(0, 1, -t), Vec3(t, 0, -1), Vec3(t, 0, 1), Vec3(-t, 0, -1), Vec3(-t, 0, 1)})
     m.vertices.push_back(normalize(v));
-  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},   {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                 {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  m.triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                 {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
     auto middle = [&](uint32_t a, uint32_t b) {
@@ -105,7 +106,8 @@ TEST(MeshIo, BadFilesNameTheFileAndLine) {
     read_mesh(tmp("bad.obj"));
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.obj:4: face index 7 does not name one of the 3 vertices"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("bad.obj:4: face index 7 does not name one of the 3 vertices"),
+              std::string::npos)
         << e.what();
   }
   {
@@ -130,16 +132,15 @@ TEST(MeshIo, NonFiniteVerticesAreRefusedByName) {
   auto message = [](const std::string& path) {
     try {
       read_mesh(path);
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
+    } catch (const Error& e) { return std::string(e.what()); }
     return std::string("no error");
   };
   {
     std::ofstream f(tmp("huge.obj"));
     f << "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n";
   }
-  EXPECT_NE(message(tmp("huge.obj")).find("huge.obj:2: vertex 2 has a coordinate that is not a finite float"), std::string::npos)
+  EXPECT_NE(message(tmp("huge.obj")).find("huge.obj:2: vertex 2 has a coordinate that is not a finite float"),
+            std::string::npos)
       << message(tmp("huge.obj"));
   {
     std::ofstream f(tmp("nan.ply"), std::ios::binary);
@@ -148,7 +149,8 @@ TEST(MeshIo, NonFiniteVerticesAreRefusedByName) {
     const float v[6] = {0, 0, 0, 1, std::numeric_limits<float>::quiet_NaN(), 0};
     f.write(reinterpret_cast<const char*>(v), sizeof v);
   }
-  EXPECT_NE(message(tmp("nan.ply")).find("nan.ply: vertex 1 has a coordinate that is not a finite float"), std::string::npos)
+  EXPECT_NE(message(tmp("nan.ply")).find("nan.ply: vertex 1 has a coordinate that is not a finite float"),
+            std::string::npos)
       << message(tmp("nan.ply"));
 }
 
@@ -257,10 +259,10 @@ TEST(Splat, WeightedAverageOfAttributeSpheres) {
   const Domain d({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.05f, 0.05f, 0.05f});
   const GridRef g = splat_attribute(m, "billow", d, 0.6f, -1.0f);
   test::Probe p(grid_field(g));
-  EXPECT_NEAR(p.s({-0.5f, 0, 0}), 1.0f, 0.05f);   // one sphere dominates at its centre
+  EXPECT_NEAR(p.s({-0.5f, 0, 0}), 1.0f, 0.05f);  // one sphere dominates at its centre
   EXPECT_NEAR(p.s({0.5f, 0, 0}), 3.0f, 0.05f);
-  EXPECT_NEAR(p.s({0, 0, 0}), 2.0f, 1e-4f);      // equidistant: the plain average
-  EXPECT_EQ(p.s({0, 0.9f, 0}), -1.0f);          // no sphere: the fallback
+  EXPECT_NEAR(p.s({0, 0, 0}), 2.0f, 1e-4f);  // equidistant: the plain average
+  EXPECT_EQ(p.s({0, 0.9f, 0}), -1.0f);       // no sphere: the fallback
   EXPECT_THROW(splat_attribute(m, "nope", d, 0.5f), Error);
 }
 

@@ -25,7 +25,8 @@ const Field& unit_sphere() {
 }
 
 // Planes through the unit sphere: n . x - d with random unit n and |d| < 0.4.
-std::vector<Field> random_planes(int n, uint32_t seed, std::vector<Vec3>* normals = nullptr, std::vector<float>* offsets = nullptr) {
+std::vector<Field> random_planes(int n, uint32_t seed, std::vector<Vec3>* normals = nullptr,
+                                 std::vector<float>* offsets = nullptr) {
   std::vector<Field> knives;
   for (int i = 0; i < n; ++i) {
     Vec3 v(unit_float(hash32(seed, uint32_t(i), 0)) - 0.5f, unit_float(hash32(seed, uint32_t(i), 1)) - 0.5f,

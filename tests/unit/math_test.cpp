@@ -61,7 +61,8 @@ TEST(Rotation, QuarterTurnAboutZMapsXToY) {
 }
 
 TEST(Rotation, VectorRoundTripsIncludingNearPi) {
-  const Vec3 cases[] = {{0, 0, 0}, {1e-8f, 0, 0}, {0.3f, -1.1f, 0.7f}, {0, 0, 3.1415f},
+  const Vec3 cases[] = {{0, 0, 0},           {1e-8f, 0, 0},
+                        {0.3f, -1.1f, 0.7f}, {0, 0, 3.1415f},
                         {2.2f, 0.1f, -1.9f}, {float(M_PI) * 0.577f, float(M_PI) * 0.577f, float(M_PI) * 0.577f}};
   for (const Vec3& rv : cases) {
     const Vec3 back = rotation_vector(rotation_matrix(rv));
@@ -145,9 +146,7 @@ TEST(Interval, ContainsEveryPointwiseResult) {
       EXPECT_TRUE((a * b).contains(x * y));
       EXPECT_TRUE(abs(a).contains(std::fabs(x)));
       EXPECT_TRUE(square(a).contains(x * x));
-      if (!b.contains(0)) {
-        EXPECT_TRUE((a / b).contains(x / y));
-      }
+      if (!b.contains(0)) { EXPECT_TRUE((a / b).contains(x / y)); }
     }
   }
   EXPECT_TRUE((Interval(1, 2) / Interval(-1, 1)).contains(1e30f));

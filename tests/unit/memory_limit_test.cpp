@@ -37,9 +37,7 @@ template <class F>
 std::string error_of(F&& f) {
   try {
     f();
-  } catch (const Error& e) {
-    return e.what();
-  }
+  } catch (const Error& e) { return e.what(); }
   return "";
 }
 
@@ -67,7 +65,9 @@ TEST_F(MemoryLimit, ChecksNameWhatAndHowMuch) {
     check_allocation(3.0 * double(1 << 30), "a big thing");
     FAIL() << "3 GiB passed a 1 GiB limit";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "a big thing needs 3.00 GiB, more than the memory limit of 1.00 GiB (set FELT_MEMORY_LIMIT to change it)");
+    EXPECT_EQ(
+        std::string(e.what()),
+        "a big thing needs 3.00 GiB, more than the memory limit of 1.00 GiB (set FELT_MEMORY_LIMIT to change it)");
   }
   EXPECT_EQ(format_bytes(1e30), "8.7e+11 EiB");
 }
@@ -77,10 +77,12 @@ TEST_F(MemoryLimit, HugeImageIsRefusedBeforeAnyWork) {
   lang::ScriptOptions options;
   options.render.width = options.render.height = 65536;
   options.render.output = at("huge.exr");
-  const std::string err = run(
-      "camera cam((0, 0, 4), (0, 0, 0), (0, 1, 0), 40, 64, 48);\n"
-      "render(\"x.exr\", cam, scalarfield(1), domain((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.5));\n", options);
-  EXPECT_NE(err.find(":2:1: error: a 65536x65536 image needs 80.00 GiB, more than the memory limit"), std::string::npos) << err;
+  const std::string err =
+      run("camera cam((0, 0, 4), (0, 0, 0), (0, 1, 0), 40, 64, 48);\n"
+          "render(\"x.exr\", cam, scalarfield(1), domain((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.5));\n",
+          options);
+  EXPECT_NE(err.find(":2:1: error: a 65536x65536 image needs 80.00 GiB, more than the memory limit"), std::string::npos)
+      << err;
   EXPECT_FALSE(std::filesystem::exists(at("huge.exr")));
 }
 
@@ -91,11 +93,14 @@ TEST_F(MemoryLimit, PlyCountsAreBelievedOnlyAsFarAsTheFileHoldsThem) {
     read_mesh(at("short.ply"));
     FAIL() << "4e8 vertices from 6 bytes";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("the header promises 2400000000 bytes or more of elements, but 6 follow it"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the header promises 2400000000 bytes or more of elements, but 6 follow it"),
+              std::string::npos)
+        << e.what();
   }
   // A binary face list of 10^9 entries in a few bytes: refused from the counts alone.
-  write("faces.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
-                     "property float z\nelement face 1000000000\nproperty list uchar int vertex_indices\nend_header\n\3");
+  write("faces.ply",
+        "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 1000000000\nproperty list uchar int vertex_indices\nend_header\n\3");
   EXPECT_THROW(read_mesh(at("faces.ply")), Error);
   // A vertex element without coordinates made zero vertices silently.
   write("nocoords.ply", "ply\nformat ascii 1.0\nelement vertex 400000000\nend_header\n");
@@ -135,7 +140,10 @@ TEST_F(MemoryLimit, WideBandIsClippedToWhatTheDomainReads) {
 
 TEST_F(MemoryLimit, DoublingStringStopsWithTheLine) {
   const std::string err = run("string s = \"ab\";\nfor (int i = 0; i < 64; i++) {\n  s = s + s;\n}\n");
-  EXPECT_NE(err.find("guard.felt:3:9: error: a string of 134217728 characters is longer than strings may be (64.00 MiB)"), std::string::npos) << err;
+  EXPECT_NE(
+      err.find("guard.felt:3:9: error: a string of 134217728 characters is longer than strings may be (64.00 MiB)"),
+      std::string::npos)
+      << err;
 }
 
 }  // namespace

@@ -214,7 +214,7 @@ TEST(NotesScripts, GridlessHotColdAgreesWithGridded) {
   EXPECT_NEAR(m[1], m[3], 0.03 * m[1]);
   const auto c = numbers(out[1]);
   ASSERT_EQ(c.size(), 2u);
-  EXPECT_LT(c[0], -1.3);  // the hot gas has moved up from its source at -1.5 ...
+  EXPECT_LT(c[0], -1.3);          // the hot gas has moved up from its source at -1.5 ...
   EXPECT_NEAR(c[0], c[1], 0.02);  // ... alike in both, to a tenth of a cell
   EXPECT_LT(numbers(out[2])[0], 1e-5);
 }
@@ -245,14 +245,14 @@ TEST(NotesScripts, SelmaMapStaysRightAtTheBoundaryAndResets) {
   ASSERT_EQ(out.size(), 4u);
   const auto edge = numbers(out[0]), inside = numbers(out[1]), distortion = numbers(out[2]), reset = numbers(out[3]);
   ASSERT_EQ(edge.size(), 3u);
-  EXPECT_LT(edge[0], 1e-3);                 // ours: the density outside stayed at rest (rho0(-1.05))
-  EXPECT_NEAR(edge[1], 1.0, 1e-6);          // the notes': X collapsed to the origin, rho0's peak
-  EXPECT_LT(edge[2], 1e-6);                 // the truth
+  EXPECT_LT(edge[0], 1e-3);         // ours: the density outside stayed at rest (rho0(-1.05))
+  EXPECT_NEAR(edge[1], 1.0, 1e-6);  // the notes': X collapsed to the origin, rho0's peak
+  EXPECT_LT(edge[2], 1e-6);         // the truth
   EXPECT_NEAR(inside[0], inside[1], 1e-5);
   EXPECT_NEAR(distortion[0], std::pow(1.05, 6) - 1, 1e-5);
   EXPECT_EQ(distortion[2], 0.0);
   EXPECT_LT(reset[0], 1e-6);
-  EXPECT_NEAR(reset[1], 0.45, 1e-6);         // maximum(x) over the inner domain: its last cell centre
+  EXPECT_NEAR(reset[1], 0.45, 1e-6);  // maximum(x) over the inner domain: its last cell centre
 }
 
 }  // namespace

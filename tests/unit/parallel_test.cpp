@@ -43,7 +43,8 @@ TEST(ForEachBatch, EmptyRangeRunsNothingAndProgressCountsBatches) {
   for_each_batch(0, 8, scratch, [&](Scratch&, int64_t, int64_t) { ++calls; });
   EXPECT_EQ(calls.load(), 0);
   Progress progress("test", 5, false);
-  for_each_batch(33, 8, scratch, [&](Scratch&, int64_t, int64_t) { ++calls; }, &progress);
+  for_each_batch(
+      33, 8, scratch, [&](Scratch&, int64_t, int64_t) { ++calls; }, &progress);
   EXPECT_EQ(calls.load(), 5);
 }
 

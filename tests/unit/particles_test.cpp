@@ -16,9 +16,9 @@
 #include "particles/particle_field.h"
 #include "particles/particle_io.h"
 #include "particles/wisps.h"
+#include "test_paths.h"
 #include "test_util.h"
 #include "util/error.h"
-#include "test_paths.h"
 
 namespace felt {
 namespace {
@@ -53,7 +53,8 @@ Brute brute(const ParticleSet& p, const Vec3& x) {
   const auto& r = p.scalar("radius");
   const auto& d = p.scalar("density");
   for (size_t i = 0; i < p.count(); ++i) {
-    const double dx[3] = {double(x.x) - p.positions[i].x, double(x.y) - p.positions[i].y, double(x.z) - p.positions[i].z};
+    const double dx[3] = {double(x.x) - p.positions[i].x, double(x.y) - p.positions[i].y,
+                          double(x.z) - p.positions[i].z};
     const double s2 = (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]) / (double(r[i]) * r[i]);
     if (s2 >= 1) continue;
     const double t = 1 - s2;
@@ -62,7 +63,8 @@ Brute brute(const ParticleSet& p, const Vec3& x) {
     for (int a = 0; a < 3; ++a) {
       b.grad[a] += d[i] * 3 * t * t * (-2 * dx[a] * ih);
       // d/dx_c of -6 t^2 ih dx_a
-      for (int c = 0; c < 3; ++c) b.hessian[a][c] += d[i] * (24 * t * ih * ih * dx[a] * dx[c] - (a == c ? 6 * t * t * ih : 0));
+      for (int c = 0; c < 3; ++c)
+        b.hessian[a][c] += d[i] * (24 * t * ih * ih * dx[a] * dx[c] - (a == c ? 6 * t * t * ih : 0));
     }
   }
   return b;
@@ -133,7 +135,8 @@ TEST(ParticleField, IntegralIsTheSumOfMasses) {
   const double integral = integrate(f, d);
   // Midpoint rule on a C^2 integrand: error O(h^2), here well under 1% of the absolute mass.
   double absolute = 0;
-  for (size_t i = 0; i < p.count(); ++i) absolute += std::fabs(p.scalar("density")[i]) * kernel_volume(p.scalar("radius")[i]);
+  for (size_t i = 0; i < p.count(); ++i)
+    absolute += std::fabs(p.scalar("density")[i]) * kernel_volume(p.scalar("radius")[i]);
   EXPECT_NEAR(integral, mass, 0.003 * absolute) << integral << " vs " << mass;
 }
 
@@ -148,7 +151,8 @@ TEST(ParticleField, RasterisedAgreesWithGridlessWithinTheInterpolationError) {
     const Domain d = Domain::with_cells(Vec3(-0.2f), Vec3(1.4f), Vec3(0), {n, n, n});
     const GridRef g = sample_to_grid(f, d);
     test::Probe raster(grid_field(g));
-    for (const Vec3& x : test::random_points(400, 0, 1, 14)) err[level] = std::max(err[level], double(std::fabs(raster.s(x) - gridless.s(x))));
+    for (const Vec3& x : test::random_points(400, 0, 1, 14))
+      err[level] = std::max(err[level], double(std::fabs(raster.s(x) - gridless.s(x))));
     // At the cell centres the cache holds the gridless values (to the rounding of the
     // centre's position).
     for (int c = 0; c < 20; ++c) {
@@ -170,8 +174,8 @@ TEST(ParticleField, BoundsHoldAndAreExactlyZeroAwayFromParticles) {
   const auto centres = test::random_points(60, -0.1f, 1.1f, 15);
   for (size_t b = 0; b < centres.size(); ++b) {
     const float half = b % 3 == 0 ? 0.01f : (b % 3 == 1 ? 0.08f : 0.4f);  // per-particle, per-cell and per-brick paths
-    const Bound x{Interval(centres[b].x - half, centres[b].x + half)}, y{Interval(centres[b].y - half, centres[b].y + half)},
-                z{Interval(centres[b].z - half, centres[b].z + half)};
+    const Bound x{Interval(centres[b].x - half, centres[b].x + half)},
+        y{Interval(centres[b].y - half, centres[b].y + half)}, z{Interval(centres[b].z - half, centres[b].z + half)};
     Bound out;
     leaf->bounds(x, y, z, &out);
     for (const Vec3& q : test::random_points(200, -1, 1, uint32_t(100 + b))) {
@@ -190,7 +194,8 @@ TEST(ParticleField, BoundsHoldAndAreExactlyZeroAwayFromParticles) {
   two.set_scalar("radius", {0.1f, 0.1f});
   two.set_scalar("density", {1, 1});
   const Field t = particle_field(two, "density", 0);
-  t.node()->payload().leaf->bounds(Bound{Interval(0.5f, 0.52f)}, Bound{Interval(0.5f, 0.52f)}, Bound{Interval(0.5f, 0.52f)}, &out);
+  t.node()->payload().leaf->bounds(Bound{Interval(0.5f, 0.52f)}, Bound{Interval(0.5f, 0.52f)},
+                                   Bound{Interval(0.5f, 0.52f)}, &out);
   EXPECT_EQ(out.v.hi, 0.0f);
   // The interval evaluator sees the leaf's bounds through the whole graph.
   const Tape prog = compile({t * 2.0f + 1.0f});
@@ -209,17 +214,18 @@ TEST(ParticleField, RejectsBadParticles) {
   EXPECT_THROW(particle_field(p, "density", 0.0f), Error);  // no radius
   p.set_scalar("radius", {0.1f, -1.0f});
   p.set_scalar("density", {1, 1});
-  EXPECT_THROW(particle_field(p, "density", 0.0f), Error);  // a negative radius
-  EXPECT_NO_THROW(particle_field(p, "density", 0.2f));      // radius = overrides it
-  EXPECT_THROW(p.set_scalar("velocity", {1}), Error);       // wrong size
-  EXPECT_THROW(p.set_scalar("two words", {1, 1}), Error);   // a name a .ply header cannot hold
+  EXPECT_THROW(particle_field(p, "density", 0.0f), Error);           // a negative radius
+  EXPECT_NO_THROW(particle_field(p, "density", 0.2f));               // radius = overrides it
+  EXPECT_THROW(p.set_scalar("velocity", {1}), Error);                // wrong size
+  EXPECT_THROW(p.set_scalar("two words", {1, 1}), Error);            // a name a .ply header cannot hold
   EXPECT_THROW(p.set_vector("density", {Vec3(0), Vec3(0)}), Error);  // already a scalar
 }
 
 class ParticleFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::path(FELT_TEST_TMPDIR) / ("particles_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = std::filesystem::path(FELT_TEST_TMPDIR) /
+           ("particles_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
@@ -285,9 +291,7 @@ TEST_F(ParticleFiles, DamagedPointGridsNeverCrash) {
     try {
       const ParticleSet q = read_particles(bad);
       EXPECT_LE(q.count(), p.count() * 2);
-    } catch (const Error&) {
-      ++refused;
-    }
+    } catch (const Error&) { ++refused; }
   }
   EXPECT_GT(refused, 0);
 }

@@ -1,11 +1,11 @@
 // Reading an RGBA .exr back, for tests of what the renderer wrote.
 #pragma once
 
+#include <ImathBox.h>
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
-#include <ImathBox.h>
 
 #include <string>
 #include <vector>
@@ -22,7 +22,8 @@ inline std::vector<float> read_exr(const std::string& path, int& w, int& h) {
   Imf::FrameBuffer fb;
   const char* names[4] = {"R", "G", "B", "A"};
   for (int c = 0; c < 4; ++c)
-    fb.insert(names[c], Imf::Slice(Imf::FLOAT, (char*)(px.data() + c), 4 * sizeof(float), 4 * sizeof(float) * size_t(w)));
+    fb.insert(names[c],
+              Imf::Slice(Imf::FLOAT, (char*)(px.data() + c), 4 * sizeof(float), 4 * sizeof(float) * size_t(w)));
   file.setFrameBuffer(fb);
   file.readPixels(dw.min.y, dw.max.y);
   return px;

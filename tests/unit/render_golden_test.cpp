@@ -27,13 +27,14 @@ TEST(RenderGolden, DefaultSceneMatchesTheGoldenImage) {
   ASSERT_EQ(lang::run_script_text("pyroclastic_sphere.felt", text.str(), options, out, err), 0) << err.str();
   int w, h, gw, gh;
   const std::vector<float> got = test::read_exr(options.render.output, w, h);
-  const std::vector<float> want = test::read_exr(std::string(FELT_SOURCE_DIR) + "/tests/render/default_scene_64x48.exr", gw, gh);
+  const std::vector<float> want =
+      test::read_exr(std::string(FELT_SOURCE_DIR) + "/tests/render/default_scene_64x48.exr", gw, gh);
   ASSERT_EQ(w, gw);
   ASSERT_EQ(h, gh);
   double worst = 0, alpha_sum = 0;
   for (size_t i = 0; i < got.size(); ++i) worst = std::max(worst, double(std::fabs(got[i] - want[i])));
   for (size_t i = 3; i < got.size(); i += 4) alpha_sum += got[i];
-  EXPECT_LT(worst, 2e-3);            // the same picture, up to libm differences
+  EXPECT_LT(worst, 2e-3);             // the same picture, up to libm differences
   EXPECT_GT(alpha_sum, 0.1 * w * h);  // and it is not empty
 }
 

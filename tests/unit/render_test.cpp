@@ -24,7 +24,9 @@ constexpr double kPi = 3.14159265358979323846;
 struct Slab {
   float L = 0.8f;
   Domain bounds() const { return Domain({-1, -1, 0}, {2, 2, L}, {0, 0, 0}, {0.1f, 0.1f, 0.1f}); }
-  Camera camera(int w = 8, int h = 8) const { return Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 1.0f, w, h); }
+  Camera camera(int w = 8, int h = 8) const {
+    return Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 1.0f, w, h);
+  }
 };
 
 RenderSettings settings_for(const Domain& bounds, float step, float kappa = 1) {
@@ -210,7 +212,8 @@ TEST(Render, SkippingEmptySpaceChangesNoBitAndSavesWork) {
   const Domain straight({-1.5f, -1.5f, -1.5f}, {3, 3, 3}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
   const Field x = identity();
   // Two puffs: one procedural (noise-displaced), one cached, in a mostly empty box.
-  const Field puff = Field(0.35f) - length(x - Field(Vec3(0.4f, 0.2f, 0))) + Field(0.15f) * abs(fractal_sum(perlin(), 3, 3, 2, 0.5f));
+  const Field puff =
+      Field(0.35f) - length(x - Field(Vec3(0.4f, 0.2f, 0))) + Field(0.15f) * abs(fractal_sum(perlin(), 3, 3, 2, 0.5f));
   const Domain cd({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.05f, 0.05f, 0.05f});
   const Field cached = grid_field(sample_to_grid(Field(0.3f) - length(x + Field(Vec3(0.5f, 0.3f, 0.2f))), cd, -1.0f));
   RenderInputs in;
@@ -473,11 +476,13 @@ TEST(Render, JitteredOpticalDepthIsUnbiased) {
 
 TEST(Render, OneAndTwoThreadsGiveIdenticalImages) {
   RenderInputs in;
-  in.density = Field(4.0f) * clamp(Field(0.8f) - length(identity()) + Field(0.3f) * abs(perlin()), Field(0.0f), Field(1.0f));
+  in.density =
+      Field(4.0f) * clamp(Field(0.8f) - length(identity()) + Field(0.3f) * abs(perlin()), Field(0.0f), Field(1.0f));
   in.emission = Field(Vec3(0.1f, 0.05f, 0.02f));
   Light l;
   l.direction = normalize(Vec3(-1, -1, -1));
-  RenderSettings s = settings_for(Domain({-1.2f, -1.2f, -1.2f}, {2.4f, 2.4f, 2.4f}, {0, 0, 0}, {0.1f, 0.1f, 0.1f}), 0.03f);
+  RenderSettings s =
+      settings_for(Domain({-1.2f, -1.2f, -1.2f}, {2.4f, 2.4f, 2.4f}, {0, 0, 0}, {0.1f, 0.1f, 0.1f}), 0.03f);
   s.sampling = Sampling::Jittered;
   s.shadows = Shadows::Grid;
   s.shadow_resolution = 16;
@@ -508,7 +513,6 @@ TEST(Render, FramePathsAndBadSettings) {
   EXPECT_THROW(Phase::henyey_greenstein(1.0), Error);
 }
 
-
 // A farm's strips: strips of whole 16-pixel tile rows, shared out evenly, covering the
 // image once; a strip's pixels have the whole render's bits (subdivided steps, exact
 // shadows from a point light: every path a pixel can take).
@@ -533,7 +537,8 @@ TEST(RenderStrips, StripsCoverTheImageOnceInWholeTileRows) {
 TEST(RenderStrips, EachStripHasTheWholeRendersBits) {
   const Domain bounds({-1.2f, -1.2f, -1.2f}, {2.4f, 2.4f, 2.4f}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
   RenderInputs in;
-  in.density = Field(5.0f) * mask(Field(1.0f) - length(identity()) + Field(0.3f) * compose(perlin(), Field(3.0f) * identity()));
+  in.density =
+      Field(5.0f) * mask(Field(1.0f) - length(identity()) + Field(0.3f) * compose(perlin(), Field(3.0f) * identity()));
   Light point;
   point.kind = Light::Kind::Point;
   point.position = {2, 2, 2};
@@ -550,7 +555,9 @@ TEST(RenderStrips, EachStripHasTheWholeRendersBits) {
     EXPECT_EQ(strip.full_height, 53);
     EXPECT_EQ(strip.y0, rows);
     ASSERT_EQ(strip.rgba.size(), size_t(strip.height) * 37 * 4);
-    EXPECT_EQ(std::memcmp(strip.rgba.data(), whole.rgba.data() + size_t(strip.y0) * 37 * 4, strip.rgba.size() * sizeof(float)), 0)
+    EXPECT_EQ(std::memcmp(strip.rgba.data(), whole.rgba.data() + size_t(strip.y0) * 37 * 4,
+                          strip.rgba.size() * sizeof(float)),
+              0)
         << "strip " << k;
     rows += strip.height;
   }

@@ -51,7 +51,7 @@ TEST(ScriptLimits, LongMixedChainKeepsPrecedence) {
 TEST(ScriptLimits, LongLogicChainShortCircuits) {
   // The division by zero at the end is never evaluated: the first false decides.
   const Outcome r = run("int z = 0;\nbool b = " + chain("false", " && ", "true", kLong) +
-                    " && 1/z == 1;\nprint(b);\nprint(" + chain("false", " || ", "false", kLong) + " || true);\n");
+                        " && 1/z == 1;\nprint(b);\nprint(" + chain("false", " || ", "false", kLong) + " || true);\n");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out, "false\ntrue\n");
 }
@@ -66,13 +66,14 @@ TEST(ScriptLimits, LongStringChainConcatenates) {
 
 TEST(ScriptLimits, LongFieldChainEvaluates) {
   const Outcome r = run("scalarfield f = " + chain("identity()[0]", "+", "identity()[1]", 20000) +
-                    ";\nprint(evaluate(f, (1.0, 0.5, 0.0)));\n");
+                        ";\nprint(evaluate(f, (1.0, 0.5, 0.0)));\n");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out, "10001\n");
 }
 
 TEST(ScriptLimits, TypeErrorDeepInAChainPointsAtIt) {
-  const Outcome r = run("float x = " + chain("1.0", "+", "1.0", 50000) + " + \"s\" + " + chain("1.0", "+", "1.0", 10) + ";\n");
+  const Outcome r =
+      run("float x = " + chain("1.0", "+", "1.0", 50000) + " + \"s\" + " + chain("1.0", "+", "1.0", 10) + ";\n");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("limits.felt:1:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("cannot add"), std::string::npos) << r.err;
@@ -90,17 +91,21 @@ TEST(ScriptLimits, ChainedAssignmentsHaveALimit) {
 // from a linear graph. The compiler's budget stops it with the line of the evaluate.
 TEST(ScriptLimits, SelfComposedFieldStopsAtTheCompileBudget) {
   set_memory_limit_bytes(uint64_t(64) << 20);
-  const Outcome r = run("vectorfield f = identity();\nfor (int i = 0; i < 30; i++) {\n"
-                        "  f = compose(f, identity() + (f[0], f[1], f[2]));\n}\nprint(evaluate(f, (0.1, 0.2, 0.3)));\n");
+  const Outcome r =
+      run("vectorfield f = identity();\nfor (int i = 0; i < 30; i++) {\n"
+          "  f = compose(f, identity() + (f[0], f[1], f[2]));\n}\nprint(evaluate(f, (0.1, 0.2, 0.3)));\n");
   set_memory_limit_bytes(0);
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("limits.felt:5:7: error: the field is too large to compile: it lowers to more than 131072 operations"),
-            std::string::npos) << r.err;
+  EXPECT_NE(
+      r.err.find("limits.felt:5:7: error: the field is too large to compile: it lowers to more than 131072 operations"),
+      std::string::npos)
+      << r.err;
 }
 
 TEST(ScriptLimits, GraphNodeBudgetStopsAtTheStatement) {
   Node::set_max_live_nodes(Node::live_count() + 500);
-  const Outcome r = run("scalarfield f = identity()[0];\nfor (int i = 0; i < 100000; i++) {\n  f = f * f + float(i);\n}\n");
+  const Outcome r =
+      run("scalarfield f = identity()[0];\nfor (int i = 0; i < 100000; i++) {\n  f = f * f + float(i);\n}\n");
   Node::set_max_live_nodes(0);
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("limits.felt:3:3: error: field expressions hold"), std::string::npos) << r.err;
@@ -115,14 +120,16 @@ TEST_F(Sandbox, RunawayLoopStopsAtTheDefaultStepBudget) {
   confine_writes_to("");
   set_memory_limit_bytes(0);
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("stopped after " + std::to_string(kSandboxSteps) + " statements (the step limit)"), std::string::npos)
+  EXPECT_NE(r.err.find("stopped after " + std::to_string(kSandboxSteps) + " statements (the step limit)"),
+            std::string::npos)
       << r.err;
 }
 
 TEST_F(Sandbox, WritesStayInside) {
   ScriptOptions options;
   options.sandbox = dir_.string();
-  const std::string ball = "domain d((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.2);\nshape s = ls2shape(sphere((0, 0, 0), 0.5), d);\n";
+  const std::string ball =
+      "domain d((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.2);\nshape s = ls2shape(sphere((0, 0, 0), 0.5), d);\n";
   const Outcome in = run(ball + "writeshape(s, \"" + at("in.obj") + "\");\n", options);
   const Outcome out = run(ball + "writeshape(s, \"" + at("../out.obj") + "\");\n", options);
   confine_writes_to("");

@@ -71,7 +71,8 @@ TEST(SdfGradient, FiniteEverywhereAndEqualToCentralDifferences) {
         // Skip points whose stencil straddles a kink: steps h and h/4 then disagree.
         const float a = central(f, p, axis, h), b = central(f, p, axis, h / 4);
         if (std::fabs(a - b) > 1e-3f) continue;
-        EXPECT_NEAR(exact[axis], a, 1e-3f) << s.name << " axis " << axis << " at (" << p.x << ", " << p.y << ", " << p.z << ")";
+        EXPECT_NEAR(exact[axis], a, 1e-3f)
+            << s.name << " axis " << axis << " at (" << p.x << ", " << p.y << ", " << p.z << ")";
         ++compared;
       }
       (f.s(p) > 0 ? inside : outside)++;
@@ -86,14 +87,14 @@ TEST(SdfGradient, FiniteEverywhereAndEqualToCentralDifferences) {
 // The points where a primitive's formula has its kinks: centres, axes, apex, faces.
 TEST(SdfGradient, FiniteAtTheKinks) {
   const std::vector<std::pair<Field, Vec3>> cases = {
-      {box(), Vec3(0.1f, 0, 0)},           // centre: every |q| term ties
-      {box(), Vec3(0.7f, 0.4f, 0.5f)},     // a corner
-      {box(), Vec3(0.1f, 0.4f, 0)},        // a face
-      {sphere(), Vec3(0.3f, 0.2f, 0)},     // centre: length(0)
-      {torus(), Vec3(-0.2f, 0, 0.3f)},     // centre, on the axis
-      {torus(), Vec3(-0.2f, 0, 1.0f)},     // the axis, off centre
-      {cone(), Vec3(0, 0.9f, 0.1f)},       // apex
-      {cone(), Vec3(0, 0.5f, 0.1f)},       // the axis
+      {box(), Vec3(0.1f, 0, 0)},        // centre: every |q| term ties
+      {box(), Vec3(0.7f, 0.4f, 0.5f)},  // a corner
+      {box(), Vec3(0.1f, 0.4f, 0)},     // a face
+      {sphere(), Vec3(0.3f, 0.2f, 0)},  // centre: length(0)
+      {torus(), Vec3(-0.2f, 0, 0.3f)},  // centre, on the axis
+      {torus(), Vec3(-0.2f, 0, 1.0f)},  // the axis, off centre
+      {cone(), Vec3(0, 0.9f, 0.1f)},    // apex
+      {cone(), Vec3(0, 0.5f, 0.1f)},    // the axis
   };
   for (const auto& [f, p] : cases) {
     const Vec3 gv = Probe(grad(f)).v(p);

@@ -29,7 +29,6 @@ using test::options;
 using test::same_bits;
 using test::sphere;
 
-
 TEST(SparseCache, ClampedLevelSetStoresOnlyItsBandAndReadsLikeDense) {
   const GridOptions sparse = options(Storage::Sparse, -0.06f, 0.06f), dense = options(Storage::Dense, -0.06f, 0.06f);
   const GridRef s = sample_to_grid(sphere(0.5f), kDomain, -0.06f, Outside::Background, sparse);
@@ -88,17 +87,18 @@ TEST(SparseCache, BricksTheBoundsDecideAreNotEvaluated) {
   const BrickPlan plan = plan_bricks(compile({bump}), kDomain, 1, {});
   EXPECT_EQ(size_t(plan.evaluated), b.stored());
   for (int64_t q = 0; q < plan.bricks(); ++q) {
-    if (!plan.evaluate[size_t(q)]) {
-      ASSERT_EQ(plan.constant[size_t(q)], 0.0f);
-    }
+    if (!plan.evaluate[size_t(q)]) { ASSERT_EQ(plan.constant[size_t(q)], 0.0f); }
   }
 }
 
 TEST(SparseCache, AutomaticStorageFollowsTheRule) {
   const Field noise = perlin(2);
   EXPECT_FALSE(sample_to_grid(noise, kDomain, 0.0f)->sparse());  // every brick needs values: dense
-  EXPECT_TRUE(sample_to_grid(sphere(0.3f), kDomain, -0.05f, Outside::Background, options(Storage::Auto, -0.05f, 0.05f))->sparse());
-  EXPECT_FALSE(sample_to_grid(sphere(0.3f), kDomain, -0.05f, Outside::Background, options(Storage::Dense, -0.05f, 0.05f))->sparse());
+  EXPECT_TRUE(sample_to_grid(sphere(0.3f), kDomain, -0.05f, Outside::Background, options(Storage::Auto, -0.05f, 0.05f))
+                  ->sparse());
+  EXPECT_FALSE(
+      sample_to_grid(sphere(0.3f), kDomain, -0.05f, Outside::Background, options(Storage::Dense, -0.05f, 0.05f))
+          ->sparse());
   EXPECT_TRUE(sample_to_grid(noise, kDomain, 0.0f, Outside::Background, options(Storage::Sparse))->sparse());
   // The rule itself: a quarter, half beyond 1 GiB, or whatever does not fit dense.
   const Domain small({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {1.0f / 64, 1.0f / 64, 1.0f / 64});  // 512 bricks

@@ -39,9 +39,7 @@ class VdbCorrupt : public test::ScratchTest {
       read_vdb(path, "density");
       read_vdb(path, "vel");
       return "";
-    } catch (const Error& e) {
-      return e.what();
-    }
+    } catch (const Error& e) { return e.what(); }
   }
   std::string good_;
 };

@@ -1,18 +1,18 @@
 // grid/vdb_io: .vdb round trips, transforms, and bad files.
 #include <gtest/gtest.h>
 
+#include <openvdb/openvdb.h>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <openvdb/openvdb.h>
 
 #include "grid/cache.h"
 #include "grid/vdb_io.h"
 #include "noise/noise_fields.h"
 #include "sparse_test_util.h"
+#include "test_paths.h"
 #include "test_util.h"
 #include "util/error.h"
-#include "test_paths.h"
 
 namespace felt {
 namespace {
@@ -129,7 +129,8 @@ TEST(Vdb, FailedWriteLeavesExistingFileIntact) {
 
 // A sparse grid goes to OpenVDB brick by brick: each stored brick is a leaf.
 TEST(SparseCache, VdbRoundTripKeepsBricksAsLeaves) {
-  const GridRef s = sample_to_grid(sphere(0.5f), kDomain, -0.06f, Outside::Background, options(Storage::Sparse, -0.06f, 0.06f));
+  const GridRef s =
+      sample_to_grid(sphere(0.5f), kDomain, -0.06f, Outside::Background, options(Storage::Sparse, -0.06f, 0.06f));
   const std::string path = tmp("sparse_sphere.vdb");
   write_vdb(path, {{"ls", s}});
   // In OpenVDB each stored brick is a leaf, the inside's constant bricks OpenVDB tiles.

@@ -61,7 +61,8 @@ const CLI::Validator kFinitePositive(
     [](std::string& s) {
       char* end = nullptr;
       const float v = std::strtof(s.c_str(), &end);
-      return !s.empty() && *end == 0 && std::isfinite(v) && v > 0 ? std::string() : "must be a finite number > 0, got " + s;
+      return !s.empty() && *end == 0 && std::isfinite(v) && v > 0 ? std::string()
+                                                                  : "must be a finite number > 0, got " + s;
     },
     "POSITIVE");
 
@@ -109,13 +110,16 @@ int cli_main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "run a FELT script");
   run_cmd->add_option("script", script, "the .felt file")->required();
   render_options(run_cmd);
-  run_cmd->add_option("--wedge", wedge, "run once per value of a param: --wedge billow=0.33,0.5,1 (output files get .billow0.33 etc.)");
+  run_cmd->add_option("--wedge", wedge,
+                      "run once per value of a param: --wedge billow=0.33,0.5,1 (output files get .billow0.33 etc.)");
   run_cmd->add_option("--threads", threads, "worker threads")->check(CLI::NonNegativeNumber);
   std::string frames;
-  run_cmd->add_option("--frames", frames, "frames A-B (or A) of a frame loop: sets params firstframe=A and lastframe=B");
+  run_cmd->add_option("--frames", frames,
+                      "frames A-B (or A) of a frame loop: sets params firstframe=A and lastframe=B");
   std::string strip;
-  run_cmd->add_option("--strip", strip,
-                      "render strip K of N of each image (K/N, 0 <= K < N): NAME.stripKofN.exr, joined by felt assemble");
+  run_cmd->add_option(
+      "--strip", strip,
+      "render strip K of N of each image (K/N, 0 <= K < N): NAME.stripKofN.exr, joined by felt assemble");
   std::string sandbox;
   uint64_t max_steps = 0;
   run_cmd->add_option("--sandbox", sandbox,
@@ -127,11 +131,13 @@ int cli_main(int argc, char** argv) {
 
   felt::FarmOptions farm;
   std::string farm_frames;
-  auto* farm_cmd = app.add_subcommand("farm", "submit a frame range, a wedge or the strips of one image as a Slurm job array");
+  auto* farm_cmd =
+      app.add_subcommand("farm", "submit a frame range, a wedge or the strips of one image as a Slurm job array");
   farm_cmd->add_option("script", script, "the .felt file")->required();
   farm_cmd->add_option("--frames", farm_frames, "one task per frame of A-B");
   farm_cmd->add_option("--wedge", farm.wedge, "one task per value: --wedge billow=0.33,0.5,1");
-  farm_cmd->add_option("--strips", farm.strips, "N tasks, each a strip of the image, then one that assembles -o NAME.exr")
+  farm_cmd
+      ->add_option("--strips", farm.strips, "N tasks, each a strip of the image, then one that assembles -o NAME.exr")
       ->check(CLI::Range(1, 4096));
   farm_cmd->add_option("-o,--output", overrides.output, "image path (.exr for --strips)");
   farm_cmd->add_option("--width", overrides.width, "image width")->check(CLI::Range(1, 65536));
@@ -141,13 +147,15 @@ int cli_main(int argc, char** argv) {
   farm_cmd->add_option("--dir", farm.dir, "the job's folder: scripts, logs, done markers (default felt-farm/SCRIPT)");
   farm_cmd->add_option("--partition", farm.partition, "the Slurm partition");
   farm_cmd->add_option("--cpus", farm.cpus, "cpus per task")->check(CLI::Range(1, 4096));
-  farm_cmd->add_option("--retries", farm.retries, "further attempts of a failed task (default 2)")->check(CLI::Range(0, 100));
+  farm_cmd->add_option("--retries", farm.retries, "further attempts of a failed task (default 2)")
+      ->check(CLI::Range(0, 100));
   farm_cmd->add_flag("--wait", farm.wait, "wait until the job has finished (and the strips are assembled)");
   farm_cmd->add_flag("--dry-run", farm.dry_run, "write the task scripts and print the sbatch commands, submit nothing");
 
   std::string assembled;
   std::vector<std::string> strips;
-  auto* assemble_cmd = app.add_subcommand("assemble", "join the strips of a render made with felt run --strip K/N into one EXR");
+  auto* assemble_cmd =
+      app.add_subcommand("assemble", "join the strips of a render made with felt run --strip K/N into one EXR");
   assemble_cmd->add_option("-o,--output", assembled, "the whole image (.exr)")->required();
   assemble_cmd->add_option("strips", strips, "the strip files (NAME.strip*of*.exr)")->required();
 
@@ -157,9 +165,7 @@ int cli_main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  } catch (const CLI::ParseError& e) { return app.exit(e) == 0 ? 0 : 2; }
   felt::set_thread_count(threads);
   felt::set_progress_enabled(true);  // bars on a terminal, for work over half a second
   if (*farm_cmd) {
@@ -237,7 +243,8 @@ int cli_main(int argc, char** argv) {
     std::vector<std::string> all;
     for (std::string v; std::getline(values, v, ',');) {
       if (!safe_file_part(v)) {
-        std::fprintf(stderr, "felt: error: --wedge value '%s' cannot be part of a file name (letters, digits, . _ + - only)\n",
+        std::fprintf(stderr,
+                     "felt: error: --wedge value '%s' cannot be part of a file name (letters, digits, . _ + - only)\n",
                      v.c_str());
         return 2;
       }

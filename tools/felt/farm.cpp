@@ -40,7 +40,8 @@ void write_script(const std::string& path, const std::string& text) {
     f << text;
     if (!f) throw Error("cannot write '" + path + "'");
   });
-  fs::permissions(path, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec, fs::perm_options::replace);
+  fs::permissions(path, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec,
+                  fs::perm_options::replace);
 }
 
 // Runs a command, returning its standard output (its errors go to ours); felt::Error
@@ -72,7 +73,8 @@ std::vector<std::vector<std::string>> task_arguments(const FarmOptions& o) {
   return tasks;
 }
 
-std::string task_script(const FarmOptions& o, const std::vector<std::vector<std::string>>& tasks, const std::string& cwd) {
+std::string task_script(const FarmOptions& o, const std::vector<std::vector<std::string>>& tasks,
+                        const std::string& cwd) {
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# Written by felt farm: one task of a Slurm job array, a plain felt run of the script.\n"
@@ -115,7 +117,8 @@ int run_farm(const FarmOptions& o) {
     if (kinds != 1) throw Error("farm: give one of --frames A-B, --wedge name=v1,v2,... or --strips N");
     if (!o.wedge.empty() && (o.wedge.find('=') == std::string::npos || o.wedge.find('=') == 0))
       throw Error("farm: --wedge needs name=v1,v2,..., got '" + o.wedge + "'");
-    if (o.strips > 0 && o.output.empty()) throw Error("farm: --strips needs -o NAME.exr, the image the strips assemble into");
+    if (o.strips > 0 && o.output.empty())
+      throw Error("farm: --strips needs -o NAME.exr, the image the strips assemble into");
     if (o.strips > 0) strip_path(o.output, 0, o.strips);  // an EXR, or say so now
     if (o.retries < 0 || o.retries > 100) throw Error("farm: --retries must be between 0 and 100");
     tasks = task_arguments(o);
@@ -141,8 +144,9 @@ int run_farm(const FarmOptions& o) {
     if (assemble) {
       std::vector<std::string> words = {o.felt, "assemble", "-o", o.output};
       for (int k = 0; k < o.strips; ++k) words.push_back(strip_path(o.output, k, o.strips));
-      write_script(o.dir + "/assemble.sh", "#!/bin/bash\n# Written by felt farm: joins the strips once every task is done.\ncd " +
-                                               quoted(cwd) + " || exit 1\nexec " + joined(words) + "\n");
+      write_script(o.dir + "/assemble.sh",
+                   "#!/bin/bash\n# Written by felt farm: joins the strips once every task is done.\ncd " + quoted(cwd) +
+                       " || exit 1\nexec " + joined(words) + "\n");
       assembly = sbatch_common(o, name + "-assemble") + " --output=" + quoted(o.dir + "/logs/assemble.log") +
                  " --chdir=" + quoted(cwd) + (o.wait ? " --wait" : "") + " --dependency=afterok:JOB " +
                  quoted(o.dir + "/assemble.sh");
@@ -154,8 +158,8 @@ int run_farm(const FarmOptions& o) {
     }
     std::string job = run_command(array);
     job = job.substr(0, job.find_first_of(";\n"));
-    std::fprintf(stderr, "farm: job %s, %zu tasks of %s (logs in %s/logs)\n", job.c_str(), tasks.size(), o.script.c_str(),
-                 o.dir.c_str());
+    std::fprintf(stderr, "farm: job %s, %zu tasks of %s (logs in %s/logs)\n", job.c_str(), tasks.size(),
+                 o.script.c_str(), o.dir.c_str());
     if (assemble) {
       const size_t at = assembly.find("JOB");
       assembly.replace(at, 3, job);

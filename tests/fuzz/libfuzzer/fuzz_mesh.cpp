@@ -8,7 +8,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = felt::fuzz::write_input(std::string("input") + FELT_FUZZ_EXTENSION, data, size);
   try {
     felt::read_mesh(path);
-  } catch (const felt::Error&) {
-  }
+  } catch (const felt::Error&) {}
   return 0;
 }

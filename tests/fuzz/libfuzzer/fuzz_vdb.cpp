@@ -14,7 +14,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = felt::fuzz::write_input("input.vdb", data, size);
   try {
     felt::read_vdb(path, "");
-  } catch (const felt::Error&) {
-  }
+  } catch (const felt::Error&) {}
   return 0;
 }
