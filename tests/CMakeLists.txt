@@ -50,14 +50,19 @@ function(felt_unit_program name)
     OpenEXR::OpenEXR OpenVDB::openvdb)
 endfunction()
 felt_unit_program(felt_unit_tests ${unit_test_sources})
-gtest_discover_tests(felt_unit_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
+# The long poles (tens of seconds each, minutes under the sanitizers) start first: with
+# the rest of the suite beside them they no longer decide when it ends. Every test is
+# registered once, by one of the two calls.
+set(long_unit_tests "CloudFigures.*:FieldBuild.VeryDeepGraphsCompileWithoutOverflowingTheStack")
+gtest_discover_tests(felt_unit_tests DISCOVERY_TIMEOUT 120 TEST_FILTER "-${long_unit_tests}" PROPERTIES LABELS unit)
+gtest_discover_tests(felt_unit_tests DISCOVERY_TIMEOUT 120 TEST_FILTER "${long_unit_tests}" PROPERTIES LABELS unit COST 30)
 felt_unit_program(felt_parallel_tests ${parallel_test_sources})
 gtest_discover_tests(felt_parallel_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "unit;parallel")
 felt_unit_program(felt_study_tests ${study_test_sources})
 gtest_discover_tests(felt_study_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "study."
   PROPERTIES LABELS study ENVIRONMENT FELT_TEST_SIZE=full TIMEOUT 3600)
 gtest_discover_tests(felt_study_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "reduced."
-  PROPERTIES LABELS unit ENVIRONMENT FELT_TEST_SIZE=small)
+  PROPERTIES LABELS unit ENVIRONMENT FELT_TEST_SIZE=small COST 10)
 
 # The CLI's default job must run and write its image.
 add_test(NAME cli.default_job
@@ -78,14 +83,14 @@ gtest_discover_tests(felt_golden_tests DISCOVERY_TIMEOUT 120 DISCOVERY_MODE PRE_
 add_executable(felt_fuzz_tests fuzz/fuzz_test.cpp)
 target_link_libraries(felt_fuzz_tests PRIVATE felt felt_test_paths felt_warnings GTest::gtest_main)
 add_test(NAME fuzz.language COMMAND felt_fuzz_tests)
-set_tests_properties(fuzz.language PROPERTIES LABELS fuzz TIMEOUT 600)
+set_tests_properties(fuzz.language PROPERTIES LABELS fuzz TIMEOUT 600 COST 20)
 
 # The random-graph differential fuzzer: folding, interval bounds and exact gradients
 # checked against the batch evaluator on 10^4 seeded expressions.
 add_executable(felt_graph_fuzz fuzz/graph_fuzz_main.cpp fuzz/random_graph.cpp)
 target_link_libraries(felt_graph_fuzz PRIVATE felt felt_warnings felt_fp)
 add_test(NAME fuzz.graphs COMMAND felt_graph_fuzz 10000 1)
-set_tests_properties(fuzz.graphs PROPERTIES LABELS fuzz TIMEOUT 900)
+set_tests_properties(fuzz.graphs PROPERTIES LABELS fuzz TIMEOUT 900 COST 20)
 
 # Coverage-guided fuzz targets (tests/fuzz/libfuzzer). With FELT_LIBFUZZER (the `fuzz`
 # preset, clang) they are libFuzzer binaries; otherwise a replay driver runs them once
@@ -187,6 +192,7 @@ set_tests_properties(examples.wisp_cover PROPERTIES PASS_REGULAR_EXPRESSION "wis
 add_test(NAME examples.wisp_ride
   COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/wisp_ride.felt --frames 1-2 --set numchildren=20000 --set cell=0.2
           --set width=32 --set height=24 -o ${EXAMPLE_TMP}/ride.%04d.png)
+set_tests_properties(examples.gridless_step PROPERTIES COST 20)
 set_tests_properties(examples.wall_simulate examples.wall examples.wall_selma examples.gridless_step examples.wake
                      examples.bunny_wake examples.knife examples.wisp_cover examples.wisp_ride PROPERTIES LABELS examples)
 add_test(NAME cli.bad_args
