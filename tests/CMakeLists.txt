@@ -15,7 +15,7 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 
 # The unit tests, in three programs by what they exercise (docs/testing.md):
 #   felt_unit_tests      label unit
-#   felt_parallel_tests  labels unit;parallel: code on all cores, run again under TSan
+#   felt_parallel_tests  label parallel: code on all cores, run again under TSan
 #   felt_study_tests     the studies: label study at FELT_TEST_SIZE=full (scripts/studies.sh),
 #                        and their reduced forms, label unit, at FELT_TEST_SIZE=small
 # Every tests/unit/*_test.cpp belongs to exactly one (checked below), so a new file of
@@ -57,7 +57,7 @@ set(long_unit_tests "CloudFigures.*:FieldBuild.VeryDeepGraphsCompileWithoutOverf
 gtest_discover_tests(felt_unit_tests DISCOVERY_TIMEOUT 120 TEST_FILTER "-${long_unit_tests}" PROPERTIES LABELS unit)
 gtest_discover_tests(felt_unit_tests DISCOVERY_TIMEOUT 120 TEST_FILTER "${long_unit_tests}" PROPERTIES LABELS unit COST 30)
 felt_unit_program(felt_parallel_tests ${parallel_test_sources})
-gtest_discover_tests(felt_parallel_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "unit;parallel")
+gtest_discover_tests(felt_parallel_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS parallel)
 felt_unit_program(felt_study_tests ${study_test_sources})
 gtest_discover_tests(felt_study_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "study."
   PROPERTIES LABELS study ENVIRONMENT FELT_TEST_SIZE=full TIMEOUT 3600)
@@ -89,7 +89,7 @@ set_tests_properties(fuzz.language PROPERTIES LABELS fuzz TIMEOUT 600 COST 20)
 # checked against the batch evaluator on 10^4 seeded expressions.
 add_executable(felt_graph_fuzz fuzz/graph_fuzz_main.cpp fuzz/random_graph.cpp)
 target_link_libraries(felt_graph_fuzz PRIVATE felt felt_warnings felt_fp)
-add_test(NAME fuzz.graphs COMMAND felt_graph_fuzz 10000 1)
+add_test(NAME fuzz.graphs COMMAND felt_graph_fuzz)
 set_tests_properties(fuzz.graphs PROPERTIES LABELS fuzz TIMEOUT 900 COST 20)
 
 # Coverage-guided fuzz targets (tests/fuzz/libfuzzer). With FELT_LIBFUZZER (the `fuzz`
@@ -169,7 +169,8 @@ add_test(NAME examples.wall_selma
 set_tests_properties(examples.wall_simulate PROPERTIES FIXTURES_SETUP wall_velocity)
 set_tests_properties(examples.wall examples.wall_selma PROPERTIES FIXTURES_REQUIRED wall_velocity)
 add_test(NAME examples.gridless_step
-  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/gridless_step.felt --set size=24 --set name=${EXAMPLE_TMP}/gridless_step)
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/gridless_step.felt --set size=24 --set cell=0.1 --set shadowres=24
+          --set name=${EXAMPLE_TMP}/gridless_step)
 add_test(NAME examples.wake
   COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/wake.felt --set frames=3 --set cell=0.8 --set name=${EXAMPLE_TMP}/wake)
 add_test(NAME examples.bunny_wake

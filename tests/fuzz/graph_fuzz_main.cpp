@@ -1,6 +1,7 @@
 // felt_graph_fuzz [count] [seed]: the random-graph differential fuzzer. Prints the
 // tally, and each failure minimised to a FELT script; exits 1 if any check failed.
-// ctest runs 10^4 expressions; docs/reliability.md records a 10^6 run.
+// Without a count, 10^4 expressions, or 2 x 10^3 at FELT_TEST_SIZE=small (the sanitizer
+// runs, 9x slower); docs/reliability.md records a 10^6 run.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -11,7 +12,9 @@
 #include "util/parallel.h"
 
 int main(int argc, char** argv) {
-  const uint64_t count = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 10000;
+  const char* size = std::getenv("FELT_TEST_SIZE");
+  const bool small = size != nullptr && std::string(size) == "small";
+  const uint64_t count = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : (small ? 2000 : 10000);
   const uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
   const auto start = std::chrono::steady_clock::now();
   // Expressions are independent: chunks of them run on all cores, each chunk its own
