@@ -40,20 +40,13 @@ TEST(ParticleField, RendersSkippingTheEmptySpaceAroundSparseParticles) {
   EXPECT_GT(alpha, 10.0);  // the particles are in the picture
 }
 
-ParticleSet one_guide(Vec3 c, float r) {
-  ParticleSet g;
-  g.positions = {c};
-  g.set_scalar("radius", {r});
-  return g;
-}
-
 TEST(Wisps, SameBitsOnOneAndTwoThreads) {
   WispParams w;
   w.children = test::full_size() ? 200000 : 30000;
   w.octaves = 5, w.levy = 0.5f, w.corr = 0.5f, w.seed = 4;
-  ParticleSet guides = one_guide(Vec3(0.5f), 0.25f);
-  guides.positions.push_back(Vec3(0.4f, 0.6f, 0.5f));
-  guides.scalars["radius"].push_back(0.15f);
+  ParticleSet guides;
+  guides.positions = {Vec3(0.5f), Vec3(0.4f, 0.6f, 0.5f)};
+  guides.set_scalar("radius", {0.25f, 0.15f});
   const WispGenerator gen(guides, w, 0);
   const Domain d = Domain::with_cells(Vec3(0), Vec3(1), Vec3(0), {64, 64, 64});
   set_thread_count(1);

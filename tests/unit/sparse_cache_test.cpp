@@ -23,7 +23,6 @@ namespace {
 
 using test::expect_same_cells;
 using test::expect_same_reads;
-using test::kCentre;
 using test::kDomain;
 using test::options;
 using test::same_bits;

@@ -17,12 +17,10 @@
 namespace felt {
 namespace {
 
+// The sparse grid of tests/unit/sparse_test_util.h, written to OpenVDB.
 using test::expect_same_cells;
-using test::expect_same_reads;
-using test::kCentre;
 using test::kDomain;
 using test::options;
-using test::same_bits;
 using test::sphere;
 
 std::string tmp(const std::string& name) { return std::string(FELT_TEST_TMPDIR) + "/" + name; }
