@@ -86,7 +86,8 @@ add_test(NAME fuzz.language COMMAND felt_fuzz_tests)
 set_tests_properties(fuzz.language PROPERTIES LABELS fuzz TIMEOUT 600 COST 20)
 
 # The random-graph differential fuzzer: folding, interval bounds and exact gradients
-# checked against the batch evaluator on 10^4 seeded expressions.
+# checked against the batch evaluator on 10^4 seeded expressions (2 x 10^3 at
+# FELT_TEST_SIZE=small, the sanitizer runs).
 add_executable(felt_graph_fuzz fuzz/graph_fuzz_main.cpp fuzz/random_graph.cpp)
 target_link_libraries(felt_graph_fuzz PRIVATE felt felt_warnings felt_fp)
 add_test(NAME fuzz.graphs COMMAND felt_graph_fuzz)
