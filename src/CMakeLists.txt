@@ -86,14 +86,6 @@ target_link_libraries(felt INTERFACE felt_lang felt_particles felt_geom felt_ren
 if(FELT_SANITIZE OR FELT_LIBFUZZER)
   set_source_files_properties(grid/vdb_io.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=bool")
 endif()
-# The files that instantiate OpenVDB's file, point and mesh tools run no parallel code of
-# FELT's: the threads in them are OpenVDB's own, inside libtbb and libopenvdb, which
-# ThreadSanitizer cannot see through (the tests that write .vdb are not in the TSan run
-# for that reason). Instrumenting them found nothing and cost a third of the TSan build.
-if(FELT_TSAN)
-  set_source_files_properties(grid/vdb_io.cpp grid/vdb_chunk_guard.cpp particles/particle_io.cpp geom/levelset_mesh.cpp
-    PROPERTIES COMPILE_OPTIONS "-fno-sanitize=thread")
-endif()
 
 # libfelt.so: every layer in one shared library for programs outside this tree, installed
 # with the public headers and a CMake package: `cmake --install build --prefix P`, then
