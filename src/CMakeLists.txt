@@ -99,7 +99,7 @@ if(FELT_BUILD_LIBRARY)
     string(REGEX REPLACE ":.*" "" layer "${entry}")
     list(APPEND layer_objects $<TARGET_OBJECTS:felt_${layer}>)
   endforeach()
-  add_library(felt_library SHARED library.cpp ${layer_objects})
+  add_library(felt_library SHARED ${layer_objects})
   add_library(felt::felt ALIAS felt_library)
   set_target_properties(felt_library PROPERTIES OUTPUT_NAME felt EXPORT_NAME felt
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
