@@ -23,12 +23,12 @@
 namespace felt::bench {
 namespace {
 
-constexpr int kFrames = 60, kCells = 48;
-constexpr size_t kSamples = 1 << 14;
+constexpr int kFrames = 60, kChainCells = 48;
+constexpr size_t kChainSamples = 1 << 14;
 constexpr float kDt = 0.02f;
 
 struct Sequence {
-  Domain region = Domain::with_cells(Vec3(-1, -1, -1), Vec3(2, 2, 2), Vec3(0, 0, 0), {kCells, kCells, kCells});
+  Domain region = Domain::with_cells(Vec3(-1, -1, -1), Vec3(2, 2, 2), Vec3(0, 0, 0), {kChainCells, kChainCells, kChainCells});
   std::vector<GridRef> frames;  // velocity of frame f, cached
   std::vector<float> x, y, z;   // where the density is sampled
   Sequence() {
@@ -36,7 +36,7 @@ struct Sequence {
       const Field u = noisy_velocity(perlin(uint32_t(f)), Vec3(0.37f, 1.73f, 2.11f), Vec3(4.19f, 3.07f, 5.71f));
       frames.push_back(sample_to_grid(Field(2.0f) * compose(u, Field(1.5f) * identity()), region));
     }
-    for (uint32_t i = 0; i < kSamples; ++i) {
+    for (uint32_t i = 0; i < kChainSamples; ++i) {
       x.push_back(-0.9f + 1.8f * unit_float(hash32(3, i, 0)));
       y.push_back(-0.9f + 1.8f * unit_float(hash32(3, i, 1)));
       z.push_back(-0.9f + 1.8f * unit_float(hash32(3, i, 2)));
@@ -94,24 +94,24 @@ float gridless_by_hand(const Sequence& s, float x, float y, float z) {
 
 void G1_HandWrittenChain(benchmark::State& state) {
   const Sequence& s = sequence();
-  std::vector<float> out(kSamples);
+  std::vector<float> out(kChainSamples);
   for (auto _ : state) {
-    for (size_t i = 0; i < kSamples; ++i) out[i] = gridless_by_hand(s, s.x[i], s.y[i], s.z[i]);
+    for (size_t i = 0; i < kChainSamples; ++i) out[i] = gridless_by_hand(s, s.x[i], s.y[i], s.z[i]);
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kSamples) * kFrames);
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kChainSamples) * kFrames);
 }
 
 void G1_FeltGridless(benchmark::State& state) {
   const Sequence& s = sequence();
   const Tape prog = compile({s.gridless()});
   BatchEvaluator ev(prog);
-  std::vector<float> out(kSamples);
+  std::vector<float> out(kChainSamples);
   float* o = out.data();
-  ev.eval(s.x.data(), s.y.data(), s.z.data(), kSamples, &o);
+  ev.eval(s.x.data(), s.y.data(), s.z.data(), kChainSamples, &o);
   // The same chain, or the timing means nothing (and the flow must move the samples).
   float moved = 0;
-  for (size_t i = 0; i < kSamples; ++i) {
+  for (size_t i = 0; i < kChainSamples; ++i) {
     const float want = gridless_by_hand(s, s.x[i], s.y[i], s.z[i]);
     if (!(std::fabs(out[i] - want) <= 1e-5f)) {
       std::fprintf(stderr, "benchmark self-check failed: G1 chains differ at sample %zu (%g, %g)\n", i, out[i], want);
@@ -124,16 +124,16 @@ void G1_FeltGridless(benchmark::State& state) {
     std::exit(1);
   }
   for (auto _ : state) {
-    ev.eval(s.x.data(), s.y.data(), s.z.data(), kSamples, &o);
+    ev.eval(s.x.data(), s.y.data(), s.z.data(), kChainSamples, &o);
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kSamples) * kFrames);
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kChainSamples) * kFrames);
 }
 
 BENCHMARK(G1_HandWrittenChain)->Unit(benchmark::kMillisecond);
 BENCHMARK(G1_FeltGridless)->Unit(benchmark::kMillisecond);
 
-const RegisterRatio g1({"G1", "gridless 60-frame chain on cached velocities / hand-written trilinear chain (time)",
+const RegisterRatio ratio_g1({"G1", "gridless 60-frame chain on cached velocities / hand-written trilinear chain (time)",
                         "G1_FeltGridless", "G1_HandWrittenChain", "<= 1.2", 1.2, true});
 
 // ---- S1 -------------------------------------------------------------------------------
@@ -178,7 +178,7 @@ void S1_Selma2(benchmark::State& state) { run_frames(state, "selma2(X, u, dt, re
 BENCHMARK(S1_Selma)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(S1_Selma2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
-const RegisterRatio s1({"S1", "10 frames of selma2 (BFECC) / 10 of selma, 100^3 (time)",
+const RegisterRatio ratio_s1({"S1", "10 frames of selma2 (BFECC) / 10 of selma, 100^3 (time)",
                         "S1_Selma2/iterations:3/real_time", "S1_Selma/iterations:3/real_time", "<= 4", 4.0, true});
 
 }  // namespace

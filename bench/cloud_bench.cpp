@@ -85,7 +85,7 @@ void C1_GriddedCumulo(benchmark::State& state) {
 BENCHMARK(C1_ProceduralCumulo)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(C1_GriddedCumulo)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-const RegisterRatio c1({"C1", "3-layer cumulo into 40^3: gridded layers / procedural (time)",
+const RegisterRatio ratio_c1({"C1", "3-layer cumulo into 40^3: gridded layers / procedural (time)",
                         "C1_GriddedCumulo/real_time", "C1_ProceduralCumulo/real_time", "< 1", 1.0, true});
 
 }  // namespace

@@ -125,13 +125,13 @@ BENCHMARK(P1_BruteForce)->Unit(benchmark::kMillisecond);
 BENCHMARK(P1_FeltParticleField)->Unit(benchmark::kMillisecond);
 BENCHMARK(P1_FeltParticleFieldCoherent)->Unit(benchmark::kMillisecond);
 
-const RegisterRatio p1({"P1", "particle field, 10^5 particles: brute force / FELT's index (speed-up)", "P1_BruteForce",
+const RegisterRatio ratio_p1({"P1", "particle field, 10^5 particles: brute force / FELT's index (speed-up)", "P1_BruteForce",
                         "P1_FeltParticleField", ">= 100", 100.0, false});
 
 // ---- W1 -------------------------------------------------------------------------------
 
 constexpr int64_t kChildren = 1 << 20;
-constexpr int kCells = 128;
+constexpr int kGridCells = 128;
 
 WispParams cover_params() {
   WispParams w;
@@ -149,7 +149,7 @@ ParticleSet guide() {
 }
 
 const Domain& box() {
-  static const Domain d = Domain::with_cells(Vec3(-3), Vec3(6), Vec3(0), {kCells, kCells, kCells});
+  static const Domain d = Domain::with_cells(Vec3(-3), Vec3(6), Vec3(0), {kGridCells, kGridCells, kGridCells});
   return d;
 }
 
@@ -192,20 +192,20 @@ void wisps_by_hand(const WispParams& p, std::vector<float>& grid) {
                 p.amplitude;
     const Vec3 u = t.a * x + t.b;
     const float flx = std::floor(u.x), fly = std::floor(u.y), flz = std::floor(u.z);
-    if (!(flx >= -1 && fly >= -1 && flz >= -1 && flx < kCells && fly < kCells && flz < kCells)) continue;
+    if (!(flx >= -1 && fly >= -1 && flz >= -1 && flx < kGridCells && fly < kGridCells && flz < kGridCells)) continue;
     const int ix = int(flx), iy = int(fly), iz = int(flz);
     const float fx = u.x - flx, fy = u.y - fly, fz = u.z - flz;
     for (int corner = 0; corner < 8; ++corner) {
       const int ci = ix + (corner & 1), cj = iy + ((corner >> 1) & 1), ck = iz + (corner >> 2);
-      if (ci < 0 || cj < 0 || ck < 0 || ci >= kCells || cj >= kCells || ck >= kCells) continue;
-      grid[size_t((ck * kCells + cj) * kCells + ci)] +=
+      if (ci < 0 || cj < 0 || ck < 0 || ci >= kGridCells || cj >= kGridCells || ck >= kGridCells) continue;
+      grid[size_t((ck * kGridCells + cj) * kGridCells + ci)] +=
           ((corner & 1) ? fx : 1 - fx) * ((corner & 2) ? fy : 1 - fy) * ((corner & 4) ? fz : 1 - fz);
     }
   }
 }
 
 void W1_HandWrittenWisps(benchmark::State& state) {
-  std::vector<float> grid(size_t(kCells) * kCells * kCells);
+  std::vector<float> grid(size_t(kGridCells) * kGridCells * kGridCells);
   for (auto _ : state) {
     std::fill(grid.begin(), grid.end(), 0.0f);
     wisps_by_hand(cover_params(), grid);
@@ -218,7 +218,7 @@ void W1_FeltWisps(benchmark::State& state) {
   const WispGenerator gen(guide(), cover_params(), 0);
   // The same children: the hand-written grid, in child units, is FELT's (mass per cell
   // volume) up to float rounding.
-  std::vector<float> by_hand(size_t(kCells) * kCells * kCells, 0.0f);
+  std::vector<float> by_hand(size_t(kGridCells) * kGridCells * kGridCells, 0.0f);
   wisps_by_hand(cover_params(), by_hand);
   const GridRef g = rasterize_wisps(gen, box());
   const Vec3 h = box().cell_size();
@@ -241,7 +241,7 @@ void W1_FeltWisps(benchmark::State& state) {
 BENCHMARK(W1_HandWrittenWisps)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(W1_FeltWisps)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-const RegisterRatio w1({"W1", "wisps, 2^20 children, one thread: FELT / hand-written loop (time)",
+const RegisterRatio ratio_w1({"W1", "wisps, 2^20 children, one thread: FELT / hand-written loop (time)",
                         "W1_FeltWisps/real_time", "W1_HandWrittenWisps/real_time", "<= 1.3", 1.3, true});
 
 }  // namespace

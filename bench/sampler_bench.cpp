@@ -17,7 +17,7 @@
 namespace felt::bench {
 namespace {
 
-constexpr size_t kSamples = 1000000;
+constexpr size_t kRandomSamples = 1000000;
 
 struct Setup {
   Domain domain{{0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {1.0f / 128, 1.0f / 128, 1.0f / 128}};
@@ -40,7 +40,7 @@ struct Setup {
         for (int i = 0; i < 128; ++i) acc.setValue(openvdb::Coord(i, j, k), grid->at(i, j, k));
     // Random points inside the hull of cell centres, where both interpolate the same way.
     const float lo = 0.5f / 128, span = 127.0f / 128;
-    for (uint32_t i = 0; i < kSamples; ++i) {
+    for (uint32_t i = 0; i < kRandomSamples; ++i) {
       x.push_back(lo + span * unit_float(hash32(5, i, 0)));
       y.push_back(lo + span * unit_float(hash32(5, i, 1)));
       z.push_back(lo + span * unit_float(hash32(5, i, 2)));
@@ -59,29 +59,29 @@ float vdb_sample(const openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAcce
 
 void B2_OpenVdbBoxSampler(benchmark::State& state) {
   const Setup& s = setup();
-  std::vector<float> out(kSamples);
+  std::vector<float> out(kRandomSamples);
   for (auto _ : state) {
     openvdb::FloatGrid::ConstAccessor acc = s.vdb->getConstAccessor();
     openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(
         acc, s.vdb->transform());
-    for (size_t i = 0; i < kSamples; ++i) out[i] = vdb_sample(sampler, s.x[i], s.y[i], s.z[i]);
+    for (size_t i = 0; i < kRandomSamples; ++i) out[i] = vdb_sample(sampler, s.x[i], s.y[i], s.z[i]);
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kSamples));
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kRandomSamples));
 }
 
 void B2_FeltCacheRead(benchmark::State& state) {
   const Setup& s = setup();
   const Tape prog = compile({grid_field(s.grid)});
   BatchEvaluator ev(prog);
-  std::vector<float> out(kSamples);
+  std::vector<float> out(kRandomSamples);
   float* o = out.data();
-  ev.eval(s.x.data(), s.y.data(), s.z.data(), kSamples, &o);
+  ev.eval(s.x.data(), s.y.data(), s.z.data(), kRandomSamples, &o);
   {
     openvdb::FloatGrid::ConstAccessor acc = s.vdb->getConstAccessor();
     openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(
         acc, s.vdb->transform());
-    for (size_t i = 0; i < kSamples; i += 97) {
+    for (size_t i = 0; i < kRandomSamples; i += 97) {
       const float v = vdb_sample(sampler, s.x[i], s.y[i], s.z[i]);
       if (std::fabs(v - out[i]) > 1e-5f) {
         std::fprintf(stderr, "benchmark self-check failed: B2 sample %zu: FELT %g, OpenVDB %g\n", i, double(out[i]),
@@ -91,16 +91,16 @@ void B2_FeltCacheRead(benchmark::State& state) {
     }
   }
   for (auto _ : state) {
-    ev.eval(s.x.data(), s.y.data(), s.z.data(), kSamples, &o);
+    ev.eval(s.x.data(), s.y.data(), s.z.data(), kRandomSamples, &o);
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kSamples));
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kRandomSamples));
 }
 
 BENCHMARK(B2_OpenVdbBoxSampler)->Unit(benchmark::kMillisecond);
 BENCHMARK(B2_FeltCacheRead)->Unit(benchmark::kMillisecond);
 
-const RegisterRatio b2({"B2", "random trilinear samples: OpenVDB BoxSampler / FELT (speed-up)", "B2_OpenVdbBoxSampler",
+const RegisterRatio ratio_b2({"B2", "random trilinear samples: OpenVDB BoxSampler / FELT (speed-up)", "B2_OpenVdbBoxSampler",
                         "B2_FeltCacheRead", ">= 2", 2.0, false});
 
 }  // namespace

@@ -18,7 +18,7 @@
 namespace felt::bench {
 namespace {
 
-constexpr size_t kSamples = 1000000;
+constexpr size_t kSparseSamples = 1000000;
 constexpr int kN = 512;
 constexpr float kBand = 0.02f;
 
@@ -63,16 +63,16 @@ struct SparseSetup {
                 acc.setValue(o.offsetBy(i, j, k), sparse->at(o.x() + i, o.y() + j, o.z() + k));
         }
     // Random points where the values are stored: near the sphere's surface.
-    for (uint32_t i = 0; x.size() < kSamples; ++i) {
+    for (uint32_t i = 0; x.size() < kSparseSamples; ++i) {
       const Vec3 p(unit_float(hash32(9, i, 0)), unit_float(hash32(9, i, 1)), unit_float(hash32(9, i, 2)));
       if (std::fabs(length(p - Vec3(0.5f, 0.5f, 0.5f)) - 0.35f) > kBand) continue;
       x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
     }
     // Rays from random points on a face across the cube, stepped by half a cell.
-    for (uint32_t r = 0; rx.size() < kSamples; ++r) {
+    for (uint32_t r = 0; rx.size() < kSparseSamples; ++r) {
       const Vec3 a(unit_float(hash32(11, r, 0)), unit_float(hash32(11, r, 1)), 0.0f);
       const Vec3 b(unit_float(hash32(11, r, 2)), unit_float(hash32(11, r, 3)), 1.0f);
-      for (int t = 0; t < 2 * kN && rx.size() < kSamples; ++t) {
+      for (int t = 0; t < 2 * kN && rx.size() < kSparseSamples; ++t) {
         const Vec3 p = a + (b - a) * (float(t) / float(2 * kN));
         rx.push_back(p.x), ry.push_back(p.y), rz.push_back(p.z);
       }
@@ -92,12 +92,12 @@ void felt_reads(benchmark::State& state, const GridRef& grid, const std::vector<
   const SparseSetup& s = setup();
   const Tape prog = compile({grid_field(grid)});
   BatchEvaluator ev(prog);
-  std::vector<float> out(kSamples);
+  std::vector<float> out(kSparseSamples);
   float* o = out.data();
-  ev.eval(x.data(), y.data(), z.data(), kSamples, &o);
+  ev.eval(x.data(), y.data(), z.data(), kSparseSamples, &o);
   openvdb::FloatGrid::ConstAccessor acc = s.vdb->getConstAccessor();
   VdbSampler sampler(acc, s.vdb->transform());
-  for (size_t i = 0; i < kSamples; i += 97) {
+  for (size_t i = 0; i < kSparseSamples; i += 97) {
     // Inside the hull of the cell centres both interpolate alike.
     const float lo = 0.5f / kN, hi = 1 - 0.5f / kN;
     if (!(x[i] >= lo && x[i] <= hi && y[i] >= lo && y[i] <= hi && z[i] >= lo && z[i] <= hi)) continue;
@@ -109,24 +109,24 @@ void felt_reads(benchmark::State& state, const GridRef& grid, const std::vector<
     }
   }
   for (auto _ : state) {
-    ev.eval(x.data(), y.data(), z.data(), kSamples, &o);
+    ev.eval(x.data(), y.data(), z.data(), kSparseSamples, &o);
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kSamples));
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kSparseSamples));
 }
 
 // OpenVDB's BoxSampler through one accessor, as a renderer would use it, at the points.
 void vdb_reads(benchmark::State& state, const std::vector<float>& x, const std::vector<float>& y,
                const std::vector<float>& z) {
   const SparseSetup& s = setup();
-  std::vector<float> out(kSamples);
+  std::vector<float> out(kSparseSamples);
   for (auto _ : state) {
     openvdb::FloatGrid::ConstAccessor acc = s.vdb->getConstAccessor();
     VdbSampler sampler(acc, s.vdb->transform());
-    for (size_t i = 0; i < kSamples; ++i) out[i] = float(sampler.wsSample(openvdb::Vec3d(x[i], y[i], z[i])));
+    for (size_t i = 0; i < kSparseSamples; ++i) out[i] = float(sampler.wsSample(openvdb::Vec3d(x[i], y[i], z[i])));
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kSamples));
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kSparseSamples));
 }
 
 void V1_OpenVdbBoxSamplerSparse(benchmark::State& state) { vdb_reads(state, setup().x, setup().y, setup().z); }
@@ -145,12 +145,12 @@ BENCHMARK(V2_FeltDenseRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(V2_FeltSparseRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(V3_OpenVdbBoxSamplerRays)->Unit(benchmark::kMillisecond);
 
-const RegisterRatio v1({"V1",
+const RegisterRatio ratio_v1({"V1",
                         "random trilinear samples in a sparse narrow band: OpenVDB BoxSampler / FELT sparse (speed-up)",
                         "V1_OpenVdbBoxSamplerSparse", "V1_FeltSparseRead", ">= 2", 2.0, false});
-const RegisterRatio v2({"V2", "samples along rays: FELT sparse / FELT dense (time)", "V2_FeltSparseRays",
+const RegisterRatio ratio_v2({"V2", "samples along rays: FELT sparse / FELT dense (time)", "V2_FeltSparseRays",
                         "V2_FeltDenseRays", "<= 1.5", 1.5, true});
-const RegisterRatio v3({"V3", "samples along rays: OpenVDB BoxSampler / FELT sparse (speed-up)",
+const RegisterRatio ratio_v3({"V3", "samples along rays: OpenVDB BoxSampler / FELT sparse (speed-up)",
                         "V3_OpenVdbBoxSamplerRays", "V2_FeltSparseRays", ">= 2", 2.0, false});
 
 }  // namespace

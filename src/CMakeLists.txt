@@ -87,6 +87,14 @@ if(FELT_SANITIZE OR FELT_LIBFUZZER)
   set_source_files_properties(grid/vdb_io.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=bool")
 endif()
 
+# The files that instantiate OpenVDB's trees and I/O are a quarter of a sanitizer build
+# when instrumented at -O1 (particles/particle_io.cpp alone took 169 s under ASan + UBSan;
+# 82 s at -O0). What the sanitizers check there is FELT's handling of the file, not its
+# speed, so they compile at -O0. (A file with its own options stays out of unity batches.)
+if(FELT_SANITIZE OR FELT_TSAN OR FELT_LIBFUZZER)
+  set_property(SOURCE grid/vdb_io.cpp particles/particle_io.cpp geom/levelset_mesh.cpp APPEND PROPERTY COMPILE_OPTIONS -O0)
+endif()
+
 # libfelt.so: every layer in one shared library for programs outside this tree, installed
 # with the public headers and a CMake package: `cmake --install build --prefix P`, then
 # find_package(felt) gives felt::felt (docs/engine.md#c-quick-start). TBB, OpenVDB and the

@@ -1,4 +1,5 @@
 // Every builtin of the language, registered once.
+#include "lang/builtin_kinds.h"
 #include "lang/builtins.h"
 
 #include <algorithm>
@@ -21,9 +22,7 @@ namespace felt::lang {
 
 namespace {
 
-constexpr Kind I = Kind::Int, F = Kind::Float, B = Kind::Bool, S = Kind::String, V = Kind::Vector, M = Kind::Matrix,
-               SF = Kind::ScalarField, VF = Kind::VectorField, MF = Kind::MatrixField, D = Kind::Domain,
-               SC = Kind::ScalarCache, VC = Kind::VectorCache, VOID = Kind::Void;
+using namespace kinds;
 
 Param p(const std::string& name, Type t) { return {name, t, false, {}, {}}; }
 Param opt(const std::string& name, Type t, Value def) { return {name, t, true, std::move(def), {}}; }

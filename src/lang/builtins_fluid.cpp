@@ -10,6 +10,7 @@
 #include "field/eval_interval.h"
 #include "fluid/fftdivfree.h"
 #include "grid/cache.h"
+#include "lang/builtin_kinds.h"
 #include "lang/builtins.h"
 #include "util/error.h"
 
@@ -17,8 +18,7 @@ namespace felt::lang {
 
 namespace {
 
-constexpr Kind I = Kind::Int, F = Kind::Float, S = Kind::String, SF = Kind::ScalarField, VF = Kind::VectorField,
-               D = Kind::Domain, VOID = Kind::Void;
+using namespace kinds;
 
 std::string bytes_text(double bytes) {
   char b[32];

@@ -7,6 +7,7 @@
 
 #include "field/evaluate.h"
 #include "grid/cache.h"
+#include "lang/builtin_kinds.h"
 #include "lang/builtins.h"
 #include "math/hash_rng.h"
 #include "particles/particle_field.h"
@@ -19,8 +20,7 @@ namespace felt::lang {
 
 namespace {
 
-constexpr Kind I = Kind::Int, F = Kind::Float, S = Kind::String, V = Kind::Vector, SF = Kind::ScalarField,
-               VF = Kind::VectorField, D = Kind::Domain, SH = Kind::Shape, P = Kind::Particles, VOID = Kind::Void;
+using namespace kinds;
 
 Value particles(ParticleSet p) { return Value(ParticlesRef(std::make_shared<ParticleSet>(std::move(p)))); }
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "lang/builtin_kinds.h"
 #include "lang/builtins.h"
 #include "util/error.h"
 #include "util/parallel.h"
@@ -12,8 +13,7 @@ namespace felt::lang {
 
 namespace {
 
-constexpr Kind F = Kind::Float, I = Kind::Int, S = Kind::String, V = Kind::Vector, SF = Kind::ScalarField,
-               VF = Kind::VectorField, D = Kind::Domain, C = Kind::Camera, L = Kind::Light;
+using namespace kinds;
 
 Sampling sampling_named(const std::string& s) {
   if (s == "constant") return Sampling::Constant;

@@ -10,6 +10,7 @@
 #include "geom/mesh_io.h"
 #include "geom/splat.h"
 #include "grid/cache.h"
+#include "lang/builtin_kinds.h"
 #include "lang/builtins.h"
 #include "util/error.h"
 
@@ -17,8 +18,7 @@ namespace felt::lang {
 
 namespace {
 
-constexpr Kind F = Kind::Float, I = Kind::Int, S = Kind::String, V = Kind::Vector, SF = Kind::ScalarField,
-               D = Kind::Domain, SH = Kind::Shape, VOID = Kind::Void;
+using namespace kinds;
 
 Value shape(Mesh m) { return Value(std::shared_ptr<const Mesh>(std::make_shared<Mesh>(std::move(m)))); }
 

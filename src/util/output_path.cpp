@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::mutex g_mutex;
+std::mutex g_root_mutex;
 std::string g_root;
 
 // `inner` is `root` or below it (both absolute and canonical).
@@ -38,12 +38,12 @@ void confine_writes_to(const std::string& dir) {
     if (ec || !fs::is_directory(canonical)) throw Error("the sandbox '" + dir + "' is not an existing directory");
     root = canonical.string();
   }
-  std::lock_guard<std::mutex> lock(g_mutex);
+  std::lock_guard<std::mutex> lock(g_root_mutex);
   g_root = root;
 }
 
 const std::string& write_root() {
-  std::lock_guard<std::mutex> lock(g_mutex);
+  std::lock_guard<std::mutex> lock(g_root_mutex);
   return g_root;
 }
 

@@ -10,13 +10,13 @@
 namespace felt {
 
 namespace {
-std::mutex g_mutex;
+std::mutex g_threads_mutex;
 std::unique_ptr<tbb::global_control> g_control;
 int g_threads = 0;
 }  // namespace
 
 void set_thread_count(int threads) {
-  std::lock_guard<std::mutex> lock(g_mutex);
+  std::lock_guard<std::mutex> lock(g_threads_mutex);
   g_control.reset();
   g_threads = threads > 0 ? threads : 0;
   if (g_threads > 0)
@@ -24,7 +24,7 @@ void set_thread_count(int threads) {
 }
 
 int thread_count() {
-  std::lock_guard<std::mutex> lock(g_mutex);
+  std::lock_guard<std::mutex> lock(g_threads_mutex);
   return g_threads > 0 ? g_threads : tbb::info::default_concurrency();
 }
 

@@ -17,7 +17,7 @@
 namespace felt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using test::kPi;
 
 // Coordinates along a domain's own axes, from its origin, as fields.
 std::array<Field, 3> local_coordinates(const Domain& d) {
@@ -181,16 +181,16 @@ Field closed_potential_vector(const Domain& d) {
   return from_local(d, psi_x, Field(0.0f), psi_z);
 }
 
-struct Case {
+struct ProjectionCase {
   const char* name;
   const Domain* domain;
   FlowBoundary boundary;
 };
-void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
-class Projection : public ::testing::TestWithParam<Case> {};
+void PrintTo(const ProjectionCase& c, std::ostream* os) { *os << c.name; }
+class Projection : public ::testing::TestWithParam<ProjectionCase> {};
 
 TEST_P(Projection, GradientProjectsToZero) {
-  const Case& c = GetParam();
+  const ProjectionCase& c = GetParam();
   const Field phi = c.boundary == FlowBoundary::Periodic ? periodic_potential(*c.domain) : closed_potential(*c.domain);
   const Field u = grad(phi);
   const GridRef p = fft_divergence_free(u, *c.domain, c.boundary);
@@ -202,7 +202,7 @@ TEST_P(Projection, GradientProjectsToZero) {
 }
 
 TEST_P(Projection, CurlIsKept) {
-  const Case& c = GetParam();
+  const ProjectionCase& c = GetParam();
   const Field a =
       c.boundary == FlowBoundary::Periodic ? periodic_potential_vector(*c.domain) : closed_potential_vector(*c.domain);
   const Field u = curl(a);
@@ -210,7 +210,7 @@ TEST_P(Projection, CurlIsKept) {
 }
 
 TEST_P(Projection, IsIdempotentAndDivergenceFree) {
-  const Case& c = GetParam();
+  const ProjectionCase& c = GetParam();
   const Field u =
       noisy_velocity(perlin(3), Vec3(0.37f, 1.73f, 2.11f), Vec3(4.19f, 3.07f, 5.71f)) + Field(Vec3(0.2f, -0.1f, 0.3f));
   const GridRef once = fft_divergence_free(u, *c.domain, c.boundary);
@@ -227,10 +227,10 @@ TEST_P(Projection, IsIdempotentAndDivergenceFree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Boxes, Projection,
-                         ::testing::Values(Case{"periodic", &kBox, FlowBoundary::Periodic},
-                                           Case{"closed", &kBox, FlowBoundary::Closed},
-                                           Case{"periodic rotated", &kTilted, FlowBoundary::Periodic},
-                                           Case{"closed rotated", &kTilted, FlowBoundary::Closed}),
+                         ::testing::Values(ProjectionCase{"periodic", &kBox, FlowBoundary::Periodic},
+                                           ProjectionCase{"closed", &kBox, FlowBoundary::Closed},
+                                           ProjectionCase{"periodic rotated", &kTilted, FlowBoundary::Periodic},
+                                           ProjectionCase{"closed rotated", &kTilted, FlowBoundary::Closed}),
                          [](const auto& test_info) {
                            std::string s = test_info.param.name;
                            for (char& ch : s)

@@ -17,7 +17,7 @@
 namespace felt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using test::kPi;
 
 std::string tmp(const std::string& name) { return std::string(FELT_TEST_TMPDIR) + "/" + name; }
 

@@ -12,13 +12,14 @@
 #include "noise/noise_fields.h"
 #include "render/empty_space.h"
 #include "render/renderer.h"
+#include "test_util.h"
 #include "util/error.h"
 #include "util/parallel.h"
 
 namespace felt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using test::kPi;
 
 // A slab 0 <= z <= L (laterally [-1, 1]^2) seen by an orthographic camera looking down -z.
 struct Slab {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +19,8 @@
 #include "test_paths.h"
 
 namespace felt::test {
+
+inline constexpr double kPi = std::numbers::pi;
 
 // The problem sizes a test runs at, chosen when it runs: FELT_TEST_SIZE=full (the
 // default) or small. The sanitizer presets ask for small ones (their builds run the same
