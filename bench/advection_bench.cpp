@@ -28,7 +28,8 @@ constexpr size_t kChainSamples = 1 << 14;
 constexpr float kDt = 0.02f;
 
 struct Sequence {
-  Domain region = Domain::with_cells(Vec3(-1, -1, -1), Vec3(2, 2, 2), Vec3(0, 0, 0), {kChainCells, kChainCells, kChainCells});
+  Domain region =
+      Domain::with_cells(Vec3(-1, -1, -1), Vec3(2, 2, 2), Vec3(0, 0, 0), {kChainCells, kChainCells, kChainCells});
   std::vector<GridRef> frames;  // velocity of frame f, cached
   std::vector<float> x, y, z;   // where the density is sampled
   Sequence() {
@@ -133,8 +134,9 @@ void G1_FeltGridless(benchmark::State& state) {
 BENCHMARK(G1_HandWrittenChain)->Unit(benchmark::kMillisecond);
 BENCHMARK(G1_FeltGridless)->Unit(benchmark::kMillisecond);
 
-const RegisterRatio ratio_g1({"G1", "gridless 60-frame chain on cached velocities / hand-written trilinear chain (time)",
-                        "G1_FeltGridless", "G1_HandWrittenChain", "<= 1.2", 1.2, true});
+const RegisterRatio ratio_g1({"G1",
+                              "gridless 60-frame chain on cached velocities / hand-written trilinear chain (time)",
+                              "G1_FeltGridless", "G1_HandWrittenChain", "<= 1.2", 1.2, true});
 
 // ---- S1 -------------------------------------------------------------------------------
 
@@ -179,7 +181,8 @@ BENCHMARK(S1_Selma)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3)
 BENCHMARK(S1_Selma2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 const RegisterRatio ratio_s1({"S1", "10 frames of selma2 (BFECC) / 10 of selma, 100^3 (time)",
-                        "S1_Selma2/iterations:3/real_time", "S1_Selma/iterations:3/real_time", "<= 4", 4.0, true});
+                              "S1_Selma2/iterations:3/real_time", "S1_Selma/iterations:3/real_time", "<= 4", 4.0,
+                              true});
 
 }  // namespace
 }  // namespace felt::bench

@@ -86,7 +86,7 @@ BENCHMARK(C1_ProceduralCumulo)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(C1_GriddedCumulo)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 const RegisterRatio ratio_c1({"C1", "3-layer cumulo into 40^3: gridded layers / procedural (time)",
-                        "C1_GriddedCumulo/real_time", "C1_ProceduralCumulo/real_time", "< 1", 1.0, true});
+                              "C1_GriddedCumulo/real_time", "C1_ProceduralCumulo/real_time", "< 1", 1.0, true});
 
 }  // namespace
 }  // namespace felt::bench

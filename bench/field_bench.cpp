@@ -135,12 +135,12 @@ BENCHMARK(B1_FeltBatch)->Unit(benchmark::kMillisecond);
 BENCHMARK(B4_FeltGradient)->Unit(benchmark::kMillisecond);
 BENCHMARK(B3_Cachewrite)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-const RegisterRatio ratio_b1({"B1", "batch pyroclastic sphere / hand-written C++ (time)", "B1_FeltBatch", "B1_HandWritten",
-                        "<= 1.5", 1.5, true});
+const RegisterRatio ratio_b1({"B1", "batch pyroclastic sphere / hand-written C++ (time)", "B1_FeltBatch",
+                              "B1_HandWritten", "<= 1.5", 1.5, true});
 const RegisterRatio ratio_b3({"B3", "cachewrite 128^3: 1 thread / 2 threads (speed-up)", "B3_Cachewrite/1/real_time",
-                        "B3_Cachewrite/2/real_time", ">= 1.8", 1.8, false});
-const RegisterRatio ratio_b4({"B4", "exact gradient / value of the same field (time)", "B4_FeltGradient", "B1_FeltBatch",
-                        "<= 4", 4.0, true});
+                              "B3_Cachewrite/2/real_time", ">= 1.8", 1.8, false});
+const RegisterRatio ratio_b4({"B4", "exact gradient / value of the same field (time)", "B4_FeltGradient",
+                              "B1_FeltBatch", "<= 4", 4.0, true});
 
 }  // namespace
 }  // namespace felt::bench

@@ -96,7 +96,7 @@ BENCHMARK(P4_BareFftw)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(P4_FeltFftDivFree)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 const RegisterRatio ratio_p4({"P4", "fftdivfree 128^3 / bare FFTW 3 r2c + 3 c2r (time)", "P4_FeltFftDivFree/real_time",
-                        "P4_BareFftw/real_time", "<= 1.2", 1.2, true});
+                              "P4_BareFftw/real_time", "<= 1.2", 1.2, true});
 
 // ---- P8 -------------------------------------------------------------------------------
 
@@ -163,7 +163,7 @@ BENCHMARK(P8_FeltProjectionOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Mantaflow's plume at 64x96x64 (semi-Lagrangian advection, multigrid pressure):
 // 0.271 s per step, measured on this kind of 2-core machine (issue 11).
 const RegisterRatio ratio_p8({"P8", "Mantaflow plume step 0.271 s / FELT buoyant step (speed-up)", "=0.271",
-                        "P8_FeltStep/real_time", ">= 3", 3.0, false});
+                              "P8_FeltStep/real_time", ">= 3", 3.0, false});
 
 }  // namespace
 }  // namespace felt::bench

@@ -125,8 +125,8 @@ BENCHMARK(P1_BruteForce)->Unit(benchmark::kMillisecond);
 BENCHMARK(P1_FeltParticleField)->Unit(benchmark::kMillisecond);
 BENCHMARK(P1_FeltParticleFieldCoherent)->Unit(benchmark::kMillisecond);
 
-const RegisterRatio ratio_p1({"P1", "particle field, 10^5 particles: brute force / FELT's index (speed-up)", "P1_BruteForce",
-                        "P1_FeltParticleField", ">= 100", 100.0, false});
+const RegisterRatio ratio_p1({"P1", "particle field, 10^5 particles: brute force / FELT's index (speed-up)",
+                              "P1_BruteForce", "P1_FeltParticleField", ">= 100", 100.0, false});
 
 // ---- W1 -------------------------------------------------------------------------------
 
@@ -242,7 +242,7 @@ BENCHMARK(W1_HandWrittenWisps)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(W1_FeltWisps)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 const RegisterRatio ratio_w1({"W1", "wisps, 2^20 children, one thread: FELT / hand-written loop (time)",
-                        "W1_FeltWisps/real_time", "W1_HandWrittenWisps/real_time", "<= 1.3", 1.3, true});
+                              "W1_FeltWisps/real_time", "W1_HandWrittenWisps/real_time", "<= 1.3", 1.3, true});
 
 }  // namespace
 }  // namespace felt::bench

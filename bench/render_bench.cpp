@@ -162,10 +162,10 @@ void R3_Render(benchmark::State& state) {
 BENCHMARK(R3_Render)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 const RegisterRatio ratio_r3({"R3", "render in loose bounds: marching every step / skipping empty space",
-                        "R3_Render/0/real_time", "R3_Render/1/real_time", ">= 2", 2.0, false});
+                              "R3_Render/0/real_time", "R3_Render/1/real_time", ">= 2", 2.0, false});
 
 const RegisterRatio ratio_r1({"R1", "render of a 128^3 cache, 1 thread / hand-written march (time)", "R1_FeltRender",
-                        "R1_HandWrittenMarch", "<= 1.0", 1.0, true});
+                              "R1_HandWrittenMarch", "<= 1.0", 1.0, true});
 
 }  // namespace
 }  // namespace felt::bench

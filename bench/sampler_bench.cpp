@@ -100,8 +100,8 @@ void B2_FeltCacheRead(benchmark::State& state) {
 BENCHMARK(B2_OpenVdbBoxSampler)->Unit(benchmark::kMillisecond);
 BENCHMARK(B2_FeltCacheRead)->Unit(benchmark::kMillisecond);
 
-const RegisterRatio ratio_b2({"B2", "random trilinear samples: OpenVDB BoxSampler / FELT (speed-up)", "B2_OpenVdbBoxSampler",
-                        "B2_FeltCacheRead", ">= 2", 2.0, false});
+const RegisterRatio ratio_b2({"B2", "random trilinear samples: OpenVDB BoxSampler / FELT (speed-up)",
+                              "B2_OpenVdbBoxSampler", "B2_FeltCacheRead", ">= 2", 2.0, false});
 
 }  // namespace
 }  // namespace felt::bench

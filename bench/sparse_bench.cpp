@@ -145,13 +145,13 @@ BENCHMARK(V2_FeltDenseRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(V2_FeltSparseRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(V3_OpenVdbBoxSamplerRays)->Unit(benchmark::kMillisecond);
 
-const RegisterRatio ratio_v1({"V1",
-                        "random trilinear samples in a sparse narrow band: OpenVDB BoxSampler / FELT sparse (speed-up)",
-                        "V1_OpenVdbBoxSamplerSparse", "V1_FeltSparseRead", ">= 2", 2.0, false});
+const RegisterRatio ratio_v1(
+    {"V1", "random trilinear samples in a sparse narrow band: OpenVDB BoxSampler / FELT sparse (speed-up)",
+     "V1_OpenVdbBoxSamplerSparse", "V1_FeltSparseRead", ">= 2", 2.0, false});
 const RegisterRatio ratio_v2({"V2", "samples along rays: FELT sparse / FELT dense (time)", "V2_FeltSparseRays",
-                        "V2_FeltDenseRays", "<= 1.5", 1.5, true});
+                              "V2_FeltDenseRays", "<= 1.5", 1.5, true});
 const RegisterRatio ratio_v3({"V3", "samples along rays: OpenVDB BoxSampler / FELT sparse (speed-up)",
-                        "V3_OpenVdbBoxSamplerRays", "V2_FeltSparseRays", ">= 2", 2.0, false});
+                              "V3_OpenVdbBoxSamplerRays", "V2_FeltSparseRays", ">= 2", 2.0, false});
 
 }  // namespace
 }  // namespace felt::bench

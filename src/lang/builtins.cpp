@@ -1,6 +1,6 @@
 // Every builtin of the language, registered once.
-#include "lang/builtin_kinds.h"
 #include "lang/builtins.h"
+#include "lang/builtin_kinds.h"
 
 #include <algorithm>
 #include <charconv>
