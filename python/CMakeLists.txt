@@ -3,7 +3,7 @@
 # the type stubs generated from the builtin registry. PYTHONPATH=build/python.
 set(FELT_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/felt)
 pybind11_add_module(felt_python MODULE NO_EXTRAS
-  src/module.cpp src/values.cpp src/fields.cpp src/grids.cpp src/scene.cpp src/calls.cpp src/scripts.cpp)
+  src/module.cpp src/values.cpp src/fields.cpp src/grids.cpp src/scene.cpp src/calls.cpp src/scripts.cpp src/unlocked.cpp)
 set_target_properties(felt_python PROPERTIES OUTPUT_NAME _felt LIBRARY_OUTPUT_DIRECTORY ${FELT_PYTHON_DIR})
 target_link_libraries(felt_python PRIVATE felt felt_cli_main felt_warnings felt_fp Python3::NumPy)
 # The layers' symbols stay inside the module.

@@ -18,7 +18,7 @@ function(felt_layer name)
 endfunction()
 
 felt_layer(util
-  SOURCES util/error.cpp util/memory_limit.cpp util/large_stack.cpp util/parallel.cpp util/atomic_file.cpp util/allocation_budget.cpp util/output_path.cpp
+  SOURCES util/error.cpp util/memory_limit.cpp util/large_stack.cpp util/parallel.cpp util/atomic_file.cpp util/allocation_budget.cpp util/output_path.cpp util/sandbox.cpp util/cancel.cpp
           util/progress.cpp util/input_file.cpp util/isolated.cpp
   LIBS TBB::tbb Threads::Threads)
 felt_layer(math
@@ -87,13 +87,18 @@ if(FELT_SANITIZE OR FELT_LIBFUZZER)
   set_source_files_properties(grid/vdb_io.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=bool")
 endif()
 
-# The files that instantiate OpenVDB's trees and I/O are a quarter of a sanitizer build
-# when instrumented at -O1 (particles/particle_io.cpp alone took 169 s under ASan + UBSan;
-# 82 s at -O0). What the sanitizers check there is FELT's handling of the file, not its
-# speed, so they compile at -O0. (A file with its own options stays out of unity batches.)
+# The two files that instantiate OpenVDB's readers and writers are a fifth of a sanitizer
+# build when instrumented at -O1 (particles/particle_io.cpp alone took 169 s under ASan +
+# UBSan; 82 s at -O0). What the sanitizers check there is FELT's handling of files, not
+# its speed, so they compile at -O0. (geom/levelset_mesh.cpp, as heavy, stays at -O1: the
+# cloud tests build level sets from meshes, and at -O0 they took twice as long.) A file
+# with options of its own stays out of unity batches.
 if(FELT_SANITIZE OR FELT_TSAN OR FELT_LIBFUZZER)
-  set_property(SOURCE grid/vdb_io.cpp particles/particle_io.cpp geom/levelset_mesh.cpp APPEND PROPERTY COMPILE_OPTIONS -O0)
+  set_property(SOURCE grid/vdb_io.cpp particles/particle_io.cpp APPEND PROPERTY COMPILE_OPTIONS -O0)
 endif()
+# It replaces the global operator new and delete: batched with other files, GCC sees the
+# replacement inlined into their allocations and warns of mismatched pairs.
+set_property(SOURCE util/allocation_budget.cpp PROPERTY SKIP_UNITY_BUILD_INCLUSION ON)
 
 # libfelt.so: every layer in one shared library for programs outside this tree, installed
 # with the public headers and a CMake package: `cmake --install build --prefix P`, then

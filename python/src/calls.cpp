@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "lang/driver.h"
+#include "unlocked.h"
 #include "util/error.h"
 #include "values.h"
 
@@ -78,7 +79,7 @@ py::object call_builtin(const std::string& name, py::args args, py::kwargs kwarg
   ca.values = lang::bind_arguments(*o, order, values, types);
   lang::Value result;
   {
-    py::gil_scoped_release unlocked;
+    const Unlocked unlocked;
     try {
       result = o->impl(ca);
     } catch (const Error&) { throw; } catch (const std::bad_alloc&) {
@@ -111,7 +112,7 @@ py::object call_library(const std::string& name, py::args args) {
   std::ostringstream out, err;
   int rc;
   {
-    py::gil_scoped_release unlocked;
+    const Unlocked unlocked;
     rc = lang::run_script_text("<felt." + name + ">", call, options, out, err);
   }
   write_to("stdout", out.str());

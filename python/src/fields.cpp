@@ -7,6 +7,7 @@
 #include "field/eval_interval.h"
 #include "field/evaluate.h"
 #include "field/evaluator.h"
+#include "unlocked.h"
 #include "util/error.h"
 #include "util/parallel.h"
 #include "values.h"
@@ -42,7 +43,7 @@ py::object evaluate_at(const PyField& f, py::handle obj) {
   py::array_t<float> out(result_shape(pts, f.field.type()));
   const size_t n = size_t(pts.size() / 3);
   {
-    py::gil_scoped_release unlocked;
+    const Unlocked unlocked;
     evaluate_points(tape, pts.data(), n, out.mutable_data());
   }
   return finish(std::move(out), pts, f.field.type());
@@ -62,7 +63,7 @@ py::tuple bounds_over(const PyField& f, py::handle lo_obj, py::handle hi_obj) {
   for (size_t i = 0; i < 3 * n; ++i)
     if (!(l[i] <= h[i])) throw py::value_error("bounds: every lo must be at most its hi (and not NaN)");
   {
-    py::gil_scoped_release unlocked;
+    const Unlocked unlocked;
     PerThread<std::unique_ptr<BoxEvaluator>> evaluators([&] { return make_box_evaluator(tape); });
     for_each_batch(int64_t(n), 64, evaluators, [&](std::unique_ptr<BoxEvaluator>& ev, int64_t begin, int64_t end) {
       Bound b[9];
@@ -190,7 +191,7 @@ for matrices and vectors). Building costs nothing; call the field on points to e
         std::vector<Vec3> points(size_t(pts.size() / 3));
         std::memcpy(static_cast<void*>(points.data()), pts.data(), points.size() * sizeof(Vec3));
         const Tape& tape = f.program();
-        py::gil_scoped_release unlocked;
+        const Unlocked unlocked;
         std::vector<double> seconds;
         for (int r = 0; r < repeats; ++r) {
           const auto start = std::chrono::steady_clock::now();

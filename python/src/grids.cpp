@@ -2,6 +2,7 @@
 #include <pybind11/stl.h>
 
 #include "grid/cache.h"
+#include "unlocked.h"
 #include "util/error.h"
 #include "values.h"
 
@@ -125,7 +126,7 @@ when the cache is sparse).)doc");
   c.def(
       "write",
       [](Cache& x, const PyField& f) {
-        py::gil_scoped_release unlocked;
+        const Unlocked unlocked;
         x.write(f.field);
       },
       py::arg("field"), "cachewrite: sample the field at every cell centre, on all cores");
@@ -160,7 +161,7 @@ C array of shape (nz, ny, nx, 3)); it is then made read-only. Other arrays are c
       [](const PyField& f, const Domain& domain) {
         GridRef grid;
         {
-          py::gil_scoped_release unlocked;
+          const Unlocked unlocked;
           grid = sample_to_grid(f.field, domain);
         }
         return grid_array(grid);

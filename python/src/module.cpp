@@ -1,6 +1,7 @@
 // The `_felt` extension module under the `felt` package (python/felt/__init__.py).
 #include "felt/version.h"
 #include "lang/source.h"
+#include "util/cancel.h"
 #include "util/error.h"
 #include "values.h"
 
@@ -31,6 +32,10 @@ PYBIND11_MODULE(_felt, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const felt::Cancelled& e) {
+      // Ctrl-C during long work (python/src/unlocked.h); a spent time limit is an error.
+      if (e.interrupted()) PyErr_SetNone(PyExc_KeyboardInterrupt);
+      else PyErr_SetString(g_error.ptr(), e.what());
     } catch (const felt::Error& e) { PyErr_SetString(g_error.ptr(), e.what()); }
   });
   bind_fields(m);

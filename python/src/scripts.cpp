@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "lang/driver.h"
+#include "unlocked.h"
 #include "util/parallel.h"
 #include "util/progress.h"
 #include "values.h"
@@ -38,9 +39,22 @@ class PythonStreamBuf : public std::stringbuf {
   const char* name_;
 };
 
+// What felt.run and felt.run_source take beside the script: the CLI's limits.
+struct Limits {
+  uint64_t max_steps = 0;
+  double time_limit = 0;
+  std::string sandbox;
+  std::vector<std::string> allow_read;
+};
+
 py::dict run_with(const std::string& name, const std::optional<std::string>& text, py::object params,
-                  py::object globals) {
+                  py::object globals, const Limits& limits) {
   lang::ScriptOptions options;
+  options.max_steps = limits.max_steps;
+  if (!(limits.time_limit >= 0)) throw py::value_error("time_limit must be a number of seconds >= 0");
+  options.time_limit = limits.time_limit;
+  options.sandbox = limits.sandbox;
+  options.readable = limits.allow_read;
   if (!params.is_none())
     for (const auto& [k, v] : params.cast<py::dict>()) options.param_values[k.cast<std::string>()] = to_value(v).value;
   if (!globals.is_none())
@@ -50,14 +64,17 @@ py::dict run_with(const std::string& name, const std::optional<std::string>& tex
   options.variables = &variables;
   options.failure = &failure;
   int rc;
+  bool interrupted = false;
   {
     PythonStreamBuf out_buf("stdout"), err_buf("stderr");
     std::ostream out(&out_buf), err(&err_buf);
-    py::gil_scoped_release unlocked;
+    const Unlocked unlocked;
     rc = text ? lang::run_script_text(name, *text, options, out, err) : lang::run_script(name, options, out, err);
+    interrupted = unlocked.interrupted();
     out.flush();
     err.flush();
   }
+  if (rc != 0 && interrupted) raise_keyboard_interrupt();
   if (rc != 0) {
     py::object e = script_error_type()(failure.text.empty() ? failure.message : failure.text);
     e.attr("file") = failure.file.empty() ? py::object(py::none()) : py::object(py::str(failure.file));
@@ -77,23 +94,34 @@ py::dict run_with(const std::string& name, const std::optional<std::string>& tex
 void bind_scripts(py::module_& m) {
   m.def(
       "run",
-      [](const std::string& path, py::object params) { return run_with(path, std::nullopt, params, py::none()); },
-      py::arg("path"), py::arg("params") = py::none(),
+      [](const std::string& path, py::object params, uint64_t max_steps, double time_limit, const std::string& sandbox,
+         const std::vector<std::string>& allow_read) {
+        return run_with(path, std::nullopt, params, py::none(), {max_steps, time_limit, sandbox, allow_read});
+      },
+      py::arg("path"), py::arg("params") = py::none(), py::kw_only(), py::arg("max_steps") = 0,
+      py::arg("time_limit") = 0.0, py::arg("sandbox") = "", py::arg("allow_read") = std::vector<std::string>(),
       R"doc(Run a .felt script; returns its top-level variables as a dict.
 
 params={name: value} sets the script's `param` declarations from Python values of any
 type (fields, domains, caches, shapes included), as --set does from the command line.
-A failed run raises felt.ScriptError with .file, .line, .column and .message.)doc");
+max_steps, time_limit (seconds), sandbox (a folder) and allow_read (folders) are felt
+run's --max-steps, --time-limit, --sandbox and --allow-read. Ctrl-C stops the run with
+KeyboardInterrupt. A failed run raises felt.ScriptError with .file, .line, .column and
+.message.)doc");
   m.def(
       "run_source",
-      [](const std::string& text, py::object params, py::object globals, const std::string& name) {
-        return run_with(name, text, params, globals);
+      [](const std::string& text, py::object params, py::object globals, const std::string& name, uint64_t max_steps,
+         double time_limit, const std::string& sandbox, const std::vector<std::string>& allow_read) {
+        return run_with(name, text, params, globals, {max_steps, time_limit, sandbox, allow_read});
       },
       py::arg("text"), py::arg("params") = py::none(), py::arg("globals") = py::none(), py::arg("name") = "<python>",
+      py::kw_only(), py::arg("max_steps") = 0, py::arg("time_limit") = 0.0, py::arg("sandbox") = "",
+      py::arg("allow_read") = std::vector<std::string>(),
       R"doc(Run FELT source text; returns its top-level variables as a dict.
 
 params as for felt.run; globals={name: value} defines variables the script uses without
-declaring them. `name` names the text in error messages.)doc");
+declaring them. `name` names the text in error messages. The limits as for felt.run;
+the text, like a script file, is at most 64 MiB.)doc");
   m.def(
       "cli",
       [](std::vector<std::string> argv) {
@@ -101,12 +129,19 @@ declaring them. `name` names the text in error messages.)doc");
         for (std::string& a : argv) args.push_back(a.data());
         args.push_back(nullptr);
         py::module_::import("sys").attr("stdout").attr("flush")();
-        py::gil_scoped_release unlocked;
+        const Unlocked unlocked;
         return cli_main(int(args.size()) - 1, args.data());
       },
       py::arg("argv"), "run the felt command line with argv (argv[0] the program name); returns the exit status");
-  m.def("set_threads", &set_thread_count, py::arg("threads"),
-        "worker threads for evaluation, caching and rendering (0: all cores); results never depend on it");
+  m.def(
+      "set_threads",
+      [](int threads) {
+        if (threads < 0)
+          throw py::value_error("set_threads: threads must be 0 (all cores) or more, got " + std::to_string(threads));
+        set_thread_count(threads);
+      },
+      py::arg("threads"),
+      "worker threads for evaluation, caching and rendering (0: all cores); results never depend on it");
   m.def("threads", &thread_count, "the number of worker threads in use");
   m.def("set_progress", &set_progress_enabled, py::arg("enabled"),
         "progress bars on stderr for long work (caching, rendering, frame loops), when stderr is a terminal");

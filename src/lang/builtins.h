@@ -55,6 +55,9 @@ struct RenderOverrides {
   // felt run --strip K/N: render() makes strip K of N of its image (RenderSettings::strip),
   // written as an EXR strip named NAME.stripKofN.exr (felt assemble joins them).
   int strip = 0, strips = 0;
+  // What the strips of one render share (Image::render_id): a hash of the script's text,
+  // its params and these overrides but the strip, set by the driver.
+  uint64_t job = 0;
   // The images a run wrote under -o, so a second render() onto the same file is an error.
   std::shared_ptr<std::set<std::string>> written = std::make_shared<std::set<std::string>>();
   std::shared_ptr<RunLog> log = std::make_shared<RunLog>();

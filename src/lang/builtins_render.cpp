@@ -8,6 +8,7 @@
 #include "util/error.h"
 #include "util/parallel.h"
 #include "util/progress.h"
+#include "util/text_hash.h"
 
 namespace felt::lang {
 
@@ -163,7 +164,8 @@ void register_render_builtins(Registry& r) {
         const std::string pattern = ov.output.empty() ? a.string("path") : ov.output;
         // A host that collects the images (Python) may ask for no file at all.
         const bool to_file = !(ov.images && pattern.empty());
-        std::string path = to_file ? a.output_path(has_frame ? frame_path(pattern, frame) : pattern) : std::string();
+        const std::string image_name = has_frame ? frame_path(pattern, frame) : pattern;
+        std::string path = to_file ? a.output_path(image_name) : std::string();
         if (to_file && ov.strips > 0) path = strip_path(path, ov.strip, ov.strips);
         // -o names one image: a second render() that would land on the same file would
         // silently replace the first, so it is an error (a %04d pattern with distinct
@@ -175,6 +177,13 @@ void register_render_builtins(Registry& r) {
         if (to_file) check_image_path(path);
         RenderStats stats;
         Image img = render(cam, in, lights, s, &stats);
+        if (ov.strips > 0) {
+          img.strip = ov.strip;
+          img.strips = ov.strips;
+          char id[24];  // this image of this job
+          std::snprintf(id, sizeof id, "%016llx", static_cast<unsigned long long>(text_hash(image_name, ov.job)));
+          img.render_id = id;
+        }
         const Vec3 bgv = a.vector("background");
         const float bg[3] = {bgv.x, bgv.y, bgv.z};
         if (to_file) write_image(path, img, bg);

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "lang/builtins.h"
@@ -12,10 +13,12 @@
 #include "lang/interpreter.h"
 #include "lang/parser.h"
 #include "lang/stdlib.h"
+#include "util/cancel.h"
 #include "util/error.h"
 #include "util/input_file.h"
 #include "util/memory_limit.h"
-#include "util/output_path.h"
+#include "util/sandbox.h"
+#include "util/text_hash.h"
 
 namespace felt::lang {
 
@@ -34,10 +37,50 @@ std::optional<std::string> read_file(const std::string& path) {
   return s.str();
 }
 
+// What decides a render's pixels from outside the script: its text, the params set and
+// the render overrides but the strip (RenderOverrides::job).
+uint64_t job_identity(const std::string& text, const ScriptOptions& o) {
+  uint64_t h = text_hash(text);
+  for (const auto& [name, value] : o.overrides) h = text_hash(value, text_hash(name, h));
+  for (const auto& [name, value] : o.param_values) h = text_hash(name, h);
+  const RenderOverrides& r = o.render;
+  return text_hash(std::to_string(r.width) + "x" + std::to_string(r.height) + " " + std::to_string(r.step) + " " +
+                       std::to_string(r.frame) + " " + r.output + " " + r.suffix,
+                   h);
+}
+
 }  // namespace
 
 int run_script_text(const std::string& path, const std::string& text, const ScriptOptions& options, std::ostream& out,
                     std::ostream& err) {
+  if (text.size() > kMostScriptBytes) {  // as for a script file (read_file)
+    const std::string message = "the script '" + path + "' is " + std::to_string(text.size()) +
+                                " bytes, more than the " + std::to_string(kMostScriptBytes) + " allowed";
+    if (options.failure) *options.failure = {std::string(), 0, 0, message, "felt: error: " + message + "\n"};
+    else err << "felt: error: " << message << "\n";
+    return 2;
+  }
+  // The sandbox is in force from the first include to the last write; the limits it
+  // brings last as long (the memory limit is restored after the run).
+  std::optional<SandboxScope> sandbox;
+  std::optional<MemoryLimitScope> memory;
+  RunOptions ro;
+  ro.max_steps = options.max_steps;
+  double seconds = options.time_limit;
+  if (!options.sandbox.empty() || !options.readable.empty()) {
+    try {
+      sandbox.emplace(options.sandbox, options.readable);
+    } catch (const Error& e) {
+      const std::string message = e.what();
+      if (options.failure) *options.failure = {std::string(), 0, 0, message, "felt: error: " + message + "\n"};
+      else err << "felt: error: " << message << "\n";
+      return 2;
+    }
+    if (!ro.max_steps) ro.max_steps = kSandboxSteps;
+    if (seconds <= 0) seconds = kSandboxSeconds;
+    if (!std::getenv("FELT_MEMORY_LIMIT")) memory.emplace(kSandboxMemory);
+  }
+  const CancelScope budget(seconds);
   Diagnostics diags;
   Script prog = parse_script(path, text, diags, read_file);
   for (const auto& [name, hv] : options.host_values) {
@@ -71,22 +114,11 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   }
   err << diags.format();
   if (options.check_only) return 0;
-  RunOptions ro;
-  ro.max_steps = options.max_steps;
-  if (!options.sandbox.empty()) {
-    try {
-      confine_writes_to(options.sandbox);
-    } catch (const Error& e) {
-      report(Loc{}, e.what(), std::string("felt: error: ") + e.what() + "\n");
-      return 2;
-    }
-    if (!ro.max_steps) ro.max_steps = kSandboxSteps;
-    if (!std::getenv("FELT_MEMORY_LIMIT")) set_memory_limit_bytes(kSandboxMemory);
-  }
   ro.out = &out;
   ro.err = &err;
   ro.overrides = options.overrides;
   ro.render = options.render;
+  ro.render.job = job_identity(text, options);
   ro.param_values = options.param_values;
   ro.host_values = options.host_values;
   ro.variables = options.variables;

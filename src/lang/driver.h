@@ -16,10 +16,13 @@ struct ScriptOptions {
   bool check_only = false;                       // parse and check, run nothing
   uint64_t max_steps = 0;                        // see RunOptions::max_steps
   RenderOverrides render;                        // felt run --width --height --step -o
-  // felt run --sandbox DIR: writes outside DIR are refused, and unless set otherwise
-  // the run stops after kSandboxSteps statements and within a 1 GiB memory limit
-  // (FELT_MEMORY_LIMIT still applies). For untrusted scripts and the fuzzers.
+  // felt run --sandbox DIR: writes outside DIR and reads outside it and `readable` are
+  // refused (util/sandbox.h), and unless set otherwise the run stops after kSandboxSteps
+  // statements or kSandboxSeconds and within a 1 GiB memory limit (FELT_MEMORY_LIMIT
+  // still applies). For untrusted scripts and the fuzzers. Empty: no sandbox.
   std::string sandbox;
+  std::vector<std::string> readable;  // felt run --allow-read DIR
+  double time_limit = 0;              // seconds; 0: none (kSandboxSeconds in a sandbox)
   // From a host program (the Python module; lang/interpreter.h RunOptions says more):
   // params given as values, variables the host defines (`host_values`, visible to the
   // script as globals), and where the run's top-level variables, its last top-level
@@ -39,6 +42,7 @@ struct ScriptOptions {
 };
 constexpr uint64_t kSandboxSteps = 10000000;
 constexpr uint64_t kSandboxMemory = uint64_t(1) << 30;
+constexpr double kSandboxSeconds = 600;
 
 // Exit status: 0 success, 1 a script error (syntax, type or runtime; reported as
 // file:line:col: error: ... with the source line), 2 a usage error (a bad --set, a

@@ -9,6 +9,7 @@
 #include "lang/builtins.h"
 #include "lang/checker.h"
 #include "lang/param_value.h"
+#include "util/cancel.h"
 #include "util/error.h"
 #include "util/large_stack.h"
 #include "util/memory_limit.h"
@@ -93,8 +94,10 @@ class Interpreter {
   }
 
   Flow exec_unguarded(const Stmt& s) {
-    if (opt_.max_steps && ++steps_ > opt_.max_steps)
+    ++steps_;
+    if (opt_.max_steps && steps_ > opt_.max_steps)
       fail(s.loc, "stopped after " + std::to_string(opt_.max_steps) + " statements (the step limit)");
+    if (steps_ % 256 == 0) poll_cancel();  // the time limit and interrupts (util/cancel.h)
     switch (s.k) {
       case Stmt::K::VarDecl: declare(*s.decl); return Flow::Normal;
       case Stmt::K::Expr: {

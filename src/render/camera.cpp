@@ -2,6 +2,8 @@
 #include "render/camera.h"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "util/error.h"
 
@@ -9,7 +11,25 @@ namespace felt {
 
 namespace {
 
+std::string text(const Vec3& v) {
+  char s[96];
+  std::snprintf(s, sizeof s, "(%g, %g, %g)", double(v.x), double(v.y), double(v.z));
+  return s;
+}
+
+// Each vector is checked for what it is before the frame is built from them, so the
+// message names the real fault (a NaN eye is not "the same as the look-at point").
+void check_vector(const Vec3& v, const char* what) {
+  // 1e18: the camera's products (a difference's length, a cross product) stay finite.
+  if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) ||
+      !(std::fabs(v.x) < 1e18f && std::fabs(v.y) < 1e18f && std::fabs(v.z) < 1e18f))
+    throw Error(std::string("camera: the ") + what + " " + text(v) + " must be finite and within 1e18 of the origin");
+}
+
 void frame(const Vec3& eye, const Vec3& look_at, const Vec3& up, Vec3& f, Vec3& r, Vec3& u) {
+  check_vector(eye, "eye");
+  check_vector(look_at, "look-at point");
+  check_vector(up, "up vector");
   const Vec3 d = look_at - eye;
   if (!(length(d) > 0)) throw Error("camera: eye and look-at point are the same");
   f = normalize(d);

@@ -6,9 +6,11 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
 
 #include <cctype>
 #include <cstdio>
+#include <filesystem>
 
 #include "image/png_io.h"
 #include "util/atomic_file.h"
@@ -28,6 +30,9 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }
 
 const char* const kChannels[4] = {"R", "G", "B", "A"};
+// A strip's identity in its EXR header (Image::render_id, strip, strips).
+const char* const kRenderAttribute = "felt.render";
+const char* const kStripAttribute = "felt.strip";
 
 void write_exr(const std::string& path, const Image& img) {
   write_atomically(path, [&](const std::string& temp) {
@@ -37,6 +42,11 @@ void write_exr(const std::string& path, const Image& img) {
       const Imath::Box2i data({0, img.y0}, {img.width - 1, img.y0 + img.height - 1});
       Imf::Header header(display, data);
       for (const char* n : kChannels) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
+      if (img.strips > 0) {
+        header.insert(kRenderAttribute, Imf::StringAttribute(img.render_id));
+        header.insert(kStripAttribute,
+                      Imf::StringAttribute(std::to_string(img.strip) + "/" + std::to_string(img.strips)));
+      }
       Imf::OutputFile file(temp.c_str(), header);
       Imf::FrameBuffer fb;
       const size_t xs = 4 * sizeof(float), ys = xs * size_t(img.width);
@@ -59,7 +69,13 @@ Image read_strip(const std::string& path) {
     if (display.min.x != 0 || display.min.y != 0 || data.min.x != 0 || data.max.x != display.max.x || data.min.y < 0 ||
         data.max.y > display.max.y || data.max.y < data.min.y)
       throw Error("'" + path + "' is not a strip of whole rows of an image (felt run --strip K/N writes them)");
+    const auto* render = file.header().findTypedAttribute<Imf::StringAttribute>(kRenderAttribute);
+    const auto* strip = file.header().findTypedAttribute<Imf::StringAttribute>(kStripAttribute);
     Image img;
+    if (!render || !strip || std::sscanf(strip->value().c_str(), "%d/%d", &img.strip, &img.strips) != 2 ||
+        !(img.strip >= 0 && img.strip < img.strips))
+      throw Error("'" + path + "' does not say which render and strip it is (felt run --strip K/N writes that)");
+    img.render_id = render->value();
     img.width = display.max.x + 1;
     img.full_height = display.max.y + 1;
     img.y0 = data.min.y;
@@ -105,16 +121,30 @@ void assemble_strips(const std::vector<std::string>& strips, const std::string& 
   if (strips.empty()) throw Error("assemble: no strips given");
   if (!ends_with(path, ".exr")) throw Error("assemble: the whole image is an EXR file, not '" + path + "'");
   check_output_path(path);
-  Image whole;
+  // Assembling over one of the strips would lose it if anything went wrong after.
+  for (const std::string& b : strips) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(output_target(path), b, ec))
+      throw Error("assemble: the whole image '" + path + "' would replace its strip '" + b + "'");
+  }
+  Image whole, first;
   std::vector<std::string> owner;  // which strip wrote each row
   for (const std::string& b : strips) {
     const Image strip = read_strip(b);
     if (whole.width == 0) {
+      first = strip;
+      first.rgba.clear();
       whole.width = strip.width;
       whole.height = strip.full_height;
       check_allocation(double(whole.width) * double(whole.height) * 4 * sizeof(float), "the assembled image");
       whole.rgba.assign(size_t(whole.width) * size_t(whole.height) * 4, 0.0f);
       owner.assign(size_t(whole.height), std::string());
+    } else if (strip.render_id != first.render_id) {
+      throw Error("assemble: '" + b + "' is a strip of another render than '" + strips[0] +
+                  "' (another script, params, frame or image)");
+    } else if (strip.strips != first.strips) {
+      throw Error("assemble: '" + b + "' is strip " + std::to_string(strip.strip) + " of " +
+                  std::to_string(strip.strips) + ", '" + strips[0] + "' one of " + std::to_string(first.strips));
     } else if (strip.width != whole.width || strip.full_height != whole.height) {
       throw Error("assemble: '" + b + "' is a strip of a " + std::to_string(strip.width) + "x" +
                   std::to_string(strip.full_height) + " image, the others of a " + std::to_string(whole.width) + "x" +

@@ -13,6 +13,11 @@ struct Image {
   // A strip of a taller image (felt run --strip K/N): these rows are rows y0.. of an image
   // full_height tall (0: the image is whole). EXR keeps it as the data window.
   int y0 = 0, full_height = 0;
+  // And which: strip `strip` of `strips` of the render `render_id` (felt run sets it from
+  // the script, its params and the image's name). EXR keeps both in its header, so felt
+  // assemble joins only strips of one render split one way.
+  int strip = 0, strips = 0;
+  std::string render_id;
   float* pixel(int x, int y) { return &rgba[(size_t(y) * size_t(width) + size_t(x)) * 4]; }
   const float* pixel(int x, int y) const { return &rgba[(size_t(y) * size_t(width) + size_t(x)) * 4]; }
 };
@@ -36,7 +41,8 @@ std::string strip_path(const std::string& path, int strip, int strips);
 
 // Reads the strips (EXR files written from one render with felt run --strip K/N) and writes
 // the whole image to `path`: the same pixels, and the same file, as the render written
-// at once. felt::Error unless they are strips of one image that cover each row once.
+// at once. felt::Error unless they are strips of one render, split one way, that cover
+// each row once, and `path` is none of them.
 void assemble_strips(const std::vector<std::string>& strips, const std::string& path);
 
 // Expands one printf-style integer field (cloud.%04d.exr) with `frame`; a path without

@@ -1,6 +1,7 @@
 // Temporary-file-and-rename output.
 #include "util/atomic_file.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -19,21 +20,6 @@
 namespace felt {
 
 namespace {
-
-// Where the bytes of `path` really go: through symlinks to the file they name, so that
-// replacing a linked output keeps the link and updates its target.
-std::string resolved_target(const std::string& path) {
-  struct stat st;
-  if (::lstat(path.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return path;
-  char buf[PATH_MAX];
-  if (::realpath(path.c_str(), buf)) return buf;
-  // A dangling link: write where it points (relative to the link's folder).
-  const ssize_t n = ::readlink(path.c_str(), buf, sizeof buf - 1);
-  if (n <= 0) return path;
-  const std::string to(buf, size_t(n));
-  const size_t slash = path.find_last_of('/');
-  return to[0] == '/' || slash == std::string::npos ? to : path.substr(0, slash + 1) + to;
-}
 
 // Temporaries being written, for the signal handler to remove: a fixed table a handler
 // can read without locks or allocation (unlink is async-signal-safe).
@@ -90,12 +76,32 @@ class TempGuard {
   TempSlot* slot_ = nullptr;
 };
 
+// Creates a new, empty temporary beside `target` that no link can redirect: O_EXCL
+// fails on any existing name (a stale temporary, a planted symlink), and another name is
+// tried. Threads and processes writing the same target get different temporaries.
+std::string create_temporary(const std::string& target, const std::string& path) {
+  static std::atomic<unsigned> counter{0};
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const std::string temp = target + ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      return temp;
+    }
+    if (errno != EEXIST) throw Error("cannot write '" + path + "': " + std::strerror(errno));
+  }
+  throw Error("cannot write '" + path + "': no free temporary name beside it");
+}
+
 }  // namespace
 
 void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
   check_output_path(path);
-  const std::string target = resolved_target(path);
-  const std::string temp = target + ".tmp" + std::to_string(::getpid());
+  // Where the bytes land (through a linked output to its target, so the link stays a
+  // link), checked against the sandbox above; the temporary is its sibling, so the
+  // rename stays in one folder.
+  const std::string target = output_target(path).string();
+  const std::string temp = create_temporary(target, path);
   const TempGuard guard(temp);
   try {
     write(temp);

@@ -5,11 +5,13 @@
 #include <system_error>
 
 #include "util/error.h"
+#include "util/sandbox.h"
 
 namespace felt {
 
 std::string unreadable_reason(const std::string& path, uint64_t max_bytes) {
   namespace fs = std::filesystem;
+  if (const std::string why = sandbox_refuses_read(path); !why.empty()) return why;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (st.type() == fs::file_type::not_found) return "there is no such file";

@@ -5,6 +5,7 @@
 
 #include <exception>
 
+#include "util/cancel.h"
 #include "util/error.h"
 
 namespace felt {
@@ -13,11 +14,13 @@ namespace {
 
 struct Job {
   const std::function<void()>* fn;
+  CancelState* cancel;  // the caller's time budget and interrupts hold on the new thread
   std::exception_ptr error;
 };
 
 void* trampoline(void* arg) {
   Job* job = static_cast<Job*>(arg);
+  const CancelBinding bound(job->cancel);
   try {
     (*job->fn)();
   } catch (...) { job->error = std::current_exception(); }
@@ -27,7 +30,7 @@ void* trampoline(void* arg) {
 }  // namespace
 
 void run_with_stack(size_t bytes, const std::function<void()>& fn) {
-  Job job{&fn, nullptr};
+  Job job{&fn, current_cancel_state(), nullptr};
   pthread_attr_t attr;
   pthread_attr_init(&attr);
   pthread_attr_setstacksize(&attr, bytes);

@@ -19,6 +19,8 @@ namespace {
 
 std::atomic<uint64_t> g_override{0};
 
+// "8G", "512M", "1.5g", "4096": a number > 0 and at most one unit letter (K, M, G, T);
+// 0 for anything else.
 uint64_t parse_size(const char* s) {
   char* end = nullptr;
   const double v = std::strtod(s, &end);
@@ -33,9 +35,21 @@ uint64_t parse_size(const char* s) {
     case 'G': mult = 1024.0 * 1024 * 1024; break;
     case 't':
     case 'T': mult = 1024.0 * 1024 * 1024 * 1024; break;
-    default: break;
+    default: --end; break;
   }
+  if (end[1] != 0 || !(v * mult < 0x1p62)) return 0;
   return uint64_t(v * mult);
+}
+
+// FELT_MEMORY_LIMIT's value, or 0 (saying so once) when it is set to something else.
+uint64_t environment_limit() {
+  const char* env = std::getenv("FELT_MEMORY_LIMIT");
+  if (!env) return 0;
+  const uint64_t v = parse_size(env);
+  if (!v)
+    std::fprintf(stderr, "felt: warning: FELT_MEMORY_LIMIT='%s' is not a size like 8G or 512M (> 0); it is ignored\n",
+                 env);
+  return v;
 }
 
 std::string read_small_file(const std::string& path) {
@@ -56,8 +70,7 @@ uint64_t parse_limit(const std::string& text) {
 uint64_t tighter(uint64_t a, uint64_t b) { return a == 0 ? b : b == 0 ? a : std::min(a, b); }
 
 uint64_t default_limit() {
-  if (const char* env = std::getenv("FELT_MEMORY_LIMIT"))
-    if (uint64_t v = parse_size(env)) return v;
+  if (const uint64_t v = environment_limit()) return v;
   uint64_t limit = 0;
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
   if (pages > 0 && page > 0) limit = uint64_t(pages) * uint64_t(page);
@@ -103,7 +116,7 @@ uint64_t memory_limit_bytes() {
   return def;
 }
 
-void set_memory_limit_bytes(uint64_t bytes) { g_override.store(bytes); }
+uint64_t set_memory_limit_bytes(uint64_t bytes) { return g_override.exchange(bytes); }
 
 std::string format_bytes(double bytes) {
   const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};

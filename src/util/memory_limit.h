@@ -10,7 +10,20 @@ namespace felt {
 // else 80% of the memory the process may really use: the least of physical memory, the
 // address-space and data rlimits, and the memory limits of its cgroup and its ancestors.
 uint64_t memory_limit_bytes();
-void set_memory_limit_bytes(uint64_t bytes);  // 0 restores the default
+// Sets the limit (0 restores the default); returns the setting it replaced.
+uint64_t set_memory_limit_bytes(uint64_t bytes);
+
+// A limit in force while it lives (a sandboxed run's), then the one before it.
+class MemoryLimitScope {
+ public:
+  explicit MemoryLimitScope(uint64_t bytes) : previous_(set_memory_limit_bytes(bytes)) {}
+  ~MemoryLimitScope() { set_memory_limit_bytes(previous_); }
+  MemoryLimitScope(const MemoryLimitScope&) = delete;
+  MemoryLimitScope& operator=(const MemoryLimitScope&) = delete;
+
+ private:
+  uint64_t previous_;
+};
 
 // The tightest cgroup (v1 or v2) memory limit along the groups `proc_self_cgroup` (the
 // text of /proc/self/cgroup) names under the mount `root`; 0 if none is set.

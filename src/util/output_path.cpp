@@ -1,71 +1,58 @@
-// Output path checks and the write sandbox.
+// Output path checks.
 #include "util/output_path.h"
 
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
 #include <cstring>
-#include <filesystem>
-#include <mutex>
+#include <system_error>
 
 #include "util/error.h"
+#include "util/sandbox.h"
 
 namespace felt {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::mutex g_root_mutex;
-std::string g_root;
-
-// `inner` is `root` or below it (both absolute and canonical).
-bool within(const fs::path& inner, const fs::path& root) {
-  auto i = inner.begin();
-  for (auto r = root.begin(); r != root.end(); ++r, ++i)
-    if (i == inner.end() || *i != *r) return false;
-  return true;
-}
-
-}  // namespace
-
-void confine_writes_to(const std::string& dir) {
-  std::string root;
-  if (!dir.empty()) {
-    std::error_code ec;
-    const fs::path canonical = fs::canonical(dir, ec);
-    if (ec || !fs::is_directory(canonical)) throw Error("the sandbox '" + dir + "' is not an existing directory");
-    root = canonical.string();
+fs::path output_target(const std::string& path) {
+  if (path.empty()) throw Error("cannot write a file with an empty name");
+  std::error_code ec;
+  fs::path p = fs::absolute(path, ec);
+  if (ec) throw Error("cannot write '" + path + "': " + ec.message());
+  // The last component is what open() would follow; the folders above it are resolved
+  // by fs::canonical below.
+  for (int links = 0;; ++links) {
+    struct stat st;
+    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) break;
+    if (links == 40) throw Error("cannot write '" + path + "': too many levels of symbolic links");
+    char to[PATH_MAX];
+    const ssize_t n = ::readlink(p.c_str(), to, sizeof to - 1);
+    if (n <= 0) throw Error("cannot write '" + path + "': " + std::strerror(errno));
+    const fs::path next(std::string(to, size_t(n)));
+    p = next.is_absolute() ? next : p.parent_path() / next;
   }
-  std::lock_guard<std::mutex> lock(g_root_mutex);
-  g_root = root;
-}
-
-const std::string& write_root() {
-  std::lock_guard<std::mutex> lock(g_root_mutex);
-  return g_root;
+  const fs::path name = p.filename();
+  if (name.empty() || name == "." || name == "..") throw Error("cannot write '" + path + "': it is a directory");
+  const fs::path folder = fs::canonical(p.parent_path(), ec);
+  if (ec || !fs::is_directory(folder))
+    throw Error("cannot write '" + path + "': the folder '" + p.parent_path().lexically_normal().string() +
+                "' does not exist");
+  return folder / name;
 }
 
 void check_output_path(const std::string& path) {
-  if (path.empty()) throw Error("cannot write a file with an empty name");
-  std::error_code ec;
-  // Symlinks and ".." are resolved as far as the path exists: what is checked is where
-  // the bytes would really land.
-  const fs::path real = fs::weakly_canonical(fs::absolute(path, ec), ec);
-  if (ec) throw Error("cannot write '" + path + "': " + ec.message());
-  const fs::path folder = real.parent_path();
-  struct stat st;
-  if (::stat(folder.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-    throw Error("cannot write '" + path + "': the folder '" + folder.string() + "' does not exist");
+  const fs::path target = output_target(path);
+  if (const std::string why = sandbox_refuses_write(target); !why.empty())
+    throw Error("cannot write '" + path + "': " + why);
+  const fs::path folder = target.parent_path();
   if (::access(folder.c_str(), W_OK) != 0)
     throw Error("cannot write '" + path + "': the folder '" + folder.string() + "' is not writable (" +
                 std::strerror(errno) + ")");
-  if (::stat(real.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+  struct stat st;
+  if (::stat(target.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw Error("cannot write '" + path + "': it is a directory");
-  const std::string root = write_root();
-  if (!root.empty() && !within(real, fs::path(root)))
-    throw Error("cannot write '" + path + "': it is outside the sandbox '" + root + "'");
 }
 
 }  // namespace felt

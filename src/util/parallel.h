@@ -21,6 +21,7 @@
 #include <vector>
 #endif
 
+#include "util/cancel.h"
 #include "util/progress.h"
 #include "util/thread_count.h"
 
@@ -37,13 +38,18 @@ using PerThread = tbb::enumerable_thread_specific<T>;
 // [0, count), on all cores, advancing `progress` (if any) once per batch. Batches are
 // fixed slices of the index range whatever the thread count, and a body writes only
 // what its own indices own, so results are bit-identical for any number of threads.
+// Each batch first polls the caller's cancel state (util/cancel.h): a spent time budget
+// or an interrupt ends the loop with felt::Cancelled.
 template <class T, class Body>
 void for_each_batch(int64_t count, int64_t size, PerThread<T>& state, Body&& body, Progress* progress = nullptr) {
   if (count <= 0) return;
   const int64_t batches = (count + size - 1) / size;
+  CancelState* const cancel = current_cancel_state();
   tbb::parallel_for(tbb::blocked_range<int64_t>(0, batches), [&](const tbb::blocked_range<int64_t>& r) {
+    const CancelBinding bound(cancel);
     T& local = state.local();
     for (int64_t b = r.begin(); b != r.end(); ++b) {
+      poll_cancel();
       body(local, b * size, std::min(count, (b + 1) * size));
       if (progress) progress->advance();
     }
@@ -97,10 +103,13 @@ void for_each_batch(int64_t count, int64_t size, PerThread<T>& state, Body&& bod
   std::atomic<int64_t> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
+  CancelState* const cancel = current_cancel_state();
   auto work = [&] {
     try {
+      const CancelBinding bound(cancel);
       T& local = state.local();
       for (int64_t b; (b = next.fetch_add(1)) < batches;) {
+        poll_cancel();
         body(local, b * size, std::min(count, (b + 1) * size));
         if (progress) progress->advance();
       }

@@ -18,6 +18,52 @@ expect_refused("--step inf" "must be a finite number > 0, got inf" run ${SCRIPT}
 expect_refused("--wedge with a path" "--wedge value 'x/../../escaped' cannot be part of a file name"
                run ${SCRIPT} --wedge tag=x/../../escaped -o out.png)
 expect_refused("--wedge with .." "--wedge value '..' cannot be part of a file name" run ${SCRIPT} --wedge amplitude=0.2,.. -o out.png)
+# Empty values, negative counts and numbers past their range: refused with a range a
+# person can read (not DBL_MAX's 309 digits).
+foreach(option -o --frames --strip --wedge --set --max-steps --sandbox --time-limit --allow-read)
+  execute_process(COMMAND ${FELT} run ${SCRIPT} ${option} "" WORKING_DIRECTORY ${DIR}/bad_args/work
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "must not be empty|must be a whole number|must be a finite number")
+    message(FATAL_ERROR "${option} '': exit ${rc}, not 2 saying it needs a value:\n${err}")
+  endif()
+endforeach()
+expect_refused("--max-steps -1" "must be a whole number from 0 to" run ${SCRIPT} --max-steps -1)
+expect_refused("--max-steps 2^64" "must be a whole number from 0 to" run ${SCRIPT} --max-steps 18446744073709551616)
+expect_refused("--threads -1" "must be a whole number from 0 to 4096, got '-1'" run ${SCRIPT} --threads -1)
+expect_refused("--frame -1" "must be a whole number from 0 to 99999999, got '-1'" run ${SCRIPT} --frame -1)
+expect_refused("--frames and --set firstframe" "give it or --set them, not both"
+               run ${SCRIPT} --frames 1-2 --set firstframe=3)
+# A NaN or far-away camera is named for what it is.
+file(WRITE ${DIR}/bad_args/camera.felt
+     "param float ex = 0;\nfloat zero = 0;\nif (ex == 0) {\n  ex = zero / zero;\n}\ncamera c = camera((ex, 0, 4), (0, 0, 0), (0, 1, 0), 40, 8, 6);\n")
+execute_process(COMMAND ${FELT} run ${DIR}/bad_args/camera.felt RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "the eye \\(-?nan, 0, 4\\) must be finite")
+  message(FATAL_ERROR "a NaN eye: exit ${rc}: ${err}")
+endif()
+execute_process(COMMAND ${FELT} run ${DIR}/bad_args/camera.felt --set ex=1e30 RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "must be finite and within 1e18 of the origin")
+  message(FATAL_ERROR "an eye at 1e30: exit ${rc}: ${err}")
+endif()
+file(REMOVE ${DIR}/bad_args/camera.felt)
+# A memory limit that is not a size is said to be ignored, not silently dropped.
+file(WRITE ${DIR}/bad_args/cache.felt "scalarcache c(domain((0, 0, 0), (1, 1, 1), (0, 0, 0), 0.25));\n")
+foreach(value banana 0 -5G 1e30)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env FELT_MEMORY_LIMIT=${value} ${FELT} run ${DIR}/bad_args/cache.felt
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT err MATCHES "FELT_MEMORY_LIMIT='${value}' is not a size like 8G or 512M")
+    message(FATAL_ERROR "FELT_MEMORY_LIMIT=${value}: exit ${rc}: ${err}")
+  endif()
+endforeach()
+file(REMOVE ${DIR}/bad_args/cache.felt)
+# A standard output that cannot be written fails the run.
+if(EXISTS /dev/full)
+  file(WRITE ${DIR}/bad_args/print.felt "print(\"hello\");\n")
+  execute_process(COMMAND ${FELT} run ${DIR}/bad_args/print.felt OUTPUT_FILE /dev/full RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(rc EQUAL 0 OR NOT err MATCHES "cannot write the standard output")
+    message(FATAL_ERROR "print into /dev/full: exit ${rc}: ${err}")
+  endif()
+  file(REMOVE ${DIR}/bad_args/print.felt)
+endif()
 file(GLOB_RECURSE written ${DIR}/bad_args/*)
 if(written)
   message(FATAL_ERROR "refused runs wrote files: ${written}")

@@ -36,6 +36,12 @@ run_expect(image 1 "it is outside the sandbox"
 run_expect(output_flag 1 "it is outside the sandbox"
            "camera cam((0, 0, 4), (0, 0, 0), (0, 1, 0), 40, 8, 6);\nrender(\"x.png\", cam, scalarfield(1), domain((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.5));\n"
            -o ../flag.png)
+# Dangling links out of the sandbox are not followed: by -o, nor by a frame's name.
+file(CREATE_LINK ${W}/outside/dangling.png ${W}/box/dangling.png SYMBOLIC)
+file(CREATE_LINK ${W}/outside/frame.0003.png ${W}/box/frame.0003.png SYMBOLIC)
+set(tiny "camera cam((0, 0, 4), (0, 0, 0), (0, 1, 0), 40, 8, 6);\nrender(\"x.png\", cam, scalarfield(1), domain((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.5));\n")
+run_expect(dangling_output 1 "cannot write 'dangling.png': it is outside the sandbox" "${tiny}" -o dangling.png)
+run_expect(dangling_frame 1 "it is outside the sandbox" "${tiny}" -o frame.%04d.png --frame 3)
 file(GLOB escaped ${W}/*.ply ${W}/*.png ${W}/*.vdb ${W}/outside/*)
 if(escaped)
   message(FATAL_ERROR "files were written outside the sandbox: ${escaped}")
@@ -49,6 +55,20 @@ string(REPLACE "@PATH@" "no/such/folder/x.png" missing "${slow}")
 run_expect(missing_folder 1 "missing_folder.felt:2:1: error: cannot write 'no/such/folder/x.png': the folder" "${missing}")
 string(REPLACE "@PATH@" "x.tiff" tiff "${slow}")
 run_expect(bad_extension 1 "cannot write 'x.tiff': the image name must end in .exr or .png" "${tiff}")
+# Reads are confined too: an include outside is refused without a word of its text.
+file(WRITE ${W}/outside/lib.felt "float shared = 7;\n")
+run_expect(read_outside 1 "cannot read included file '/etc/passwd': it is outside the sandbox" "include \"/etc/passwd\";\n")
+run_expect(read_allowed 0 "7" "include \"${W}/outside/lib.felt\";\nprint(shared);\n" --allow-read ${W}/outside)
+# The time limit stops a builtin that runs far past it (minutes of cache filling).
+run_expect(time_limit 1 "time_limit.felt:3:1: error: stopped after 1 s (the time limit)"
+           "domain d((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.004);\nscalarcache c(d);\ncachewrite(c, fractalsum(perlin(), 12, 1, 2, 0.5));\n"
+           --time-limit 1)
+foreach(bad IN ITEMS "--sandbox=" "--allow-read=.")
+  execute_process(COMMAND ${FELT} run inside.felt ${bad} WORKING_DIRECTORY ${W}/box RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2)
+    message(FATAL_ERROR "'${bad}' was not refused: exit ${rc}: ${err}")
+  endif()
+endforeach()
 execute_process(COMMAND ${FELT} run inside.felt --sandbox ${W}/no_such_dir WORKING_DIRECTORY ${W}/box RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "is not an existing directory")
   message(FATAL_ERROR "a missing sandbox: exit ${rc}: ${err}")

@@ -30,6 +30,35 @@ foreach(bad "cloud.strip0of3.exr;cloud.strip1of3.exr" "cloud.strip0of3.exr;cloud
     message(FATAL_ERROR "assemble accepted ${bad} (${rc}): ${err}")
   endif()
 endforeach()
+# Strips say which render and split they are: strips of another render (here, another
+# step) of the same size, a mix of a 2-way and a 4-way split that covers every row once,
+# and a whole image are refused; so is an output that is one of the strips.
+file(MAKE_DIRECTORY ${D}/other)
+foreach(args "-o;${D}/other/cloud.exr;--step;0.05;--strip;1/3" "-o;${D}/other/cloud.exr;--strip;0/2"
+             "-o;${D}/other/cloud.exr;--strip;2/4" "-o;${D}/other/cloud.exr;--strip;3/4")
+  execute_process(COMMAND ${FELT} run ${SCRIPT} ${args} RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${args} failed (${rc}): ${err}")
+  endif()
+endforeach()
+foreach(case "another render|cloud.strip0of3.exr;other/cloud.strip1of3.exr;cloud.strip2of3.exr"
+             "is strip 2 of 4|other/cloud.strip0of2.exr;other/cloud.strip2of4.exr;other/cloud.strip3of4.exr"
+             "does not say which render and strip|whole.exr")
+  string(REGEX REPLACE "\\|.*" "" expect "${case}")
+  string(REGEX REPLACE "^[^|]*\\|" "" files "${case}")
+  list(TRANSFORM files PREPEND ${D}/)
+  execute_process(COMMAND ${FELT} assemble -o ${D}/bad.exr ${files} RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(rc EQUAL 0 OR EXISTS ${D}/bad.exr OR NOT err MATCHES "${expect}")
+    message(FATAL_ERROR "assemble of ${files}: exit ${rc}, not an error saying '${expect}': ${err}")
+  endif()
+endforeach()
+file(COPY_FILE ${D}/cloud.strip0of3.exr ${D}/kept.exr)
+execute_process(COMMAND ${FELT} assemble -o ${D}/cloud.strip0of3.exr ${D}/cloud.strip0of3.exr ${D}/cloud.strip1of3.exr
+                        ${D}/cloud.strip2of3.exr RESULT_VARIABLE rc ERROR_VARIABLE err)
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${D}/kept.exr ${D}/cloud.strip0of3.exr RESULT_VARIABLE same)
+if(rc EQUAL 0 OR NOT same EQUAL 0 OR NOT err MATCHES "would replace its strip")
+  message(FATAL_ERROR "assemble -o onto one of its strips: exit ${rc}: ${err}")
+endif()
 execute_process(COMMAND ${FELT} run ${SCRIPT} -o ${D}/cloud.png --strip 0/3 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(rc EQUAL 0 OR NOT err MATCHES "strips of an EXR image")
   message(FATAL_ERROR "a PNG strip was accepted (${rc}): ${err}")

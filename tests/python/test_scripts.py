@@ -119,3 +119,50 @@ def test_the_notes_scripts_run_from_python(capsys):
     for p in [(0.3, 0.2, 0.1), (-0.5, 0.4, 0.3)]:                     # Python's values, FELT's formatting
         felt.print(tuple(float(c) for c in warp(p)))
     assert capsys.readouterr().out == printed
+
+
+def test_runs_take_the_command_lines_limits(tmp_path):
+    with pytest.raises(felt.ScriptError, match="the step limit"):
+        felt.run_source("while (true) {\n}\n", max_steps=1000)
+    with pytest.raises(felt.ScriptError, match=r"stopped after 0.5 s \(the time limit\)"):
+        felt.run_source("while (true) {\n}\n", time_limit=0.5)
+    box = tmp_path / "box"
+    box.mkdir()
+    (tmp_path / "lib.felt").write_text("float shared = 4;\n")
+    ball = "shape s = ls2shape(sphere((0, 0, 0), 0.5), domain((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.25));\n"
+    with pytest.raises(felt.ScriptError, match="it is outside the sandbox"):
+        felt.run_source(ball + f'writeshape(s, "{tmp_path}/out.ply");\n', sandbox=str(box))
+    assert not (tmp_path / "out.ply").exists()
+    with pytest.raises(felt.ScriptError, match="it is outside the sandbox"):
+        felt.run_source(f'include "{tmp_path}/lib.felt";\n', sandbox=str(box))
+    v = felt.run_source(f'include "{tmp_path}/lib.felt";\nfloat x = shared;\n', sandbox=str(box),
+                        allow_read=[str(tmp_path)])
+    assert v["x"] == 4
+    # The sandbox ends with the run.
+    felt.run_source(ball + f'writeshape(s, "{tmp_path}/out.ply");\n')
+    assert (tmp_path / "out.ply").exists()
+
+
+def test_ctrl_c_stops_a_run_with_keyboard_interrupt():
+    import signal
+    import threading
+    import time
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):  # the time limit ends the test should Ctrl-C fail
+        felt.run_source("while (true) {\n}\n", time_limit=60)
+    timer.join()
+    assert time.monotonic() - start < 60
+    # Python's own handler is back: a second Ctrl-C outside FELT interrupts Python.
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_script_text_obeys_the_file_size_limit():
+    with pytest.raises(felt.ScriptError, match="bytes, more than the 67108864 allowed"):
+        felt.run_source(" " * ((64 << 20) + 1))
+
+
+def test_set_threads_refuses_negative_counts():
+    with pytest.raises(ValueError, match="threads must be 0"):
+        felt.set_threads(-1)

@@ -1,6 +1,8 @@
 // Scripts at the edges: long generated chains, runaway loops, the sandbox's budgets.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -8,7 +10,7 @@
 #include "lang/driver.h"
 #include "test_util.h"
 #include "util/memory_limit.h"
-#include "util/output_path.h"
+#include "util/sandbox.h"
 
 namespace felt::lang {
 namespace {
@@ -116,9 +118,11 @@ class Sandbox : public test::ScratchTest {};
 TEST_F(Sandbox, RunawayLoopStopsAtTheDefaultStepBudget) {
   ScriptOptions options;
   options.sandbox = dir_.string();
+  const uint64_t limit_before = memory_limit_bytes();
   const Outcome r = run("while (true) {\n}\n", options);
-  confine_writes_to("");
-  set_memory_limit_bytes(0);
+  // The sandbox and its memory limit end with the run.
+  EXPECT_EQ(current_sandbox().root, "");
+  EXPECT_EQ(memory_limit_bytes(), limit_before);
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("stopped after " + std::to_string(kSandboxSteps) + " statements (the step limit)"),
             std::string::npos)
@@ -132,14 +136,92 @@ TEST_F(Sandbox, WritesStayInside) {
       "domain d((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.2);\nshape s = ls2shape(sphere((0, 0, 0), 0.5), d);\n";
   const Outcome in = run(ball + "writeshape(s, \"" + at("in.obj") + "\");\n", options);
   const Outcome out = run(ball + "writeshape(s, \"" + at("../out.obj") + "\");\n", options);
-  confine_writes_to("");
-  set_memory_limit_bytes(0);
   EXPECT_EQ(in.status, 0) << in.err;
   EXPECT_TRUE(std::filesystem::exists(at("in.obj")));
   EXPECT_EQ(out.status, 1);
   EXPECT_NE(out.err.find("limits.felt:3:1: error: cannot write"), std::string::npos) << out.err;
   EXPECT_NE(out.err.find("it is outside the sandbox"), std::string::npos) << out.err;
   EXPECT_FALSE(std::filesystem::exists(at("../out.obj")));
+}
+
+// A link in the sandbox whose target does not exist yet and lies outside: every writer
+// would have followed it out. Each is refused, and nothing appears outside.
+TEST_F(Sandbox, DanglingLinksOutOfTheSandboxAreNotFollowed) {
+  std::filesystem::create_directories(at("box"));
+  std::filesystem::create_directories(at("outside"));
+  ScriptOptions options;
+  options.sandbox = at("box");
+  const std::string ball =
+      "domain d((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.25);\nshape s = ls2shape(sphere((0, 0, 0), 0.5), d);\n";
+  const std::vector<std::pair<std::string, std::string>> writes = {
+      {"shape.ply", "writeshape(s, \"@\");\n"},
+      {"cache.vdb", "scalarcache c(d);\nwritecache(c, \"@\", \"c\");\n"},
+      {"image.png", "camera cam((0, 0, 4), (0, 0, 0), (0, 1, 0), 40, 8, 6);\nrender(\"@\", cam, scalarfield(1), d);\n"},
+      {"image.exr",
+       "camera cam((0, 0, 4), (0, 0, 0), (0, 1, 0), 40, 8, 6);\nrender(\"@\", cam, scalarfield(1), d);\n"}};
+  for (const auto& [name, call] : writes) {
+    std::filesystem::create_symlink(at("outside/" + name), at("box/" + name));
+    std::string script = ball + call;
+    script.replace(script.find('@'), 1, at("box/" + name));
+    const Outcome r = run(script, options);
+    EXPECT_EQ(r.status, 1) << name << ": " << r.err;
+    EXPECT_NE(r.err.find("it is outside the sandbox"), std::string::npos) << name << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(at("outside/" + name))) << name;
+  }
+  // A dangling link that stays inside is written through: the file appears at its
+  // target, and the link stays a link.
+  std::filesystem::create_symlink(at("box/real.ply"), at("box/inside.ply"));
+  const Outcome r = run(ball + "writeshape(s, \"" + at("box/inside.ply") + "\");\n", options);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(at("box/real.ply")));
+  EXPECT_TRUE(std::filesystem::is_symlink(at("box/inside.ply")));
+}
+
+TEST_F(Sandbox, ReadsStayInsideUnlessAllowed) {
+  std::filesystem::create_directories(at("box"));
+  std::filesystem::create_directories(at("lib"));
+  std::ofstream(at("lib/secret.felt")) << "the secret line\n";
+  std::ofstream(at("lib/ok.felt")) << "float shared = 2;\n";
+  ScriptOptions options;
+  options.sandbox = at("box");
+  // Outside: refused without a word of the file's text (a parse error would quote it).
+  const Outcome secret = run("include \"" + at("lib/secret.felt") + "\";\n", options);
+  EXPECT_EQ(secret.status, 1);
+  EXPECT_NE(secret.err.find("it is outside the sandbox"), std::string::npos) << secret.err;
+  EXPECT_EQ(secret.err.find("the secret line"), std::string::npos) << secret.err;
+  const Outcome passwd = run("include \"/etc/passwd\";\n", options);
+  EXPECT_EQ(passwd.status, 1);
+  EXPECT_EQ(passwd.err.find("root:"), std::string::npos) << passwd.err;
+  const Outcome cache = run("scalarcache f = readcache(\"" + at("lib/none.vdb") + "\", \"c\");\n", options);
+  EXPECT_EQ(cache.status, 1);
+  EXPECT_NE(cache.err.find("it is outside the sandbox"), std::string::npos) << cache.err;
+  // The standard library is built in, and a folder can be let in.
+  options.readable = {at("lib")};
+  const Outcome allowed =
+      run("include \"" + at("lib/ok.felt") + "\";\ninclude \"cumulo.felt\";\nprint(shared);\n", options);
+  EXPECT_EQ(allowed.status, 0) << allowed.err;
+  EXPECT_EQ(allowed.out, "2\n");
+  // An empty sandbox is a mistake, not "no sandbox".
+  ScriptOptions empty;
+  empty.readable = {at("lib")};
+  EXPECT_EQ(run("print(1);\n", empty).status, 2);
+}
+
+// The time budget stops work inside one builtin call, which the step budget cannot:
+// the cache below takes minutes; the run stops at the budget, at the call's line.
+TEST_F(Sandbox, TimeLimitStopsALongBuiltin) {
+  ScriptOptions options;
+  options.sandbox = dir_.string();
+  options.time_limit = 0.5;
+  const auto start = std::chrono::steady_clock::now();
+  const Outcome r = run("domain d((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.004);\n"
+                        "scalarcache c(d);\ncachewrite(c, fractalsum(perlin(), 12, 1, 2, 0.5));\n",
+                        options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("limits.felt:3:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("stopped after 0.5 s (the time limit)"), std::string::npos) << r.err;
+  EXPECT_LT(seconds, 30);
 }
 
 }  // namespace

@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <sstream>
+#include <system_error>
 
 #include "demo.h"
 #include "farm.h"
@@ -66,6 +68,23 @@ const CLI::Validator kFinitePositive(
     },
     "POSITIVE");
 
+// A whole number in [lo, hi], with a message that names the range as people write it
+// (CLI11's own prints DBL_MAX's 309 digits for "no upper bound").
+CLI::Validator whole_number(int64_t lo, int64_t hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) {
+        int64_t v = 0;
+        const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (ec == std::errc() && end == s.data() + s.size() && v >= lo && v <= hi) return std::string();
+        return "must be a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + s + "'";
+      },
+      "");
+}
+constexpr int64_t kMostThreads = 4096, kMostFrame = 99999999;
+
+const CLI::Validator kNonEmpty(
+    [](std::string& s) { return s.empty() ? std::string("must not be empty") : std::string(); }, "");
+
 // Wedge values become parts of file names: letters, digits and . _ + - only, and not
 // "." or "..", so no value can point a file elsewhere.
 bool safe_file_part(const std::string& v) {
@@ -84,7 +103,7 @@ int cli_main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("felt ") + FELT_VERSION);
   int threads = 0;
   app.add_option("--threads", threads, "worker threads (default: all cores); results never depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number(0, kMostThreads));
 
   // With no subcommand felt renders the default scene (the pyroclastic sphere of
   // ch. 3.3.1) to pyroclastic_sphere.png; these options override its render() call.
@@ -92,10 +111,11 @@ int cli_main(int argc, char** argv) {
   std::vector<std::string> sets;
   auto render_options = [&](CLI::App* a) {
     a->add_option("-o,--output", overrides.output, "image path (.png or .exr) for render()");
-    a->add_option("--width", overrides.width, "image width")->check(CLI::Range(1, 65536));
-    a->add_option("--height", overrides.height, "image height")->check(CLI::Range(1, 65536));
+    a->add_option("--width", overrides.width, "image width")->check(whole_number(1, 65536));
+    a->add_option("--height", overrides.height, "image height")->check(whole_number(1, 65536));
     a->add_option("--step", overrides.step, "ray-march step")->check(kFinitePositive);
-    a->add_option("--frame", overrides.frame, "frame number for %04d in image names")->check(CLI::NonNegativeNumber);
+    a->add_option("--frame", overrides.frame, "frame number for %04d in image names")
+        ->check(whole_number(0, kMostFrame));
     a->add_option("--set", sets, "override a param: --set name=value (repeatable)");
   };
   render_options(&app);
@@ -103,8 +123,8 @@ int cli_main(int argc, char** argv) {
   felt::DemoOptions demo;
   auto* demo_cmd = app.add_subcommand("demo", "write a slice image of a procedural field and its exact gradient");
   demo_cmd->add_option("-o,--output", demo.output, "output PNG path")->capture_default_str();
-  demo_cmd->add_option("--width", demo.width, "image width")->check(CLI::Range(1, 16384))->capture_default_str();
-  demo_cmd->add_option("--height", demo.height, "image height")->check(CLI::Range(1, 16384))->capture_default_str();
+  demo_cmd->add_option("--width", demo.width, "image width")->check(whole_number(1, 16384))->capture_default_str();
+  demo_cmd->add_option("--height", demo.height, "image height")->check(whole_number(1, 16384))->capture_default_str();
 
   std::string script, wedge;
   auto* run_cmd = app.add_subcommand("run", "run a FELT script");
@@ -112,7 +132,7 @@ int cli_main(int argc, char** argv) {
   render_options(run_cmd);
   run_cmd->add_option("--wedge", wedge,
                       "run once per value of a param: --wedge billow=0.33,0.5,1 (output files get .billow0.33 etc.)");
-  run_cmd->add_option("--threads", threads, "worker threads")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--threads", threads, "worker threads")->check(whole_number(0, kMostThreads));
   std::string frames;
   run_cmd->add_option("--frames", frames,
                       "frames A-B (or A) of a frame loop: sets params firstframe=A and lastframe=B");
@@ -121,10 +141,17 @@ int cli_main(int argc, char** argv) {
       "--strip", strip,
       "render strip K of N of each image (K/N, 0 <= K < N): NAME.stripKofN.exr, joined by felt assemble");
   std::string sandbox;
+  std::vector<std::string> readable;
   uint64_t max_steps = 0;
+  double time_limit = 0;
   run_cmd->add_option("--sandbox", sandbox,
-                      "confine every write to DIR; stop after 10^7 statements and within 1 GiB unless set otherwise");
-  run_cmd->add_option("--max-steps", max_steps, "stop the script after this many statements (0: no limit)");
+                      "confine every write and read to DIR; stop after 10^7 statements or 600 s and within 1 GiB "
+                      "unless set otherwise");
+  run_cmd->add_option("--allow-read", readable, "with --sandbox: let the script read files under DIR too (repeatable)");
+  run_cmd->add_option("--max-steps", max_steps, "stop the script after this many statements (0: no limit)")
+      ->check(whole_number(0, int64_t(1) << 53));
+  run_cmd->add_option("--time-limit", time_limit, "stop the script after this many seconds, builtins included")
+      ->check(kFinitePositive);
   auto* check_cmd = app.add_subcommand("check", "parse and type-check a script without running it");
   check_cmd->add_option("script", script, "the .felt file")->required();
   check_cmd->add_option("--set", sets, "check params overrides too");
@@ -138,17 +165,17 @@ int cli_main(int argc, char** argv) {
   farm_cmd->add_option("--wedge", farm.wedge, "one task per value: --wedge billow=0.33,0.5,1");
   farm_cmd
       ->add_option("--strips", farm.strips, "N tasks, each a strip of the image, then one that assembles -o NAME.exr")
-      ->check(CLI::Range(1, 4096));
+      ->check(whole_number(1, 4096));
   farm_cmd->add_option("-o,--output", overrides.output, "image path (.exr for --strips)");
-  farm_cmd->add_option("--width", overrides.width, "image width")->check(CLI::Range(1, 65536));
-  farm_cmd->add_option("--height", overrides.height, "image height")->check(CLI::Range(1, 65536));
+  farm_cmd->add_option("--width", overrides.width, "image width")->check(whole_number(1, 65536));
+  farm_cmd->add_option("--height", overrides.height, "image height")->check(whole_number(1, 65536));
   farm_cmd->add_option("--step", overrides.step, "ray-march step")->check(kFinitePositive);
   farm_cmd->add_option("--set", sets, "override a param in every task: --set name=value (repeatable)");
   farm_cmd->add_option("--dir", farm.dir, "the job's folder: scripts, logs, done markers (default felt-farm/SCRIPT)");
   farm_cmd->add_option("--partition", farm.partition, "the Slurm partition");
-  farm_cmd->add_option("--cpus", farm.cpus, "cpus per task")->check(CLI::Range(1, 4096));
+  farm_cmd->add_option("--cpus", farm.cpus, "cpus per task")->check(whole_number(1, 4096));
   farm_cmd->add_option("--retries", farm.retries, "further attempts of a failed task (default 2)")
-      ->check(CLI::Range(0, 100));
+      ->check(whole_number(0, 100));
   farm_cmd->add_flag("--wait", farm.wait, "wait until the job has finished (and the strips are assembled)");
   farm_cmd->add_flag("--dry-run", farm.dry_run, "write the task scripts and print the sbatch commands, submit nothing");
 
@@ -163,6 +190,13 @@ int cli_main(int argc, char** argv) {
   auto* help_cmd = app.add_subcommand("help", "list the builtins, or explain one: felt help grad");
   help_cmd->add_option("name", topic, "a builtin");
 
+  // No option takes an empty value: "-o ''" is a mistake, never "use the default".
+  std::function<void(CLI::App*)> refuse_empty = [&](CLI::App* a) {
+    for (CLI::Option* o : a->get_options())
+      if (o->get_type_size() > 0) o->check(kNonEmpty);
+    for (CLI::App* sub : a->get_subcommands([](CLI::App*) { return true; })) refuse_empty(sub);
+  };
+  refuse_empty(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) { return app.exit(e) == 0 ? 0 : 2; }
@@ -209,9 +243,20 @@ int cli_main(int argc, char** argv) {
   felt::lang::ScriptOptions options;
   options.render = overrides;
   options.sandbox = sandbox;
+  options.readable = readable;
   options.max_steps = max_steps;
+  options.time_limit = time_limit;
+  if (!readable.empty() && sandbox.empty()) {
+    std::fprintf(stderr, "felt: error: --allow-read widens a sandbox: give --sandbox DIR too\n");
+    return 2;
+  }
   if (!parse_sets(sets, options.overrides)) return 2;
   if (!frames.empty()) {
+    if (options.overrides.count("firstframe") || options.overrides.count("lastframe")) {
+      std::fprintf(stderr, "felt: error: --frames sets the params firstframe and lastframe: give it or --set them, "
+                           "not both\n");
+      return 2;
+    }
     int first = 0, last = 0;
     if (!parse_frames(frames, first, last)) return 2;
     options.overrides["firstframe"] = std::to_string(first);
@@ -272,6 +317,10 @@ int cli_main(int argc, char** argv) {
     }
     return 0;
   }
+  std::fprintf(stderr,
+               "felt: no command given: rendering the default scene (examples/pyroclastic_sphere.felt) to %s; "
+               "felt --help lists the commands\n",
+               overrides.output.empty() ? "pyroclastic_sphere.png" : overrides.output.c_str());
   return felt::lang::run_script_text("<default scene: examples/pyroclastic_sphere.felt>", felt::default_scene_source(),
                                      options, std::cout, std::cerr);
 }
