@@ -53,8 +53,8 @@ CancelScope::CancelScope(double seconds, std::function<bool()> interrupted) : pr
   auto* s = new CancelState;
   if (seconds > 0) {
     s->seconds = seconds;
-    s->deadline = CancelClock::now() +
-                  std::chrono::duration_cast<CancelClock::duration>(std::chrono::duration<double>(seconds));
+    s->deadline =
+        CancelClock::now() + std::chrono::duration_cast<CancelClock::duration>(std::chrono::duration<double>(seconds));
   }
   if (previous_ && previous_->deadline < s->deadline) {
     s->deadline = previous_->deadline;
