@@ -12,10 +12,33 @@ namespace {
 
 Vec3 vec(const std::array<float, 3>& a) { return Vec3(a[0], a[1], a[2]); }
 
-// A number for all three axes (or components), or three.
-Vec3 one_or_three(py::handle obj) {
-  if (py::isinstance<py::sequence>(obj) || py::isinstance<py::array>(obj)) return vec(obj.cast<std::array<float, 3>>());
-  return Vec3(obj.cast<float>());
+// A number for all three axes (or components), or three; a TypeError naming `what`.
+Vec3 one_or_three(py::handle obj, const char* what) {
+  try {
+    if (py::isinstance<py::sequence>(obj) || py::isinstance<py::array>(obj))
+      return vec(obj.cast<std::array<float, 3>>());
+    return Vec3(obj.cast<float>());
+  } catch (const py::cast_error&) {
+    throw py::type_error(std::string(what) + " must be a number or three numbers, got " + std::string(py::repr(obj)));
+  }
+}
+
+// Three whole numbers (Python ints or NumPy integers, not 1.5); a TypeError naming `what`.
+std::array<int64_t, 3> three_counts(py::handle obj, const char* what) {
+  std::array<int64_t, 3> n{};
+  bool ok = py::isinstance<py::sequence>(obj) && !py::isinstance<py::str>(obj) && py::len(obj) == 3;
+  for (size_t i = 0; ok && i < 3; ++i) {
+    const py::object e = py::reinterpret_borrow<py::sequence>(obj)[i];
+    int overflow = 0;
+    ok = PyIndex_Check(e.ptr()) && !PyBool_Check(e.ptr());
+    if (ok) {
+      const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(e.ptr()));
+      n[i] = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+      ok = !overflow;
+    }
+  }
+  if (!ok) throw py::type_error(std::string(what) + " must be three whole numbers, got " + std::string(py::repr(obj)));
+  return n;
 }
 py::tuple arr(const Vec3& v) { return py::make_tuple(v.x, v.y, v.z); }
 
@@ -23,13 +46,13 @@ Domain make_domain(const std::array<float, 3>& origin, const std::array<float, 3
                    const std::array<float, 3>& orientation, py::object cell_size, py::object cells) {
   if (!cells.is_none()) {
     if (!cell_size.is_none()) throw py::value_error("Domain: give cell_size or cells, not both");
-    const auto n = cells.cast<std::array<int64_t, 3>>();
+    const auto n = three_counts(cells, "Domain: cells");
     for (int64_t c : n)
       if (c < 1) throw py::value_error("Domain: cells must be at least 1 along each axis");
     return Domain::with_cells(vec(origin), vec(lengths), vec(orientation), n);
   }
   if (cell_size.is_none()) throw py::value_error("Domain: give cell_size (a number or three) or cells (three counts)");
-  return Domain(vec(origin), vec(lengths), vec(orientation), one_or_three(cell_size));
+  return Domain(vec(origin), vec(lengths), vec(orientation), one_or_three(cell_size, "Domain: cell_size"));
 }
 
 // The cell centres, [i, j, k] -> (x, y, z).
@@ -145,7 +168,7 @@ when the cache is sparse).)doc");
       "cache_from_array",
       [](py::array a, const Domain& domain, py::object background, const std::string& outside) {
         const Outside out = lang::outside_named(outside);
-        const Vec3 bg = background.is_none() ? Vec3(0.0f) : one_or_three(background);
+        const Vec3 bg = background.is_none() ? Vec3(0.0f) : one_or_three(background, "cache_from_array: background");
         auto grid = std::const_pointer_cast<GridData>(grid_from_array(a, domain, bg));
         grid->set_outside(out);
         return std::make_shared<Cache>(GridRef(grid));

@@ -36,7 +36,12 @@ PYBIND11_MODULE(_felt, m) {
       // Ctrl-C during long work (python/src/unlocked.h); a spent time limit is an error.
       if (e.interrupted()) PyErr_SetNone(PyExc_KeyboardInterrupt);
       else PyErr_SetString(g_error.ptr(), e.what());
-    } catch (const felt::Error& e) { PyErr_SetString(g_error.ptr(), e.what()); }
+    } catch (const felt::Error& e) { PyErr_SetString(g_error.ptr(), e.what()); } catch (const py::cast_error& e) {
+      // The last resort for a conversion no argument check caught: a TypeError, not
+      // pybind11's "Unable to cast Python instance..." as a RuntimeError.
+      PyErr_SetString(PyExc_TypeError,
+                      (std::string("an argument of a type FELT cannot take here (") + e.what() + ")").c_str());
+    }
   });
   bind_fields(m);
   bind_grids(m);

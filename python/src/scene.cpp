@@ -1,6 +1,10 @@
 // felt.Shape and felt.Particles to and from NumPy, and the Camera and Light values.
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <cstring>
+#include <string>
+
 #include "geom/mesh.h"
 #include "particles/particle_set.h"
 #include "render/camera.h"
@@ -54,6 +58,13 @@ py::array_t<float> floats_to(const std::vector<float>& v) {
 std::shared_ptr<Mesh> make_shape(py::handle vertices, py::handle triangles, py::dict attributes) {
   auto mesh = std::make_shared<Mesh>();
   mesh->vertices = vectors_from(vertices, "Shape vertices");
+  // As the .obj and .ply readers: a NaN or infinite vertex would give NaN areas and an
+  // all-outside level set far from where the error was made.
+  for (size_t i = 0; i < mesh->vertices.size(); ++i) {
+    const Vec3& v = mesh->vertices[i];
+    if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)))
+      throw py::value_error("Shape vertices: vertex " + std::to_string(i) + " has a coordinate that is not finite");
+  }
   const auto t = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(triangles);
   if (!t || t.ndim() != 2 || t.shape(1) != 3)
     throw py::value_error("Shape triangles: expected an array of shape (M, 3) of vertex indices; got " +

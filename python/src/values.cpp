@@ -130,8 +130,12 @@ Converted to_value(py::handle obj) {
   if (py::isinstance<py::bool_>(obj)) return {{obj.cast<bool>(), Kind::Bool}, {}};
   if (PyFloat_Check(obj.ptr())) return {{obj.cast<float>(), Kind::Float}, {}};
   if (PyIndex_Check(obj.ptr()) && !py::isinstance<py::array>(obj)) {
-    const py::int_ i = py::reinterpret_borrow<py::object>(PyNumber_Index(obj.ptr()));
-    return {{int64_t(i.cast<long long>()), Kind::Int}, {}};
+    const py::int_ i = py::reinterpret_steal<py::object>(PyNumber_Index(obj.ptr()));
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+    if (overflow)
+      throw py::value_error("the integer " + std::string(py::str(obj)) + " does not fit FELT's int (64 bits)");
+    return {{int64_t(v), Kind::Int}, {}};
   }
   if (py::isinstance<py::str>(obj)) return {{obj.cast<std::string>(), Kind::String}, {}};
   if (py::isinstance<PyField>(obj)) {

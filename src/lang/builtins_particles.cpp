@@ -57,10 +57,22 @@ std::vector<Vec3> vectors_at_particles(const Field& f, const ParticleSet& p) {
   return out;
 }
 
-float radius_arg(const CallArgs& a) { return a.given("radius") ? a.number("radius") : 0.0f; }
+// A radius given is used as given: 0, negative or NaN is an error, not a silent fall
+// back to the attribute (0 is what the particle functions read as "use the attribute").
+float radius_arg(const CallArgs& a, const char* who) {
+  if (!a.given("radius")) return 0.0f;
+  const float r = a.number("radius");
+  if (!(r > 0 && std::isfinite(r))) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", double(r));
+    throw Error(std::string(who) + ": radius must be a finite number > 0, got " + text +
+                " (leave it out to use the particles' radius attribute)");
+  }
+  return r;
+}
 
 // The field of one attribute, checked to be of the kind the builtin makes.
-Field attribute_field(const CallArgs& a, bool vector) {
+Field attribute_field(const CallArgs& a, bool vector, const char* who) {
   const ParticleSet& p = a.particles("particles");
   const std::string& name = a.string("attribute");
   if (vector && !p.vectors.count(name)) {
@@ -68,7 +80,7 @@ Field attribute_field(const CallArgs& a, bool vector) {
     throw Error("attribute '" + name + "' is a scalar: use particlefield");
   }
   if (!vector && p.vectors.count(name)) throw Error("attribute '" + name + "' is a vector: use particlevectorfield");
-  return particle_field(p, name, radius_arg(a));
+  return particle_field(p, name, radius_arg(a, who));
 }
 
 WispParams wisp_params(const CallArgs& a) {
@@ -258,18 +270,19 @@ void register_particle_builtins(Registry& r) {
     add_overload(b,
                  {param("particles", P), optional_param("attribute", S, std::string("density")),
                   unset_param("radius", F, "each particle's radius attribute")},
-                 SF, [](const CallArgs& a) { return Value(attribute_field(a, false)); });
+                 SF, [](const CallArgs& a) { return Value(attribute_field(a, false, "particlefield")); });
   }
   add_overload(r.add("particlevectorfield",
                      "the kernel sum of a vector attribute of particles (as particlefield): a vectorfield"),
                {param("particles", P), optional_param("attribute", S, std::string("velocity")),
                 unset_param("radius", F, "each particle's radius attribute")},
-               VF, [](const CallArgs& a) { return Value(attribute_field(a, true)); });
+               VF, [](const CallArgs& a) { return Value(attribute_field(a, true, "particlevectorfield")); });
   add_overload(r.add("particlemass", "the integral of particlefield(...): sum_p a_p 64 pi r_p^3 / 315"),
                {param("particles", P), optional_param("attribute", S, std::string("density")),
                 unset_param("radius", F, "each particle's radius attribute")},
                F, [](const CallArgs& a) {
-                 return Value(float(particle_mass(a.particles("particles"), a.string("attribute"), radius_arg(a))));
+                 return Value(float(
+                     particle_mass(a.particles("particles"), a.string("attribute"), radius_arg(a, "particlemass"))));
                });
   {
     Builtin& b =
@@ -278,7 +291,7 @@ void register_particle_builtins(Registry& r) {
                  {param("particles", P), param("domain", D), optional_param("attribute", S, std::string("density")),
                   unset_param("radius", F, "each particle's radius attribute")},
                  SF, [](const CallArgs& a) {
-                   return Value(grid_field(sample_to_grid(attribute_field(a, false), a.domain("domain"))));
+                   return Value(grid_field(sample_to_grid(attribute_field(a, false, "rasterize"), a.domain("domain"))));
                  });
   }
   {
@@ -288,7 +301,7 @@ void register_particle_builtins(Registry& r) {
     add_overload(
         b, wisp_params_list({param("guides", P), param("domain", D)}, int64_t(100000)), SF, [](const CallArgs& a) {
           const auto start = std::chrono::steady_clock::now();
-          const WispGenerator gen(a.particles("guides"), wisp_params(a), radius_arg(a));
+          const WispGenerator gen(a.particles("guides"), wisp_params(a), radius_arg(a, "wisps"));
           WispStats stats;
           GridRef grid = rasterize_wisps(gen, a.domain("domain"), &stats);
           const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -306,7 +319,7 @@ void register_particle_builtins(Registry& r) {
         r.add("wispchildren", "the children wisps() would splat, as particles (to inspect or export; at most 10^7)");
     b.details = kWispDetails;
     add_overload(b, wisp_params_list({param("guides", P)}, int64_t(1000)), P, [](const CallArgs& a) {
-      const WispGenerator gen(a.particles("guides"), wisp_params(a), radius_arg(a));
+      const WispGenerator gen(a.particles("guides"), wisp_params(a), radius_arg(a, "wispchildren"));
       const int64_t n = gen.params().children;
       if (double(n) * double(gen.guides()) > 1e7)
         throw Error("wispchildren: at most 10^7 children; splat more with wisps()");

@@ -62,12 +62,13 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   }
   // The sandbox is in force from the first include to the last write; the limits it
   // brings last as long (the memory limit is restored after the run).
+  const bool sandboxed = !options.sandbox.empty() || !options.readable.empty();
+  const MemoryLimitScope memory(kSandboxMemory, sandboxed && !std::getenv("FELT_MEMORY_LIMIT"));
   std::optional<SandboxScope> sandbox;
-  std::optional<MemoryLimitScope> memory;
   RunOptions ro;
   ro.max_steps = options.max_steps;
   double seconds = options.time_limit;
-  if (!options.sandbox.empty() || !options.readable.empty()) {
+  if (sandboxed) {
     try {
       sandbox.emplace(options.sandbox, options.readable);
     } catch (const Error& e) {
@@ -78,7 +79,6 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
     }
     if (!ro.max_steps) ro.max_steps = kSandboxSteps;
     if (seconds <= 0) seconds = kSandboxSeconds;
-    if (!std::getenv("FELT_MEMORY_LIMIT")) memory.emplace(kSandboxMemory);
   }
   const CancelScope budget(seconds);
   Diagnostics diags;

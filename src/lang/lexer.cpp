@@ -66,9 +66,12 @@ std::vector<Token> lex(const SourceFile& file, Diagnostics& diags) {
       {"true", Tok::KwTrue}, {"false", Tok::KwFalse},   {"include", Tok::KwInclude}, {"param", Tok::KwParam}};
   const std::string& s = file.text;
   std::vector<Token> out;
-  size_t i = 0;
+  // A UTF-8 byte-order mark (editors on Windows write one) is not part of the script;
+  // columns count from after it.
+  const bool bom = s.compare(0, 3, "\xEF\xBB\xBF") == 0;
+  size_t i = bom ? 3 : 0;
   int line = 1;
-  size_t line_start = 0;
+  size_t line_start = i;
   auto loc_at = [&](size_t pos) { return Loc{&file, line, int(pos - line_start) + 1}; };
   auto newline = [&](size_t pos) {
     ++line;

@@ -30,6 +30,10 @@ void check_image_path(const std::string& path);
 // volume composited over `background`, opaque). Written atomically.
 void write_image(const std::string& path, const Image& image, const float background[3]);
 
+// Renders march tiles of kTilePixels x kTilePixels (render/integrator.h); strips are
+// whole rows of them.
+constexpr int kTilePixels = 16;
+
 // The rows [begin, end) of strip `strip` of `strips` of an image `height` tall: whole tile
 // rows of `tile` pixels, shared out evenly. felt::Error if there are more strips than
 // tile rows.

@@ -18,7 +18,7 @@ namespace felt {
 
 class PacketIntegrator {
  public:
-  static constexpr int kTile = 16;  // tiles are kTile x kTile pixels
+  static constexpr int kTile = kTilePixels;  // tiles are kTile x kTile pixels
 
   // `shadow_grids` holds one T_L grid per light when shadows are gridded; `empty`, if
   // given, lets marches skip empty zones.

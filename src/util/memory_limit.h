@@ -13,15 +13,20 @@ uint64_t memory_limit_bytes();
 // Sets the limit (0 restores the default); returns the setting it replaced.
 uint64_t set_memory_limit_bytes(uint64_t bytes);
 
-// A limit in force while it lives (a sandboxed run's), then the one before it.
+// A limit in force while it lives (a sandboxed run's), then the one before it; with
+// `active` false it changes nothing.
 class MemoryLimitScope {
  public:
-  explicit MemoryLimitScope(uint64_t bytes) : previous_(set_memory_limit_bytes(bytes)) {}
-  ~MemoryLimitScope() { set_memory_limit_bytes(previous_); }
+  MemoryLimitScope(uint64_t bytes, bool active)
+      : active_(active), previous_(active ? set_memory_limit_bytes(bytes) : 0) {}
+  ~MemoryLimitScope() {
+    if (active_) set_memory_limit_bytes(previous_);
+  }
   MemoryLimitScope(const MemoryLimitScope&) = delete;
   MemoryLimitScope& operator=(const MemoryLimitScope&) = delete;
 
  private:
+  bool active_;
   uint64_t previous_;
 };
 

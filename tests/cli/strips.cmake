@@ -23,16 +23,10 @@ execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${D}/whole.exr ${D}/jo
 if(NOT same EQUAL 0)
   message(FATAL_ERROR "the assembled strips differ from the whole render")
 endif()
-foreach(bad "cloud.strip0of3.exr;cloud.strip1of3.exr" "cloud.strip0of3.exr;cloud.strip0of3.exr;cloud.strip1of3.exr;cloud.strip2of3.exr")
-  list(TRANSFORM bad PREPEND ${D}/)
-  execute_process(COMMAND ${FELT} assemble -o ${D}/bad.exr ${bad} RESULT_VARIABLE rc ERROR_VARIABLE err)
-  if(rc EQUAL 0 OR EXISTS ${D}/bad.exr OR NOT err MATCHES "no strip holds row|is in both")
-    message(FATAL_ERROR "assemble accepted ${bad} (${rc}): ${err}")
-  endif()
-endforeach()
-# Strips say which render and split they are: strips of another render (here, another
-# step) of the same size, a mix of a 2-way and a 4-way split that covers every row once,
-# and a whole image are refused; so is an output that is one of the strips.
+# A missing or repeated strip is refused. Strips say which render and split they are:
+# strips of another render (here, another step) of the same size, a mix of a 2-way and
+# a 4-way split that covers every row once, and a whole image are refused; so is an
+# output that is one of the strips.
 file(MAKE_DIRECTORY ${D}/other)
 foreach(args "-o;${D}/other/cloud.exr;--step;0.05;--strip;1/3" "-o;${D}/other/cloud.exr;--strip;0/2"
              "-o;${D}/other/cloud.exr;--strip;2/4" "-o;${D}/other/cloud.exr;--strip;3/4")
@@ -41,7 +35,9 @@ foreach(args "-o;${D}/other/cloud.exr;--step;0.05;--strip;1/3" "-o;${D}/other/cl
     message(FATAL_ERROR "${args} failed (${rc}): ${err}")
   endif()
 endforeach()
-foreach(case "another render|cloud.strip0of3.exr;other/cloud.strip1of3.exr;cloud.strip2of3.exr"
+foreach(case "no strip holds row|cloud.strip0of3.exr;cloud.strip1of3.exr"
+             "is in both|cloud.strip0of3.exr;cloud.strip0of3.exr;cloud.strip1of3.exr;cloud.strip2of3.exr"
+             "another render|cloud.strip0of3.exr;other/cloud.strip1of3.exr;cloud.strip2of3.exr"
              "is strip 2 of 4|other/cloud.strip0of2.exr;other/cloud.strip2of4.exr;other/cloud.strip3of4.exr"
              "does not say which render and strip|whole.exr")
   string(REGEX REPLACE "\\|.*" "" expect "${case}")

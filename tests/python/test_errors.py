@@ -52,6 +52,13 @@ def test_wrong_arguments_are_type_errors():
     assert felt.run_source(script, params={"xs": []})["xs"].shape == (0, 3)
     with pytest.raises(TypeError, match="empty list"):
         felt.run_source("float y = size(k);", globals={"k": []})
+    # Arguments pybind11 cannot convert are named, never "Unable to cast".
+    with pytest.raises(TypeError, match=r"Domain: cells must be three whole numbers, got \(1.5, 2, 2\)"):
+        felt.Domain((0, 0, 0), (1, 1, 1), cells=(1.5, 2, 2))
+    with pytest.raises(TypeError, match="Domain: cell_size must be a number or three numbers"):
+        felt.Domain((0, 0, 0), (1, 1, 1), cell_size="small")
+    with pytest.raises(ValueError, match=r"the integer 1180591620717411303424 does not fit FELT's int \(64 bits\)"):
+        felt.run_source("param int n = 1;", params={"n": 2**70})
 
 
 def test_absurd_parameters_are_refused():
@@ -76,3 +83,8 @@ def test_a_failed_render_leaves_no_file():
     with pytest.raises(felt.Error):
         felt.render(cam, 1.0, felt.Domain((0, 0, 0), (1, 1, 1), cell_size=1), "out.png", sampling="sideways")
     assert not os.path.exists("out.png") and os.listdir(".") == []
+
+
+def test_shapes_refuse_non_finite_vertices():
+    with pytest.raises(ValueError, match="vertex 1 has a coordinate that is not finite"):
+        felt.Shape(np.array([[0, 0, 0], [np.nan, 0, 0], [0, 1, 0]], dtype=np.float32), np.array([[0, 1, 2]]))

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -126,35 +127,35 @@ int cli_main(int argc, char** argv) {
   demo_cmd->add_option("--width", demo.width, "image width")->check(whole_number(1, 16384))->capture_default_str();
   demo_cmd->add_option("--height", demo.height, "image height")->check(whole_number(1, 16384))->capture_default_str();
 
-  std::string script, wedge;
-  auto* run_cmd = app.add_subcommand("run", "run a FELT script");
-  run_cmd->add_option("script", script, "the .felt file")->required();
-  render_options(run_cmd);
-  run_cmd->add_option("--wedge", wedge,
-                      "run once per value of a param: --wedge billow=0.33,0.5,1 (output files get .billow0.33 etc.)");
-  run_cmd->add_option("--threads", threads, "worker threads")->check(whole_number(0, kMostThreads));
-  std::string frames;
-  run_cmd->add_option("--frames", frames,
-                      "frames A-B (or A) of a frame loop: sets params firstframe=A and lastframe=B");
-  std::string strip;
-  run_cmd->add_option(
-      "--strip", strip,
-      "render strip K of N of each image (K/N, 0 <= K < N): NAME.stripKofN.exr, joined by felt assemble");
-  std::string sandbox;
+  // felt run and felt check take the same options: check says whether run would accept
+  // them (and the script), without running it. felt farm checks its tasks that way.
+  std::string script, wedge, frames, strip, sandbox;
   std::vector<std::string> readable;
   uint64_t max_steps = 0;
   double time_limit = 0;
-  run_cmd->add_option("--sandbox", sandbox,
-                      "confine every write and read to DIR; stop after 10^7 statements or 600 s and within 1 GiB "
-                      "unless set otherwise");
-  run_cmd->add_option("--allow-read", readable, "with --sandbox: let the script read files under DIR too (repeatable)");
-  run_cmd->add_option("--max-steps", max_steps, "stop the script after this many statements (0: no limit)")
-      ->check(whole_number(0, int64_t(1) << 53));
-  run_cmd->add_option("--time-limit", time_limit, "stop the script after this many seconds, builtins included")
-      ->check(kFinitePositive);
-  auto* check_cmd = app.add_subcommand("check", "parse and type-check a script without running it");
-  check_cmd->add_option("script", script, "the .felt file")->required();
-  check_cmd->add_option("--set", sets, "check params overrides too");
+  auto run_options = [&](CLI::App* a) {
+    a->add_option("script", script, "the .felt file")->required();
+    render_options(a);
+    a->add_option("--wedge", wedge,
+                  "run once per value of a param: --wedge billow=0.33,0.5,1 (output files get .billow0.33 etc.)");
+    a->add_option("--threads", threads, "worker threads")->check(whole_number(0, kMostThreads));
+    a->add_option("--frames", frames, "frames A-B (or A) of a frame loop: sets params firstframe=A and lastframe=B");
+    a->add_option("--strip", strip,
+                  "render strip K of N of each image (K/N, 0 <= K < N): NAME.stripKofN.exr, joined by felt assemble");
+    a->add_option("--sandbox", sandbox,
+                  "confine every write and read to DIR; stop after 10^7 statements or 600 s and within 1 GiB "
+                  "unless set otherwise");
+    a->add_option("--allow-read", readable, "with --sandbox: let the script read files under DIR too (repeatable)");
+    a->add_option("--max-steps", max_steps, "stop the script after this many statements (0: no limit)")
+        ->check(whole_number(0, int64_t(1) << 53));
+    a->add_option("--time-limit", time_limit, "stop the script after this many seconds, builtins included")
+        ->check(kFinitePositive);
+  };
+  auto* run_cmd = app.add_subcommand("run", "run a FELT script");
+  run_options(run_cmd);
+  auto* check_cmd = app.add_subcommand(
+      "check", "parse and type-check a script, and its options as felt run would take them, without running it");
+  run_options(check_cmd);
 
   felt::FarmOptions farm;
   std::string farm_frames;
@@ -276,7 +277,22 @@ int cli_main(int argc, char** argv) {
     options.render.strip = std::stoi(k);
     options.render.strips = std::stoi(n);
   }
-  if (*run_cmd && !wedge.empty()) {
+  if (*check_cmd) {
+    // What run checks only once the script reaches render(): the image's name and folder,
+    // and, where the height is given, whether the image has as many tile rows as strips.
+    try {
+      if (!overrides.output.empty()) {
+        if (options.render.strips > 0) felt::strip_path(overrides.output, 0, options.render.strips);
+        felt::check_image_path(felt::frame_path(overrides.output, std::max(overrides.frame, 0)));
+      }
+      if (options.render.strips > 0 && overrides.height > 0)
+        felt::strip_rows(overrides.height, options.render.strip, options.render.strips, felt::kTilePixels);
+    } catch (const felt::Error& e) {
+      std::fprintf(stderr, "felt: error: %s\n", e.what());
+      return 2;
+    }
+  }
+  if ((*run_cmd || *check_cmd) && !wedge.empty()) {
     // One run per value; every image it writes is tagged with the value.
     const size_t eq = wedge.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 >= wedge.size()) {
@@ -297,6 +313,7 @@ int cli_main(int argc, char** argv) {
     }
     for (const std::string& v : all) {
       felt::lang::ScriptOptions one = options;
+      one.check_only = bool(*check_cmd);
       one.overrides[name] = v;
       one.render.suffix = "." + name + v;
       const int rc = felt::lang::run_script(script, one, std::cout, std::cerr);

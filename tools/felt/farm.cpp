@@ -6,11 +6,13 @@
 
 #include <sys/wait.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "cli.h"
 #include "render/image.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -101,6 +103,40 @@ std::string task_script(const FarmOptions& o, const std::vector<std::vector<std:
   return s.str();
 }
 
+// Slurm expands %j, %x, %a ... in --output file names: a % of the folder's own is %%.
+std::string slurm_file_name(const std::string& path) {
+  std::string out;
+  for (const char c : path) out += c == '%' ? std::string("%%") : std::string(1, c);
+  return out;
+}
+
+// Every kind of task as felt check sees it (the run's argument rules, the script's parse
+// and type check, the image's name and folder): what the cluster would refuse in
+// milliseconds is refused here, before anything is written or queued. Frames differ
+// only by their number, so the first and last stand for them all; each wedge value is
+// checked, and the last strip (whether the image has that many tile rows).
+bool tasks_pass_check(const FarmOptions& o, const std::vector<std::vector<std::string>>& tasks) {
+  std::vector<size_t> which;
+  if (o.first_frame >= 0) which = {0, tasks.size() - 1};
+  else if (o.strips > 0) which = {tasks.size() - 1};
+  else
+    for (size_t i = 0; i < tasks.size(); ++i) which.push_back(i);
+  for (const size_t i : which) {
+    std::vector<std::string> words = {"felt", "check", o.script};
+    words.insert(words.end(), o.run_args.begin(), o.run_args.end());
+    words.insert(words.end(), tasks[i].begin(), tasks[i].end());
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    if (cli_main(int(argv.size()) - 1, argv.data()) != 0) {
+      std::fprintf(stderr, "felt: error: farm: task %zu (%s) would fail as above: nothing was written or submitted\n",
+                   i, joined(tasks[i]).c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
 std::string sbatch_common(const FarmOptions& o, const std::string& name) {
   std::string c = "sbatch --parsable --job-name=" + quoted(name);
   if (!o.partition.empty()) c += " --partition=" + quoted(o.partition);
@@ -123,10 +159,14 @@ int run_farm(const FarmOptions& o) {
     if (o.retries < 0 || o.retries > 100) throw Error("farm: --retries must be between 0 and 100");
     tasks = task_arguments(o);
     if (tasks.empty()) throw Error("farm: nothing to run");
+    for (const char c : fs::path(o.script).stem().string() + o.dir)
+      if (std::iscntrl(static_cast<unsigned char>(c)))
+        throw Error("farm: the script's name and the job's folder must not hold control characters (a newline, a tab)");
   } catch (const Error& e) {
     std::fprintf(stderr, "felt: error: %s\n", e.what());
     return 2;
   }
+  if (!tasks_pass_check(o, tasks)) return 2;
   try {
     const std::string cwd = fs::current_path().string();
     fs::create_directories(o.dir + "/logs");
@@ -135,7 +175,8 @@ int run_farm(const FarmOptions& o) {
     write_script(o.dir + "/task.sh", task_script(o, tasks, cwd));
     const bool assemble = o.strips > 0;
     std::string array = sbatch_common(o, name) + " --requeue --array=0-" + std::to_string(tasks.size() - 1) +
-                        " --output=" + quoted(o.dir + "/logs/task-%a.log") + " --chdir=" + quoted(cwd);
+                        " --output=" + quoted(slurm_file_name(o.dir + "/logs") + "/task-%a.log") +
+                        " --chdir=" + quoted(cwd);
     // --wait waits for the array, then for the assembly (which then has nothing to wait
     // for: a failed task ends the farm before it, rather than leaving it pending).
     if (o.wait) array += " --wait";
@@ -147,9 +188,9 @@ int run_farm(const FarmOptions& o) {
       write_script(o.dir + "/assemble.sh",
                    "#!/bin/bash\n# Written by felt farm: joins the strips once every task is done.\ncd " + quoted(cwd) +
                        " || exit 1\nexec " + joined(words) + "\n");
-      assembly = sbatch_common(o, name + "-assemble") + " --output=" + quoted(o.dir + "/logs/assemble.log") +
-                 " --chdir=" + quoted(cwd) + (o.wait ? " --wait" : "") + " --dependency=afterok:JOB " +
-                 quoted(o.dir + "/assemble.sh");
+      assembly = sbatch_common(o, name + "-assemble") +
+                 " --output=" + quoted(slurm_file_name(o.dir + "/logs/assemble.log")) + " --chdir=" + quoted(cwd) +
+                 (o.wait ? " --wait" : "") + " --dependency=afterok:JOB " + quoted(o.dir + "/assemble.sh");
     }
     if (o.dry_run) {
       std::fprintf(stderr, "farm: %zu tasks in %s (dry run: nothing submitted)\n%s\n%s%s", tasks.size(), o.dir.c_str(),
