@@ -8,6 +8,7 @@
 #include "geom/mesh.h"
 #include "grid/cache.h"
 #include "particles/particle_set.h"
+#include "util/memory_limit.h"
 
 namespace felt::python {
 
@@ -266,7 +267,26 @@ py::array_t<float, py::array::c_style | py::array::forcecast> points_array(py::h
     throw py::value_error(
         std::string(what) + ": expected points of shape (N, 3) (or (..., 3)) of numbers; got " +
         (a ? "shape " + shape_text(a) + " of dtype " + py::str(a.dtype()).cast<std::string>() : "a " + type_of(obj)));
-  return py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+  // A broadcast view stands for any number of points in a few bytes: the float32 copy
+  // and the values (up to 9 per point) are counted in 64 bits against the memory limit
+  // before either is made.
+  double coordinates = 1;
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) coordinates *= double(a.shape(d));
+  const double bytes = coordinates * sizeof(float) * 4;
+  if (bytes > double(memory_limit_bytes())) {
+    PyErr_SetString(PyExc_MemoryError,
+                    (std::string(what) + ": " + std::to_string(uint64_t(coordinates / 3)) + " points need up to " +
+                     format_bytes(bytes) + " for their copy and values, more than the memory limit of " +
+                     format_bytes(double(memory_limit_bytes())) + " (FELT_MEMORY_LIMIT)")
+                        .c_str());
+    throw py::error_already_set();
+  }
+  auto points = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+  if (!points) {
+    PyErr_SetString(PyExc_MemoryError, (std::string(what) + ": the points could not be copied as float32").c_str());
+    throw py::error_already_set();
+  }
+  return points;
 }
 
 py::array grid_array(const GridRef& stored) {

@@ -88,3 +88,10 @@ def test_a_failed_render_leaves_no_file():
 def test_shapes_refuse_non_finite_vertices():
     with pytest.raises(ValueError, match="vertex 1 has a coordinate that is not finite"):
         felt.Shape(np.array([[0, 0, 0], [np.nan, 0, 0], [0, 1, 0]], dtype=np.float32), np.array([[0, 1, 2]]))
+
+
+def test_a_huge_broadcast_view_is_a_memory_error_not_a_crash():
+    # 2 x 10^10 points in 24 bytes: their float32 copy and the values would need 320 GB.
+    points = np.broadcast_to(np.float64([0.1, 0.2, 0.3]), (20_000_000_000, 3))
+    with pytest.raises(MemoryError, match="20000000000 points need up to"):
+        felt.sphere((0, 0, 0), 1)(points)
