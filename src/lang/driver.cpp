@@ -37,6 +37,14 @@ std::optional<std::string> read_file(const std::string& path) {
   return s.str();
 }
 
+// A usage error (no script position): to options.failure when the caller reports
+// errors itself, else to `err`; exit status 2.
+int usage_error(const ScriptOptions& options, std::ostream& err, const std::string& message) {
+  if (options.failure) *options.failure = {std::string(), 0, 0, message, "felt: error: " + message + "\n"};
+  else err << "felt: error: " << message << "\n";
+  return 2;
+}
+
 // What decides a render's pixels from outside the script: its text, the params set and
 // the render overrides but the strip (RenderOverrides::job).
 uint64_t job_identity(const std::string& text, const ScriptOptions& o) {
@@ -53,13 +61,10 @@ uint64_t job_identity(const std::string& text, const ScriptOptions& o) {
 
 int run_script_text(const std::string& path, const std::string& text, const ScriptOptions& options, std::ostream& out,
                     std::ostream& err) {
-  if (text.size() > kMostScriptBytes) {  // as for a script file (read_file)
-    const std::string message = "the script '" + path + "' is " + std::to_string(text.size()) +
-                                " bytes, more than the " + std::to_string(kMostScriptBytes) + " allowed";
-    if (options.failure) *options.failure = {std::string(), 0, 0, message, "felt: error: " + message + "\n"};
-    else err << "felt: error: " << message << "\n";
-    return 2;
-  }
+  if (text.size() > kMostScriptBytes)  // as for a script file (read_file)
+    return usage_error(options, err,
+                       "the script '" + path + "' is " + std::to_string(text.size()) + " bytes, more than the " +
+                           std::to_string(kMostScriptBytes) + " allowed");
   // The sandbox is in force from the first include to the last write; the limits it
   // brings last as long (the memory limit is restored after the run).
   const bool sandboxed = !options.sandbox.empty() || !options.readable.empty();
@@ -71,12 +76,7 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   if (sandboxed) {
     try {
       sandbox.emplace(options.sandbox, options.readable);
-    } catch (const Error& e) {
-      const std::string message = e.what();
-      if (options.failure) *options.failure = {std::string(), 0, 0, message, "felt: error: " + message + "\n"};
-      else err << "felt: error: " << message << "\n";
-      return 2;
-    }
+    } catch (const Error& e) { return usage_error(options, err, e.what()); }
     if (!ro.max_steps) ro.max_steps = kSandboxSteps;
     if (seconds <= 0) seconds = kSandboxSeconds;
   }
@@ -145,10 +145,7 @@ int run_script(const std::string& path, const ScriptOptions& options, std::ostre
   const auto text = read_file(path);
   if (!text) {
     const std::string why = unreadable_reason(path, kMostScriptBytes);
-    const std::string message = "cannot read script '" + path + "'" + (why.empty() ? "" : ": " + why);
-    if (options.failure) *options.failure = {std::string(), 0, 0, message, "felt: error: " + message + "\n"};
-    else err << "felt: error: " << message << "\n";
-    return 2;
+    return usage_error(options, err, "cannot read script '" + path + "'" + (why.empty() ? "" : ": " + why));
   }
   return run_script_text(path, *text, options, out, err);
 }
