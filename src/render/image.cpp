@@ -120,11 +120,11 @@ std::string strip_path(const std::string& path, int strip, int strips) {
 void assemble_strips(const std::vector<std::string>& strips, const std::string& path) {
   if (strips.empty()) throw Error("assemble: no strips given");
   if (!ends_with(path, ".exr")) throw Error("assemble: the whole image is an EXR file, not '" + path + "'");
-  check_output_path(path);
+  const std::filesystem::path target = check_output_path(path);
   // Assembling over one of the strips would lose it if anything went wrong after.
   for (const std::string& b : strips) {
     std::error_code ec;
-    if (std::filesystem::equivalent(output_target(path), b, ec))
+    if (std::filesystem::equivalent(target, b, ec))
       throw Error("assemble: the whole image '" + path + "' would replace its strip '" + b + "'");
   }
   Image whole, first;

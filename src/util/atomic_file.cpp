@@ -96,11 +96,10 @@ std::string create_temporary(const std::string& target, const std::string& path)
 }  // namespace
 
 void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
-  check_output_path(path);
   // Where the bytes land (through a linked output to its target, so the link stays a
-  // link), checked against the sandbox above; the temporary is its sibling, so the
-  // rename stays in one folder.
-  const std::string target = output_target(path).string();
+  // link), checked against the sandbox; the temporary is its sibling, so the rename
+  // stays in one folder.
+  const std::string target = check_output_path(path).string();
   const std::string temp = create_temporary(target, path);
   const TempGuard guard(temp);
   try {

@@ -42,7 +42,7 @@ fs::path output_target(const std::string& path) {
   return folder / name;
 }
 
-void check_output_path(const std::string& path) {
+fs::path check_output_path(const std::string& path) {
   const fs::path target = output_target(path);
   if (const std::string why = sandbox_refuses_write(target); !why.empty())
     throw Error("cannot write '" + path + "': " + why);
@@ -53,6 +53,7 @@ void check_output_path(const std::string& path) {
   struct stat st;
   if (::stat(target.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw Error("cannot write '" + path + "': it is a directory");
+  return target;
 }
 
 }  // namespace felt

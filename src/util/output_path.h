@@ -16,6 +16,7 @@ std::filesystem::path output_target(const std::string& path);
 // its folder exists and is writable, it is not a directory, and in a sandbox
 // (util/sandbox.h) its output_target lies inside the root. Writers call it before their
 // work, so a bad output path fails in a millisecond instead of after a long render.
-void check_output_path(const std::string& path);
+// Returns the output_target it checked.
+std::filesystem::path check_output_path(const std::string& path);
 
 }  // namespace felt
