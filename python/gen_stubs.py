@@ -144,12 +144,16 @@ def main(path):
            ""]
     class_stubs(out)
     out += ["def constant(value: float | Vec3Like | Mat3Like) -> Field: ...",
+            "def vectorfield(x: Field | float, y: Field | float, z: Field | float) -> Field: ...",
+            "def matrixfield(row0: Field | Vec3Like, row1: Field | Vec3Like, row2: Field | Vec3Like) -> Field: ...",
             "def sample(field: Field, domain: Domain) -> NDArray[np.float32]: ...",
             "def cache_from_array(array: NDArray[Any], domain: Domain, background: float | Vec3Like | None = None,"
             " outside: str = 'background') -> Cache: ...",
-            "def run(path: str, params: dict[str, Any] | None = None) -> dict[str, Any]: ...",
+            "def run(path: str, params: dict[str, Any] | None = None, *, max_steps: int = 0, time_limit: float = 0.0,"
+            " sandbox: str = '', allow_read: list[str] = ...) -> dict[str, Any]: ...",
             "def run_source(text: str, params: dict[str, Any] | None = None, globals: dict[str, Any] | None = None,"
-            " name: str = '<python>') -> dict[str, Any]: ...",
+            " name: str = '<python>', *, max_steps: int = 0, time_limit: float = 0.0, sandbox: str = '',"
+            " allow_read: list[str] = ...) -> dict[str, Any]: ...",
             "def render(camera: Camera, density: Field | float, bounds: Domain, path: str | None = None,"
             " **settings: Any) -> NDArray[np.float32]: ...",
             "def set_threads(threads: int) -> None: ...",

@@ -149,7 +149,12 @@ add_test(NAME examples.bunny_cloud
   COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/bunny_cloud.felt --set width=32 --set height=24 --set cell=0.4 --set shadowres=16
           --set meshout=${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud.ply -o ${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud.png
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(examples.bunny_cloud PROPERTIES LABELS examples)
+# Perlin layers: the reach of their displacement is bounded over all space (it was NaN).
+add_test(NAME examples.bunny_cloud_perlin
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/bunny_cloud.felt --set noise=perlin --set width=32 --set height=24
+          --set cell=0.4 --set basecell=0.4 --set shadowres=16 -o ${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud_perlin.png
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(examples.bunny_cloud examples.bunny_cloud_perlin PROPERTIES LABELS examples)
 add_test(NAME examples.hotcold
   COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/hotcold.felt --frames 1-2 --set cellsize=0.5 --set size=24 --set renderevery=2
           --set save=false --set gridless=true --set name=${CMAKE_CURRENT_BINARY_DIR}/tmp/hotcold_example)

@@ -16,7 +16,7 @@ See docs/python.md.
 
 from . import _felt
 from ._felt import (Cache, Camera, Domain, Error, Field, Light, Particles, ScriptError, Shape, cache_from_array,
-                    constant, run, run_source, sample, set_progress, set_threads, threads)
+                    constant, matrixfield, run, run_source, sample, set_progress, set_threads, threads, vectorfield)
 from ._wrappers import builtin_function, library_function, render
 
 __version__ = _felt.__version__

@@ -35,34 +35,30 @@ py::object call_builtin(const std::string& name, py::args args, py::kwargs kwarg
   const lang::Builtin* b = lang::builtins().find(name);
   if (!b) throw py::attribute_error("felt has no builtin named '" + name + "'");
   std::vector<Converted> given;
+  std::vector<std::string> names;
+  for (py::handle a : args) given.push_back(to_value(a));
+  for (const auto& [k, v] : kwargs) {
+    given.push_back(to_value(v));
+    names.push_back(k.cast<std::string>());
+  }
+  std::vector<TypedValue> chosen;
+  if (auto fit = choose_readings(*b, given, names)) chosen = std::move(*fit);
+  else
+    for (const Converted& c : given) chosen.push_back(c.natural());  // for the message
   std::vector<Type> positional;
   std::vector<std::pair<std::string, Type>> named;
-  for (py::handle a : args) given.push_back(to_value(a));
-  for (const auto& [k, v] : kwargs) given.push_back(to_value(v));
-  size_t i = 0;
-  for (; i < args.size(); ++i) positional.push_back(given[i].value.type);
-  for (const auto& [k, v] : kwargs) named.emplace_back(k.cast<std::string>(), given[i++].value.type);
+  for (size_t i = 0; i < chosen.size(); ++i)
+    if (i < args.size()) positional.push_back(chosen[i].type);
+    else named.emplace_back(names[i - args.size()], chosen[i].type);
   std::vector<int> order;
   std::string why;
-  const std::string what = "overload of felt." + name;
-  const lang::Overload* o = lang::resolve_overload(*b, positional, named, order, why, what);
-  if (!o) {  // 3x3 sequences read as matrices; try them as three vectors
-    bool retry = false;
-    for (size_t k = 0; k < given.size(); ++k)
-      if (given[k].alternate) {
-        given[k].value = *given[k].alternate;
-        (k < positional.size() ? positional[k] : named[k - positional.size()].second) = given[k].value.type;
-        retry = true;
-      }
-    std::string ignored;
-    if (retry) o = lang::resolve_overload(*b, positional, named, order, ignored, what);
-  }
+  const lang::Overload* o = lang::resolve_overload(*b, positional, named, order, why, "overload of felt." + name);
   if (!o) throw py::type_error(why);
   std::vector<lang::Value> values;
   std::vector<Type> types;
-  for (const Converted& c : given) {
-    values.push_back(c.value.value);
-    types.push_back(c.value.type);
+  for (const TypedValue& c : chosen) {
+    values.push_back(c.value);
+    types.push_back(c.type);
   }
   std::ostringstream out, err;
   if (o->variadic) {  // print
@@ -99,9 +95,20 @@ py::object call_builtin(const std::string& name, py::args args, py::kwargs kwarg
 py::object call_library(const std::string& name, py::args args) {
   lang::ScriptOptions options;
   std::string call = name + "(";
+  // The library's overloads choose how each argument reads (a list of three fields is a
+  // scalarfield[], not a vector); the script's checker then resolves the call.
+  std::vector<TypedValue> chosen;
+  std::vector<Converted> given;
+  for (py::handle a : args) given.push_back(to_value(a));
+  const lang::Builtin* overloads = lang::library_overloads(name);
+  if (auto fit = overloads ? choose_readings(*overloads, given, {}) : std::nullopt) chosen = std::move(*fit);
+  else
+    for (const Converted& c : given) chosen.push_back(c.natural());  // the checker says why
+  for (size_t k = 0; k < chosen.size(); ++k)
+    if (chosen[k].type.is_error()) chosen[k] = to_script_value(args[k]);  // an empty list: refused
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string arg = "felt_python_arg" + std::to_string(k);
-    options.host_values[arg] = to_script_value(args[k]);
+    options.host_values[arg] = chosen[k];
     call += (k ? ", " : "") + arg;
   }
   call += ");\n";

@@ -161,7 +161,7 @@ when the cache is sparse).)doc");
       py::arg("interpolation") = "linear", "cacheread: the field interpolating the cache (\"linear\" or \"cubic\")");
   c.def("__repr__", [](const Cache& x) {
     return std::string("<felt.Cache ") + (x.type() == FieldType::Scalar ? "scalar" : "vector") + " over " +
-           x.domain().describe() + ">";
+           x.domain().describe() + ", " + x.grid()->describe_storage() + ">";
   });
 
   m.def(

@@ -56,7 +56,15 @@ py::dict run_with(const std::string& name, const std::optional<std::string>& tex
   options.sandbox = limits.sandbox;
   options.readable = limits.allow_read;
   if (!params.is_none())
-    for (const auto& [k, v] : params.cast<py::dict>()) options.param_values[k.cast<std::string>()] = to_value(v).value;
+    for (const auto& [k, v] : params.cast<py::dict>()) {
+      const std::string param = k.cast<std::string>();
+      const Converted c = to_value(v);
+      options.param_values[param] = c.natural();
+      for (size_t i = 1; i < c.readings.size(); ++i) {
+        const Converted::Reading& r = c.readings[i];
+        if (r.as == r.value.type) options.param_alternatives[param].push_back(r.value);
+      }
+    }
   if (!globals.is_none())
     for (const auto& [k, v] : globals.cast<py::dict>()) options.host_values[k.cast<std::string>()] = to_script_value(v);
   std::map<std::string, lang::TypedValue> variables;

@@ -35,9 +35,10 @@ bool is_number(py::handle obj) {
          (PyFloat_Check(obj.ptr()) || PyIndex_Check(obj.ptr()) || py::hasattr(obj, "__float__"));
 }
 
-// A list, tuple or array (a str is a sequence too, but never a vector).
+// A list, tuple or NumPy array: what may read as a vector, a matrix or an array (not a
+// str, nor a felt.Field, whose components index like a sequence's).
 bool is_sequence(py::handle obj) {
-  return (py::isinstance<py::sequence>(obj) || py::isinstance<py::array>(obj)) && !py::isinstance<py::str>(obj);
+  return py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj) || py::isinstance<py::array>(obj);
 }
 
 std::optional<Vec3> as_vec3(py::handle obj) {
@@ -125,51 +126,134 @@ TypedValue array_value(const py::array& a) {
                         shape_text(a));
 }
 
-}  // namespace
+// The kinds an element converts to implicitly, nearest first (int -> float ->
+// scalarfield, vector -> vectorfield, matrix -> matrixfield).
+std::vector<Kind> promotions(Kind k) {
+  switch (k) {
+    case Kind::Int: return {Kind::Float, Kind::ScalarField};
+    case Kind::Float: return {Kind::ScalarField};
+    case Kind::Vector: return {Kind::VectorField};
+    case Kind::Matrix: return {Kind::MatrixField};
+    default: return {};
+  }
+}
 
-Converted to_value(py::handle obj) {
-  if (py::isinstance<py::bool_>(obj)) return {{obj.cast<bool>(), Kind::Bool}, {}};
-  if (PyFloat_Check(obj.ptr())) return {{obj.cast<float>(), Kind::Float}, {}};
+// An array read as itself and as arrays of each promotion of its elements, which are
+// converted only if a call chooses that reading.
+void add_array_readings(const TypedValue& array, std::vector<Converted::Reading>& readings) {
+  readings.push_back({array, array.type});
+  if (array.type.array && !array.type.is_error())
+    for (Kind k : promotions(array.type.kind)) readings.push_back({array, Type(k, true)});
+}
+
+// Everything but lists, tuples and arrays: one reading each.
+TypedValue to_scalar_value(py::handle obj) {
+  if (py::isinstance<py::bool_>(obj)) return {obj.cast<bool>(), Kind::Bool};
+  if (PyFloat_Check(obj.ptr())) return {obj.cast<float>(), Kind::Float};
   if (PyIndex_Check(obj.ptr()) && !py::isinstance<py::array>(obj)) {
     const py::int_ i = py::reinterpret_steal<py::object>(PyNumber_Index(obj.ptr()));
     int overflow = 0;
     const long long v = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
     if (overflow)
       throw py::value_error("the integer " + std::string(py::str(obj)) + " does not fit FELT's int (64 bits)");
-    return {{int64_t(v), Kind::Int}, {}};
+    return {int64_t(v), Kind::Int};
   }
-  if (py::isinstance<py::str>(obj)) return {{obj.cast<std::string>(), Kind::String}, {}};
+  if (py::isinstance<py::str>(obj)) return {obj.cast<std::string>(), Kind::String};
   if (py::isinstance<PyField>(obj)) {
     const Field& f = obj.cast<const PyField&>().field;
-    return {{f, field_kind(f.type())}, {}};
+    return {f, field_kind(f.type())};
   }
-  if (py::isinstance<Domain>(obj)) return {{obj.cast<Domain>(), Kind::Domain}, {}};
+  if (py::isinstance<Domain>(obj)) return {obj.cast<Domain>(), Kind::Domain};
   if (py::isinstance<Cache>(obj)) {
     auto c = obj.cast<std::shared_ptr<Cache>>();
-    return {{c, c->type() == FieldType::Scalar ? Kind::ScalarCache : Kind::VectorCache}, {}};
+    return {c, c->type() == FieldType::Scalar ? Kind::ScalarCache : Kind::VectorCache};
   }
-  if (py::isinstance<Camera>(obj)) return {{obj.cast<Camera>(), Kind::Camera}, {}};
-  if (py::isinstance<Light>(obj)) return {{obj.cast<Light>(), Kind::Light}, {}};
-  if (py::isinstance<Mesh>(obj))
-    return {{std::shared_ptr<const Mesh>(obj.cast<std::shared_ptr<Mesh>>()), Kind::Shape}, {}};
+  if (py::isinstance<Camera>(obj)) return {obj.cast<Camera>(), Kind::Camera};
+  if (py::isinstance<Light>(obj)) return {obj.cast<Light>(), Kind::Light};
+  if (py::isinstance<Mesh>(obj)) return {std::shared_ptr<const Mesh>(obj.cast<std::shared_ptr<Mesh>>()), Kind::Shape};
   if (py::isinstance<ParticleSet>(obj))
-    return {{ParticlesRef(obj.cast<std::shared_ptr<ParticleSet>>()), Kind::Particles}, {}};
-  if (is_number(obj)) return {{obj.cast<float>(), Kind::Float}, {}};  // NumPy float scalars
-  if (py::isinstance<py::array>(obj) && py::reinterpret_borrow<py::array>(obj).ndim() == 0)
-    return to_value(obj.attr("item")());  // a 0-d array is its element
-  if (py::isinstance<py::array>(obj) || py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
-    if (const auto v = as_vec3(obj)) return {{*v, Kind::Vector}, {}};
-    if (const auto m = as_mat3(obj)) {
-      auto rows = std::make_shared<lang::Array>();
-      for (int i = 0; i < 3; ++i) rows->push_back(m->row(i));
-      return {{*m, Kind::Matrix}, TypedValue{rows, Type(Kind::Vector, true)}};
-    }
-    if (py::isinstance<py::array>(obj)) return {array_value(py::reinterpret_borrow<py::array>(obj)), {}};
-    std::vector<TypedValue> elems;
-    for (py::handle e : py::reinterpret_borrow<py::sequence>(obj)) elems.push_back(to_value(e).value);
-    return {make_array(std::move(elems)), {}};
-  }
+    return {ParticlesRef(obj.cast<std::shared_ptr<ParticleSet>>()), Kind::Particles};
+  if (is_number(obj)) return {obj.cast<float>(), Kind::Float};  // NumPy float scalars
   throw py::type_error("FELT has no value for a Python " + type_of(obj));
+}
+
+// What reading a list's elements as `as` costs: their promotions, as in scripts, but for
+// int to float (Python writes 1 for 1.0, so [1, 2, 3] reads as [1.0, 2.0, 3.0] does).
+int promotion_cost(const Converted::Reading& r) {
+  const int cost = lang::host_conversion_cost(r.value.type, r.as);
+  return r.value.type.kind == Kind::Int && r.as.kind != Kind::Int ? cost - 1 : cost;
+}
+
+Converted one_reading(TypedValue v) {
+  const Type t = v.type;
+  return {{{std::move(v), t}}};
+}
+
+}  // namespace
+
+Converted to_value(py::handle obj) {
+  Converted c;
+  if (py::isinstance<py::array>(obj) || py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
+    if (py::isinstance<py::array>(obj) && py::reinterpret_borrow<py::array>(obj).ndim() == 0)
+      return to_value(obj.attr("item")());  // a 0-d array is its element
+    if (const auto v = as_vec3(obj)) c.readings.push_back({{*v, Kind::Vector}, Kind::Vector});
+    if (const auto m = as_mat3(obj)) c.readings.push_back({{*m, Kind::Matrix}, Kind::Matrix});
+    if (py::isinstance<py::array>(obj)) {
+      add_array_readings(array_value(py::reinterpret_borrow<py::array>(obj)), c.readings);
+    } else {
+      std::vector<TypedValue> elems;
+      for (py::handle e : py::reinterpret_borrow<py::sequence>(obj)) elems.push_back(to_value(e).natural());
+      add_array_readings(make_array(std::move(elems)), c.readings);
+    }
+    return c;
+  }
+  return one_reading(to_scalar_value(obj));
+}
+
+std::optional<std::vector<TypedValue>> choose_readings(const lang::Builtin& callee, const std::vector<Converted>& args,
+                                                       const std::vector<std::string>& names) {
+  const size_t n = args.size(), n_positional = n - names.size();
+  // Every combination of readings, the first argument's changing fastest; at most 4
+  // readings each, so six lists have 4096 (more are left unexplored past that). The
+  // cheapest wins, promotions counted as in scripts: [0.1, 0.2, 0.3] and [1, 2, 3] are a
+  // float[] where float[] and vectorfield both fit (exact against one promotion).
+  constexpr size_t kMostCombinations = 4096;
+  std::vector<size_t> pick(n, 0), best;
+  int best_cost = -1;
+  size_t best_rank = 0;
+  std::vector<Type> positional(n_positional);
+  std::vector<std::pair<std::string, Type>> named(names.size());
+  std::vector<int> order;
+  for (size_t combination = 0; combination < kMostCombinations; ++combination) {
+    size_t rank = 0;
+    int promoted = 0;  // element promotions cost as the call's own do
+    for (size_t i = 0; i < n; ++i) {
+      const Converted::Reading& r = args[i].readings[pick[i]];
+      if (i < n_positional) positional[i] = r.as;
+      else named[i - n_positional] = {names[i - n_positional], r.as};
+      rank += pick[i];
+      promoted += promotion_cost(r);
+    }
+    for (const lang::Overload& o : callee.overloads) {
+      const int call_cost = lang::overload_cost(o, positional, named, order);
+      const int cost = call_cost < 0 ? -1 : call_cost + promoted;
+      if (cost >= 0 && (best_cost < 0 || cost < best_cost || (cost == best_cost && rank < best_rank))) {
+        best_cost = cost;
+        best_rank = rank;
+        best = pick;
+      }
+    }
+    size_t i = 0;  // the next combination
+    while (i < n && ++pick[i] == args[i].readings.size()) pick[i++] = 0;
+    if (i == n) break;
+  }
+  if (best_cost < 0) return std::nullopt;
+  std::vector<TypedValue> chosen;
+  for (size_t i = 0; i < n; ++i) {
+    const Converted::Reading& r = args[i].readings[best[i]];
+    chosen.push_back({lang::convert_host(r.value.value, r.value.type, r.as), r.as});
+  }
+  return chosen;
 }
 
 py::object from_value(const TypedValue& tv) {
@@ -239,7 +323,7 @@ py::object from_value(const TypedValue& tv) {
 }
 
 lang::TypedValue to_script_value(py::handle obj) {
-  TypedValue v = to_value(obj).value;
+  TypedValue v = to_value(obj).natural();
   if (v.type.is_error())
     throw py::type_error(
         "an empty list has no element type here; give a builtin or a param one, or a list with elements");

@@ -24,11 +24,18 @@ struct PyField {
   const Tape& program() const;
 };
 
-// A Python argument as the language sees it. A 3x3 nested sequence reads as a matrix;
-// `alternate` then holds it as three vectors (a vector[]), for calls where only that fits.
+// A Python argument as the language sees it: the types it can read as, most natural
+// first. Three numbers are a vector, or an array of numbers; three triples a matrix, or a
+// vector[]; a list's elements may also promote up their ladder (a list of floats is a
+// scalarfield[] where one is wanted). The callee's parameter types choose
+// (choose_readings), as overload resolution chooses between promotions in scripts.
 struct Converted {
-  lang::TypedValue value;
-  std::optional<lang::TypedValue> alternate;
+  struct Reading {
+    lang::TypedValue value;
+    lang::Type as;  // value.type, or an array type its elements convert to
+  };
+  std::vector<Reading> readings;
+  lang::TypedValue natural() const { return readings.front().value; }
 };
 
 // Python -> FELT: bool, int, float (and NumPy scalars), str, the module's classes,
@@ -36,6 +43,12 @@ struct Converted {
 // py::type_error naming the object's type, py::value_error for an array of a shape no
 // FELT type has.
 Converted to_value(py::handle obj);
+// The readings of a call's arguments (positional, then named) that `callee` takes most
+// cheaply by resolve_overload's rule, ties going to the more natural readings, converted
+// to the chosen types; nullopt when no combination fits any overload.
+std::optional<std::vector<lang::TypedValue>> choose_readings(const lang::Builtin& callee,
+                                                             const std::vector<Converted>& args,
+                                                             const std::vector<std::string>& names);
 // FELT -> Python: numbers, str, tuples for vectors and matrices, the module's classes,
 // NumPy arrays for float[], int[] and vector[], lists for other arrays, None for void.
 py::object from_value(const lang::TypedValue& v);

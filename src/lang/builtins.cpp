@@ -579,44 +579,52 @@ std::string Overload::signature(const std::string& name) const {
   return s + ")";
 }
 
+int overload_cost(const Overload& o, const std::vector<Type>& positional,
+                  const std::vector<std::pair<std::string, Type>>& named, std::vector<int>& order) {
+  if (o.variadic) {
+    order.clear();
+    return 0;
+  }
+  if (positional.size() > o.params.size()) return -1;
+  order.assign(o.params.size(), -1);
+  for (size_t i = 0; i < positional.size(); ++i) order[i] = int(i);
+  for (size_t k = 0; k < named.size(); ++k) {
+    auto it = std::find_if(o.params.begin(), o.params.end(), [&](const Param& p) { return p.name == named[k].first; });
+    if (it == o.params.end() || order[size_t(it - o.params.begin())] != -1) return -1;
+    order[size_t(it - o.params.begin())] = int(positional.size() + k);
+  }
+  int cost = 0;
+  for (size_t i = 0; i < o.params.size(); ++i) {
+    if (order[i] < 0) {
+      if (!o.params[i].has_default) return -1;
+      continue;
+    }
+    const size_t a = size_t(order[i]);
+    const Type& at = a < positional.size() ? positional[a] : named[a - positional.size()].second;
+    int c;
+    if (o.params[i].type.kind == Kind::Error && o.params[i].type.array) c = at.array ? 0 : -1;  // any array
+    else if (at.kind == Kind::Error && at.array && !o.params[i].type.array) c = -1;  // an empty list is no scalar
+    else c = conversion_cost(at, o.params[i].type);
+    if (c < 0) return -1;
+    cost += c;
+  }
+  return cost;
+}
+
 const Overload* resolve_overload(const Builtin& b, const std::vector<Type>& positional,
                                  const std::vector<std::pair<std::string, Type>>& named, std::vector<int>& order,
                                  std::string& why, const std::string& what) {
   const Overload* best = nullptr;
   int best_cost = 1 << 30;
   bool ambiguous = false;
-  std::vector<int> best_order;
+  std::vector<int> best_order, ord;
   for (const Overload& o : b.overloads) {
+    const int cost = overload_cost(o, positional, named, ord);
     if (o.variadic) {
       order.clear();
       return &o;
     }
-    std::vector<int> ord(o.params.size(), -1);
-    if (positional.size() > o.params.size()) continue;
-    bool ok = true;
-    for (size_t i = 0; i < positional.size(); ++i) ord[i] = int(i);
-    for (size_t k = 0; k < named.size() && ok; ++k) {
-      auto it =
-          std::find_if(o.params.begin(), o.params.end(), [&](const Param& p) { return p.name == named[k].first; });
-      if (it == o.params.end() || ord[size_t(it - o.params.begin())] != -1) ok = false;
-      else ord[size_t(it - o.params.begin())] = int(positional.size() + k);
-    }
-    int cost = 0;
-    for (size_t i = 0; i < o.params.size() && ok; ++i) {
-      if (ord[i] < 0) {
-        ok = o.params[i].has_default;
-        continue;
-      }
-      const size_t a = size_t(ord[i]);
-      const Type& at = a < positional.size() ? positional[a] : named[a - positional.size()].second;
-      int c;
-      if (o.params[i].type.kind == Kind::Error && o.params[i].type.array) c = at.array ? 0 : -1;  // any array
-      else if (at.kind == Kind::Error && at.array && !o.params[i].type.array) c = -1;  // an empty list is no scalar
-      else c = conversion_cost(at, o.params[i].type);
-      if (c < 0) ok = false;
-      cost += c;
-    }
-    if (!ok) continue;
+    if (cost < 0) continue;
     if (cost < best_cost) {
       best = &o;
       best_cost = cost;
@@ -689,6 +697,20 @@ Value convert(const Value& v, const Type& from, const Type& to) {
     case Kind::MatrixField: return as_field(v);
     default: return v;
   }
+}
+
+int host_conversion_cost(const Type& from, const Type& to) {
+  const int cost = conversion_cost(from, to);
+  if (cost >= 0 || !from.array || !to.array || from.is_error() || to.is_error()) return cost;
+  return conversion_cost(from.element(), to.element());
+}
+
+Value convert_host(const Value& v, const Type& from, const Type& to) {
+  if (!from.array || !to.array || from.kind == to.kind || from.is_error() || to.is_error()) return convert(v, from, to);
+  auto converted = std::make_shared<Array>();
+  converted->reserve(v.as_array()->size());
+  for (const Value& e : *v.as_array()) converted->push_back(convert(e, from.element(), to.element()));
+  return converted;
 }
 
 std::string format_value(const Value& v, const Type& t) {

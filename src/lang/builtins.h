@@ -141,6 +141,10 @@ void register_particle_builtins(Registry& r);  // builtins_particles.cpp
 const Overload* resolve_overload(const Builtin& b, const std::vector<Type>& positional,
                                  const std::vector<std::pair<std::string, Type>>& named, std::vector<int>& order,
                                  std::string& why, const std::string& what);
+// One overload's cost for these argument types by that rule (the sum of the promotions),
+// with `order` as above; -1 when it does not take them.
+int overload_cost(const Overload& o, const std::vector<Type>& positional,
+                  const std::vector<std::pair<std::string, Type>>& named, std::vector<int>& order);
 
 // What an overload's implementation receives (CallArgs::values): for each parameter the
 // argument `order` names (resolve_overload's), converted to the parameter's type, or its
@@ -159,6 +163,13 @@ Storage storage_named(const std::string& s);  // "auto", "dense", "sparse"
 // Converts a value of type `from` to `to` along the promotion ladder (int -> float ->
 // scalarfield, vector -> vectorfield, matrix -> matrixfield).
 Value convert(const Value& v, const Type& from, const Type& to);
+
+// A host's value (a Python list) as a parameter of type `to`: as convert, and an array
+// also element by element up its ladder (a list of floats is a scalarfield[] where one is
+// wanted; a script's float[] variable is not: scripts have no such conversion). -1 when
+// it does not convert.
+int host_conversion_cost(const Type& from, const Type& to);
+Value convert_host(const Value& v, const Type& from, const Type& to);
 
 // print's formatting: floats as the shortest decimal that reads back as the same
 // float32, vectors as (x, y, z), matrices as

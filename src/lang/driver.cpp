@@ -57,6 +57,27 @@ uint64_t job_identity(const std::string& text, const ScriptOptions& o) {
                    h);
 }
 
+// A param given by a host takes the first of its readings (the value, then its
+// alternatives) that converts to the param's declared type, arrays element by element;
+// the checker reports a value that fits none, as its first reading.
+void choose_param_readings(const Script& prog, const std::map<std::string, std::vector<TypedValue>>& alternatives,
+                           std::map<std::string, TypedValue>& values) {
+  for (const StmtPtr& s : prog.statements) {
+    if (s->k != Stmt::K::VarDecl || !s->decl->param) continue;
+    const auto given = values.find(s->decl->name);
+    if (given == values.end() || conversion_cost(given->second.type, s->decl->type) >= 0) continue;
+    std::vector<TypedValue> readings = {given->second};
+    if (const auto alt = alternatives.find(s->decl->name); alt != alternatives.end())
+      readings.insert(readings.end(), alt->second.begin(), alt->second.end());
+    const Type& declared = s->decl->type;
+    for (const TypedValue& reading : readings)
+      if (host_conversion_cost(reading.type, declared) >= 0) {
+        given->second = {convert_host(reading.value, reading.type, declared), declared};
+        break;
+      }
+  }
+}
+
 }  // namespace
 
 int run_script_text(const std::string& path, const std::string& text, const ScriptOptions& options, std::ostream& out,
@@ -89,8 +110,10 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
     d->type = hv.type;
     prog.host_globals.push_back(std::move(d));
   }
+  std::map<std::string, TypedValue> param_values = options.param_values;
+  choose_param_readings(prog, options.param_alternatives, param_values);
   std::map<std::string, Type> param_types;
-  for (const auto& [name, pv] : options.param_values) param_types[name] = pv.type;
+  for (const auto& [name, pv] : param_values) param_types[name] = pv.type;
   if (!diags.has_errors())
     check_script(prog, diags, options.overrides, param_types, options.variables || options.last_value);
   // Errors go to `err`, or to options.failure when the caller reports them itself.
@@ -119,7 +142,7 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   ro.overrides = options.overrides;
   ro.render = options.render;
   ro.render.job = job_identity(text, options);
-  ro.param_values = options.param_values;
+  ro.param_values = std::move(param_values);
   ro.host_values = options.host_values;
   ro.variables = options.variables;
   ro.last_value = options.last_value;
@@ -181,6 +204,25 @@ const std::vector<LibraryFunction>& library_functions() {
     return found;
   }();
   return all;
+}
+
+const Builtin* library_overloads(const std::string& name) {
+  static const std::map<std::string, Builtin> all = [] {
+    Diagnostics diags;
+    const Script library =
+        parse_script("<library>", "", diags, [](const std::string&) { return std::optional<std::string>(); });
+    std::map<std::string, Builtin> found;
+    for (const auto& f : library.funcs) {
+      Builtin& b = found[f->name];
+      b.name = f->name;
+      Overload& o = b.overloads.emplace_back();
+      o.result = f->result;
+      for (const VarDecl& p : f->params) o.params.push_back(param(p.name, p.type));
+    }
+    return found;
+  }();
+  const auto it = all.find(name);
+  return it == all.end() ? nullptr : &it->second;
 }
 
 bool print_help(const std::string& name, std::ostream& out) {

@@ -28,6 +28,10 @@ struct ScriptOptions {
   // script as globals), and where the run's top-level variables, its last top-level
   // expression's value and its first error go.
   std::map<std::string, TypedValue> param_values;
+  // Other readings of a param value, in order (a Python [1, 2, 3] is a vector or an
+  // int[]): the param takes the first of its value and these that converts to its
+  // declared type (host_conversion_cost).
+  std::map<std::string, std::vector<TypedValue>> param_alternatives;
   std::map<std::string, TypedValue> host_values;
   std::map<std::string, TypedValue>* variables = nullptr;
   TypedValue* last_value = nullptr;
@@ -62,6 +66,10 @@ struct LibraryFunction {
   std::string file;  // "nacelle.felt"
 };
 const std::vector<LibraryFunction>& library_functions();
+// The library's overloads of `name` as a builtin's (parameter types, no implementation),
+// for a host's overload resolution (resolve_overload, overload_cost); nullptr if the
+// library has no function of that name.
+const Builtin* library_overloads(const std::string& name);
 
 // `felt help` (all builtins, one line each) and `felt help NAME` (a builtin or a
 // library function); false if unknown.

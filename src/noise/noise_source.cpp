@@ -61,10 +61,11 @@ void NoiseSource::eval(int order, const float* x, const float* y, const float* z
 }
 
 void NoiseSource::bounds(const Bound& x, const Bound& y, const Bound& z, Bound* out) const {
+  // Both noises are 0 at a position that is not finite (perlin_noise, worley_noise), so
+  // neither is ever NaN, whatever its position's bounds.
+  out[0] = {Interval(lower_bound(), upper_bound()), false};
   const auto unbounded = [](const Bound& b) { return b.nan || std::isinf(b.v.lo) || std::isinf(b.v.hi); };
-  const bool bad = unbounded(x) || unbounded(y) || unbounded(z);
-  out[0] = {Interval(lower_bound(), upper_bound()), bad};
-  if (kind_ == NoiseKind::Perlin && !bad) {
+  if (kind_ == NoiseKind::Perlin && !(unbounded(x) || unbounded(y) || unbounded(z))) {
     const float lo[3] = {x.v.lo, y.v.lo, z.v.lo}, hi[3] = {x.v.hi, y.v.hi, z.v.hi};
     perlin_bounds(perm_, lo, hi, out[0].v.lo, out[0].v.hi);
   }

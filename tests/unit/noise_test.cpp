@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "field/eval_interval.h"
+#include "field/evaluate.h"
 #include "noise/noise_fields.h"
 #include "noise/perlin.h"
 #include "noise/worley.h"
@@ -44,6 +46,30 @@ TEST(Perlin, BoundedAndContinuous) {
   EXPECT_LE(hi, NoiseSource::get(NoiseKind::Perlin, 7)->upper_bound());
   EXPECT_LT(lo, -0.6f);  // and it does use its range
   EXPECT_GT(hi, 0.6f);
+}
+
+TEST(Noise, NeverNaNSoUnboundedBoxesHaveFiniteBounds) {
+  // A position that is not finite gives 0 (the derivatives too).
+  const auto& p = perlin_reference_permutation();
+  EXPECT_EQ(perlin_noise(p, INFINITY, 0.5f, 0.25f), 0.0f);
+  EXPECT_EQ(perlin_noise(p, NAN, 0.5f, 0.25f), 0.0f);
+  float w[4];
+  worley_noise(7, 0.5f, -INFINITY, NAN, 1, w);
+  EXPECT_EQ(w[0], 0.0f);
+  // So bounds over all space (upperbound(f) of scripts, the cloud library's reach) are
+  // the noise's range, not "may be NaN", through any scaling of the position, and so is
+  // the bound over a position that may be NaN (log of x over [-1, 1]).
+  const Field maybe_nan_position = make_vector(log(component(identity(), 0)), 0.0f, 0.0f);
+  for (const Field& f : {perlin(7), compose(perlin(7), identity() * Field(8.0f)), Field(0.05f) * abs(perlin(3)),
+                         worley(2), compose(perlin(7), maybe_nan_position)}) {
+    const Tape tape = compile({f});
+    IntervalEvaluator iv(tape);
+    Bound b;
+    iv.eval(Interval(-INFINITY, INFINITY), Interval(-INFINITY, INFINITY), Interval(-INFINITY, INFINITY), &b);
+    EXPECT_FALSE(b.nan);
+    EXPECT_GE(b.v.lo, -1.05f);
+    EXPECT_LE(b.v.hi, 1.7321f);
+  }
 }
 
 TEST(Perlin, SeedsGiveDifferentNoiseAndSeedZeroIsTheReference) {
