@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 
 #include "grid/cache.h"
@@ -121,10 +122,25 @@ Mesh levelset_to_mesh(const Field& levelset, const Domain& domain) {
   auto vdb = openvdb::FloatGrid::create(0.0f);
   vdb->setTransform(transform_of(domain));
   {
+    // A NaN sample has no side of the surface: the mesh around it would be arbitrary (an
+    // all-NaN level set gave an empty shape without a word), so it is an error naming it.
     auto acc = vdb->getAccessor();
+    int64_t nan_samples = 0, first[3] = {0, 0, 0};
     for (int64_t k = 0; k < g->nz(); ++k)
       for (int64_t j = 0; j < g->ny(); ++j)
-        for (int64_t i = 0; i < g->nx(); ++i) acc.setValue(openvdb::Coord(int(i), int(j), int(k)), -g->at(i, j, k));
+        for (int64_t i = 0; i < g->nx(); ++i) {
+          const float v = g->at(i, j, k);
+          if (std::isnan(v) && nan_samples++ == 0) first[0] = i, first[1] = j, first[2] = k;
+          acc.setValue(openvdb::Coord(int(i), int(j), int(k)), -v);
+        }
+    if (nan_samples > 0) {
+      const Vec3 p = g->domain().cell_center(first[0], first[1], first[2]);
+      char at[96];
+      std::snprintf(at, sizeof at, "(%g, %g, %g)", double(p.x), double(p.y), double(p.z));
+      throw Error("ls2shape: the level set is NaN at " + std::to_string(nan_samples) + " of its " +
+                  std::to_string(g->nx() * g->ny() * g->nz()) + " samples, the first at " + at +
+                  ": a NaN sample has no side of the surface");
+    }
   }
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec3I> tris;

@@ -23,14 +23,12 @@ void GridLeaf::eval(int order, const float* x, const float* y, const float* z, s
 }
 
 void GridLeaf::bounds(const Bound& x, const Bound& y, const Bound& z, Bound* out) const {
-  // A NaN position reads the background, which the bounds of an unbounded box include.
-  const bool nan_pos = x.nan || y.nan || z.nan;
-  const Interval bx = nan_pos ? Interval::everything() : x.v, by = nan_pos ? Interval::everything() : y.v,
-                 bz = nan_pos ? Interval::everything() : z.v;
+  // A NaN position reads NaN (sample_grid); the other positions are those of the box.
+  const bool nan_position = x.nan || y.nan || z.nan;
   for (int c = 0; c < grid_->components(); ++c) {
     bool nan = false;
-    out[c].v = grid_value_bounds(*grid_, interpolation_, c, bx, by, bz, nan);
-    out[c].nan = nan;
+    out[c].v = grid_value_bounds(*grid_, interpolation_, c, x.v, y.v, z.v, nan);
+    out[c].nan = nan || nan_position;
   }
 }
 

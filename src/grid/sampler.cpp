@@ -198,12 +198,16 @@ inline Index index_of(const Domain::Affine& t, float px, float py, float pz) {
           t.a.m[2][0] * px + t.a.m[2][1] * py + t.a.m[2][2] * pz + t.b.z};
 }
 
-// The background at point p, with a zero gradient.
+// What a grid reads outside its cells at point p: the background with a zero gradient,
+// or NaN (value and gradient) at a NaN position, which is nowhere. A position infinitely
+// far (or made NaN only by a rotated domain's 0 * inf) is outside.
+inline bool nan_position(float x, float y, float z) { return std::isnan(x) || std::isnan(y) || std::isnan(z); }
+
 template <int NC>
-inline void put_background(const GridData& g, int order, float* const* out, size_t p) {
-  for (int c = 0; c < NC; ++c) out[c][p] = g.background(c);
+inline void put_outside(const GridData& g, int order, float* const* out, size_t p, bool nan) {
+  for (int c = 0; c < NC; ++c) out[c][p] = nan ? NAN : g.background(c);
   if (order > 0)
-    for (int c = NC; c < NC * 4; ++c) out[c][p] = 0;
+    for (int c = NC; c < NC * 4; ++c) out[c][p] = nan ? NAN : 0.0f;
 }
 
 template <int Taps, int NC, class Cells>
@@ -215,13 +219,12 @@ void sample_points(const GridData& g, int order, const float* x, const float* y,
   const bool periodic = g.periodic();
   for (size_t p = 0; p < n; ++p) {
     const auto [u, v, w] = index_of(t, x[p], y[p], z[p]);
-    // Written so NaN (and, for a periodic grid, infinity) fails the test and reads as
-    // background.
+    // Written so NaN (and, for a periodic grid, infinity) fails the test.
     const bool inside = periodic ? std::isfinite(u) && std::isfinite(v) && std::isfinite(w)
                                  : u >= -0.5f && u <= float(nx) - 0.5f && v >= -0.5f && v <= float(ny) - 0.5f &&
                                        w >= -0.5f && w <= float(nz) - 0.5f;
     if (!inside) {
-      put_background<NC>(g, order, out, p);
+      put_outside<NC>(g, order, out, p, nan_position(x[p], y[p], z[p]));
       continue;
     }
     Axis<Taps> ax, ay, az;
@@ -247,8 +250,8 @@ void sample_extrapolating(const GridData& g, int order, const float* x, const fl
   const Cells cells(g);
   for (size_t p = 0; p < n; ++p) {
     const auto [u, v, w] = index_of(t, x[p], y[p], z[p]);
-    if (!(std::isfinite(u) && std::isfinite(v) && std::isfinite(w))) {  // NaN reads the background
-      put_background<NC>(g, order, out, p);
+    if (!(std::isfinite(u) && std::isfinite(v) && std::isfinite(w))) {
+      put_outside<NC>(g, order, out, p, nan_position(x[p], y[p], z[p]));
       continue;
     }
     Axis<Taps> ax, ay, az;
@@ -306,7 +309,7 @@ void sample_linear_scalar(const GridData& g, const float* x, const float* y, con
   for (size_t p = 0; p < n; ++p) {
     const auto [u, v, w] = index_of(t, x[p], y[p], z[p]);
     if (!(u >= -0.5f && u <= hx && v >= -0.5f && v <= hy && w >= -0.5f && w <= hz)) {
-      out[p] = bg;
+      out[p] = nan_position(x[p], y[p], z[p]) ? NAN : bg;
       continue;
     }
     const float cu = std::clamp(u, 0.0f, lx), cv = std::clamp(v, 0.0f, ly), cw = std::clamp(w, 0.0f, lz);

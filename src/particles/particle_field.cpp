@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
@@ -55,6 +56,12 @@ ParticleField::ParticleField(const std::vector<Vec3>& positions, const std::vect
     const Vec3& p = positions[i];
     if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)))
       throw Error("particle " + std::to_string(i) + " has a position that is not finite");
+    if (std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}) > kMostParticleCoordinate) {
+      char at[96];
+      std::snprintf(at, sizeof at, "(%g, %g, %g)", double(p.x), double(p.y), double(p.z));
+      throw Error("particle " + std::to_string(i) + " at " + at + " is more than 1e18 from the origin, beyond what " +
+                  "a particle field indexes");
+    }
     for (int c = 0; c < components; ++c)
       if (!std::isfinite(values[i * size_t(components) + size_t(c)]))
         throw Error("particle " + std::to_string(i) + " has a " + what_ + " that is not finite");
@@ -71,15 +78,21 @@ ParticleField::ParticleField(const std::vector<Vec3>& positions, const std::vect
   // Cells of half the largest radius: a query scans the rows of cells within a radius,
   // about 12 r^3 of particles instead of 27 r^3 with cells of a radius. Coarser when the
   // particles are spread so thinly that the cells would outnumber them 8 to 1.
+  // The count is taken in double before any conversion: particles 1e18 apart with a
+  // radius of 1e-12 ask for 1e30 cells per axis, and the loop coarsens them (a few hundred
+  // steps at most) until they fit.
   cell_ = max_radius_;
   for (;;) {
-    origin_ = lo - Vec3(max_radius_ + cell_);  // padded: beyond the cells the field is 0
-    double cells = 1;
+    double cells = 1, span[3];
     for (int a = 0; a < 3; ++a) {
-      dims_[size_t(a)] = int64_t(std::floor((hi[a] - lo[a] + 2 * (max_radius_ + cell_)) / cell_)) + 1;
-      cells *= double(dims_[size_t(a)]);
+      span[a] = std::floor((double(hi[a]) - double(lo[a]) + 2 * (double(max_radius_) + cell_)) / cell_) + 1;
+      cells *= span[a];
     }
-    if (cells <= 8.0 * double(n) + 65536) break;
+    if (cells <= 8.0 * double(n) + 65536) {
+      origin_ = lo - Vec3(max_radius_ + cell_);  // padded: beyond the cells the field is 0
+      for (int a = 0; a < 3; ++a) dims_[size_t(a)] = int64_t(span[a]);
+      break;
+    }
     cell_ *= 1.26f;
   }
   const int64_t cells = dims_[0] * dims_[1] * dims_[2];

@@ -74,6 +74,7 @@ ParticleSet read_ply_particles(const std::string& path) {
       stems.push_back(name.substr(0, name.size() - 2));
   for (const std::string& s : stems) take(s, {s + "_x", s + "_y", s + "_z"});
   for (auto& [name, values] : m.attributes) p.scalars[name] = std::move(values);
+  p.validate();
   return p;
 }
 

@@ -3,6 +3,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 
 #include "util/error.h"
 
@@ -10,10 +11,17 @@ namespace felt {
 
 namespace {
 
+// The first 20 names, then how many more: a message stays readable for any set.
 std::string attribute_names(const ParticleSet& p) {
+  constexpr size_t kMostNamed = 20;
   std::string s;
-  for (const auto& [n, v] : p.scalars) s += (s.empty() ? "" : ", ") + n;
-  for (const auto& [n, v] : p.vectors) s += (s.empty() ? "" : ", ") + n + " (vector)";
+  size_t named = 0;
+  auto add = [&](const std::string& n, const char* kind) {
+    if (named++ < kMostNamed) s += (s.empty() ? "" : ", ") + n + kind;
+  };
+  for (const auto& [n, v] : p.scalars) add(n, "");
+  for (const auto& [n, v] : p.vectors) add(n, " (vector)");
+  if (named > kMostNamed) s += " and " + std::to_string(named - kMostNamed) + " more";
   return s.empty() ? "none" : s;
 }
 
@@ -39,6 +47,10 @@ void check_name(const ParticleSet& p, const std::string& name, size_t size, bool
                 " particles");
   if (vector ? p.scalars.count(name) : p.vectors.count(name))
     throw Error("attribute '" + name + "' is already a " + (vector ? "scalar" : "vector") + " attribute");
+  if (!p.scalars.count(name) && !p.vectors.count(name) &&
+      p.scalars.size() + p.vectors.size() >= kMostParticleAttributes)
+    throw Error("attribute '" + name + "': the particles already carry " + std::to_string(kMostParticleAttributes) +
+                " attributes, the most supported");
 }
 
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
@@ -82,6 +94,9 @@ void ParticleSet::validate() const {
     if (v.size() != count()) throw Error("attribute '" + n + "' has the wrong number of values");
   for (const auto& [n, v] : vectors)
     if (v.size() != count()) throw Error("attribute '" + n + "' has the wrong number of values");
+  if (scalars.size() + vectors.size() > kMostParticleAttributes)
+    throw Error("the particles carry " + std::to_string(scalars.size() + vectors.size()) + " attributes; at most " +
+                std::to_string(kMostParticleAttributes) + " are supported");
 }
 
 std::string ParticleSet::describe() const {
@@ -95,18 +110,26 @@ std::string ParticleSet::describe() const {
 }
 
 std::vector<float> particle_radii(const ParticleSet& p, float radius, const std::string& who) {
+  auto usable = [](float r) { return r >= kLeastParticleRadius && r <= kMostParticleRadius; };
+  auto text = [](float r) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%g", double(r));
+    return std::string(s);
+  };
+  const std::string range =
+      "radii must lie between " + text(kLeastParticleRadius) + " and " + text(kMostParticleRadius);
   std::vector<float> r;
   if (radius > 0 || !p.scalars.count("radius")) {
     if (!(radius > 0) || !std::isfinite(radius))
       throw Error(who + ": the particles have no 'radius' attribute, so give radius = a positive number");
+    if (!usable(radius)) throw Error(who + ": radius " + text(radius) + " is out of range: " + range);
     r.assign(p.count(), radius);
     return r;
   }
   r = p.scalars.at("radius");
   for (size_t i = 0; i < r.size(); ++i)
-    if (!(r[i] > 0) || !std::isfinite(r[i]))
-      throw Error(who + ": particle " + std::to_string(i) + " has radius " + std::to_string(r[i]) +
-                  "; radii must be positive and finite");
+    if (!usable(r[i]))
+      throw Error(who + ": particle " + std::to_string(i) + " has radius " + text(r[i]) + "; " + range);
   return r;
 }
 

@@ -31,8 +31,8 @@ struct ParticleSet {
 
   // The particles whose `keep` entry is true, attributes and order kept.
   ParticleSet subset(const std::vector<bool>& keep) const;
-  // Throws felt::Error naming the first particle with a non-finite position, and the
-  // first inconsistent attribute size.
+  // Throws felt::Error naming the first particle with a non-finite position, the first
+  // inconsistent attribute size, or more than kMostParticleAttributes attributes.
   void validate() const;
   // "12 particles (density, radius; velocity)"
   std::string describe() const;
@@ -40,8 +40,19 @@ struct ParticleSet {
 
 using ParticlesRef = std::shared_ptr<const ParticleSet>;
 
+// Attributes a particle set may carry, scalars and vectors together: far more than any
+// simulation writes, and few enough for OpenVDB, whose point grids add attributes one
+// at a time at a cost that grows with those already there (20000 took minutes to write).
+constexpr size_t kMostParticleAttributes = 1024;
+
 // A per-particle radius: the "radius" attribute, or `radius` for all where it is
-// positive (it then overrides the attribute). Every radius must be positive and finite.
+// positive (it then overrides the attribute). Every radius must lie in
+// [kLeastParticleRadius, kMostParticleRadius]: the kernels divide by r^2 in float, and a
+// radius far below the particles' spacing would ask for more index cells than exist.
+constexpr float kLeastParticleRadius = 1e-12f, kMostParticleRadius = 1e12f;
 std::vector<float> particle_radii(const ParticleSet& p, float radius, const std::string& who);
+// Particle fields index positions within kMostParticleCoordinate of the origin (the
+// squared distances of their kernels stay finite); felt::Error naming the first beyond.
+constexpr float kMostParticleCoordinate = 1e18f;
 
 }  // namespace felt

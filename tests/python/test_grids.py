@@ -86,6 +86,17 @@ def test_periodic_and_extrapolating_caches_from_arrays():
     assert p((0.125, 0, 0)) == p((2.125, 0, 0))
 
 
+def test_a_cache_reads_nan_at_a_nan_point_whatever_its_outside():
+    values = np.asfortranarray(D.centres()[..., 0] * 2 + 1)
+    for outside in ("background", "extrapolate", "periodic"):
+        f = felt.cache_from_array(values, D, background=5, outside=outside).read()
+        got = f(np.array([[np.nan, 0, 0], [0.125, 0, 0], [np.inf, 0, 0]], np.float32))
+        assert np.isnan(got[0]) and np.isfinite(got[1]), outside
+        assert np.isnan(f.gradient(np.array([[0, np.nan, 0]], np.float32))).all(), outside
+        if outside != "extrapolate":
+            assert got[2] == 5  # infinitely far is outside: the background
+
+
 def test_vdb_round_trip():
     f = felt.sphere((0, 0, 0), 1.2) + felt.compose(felt.perlin(), 2 * x)
     c = felt.scalarcache(D)

@@ -1,8 +1,11 @@
 // grid/: cachewrite and cacheread, interpolation, background, rotation, limits.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
+#include "field/eval_interval.h"
+#include "field/evaluate.h"
 #include "grid/cache.h"
 #include "noise/noise_fields.h"
 #include "test_util.h"
@@ -64,9 +67,22 @@ TEST(Cache, BackgroundOutsideTheDomain) {
   EXPECT_EQ(p.s({-0.01f, 0.5f, 0.5f}), -3.0f);
   EXPECT_EQ(p.s({0.5f, 1.01f, 0.5f}), -3.0f);
   EXPECT_EQ(p.s({0.5f, 0.5f, 50}), -3.0f);
-  EXPECT_EQ(p.s({std::nanf(""), 0.5f, 0.5f}), -3.0f);
+  EXPECT_EQ(p.s({INFINITY, 0.5f, 0.5f}), -3.0f);  // infinitely far is outside
+  // A NaN position is nowhere: it reads NaN, and so does its gradient, as arithmetic on
+  // it would (it read the background once, which hid the NaN from what came after).
+  EXPECT_TRUE(std::isnan(p.s({std::nanf(""), 0.5f, 0.5f})));
+  const Vec3 nan_gradient = g.v({0.5f, std::nanf(""), 0.5f});
+  EXPECT_TRUE(std::isnan(nan_gradient.x) && std::isnan(nan_gradient.y) && std::isnan(nan_gradient.z));
   EXPECT_EQ(g.v({2, 2, 2}), Vec3(0, 0, 0));
   EXPECT_NE(p.s({0.5f, 0.5f, 0.5f}), -3.0f);
+  // Its bounds say so where the position may be NaN (log of x over [-1, 1]).
+  Bound b;
+  IntervalEvaluator(compile({compose(c, make_vector(log(x0()), 0.5f, 0.5f))}))
+      .eval(Interval(-1, 1), Interval(0, 1), Interval(0, 1), &b);
+  EXPECT_TRUE(b.nan);
+  IntervalEvaluator(compile({compose(c, make_vector(exp(x0()), 0.5f, 0.5f))}))
+      .eval(Interval(-1, 1), Interval(0, 1), Interval(0, 1), &b);
+  EXPECT_FALSE(b.nan);
 }
 
 TEST(Cache, VectorCacheAndItsGradient) {
@@ -152,7 +168,7 @@ TEST(Cache, PeriodicGridsTileSpaceAndInterpolateAcrossTheSeam) {
     const float fdx = (v.s(seam + Vec3(h, 0, 0)) - v.s(seam - Vec3(h, 0, 0))) / (2 * h);
     EXPECT_NEAR(g.v(seam).x, fdx, 2e-2f);
     EXPECT_GT(std::fabs(fdx), 1.0f);  // sin(pi x) has slope pi at 0
-    EXPECT_EQ(v.s({std::nanf(""), 0.5f, 0.5f}), -5.0f);
+    EXPECT_TRUE(std::isnan(v.s({std::nanf(""), 0.5f, 0.5f})));
     EXPECT_EQ(v.s({INFINITY, 0.5f, 0.5f}), -5.0f);
   }
 }
@@ -189,6 +205,7 @@ TEST(Cache, ExtrapolatingCachesReproduceAffineMapsEverywhere) {
   }
   Probe held(grid_field(sample_to_grid(affine, d)));
   EXPECT_EQ(held.v({5, 5, 5}), Vec3(0, 0, 0));
+  EXPECT_TRUE(std::isnan(Probe(grid_field(grid)).v({std::nanf(""), 0, 0}).y));  // NaN reads NaN here too
   // A curved field: outside, the gradient is the derivative of the extrapolated values
   // (central differences), mixed terms included; across the hull's faces it is
   // continuous.

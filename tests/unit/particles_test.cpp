@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "field/eval_interval.h"
+#include "geom/mesh_io.h"
 #include "grid/cache.h"
 #include "grid/sampler.h"
 #include "grid/vdb_io.h"
@@ -221,6 +222,30 @@ TEST(ParticleField, RejectsBadParticles) {
   EXPECT_THROW(p.set_vector("density", {Vec3(0), Vec3(0)}), Error);  // already a scalar
 }
 
+// Radii far below the spacing and particles far apart coarsen the index's cells (its
+// count was once converted from a float past int64's range); the values stay the
+// kernel sum's. Beyond the documented ranges they are refused by name.
+TEST(ParticleField, ExtremeRadiiAndExtentsIndexOrAreRefused) {
+  ParticleSet p;
+  p.positions = {Vec3(0, 0, 0), Vec3(1e17f, -1e17f, 1e17f), Vec3(0.5f, 0, 0)};
+  p.set_scalar("density", {1, 2, 3});
+  for (float radius : {kLeastParticleRadius, 0.25f, 0.6f, kMostParticleRadius}) {
+    p.set_scalar("radius", {radius, radius, radius});
+    test::Probe f(particle_field(p, "density", 0));
+    for (const Vec3& x : {Vec3(0, 0, 0), Vec3(0.3f, 0.05f, 0), Vec3(0.5f, 0, 0), Vec3(1e17f, -1e17f, 1e17f)}) {
+      const Brute b = brute(p, x);
+      EXPECT_NEAR(f.s(x), b.value, 2e-5 * (1 + std::fabs(b.value))) << radius << " at " << x.x;
+    }
+    if (radius < 0.25f) {
+      EXPECT_EQ(f.s(Vec3(0, 0, 0)), 1.0f);  // its own kernel's centre alone
+    }
+  }
+  for (float radius : {kLeastParticleRadius / 2, kMostParticleRadius * 2, 1e-30f})
+    EXPECT_THROW(particle_field(p, "density", radius), Error) << radius;
+  p.positions[1] = Vec3(0, 3e38f, 0);
+  EXPECT_THROW(particle_field(p, "density", 0.1f), Error);
+}
+
 class ParticleFiles : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -259,6 +284,29 @@ TEST_F(ParticleFiles, PlyAndVdbRoundTripsKeepEveryAttribute) {
   EXPECT_THROW(read_particles(vdb, "nothere"), Error);
   EXPECT_THROW(read_particles((dir_ / "missing.vdb").string()), Error);
   EXPECT_THROW(write_particles((dir_ / "p.txt").string(), p), Error);
+}
+
+// OpenVDB adds point attributes one at a time at a cost growing with those present:
+// 20000 of them took minutes to write, so sets carry at most kMostParticleAttributes.
+TEST_F(ParticleFiles, AttributeCountsAreBoundedByTheirCost) {
+  ParticleSet p;
+  p.positions = {Vec3(0, 0, 0), Vec3(1, 0.5f, 0.25f)};
+  for (size_t i = 0; i + 1 < kMostParticleAttributes; ++i) p.set_scalar("a" + std::to_string(i), {float(i), 0.5f});
+  p.set_vector("w", {Vec3(1, 2, 3), Vec3(4, 5, 6)});
+  const std::string vdb = (dir_ / "many.vdb").string(), ply = (dir_ / "many.ply").string();
+  write_particles(vdb, p);
+  expect_same(p, read_particles(vdb), 2e-7f);
+  EXPECT_THROW(p.set_scalar("one_more", {0, 0}), Error);
+  p.set_scalar("a0", {7, 7});  // replacing one is not adding one
+  write_particles(ply, p);     // the vector's components come back as one vector
+  expect_same(p, read_particles(ply), 0);
+  Mesh more;  // a .ply of more properties is refused on reading
+  more.vertices = p.positions;
+  for (size_t i = 0; i <= kMostParticleAttributes; ++i) more.attributes["b" + std::to_string(i)] = {1, 2};
+  write_mesh(ply, more);
+  EXPECT_THROW(read_particles(ply), Error);
+  p.scalars["one_more"] = {0, 0};  // past set_scalar's check: writing refuses it
+  EXPECT_THROW(write_particles((dir_ / "more.vdb").string(), p), Error);
 }
 
 TEST_F(ParticleFiles, CorruptFilesAreRefusedWithAMessage) {
