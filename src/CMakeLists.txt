@@ -69,7 +69,7 @@ add_custom_command(
   DEPENDS ${FELT_STDLIB_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_stdlib.cmake
   COMMENT "Embedding the FELT standard library")
 felt_layer(lang
-  SOURCES lang/ast.cpp lang/source.cpp lang/lexer.cpp lang/parser.cpp lang/types.cpp lang/checker.cpp lang/builtins.cpp
+  SOURCES lang/ast.cpp lang/source.cpp lang/lexer.cpp lang/parser.cpp lang/types.cpp lang/value.cpp lang/checker.cpp lang/builtins.cpp
           lang/interpreter.cpp lang/param_value.cpp lang/driver.cpp lang/builtins_render.cpp lang/builtins_shape.cpp lang/builtins_fluid.cpp lang/builtins_particles.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/stdlib_data.cpp
   LAYERS render particles geom fluid noise image grid field math util)

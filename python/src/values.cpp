@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <cstring>
 
 #include "geom/mesh.h"
 #include "grid/cache.h"
@@ -79,8 +80,7 @@ std::string shape_text(const py::array& a) {
 // element converts to (ints and floats give float[], a number among fields a
 // scalarfield[]).
 TypedValue make_array(std::vector<TypedValue> elems) {
-  auto array = std::make_shared<lang::Array>();
-  if (elems.empty()) return {array, Type(Kind::Error, true)};  // fits any array parameter
+  if (elems.empty()) return {std::make_shared<lang::Array>(), Type(Kind::Error, true)};  // fits any array parameter
   Type common = elems[0].type;
   for (const TypedValue& e : elems) {
     if (e.type.array) throw py::type_error("FELT has no arrays of arrays");
@@ -92,6 +92,7 @@ TypedValue make_array(std::vector<TypedValue> elems) {
     throw py::type_error("the elements of an array must share one type; got a " + type_name(common) + " and a " +
                          type_name(e.type));
   }
+  auto array = std::make_shared<lang::Array>(common.kind);
   array->reserve(elems.size());
   for (const TypedValue& e : elems) array->push_back(lang::convert(e.value, e.type, common));
   return {array, Type(common.kind, true)};
@@ -103,23 +104,21 @@ TypedValue array_value(const py::array& a) {
   if (!integer && !real)
     throw py::type_error("FELT takes arrays of numbers; got an array of dtype " +
                          py::str(a.dtype()).cast<std::string>());
-  auto array = std::make_shared<lang::Array>();
   if (a.ndim() == 1) {
     if (integer) {
       const auto v = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
-      for (py::ssize_t i = 0; i < v.shape(0); ++i) array->push_back(v.at(i));
-      return {array, Type(Kind::Int, true)};
+      return {std::make_shared<lang::Array>(std::vector<int64_t>(v.data(), v.data() + v.shape(0))),
+              Type(Kind::Int, true)};
     }
     const auto v = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
-    for (py::ssize_t i = 0; i < v.shape(0); ++i) array->push_back(v.at(i));
-    return {array, Type(Kind::Float, true)};
+    return {std::make_shared<lang::Array>(std::vector<float>(v.data(), v.data() + v.shape(0))),
+            Type(Kind::Float, true)};
   }
   if (a.ndim() == 2 && a.shape(1) == 3) {
     const auto v = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
-    const float* p = v.data();
-    array->reserve(size_t(v.shape(0)));
-    for (py::ssize_t i = 0; i < v.shape(0); ++i) array->push_back(Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]));
-    return {array, Type(Kind::Vector, true)};
+    std::vector<Vec3> points(size_t(v.shape(0)));
+    std::memcpy(static_cast<void*>(points.data()), v.data(), points.size() * sizeof(Vec3));
+    return {std::make_shared<lang::Array>(std::move(points)), Type(Kind::Vector, true)};
   }
   throw py::value_error("expected an array of shape (3,) (a vector), (3, 3) (a matrix), (N,) (numbers) or (N, 3) "
                         "(vectors); got shape " +
@@ -277,7 +276,7 @@ py::object from_value(const TypedValue& tv) {
         py::array_t<float> out({n, py::ssize_t(3)});
         float* p = out.mutable_data();
         for (py::ssize_t i = 0; i < n; ++i) {
-          const Vec3& x = a[size_t(i)].as_vector();
+          const Vec3 x = a[size_t(i)].as_vector();
           p[3 * i] = x.x;
           p[3 * i + 1] = x.y;
           p[3 * i + 2] = x.z;

@@ -707,7 +707,7 @@ int host_conversion_cost(const Type& from, const Type& to) {
 
 Value convert_host(const Value& v, const Type& from, const Type& to) {
   if (!from.array || !to.array || from.kind == to.kind || from.is_error() || to.is_error()) return convert(v, from, to);
-  auto converted = std::make_shared<Array>();
+  auto converted = std::make_shared<Array>(to.kind);
   converted->reserve(v.as_array()->size());
   for (const Value& e : *v.as_array()) converted->push_back(convert(e, from.element(), to.element()));
   return converted;

@@ -25,23 +25,22 @@ using namespace kinds;
 Value particles(ParticleSet p) { return Value(ParticlesRef(std::make_shared<ParticleSet>(std::move(p)))); }
 
 std::vector<float> floats(const Value& array) {
-  std::vector<float> out;
+  if (const auto* plain = array.as_array()->floats()) return *plain;
+  std::vector<float> out;  // an array a host made before its element type was known
   for (const Value& v : *array.as_array()) out.push_back(v.as_float());
   return out;
 }
 
 std::vector<Vec3> vectors(const Value& array) {
+  if (const auto* plain = array.as_array()->vectors()) return *plain;
   std::vector<Vec3> out;
   for (const Value& v : *array.as_array()) out.push_back(v.as_vector());
   return out;
 }
 
 template <class T>
-Value array_of(const std::vector<T>& values) {
-  auto out = std::make_shared<Array>();
-  out->reserve(values.size());
-  for (const T& v : values) out->push_back(Value(v));
-  return Value(out);
+Value array_of(std::vector<T> values) {
+  return Value(std::make_shared<Array>(std::move(values)));
 }
 
 // A field's values at the particles: component-major, as evaluate_points gives them.

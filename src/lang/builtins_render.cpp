@@ -107,7 +107,7 @@ void register_render_builtins(Registry& r) {
        param("bounds", D),
        optional_param("emission", VF, Field(Vec3(0, 0, 0))),
        optional_param("scattering", VF, Field(Vec3(1, 1, 1))),
-       optional_param("lights", Type(L, true), std::make_shared<Array>()),
+       optional_param("lights", Type(L, true), std::make_shared<Array>(L)),
        optional_param("kappa", F, 1.0),
        optional_param("step", F, 0.01),
        optional_param("sampling", S, std::string("constant")),

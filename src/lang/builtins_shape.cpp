@@ -91,7 +91,7 @@ void register_shape_builtins(Registry& r) {
                    (a.err ? *a.err : std::cerr)
                        << "knifecut: " << stats.pieces << " of " << stats.patterns << " sign patterns kept, "
                        << stats.tested << " partial pieces tested\n";
-                   auto out = std::make_shared<Array>();
+                   auto out = std::make_shared<Array>(SF);
                    for (const Field& f : pieces) out->push_back(Value(f));
                    return Value(out);
                  });
@@ -105,7 +105,7 @@ void register_shape_builtins(Registry& r) {
     add_overload(b, {param("levelset", SF), param("region", D)}, Type(SH, true), [](const CallArgs& a) {
       const Vec3 h = a.domain("region").cell_size();
       const double least = double(h.x) * h.y * h.z;
-      auto out = std::make_shared<Array>();
+      auto out = std::make_shared<Array>(SH);
       for (Mesh& m : mesh_components(levelset_to_mesh(a.field("levelset"), a.domain("region"))))
         if (out->empty() || std::fabs(m.volume()) >= least) out->push_back(shape(std::move(m)));
       return Value(out);

@@ -21,7 +21,7 @@ namespace {
 enum class Flow { Normal, Break, Continue, Return };
 
 Value default_value(const Type& t) {
-  if (t.array) return std::make_shared<Array>();
+  if (t.array) return std::make_shared<Array>(t.kind);
   switch (t.kind) {
     case Kind::Int: return int64_t(0);
     case Kind::Float: return 0.0;
@@ -34,12 +34,6 @@ Value default_value(const Type& t) {
     case Kind::MatrixField: return Field(Mat3());
     default: return Value();
   }
-}
-
-// Arrays are values: copy on assignment so two names never share one.
-Value copy_value(const Value& v) {
-  if (auto* a = std::get_if<std::shared_ptr<Array>>(&v.v)) return std::make_shared<Array>(**a);
-  return v;
 }
 
 [[noreturn]] void fail(const Loc& loc, const std::string& message) { throw ScriptError{loc, message}; }
@@ -143,11 +137,11 @@ class Interpreter {
     if (d.param) {
       auto it = opt_.overrides.find(d.name);
       auto given = opt_.param_values.find(d.name);
-      v = given != opt_.param_values.end() ? convert(copy_value(given->second.value), given->second.type, d.type)
+      v = given != opt_.param_values.end() ? convert(given->second.value, given->second.type, d.type)
           : it != opt_.overrides.end()     ? parse_override(d, it->second)
                                            : convert(eval(*d.init), d.init->type, d.type);
     } else if (d.init) {
-      v = convert(copy_value(eval(*d.init)), d.init->type, d.type);
+      v = convert(eval(*d.init), d.init->type, d.type);
     } else if (d.constructor) {
       std::vector<Type> types;
       for (const auto& a : d.ctor_args) types.push_back(a->type);
@@ -348,28 +342,32 @@ class Interpreter {
 
   Value assign(const Expr& e) {
     const Expr& target = *e.args[0];
-    Value value = copy_value(eval(*e.args[1]));
+    Value value = eval(*e.args[1]);
     Type vt = e.args[1]->type;
     if (target.k == Expr::K::Index) {
       Value& arr_v = slot(target.args[0]->var);
       const int64_t i = eval(*target.args[1]).as_int();
       if (i < 0) fail(target.loc, "negative array index " + std::to_string(i));
-      try {
-        check_allocation(double(i + 1) * sizeof(Value), "an array of " + std::to_string(i + 1) + " elements");
-      } catch (const Error& err) { fail(target.loc, err.what()); }
-      // Detach from other holders before writing (value semantics).
       auto& arr = std::get<std::shared_ptr<Array>>(arr_v.v);
-      if (arr.use_count() > 1) arr = std::make_shared<Array>(*arr);
+      // Arrays are shared by assignment: detach from other holders before writing, a copy
+      // the memory limit counts as it counts growth.
+      const bool shared = arr.use_count() > 1;
+      try {
+        const double elements = std::max(double(i + 1), shared ? double(arr->size()) : 0.0);
+        check_allocation(elements * double(arr->element_bytes()),
+                         "an array of " + std::to_string(int64_t(elements)) + " elements");
+      } catch (const Error& err) { fail(target.loc, err.what()); }
+      if (shared) arr = std::make_shared<Array>(*arr);
       const Type et = target.type;
       if (size_t(i) >= arr->size()) arr->resize(size_t(i) + 1, default_value(et));
-      Value& cell = (*arr)[size_t(i)];
       if (e.op != Tok::Assign) {
         const Type r = binary_result(compound(e.op), et, vt);
-        value = binary(compound(e.op), cell, et, value, vt, r, e.loc);
+        value = binary(compound(e.op), (*arr)[size_t(i)], et, value, vt, r, e.loc);
         vt = r;
       }
-      cell = convert(value, vt, et);
-      return cell;
+      value = convert(value, vt, et);
+      arr->set(size_t(i), value);
+      return value;
     }
     Value& v = slot(target.var);
     if (e.op != Tok::Assign) {
@@ -443,7 +441,7 @@ class Interpreter {
                       f.name + "')");
     std::vector<Value> frame(size_t(f.frame_size));
     for (size_t i = 0; i < f.params.size(); ++i)
-      frame[size_t(f.params[i].var.slot)] = convert(copy_value(eval(*e.args[i])), e.args[i]->type, f.params[i].type);
+      frame[size_t(f.params[i].var.slot)] = convert(eval(*e.args[i]), e.args[i]->type, f.params[i].type);
     std::vector<Value>* saved = frame_;
     frame_ = &frame;
     ++depth_;

@@ -113,6 +113,30 @@ TEST(ScriptLimits, GraphNodeBudgetStopsAtTheStatement) {
   EXPECT_NE(r.err.find("limits.felt:3:3: error: field expressions hold"), std::string::npos) << r.err;
 }
 
+// Arrays of plain numbers hold them as numbers, and assignment shares an array until one
+// holder writes to it: 10^7 floats fit a 64 MiB limit (they took 1.2 GB as Values), and
+// twenty names for them cost nothing more.
+TEST(Arrays, PlainElementsAreCompactAndSharedUntilWritten) {
+  const MemoryLimitScope limit(uint64_t(64) << 20, true);
+  const Outcome r =
+      run("float[] a;\na[9999999] = 1.0;\nfloat[] copies;\n"
+          "for (int i = 0; i < 20; i++) {\n  float[] b = a;\n  b[i] = 2.0;\n  copies[i] = b[i] + a[i];\n}\n"
+          "print(copies[19], a[19], a[9999999]);\nint[] n;\nn[2] = 5;\nint[] m = n;\nm[0] += 3;\nprint(n, m);\n"
+          "vector[] v;\nv[1] = (1, 2, 3);\nvector[] w = v;\nw[0] = (4, 5, 6);\nprint(v, w);\n"
+          "func float[] bump(float[] x) { x[0] = x[0] + 1; return x; }\nfloat[] once = bump(a);\n"
+          "print(a[0], once[0]);\n");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "2 0 1\n[0, 0, 5] [3, 0, 5]\n[(0, 0, 0), (1, 2, 3)] [(4, 5, 6), (1, 2, 3)]\n0 1\n");
+  // Values of other kinds are 120 bytes each, and a copy on write counts like growth.
+  const Outcome fields = run("scalarfield[] s;\ns[9999999] = 1.0;\n");
+  EXPECT_EQ(fields.status, 1);
+  EXPECT_NE(fields.err.find("limits.felt:2:2: error: an array of 10000000 elements needs 1.12 GiB"), std::string::npos)
+      << fields.err;
+  const Outcome copy = run("float[] a;\na[9999999] = 1.0;\nfloat[] b = a;\nfloat[] c = a;\na[0] = 2.0;\n"
+                           "b[0] = 3.0;\nc[0] = 4.0;\nfloat[] d = a;\nd[0] = 5.0;\n");
+  EXPECT_EQ(copy.status, 0) << copy.err;  // 40 MB each, but one copy at a time shares
+}
+
 class Sandbox : public test::ScratchTest {};
 
 TEST_F(Sandbox, RunawayLoopStopsAtTheDefaultStepBudget) {
