@@ -83,7 +83,10 @@ TEST(AdvectionStudy, Selma2KeepsEnrightsSphereWhereSelmaLosesIt) {
 // time step's error is left, under a hundredth of a cell, at 64^3 (192 steps) as at 40^3
 // (120 steps, the slot two cells wide). Semi-Lagrangian advection of the level set
 // itself rounds the notch away (symmetric difference 0.72 at 100^3; at 40^3 the whole
-// sphere is gone, 1.0).
+// sphere is gone, 1.0). The map's displacement read as 0 beyond the region instead
+// (selma-background) is wrong by the rotation so far there, and the error creeps in:
+// the sphere comes back 23% too big at 64^3 / 192 steps, 95% at 40^3 / 120, 25% at
+// 48^3 / 288 (docs/fluids.md).
 TEST(AdvectionStudy, ZalesaksSphereTurnsOnceExactlyWithExtrapolatedMaps) {
   const std::string cells = kFull ? "64" : "40", steps = kFull ? "192" : "120";
   for (const char* method : {"selma", "selma2"}) {
@@ -96,6 +99,11 @@ TEST(AdvectionStudy, ZalesaksSphereTurnsOnceExactlyWithExtrapolatedMaps) {
   const Measures sl = study({{"flow", "rotation"}, {"method", "sl"}, {"cells", cells}, {"steps", steps}});
   std::printf("Zalesak %s^3: sl %.4f / %.4f / %.4f\n", cells.c_str(), sl.volume, sl.symdiff, sl.l2);
   EXPECT_GT(sl.symdiff, 0.2);
+  const Measures bg =
+      study({{"flow", "rotation"}, {"method", "selma-background"}, {"cells", cells}, {"steps", steps}});
+  std::printf("Zalesak %s^3: selma-background %.4f / %.4f / %.4f\n", cells.c_str(), bg.volume, bg.symdiff, bg.l2);
+  EXPECT_GT(bg.volume, 1.2);
+  EXPECT_GT(bg.symdiff, 0.2);
 }
 
 // Time reversal: the deformation flow runs backwards in its second half, so the exact
