@@ -89,7 +89,7 @@ int run_script_text(const std::string& path, const std::string& text, const Scri
   // The sandbox is in force from the first include to the last write; the limits it
   // brings last as long (the memory limit is restored after the run).
   const bool sandboxed = !options.sandbox.empty() || !options.readable.empty();
-  const MemoryLimitScope memory(kSandboxMemory, sandboxed && !std::getenv("FELT_MEMORY_LIMIT"));
+  const MemoryLimitScope memory(kSandboxMemory, sandboxed && !memory_limit_from_environment());
   std::optional<SandboxScope> sandbox;
   RunOptions ro;
   ro.max_steps = options.max_steps;

@@ -52,6 +52,15 @@ uint64_t environment_limit() {
   return v;
 }
 
+}  // namespace
+
+bool memory_limit_from_environment() {
+  const char* env = std::getenv("FELT_MEMORY_LIMIT");
+  return env && parse_size(env) != 0;
+}
+
+namespace {
+
 std::string read_small_file(const std::string& path) {
   std::ifstream f(path);
   std::string text, line;

@@ -10,6 +10,9 @@ namespace felt {
 // else 80% of the memory the process may really use: the least of physical memory, the
 // address-space and data rlimits, and the memory limits of its cgroup and its ancestors.
 uint64_t memory_limit_bytes();
+// Whether FELT_MEMORY_LIMIT sets the limit: set to a size (an invalid value is warned
+// about and ignored, so it does not count).
+bool memory_limit_from_environment();
 // Sets the limit (0 restores the default); returns the setting it replaced.
 uint64_t set_memory_limit_bytes(uint64_t bytes);
 

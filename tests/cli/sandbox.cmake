@@ -63,6 +63,16 @@ run_expect(read_allowed 0 "7" "include \"${W}/outside/lib.felt\";\nprint(shared)
 run_expect(time_limit 1 "time_limit.felt:3:1: error: stopped after 1 s (the time limit)"
            "domain d((-1, -1, -1), (2, 2, 2), (0, 0, 0), 0.004);\nscalarcache c(d);\ncachewrite(c, fractalsum(perlin(), 12, 1, 2, 0.5));\n"
            --time-limit 1)
+# The sandbox's 1 GiB memory limit gives way only to a valid FELT_MEMORY_LIMIT.
+file(WRITE ${W}/box/memory.felt
+     "domain d((0, 0, 0), (1, 1, 1), (0, 0, 0), 0.0015);\nscalarcache c(d, storage = \"dense\");\ncachewrite(c, 1.0);\n")
+foreach(setting IN ITEMS "" "FELT_MEMORY_LIMIT=banana")
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env ${setting} ${FELT} run memory.felt --sandbox . WORKING_DIRECTORY ${W}/box
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 1 OR NOT err MATCHES "needs 1.11 GiB, more than the memory limit of 1.00 GiB")
+    message(FATAL_ERROR "'${setting}': the sandbox's memory limit did not hold: exit ${rc}: ${err}")
+  endif()
+endforeach()
 foreach(bad IN ITEMS "--sandbox=" "--allow-read=.")
   execute_process(COMMAND ${FELT} run inside.felt ${bad} WORKING_DIRECTORY ${W}/box RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(NOT rc EQUAL 2)
