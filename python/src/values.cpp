@@ -220,6 +220,8 @@ std::optional<std::vector<TypedValue>> choose_readings(const lang::Builtin& call
   std::vector<size_t> pick(n, 0), best;
   int best_cost = -1;
   size_t best_rank = 0;
+  const lang::Overload* best_overload = nullptr;
+  std::vector<int> best_order;
   std::vector<Type> positional(n_positional);
   std::vector<std::pair<std::string, Type>> named(names.size());
   std::vector<int> order;
@@ -240,6 +242,8 @@ std::optional<std::vector<TypedValue>> choose_readings(const lang::Builtin& call
         best_cost = cost;
         best_rank = rank;
         best = pick;
+        best_overload = &o;
+        best_order = order;
       }
     }
     size_t i = 0;  // the next combination
@@ -251,6 +255,14 @@ std::optional<std::vector<TypedValue>> choose_readings(const lang::Builtin& call
   for (size_t i = 0; i < n; ++i) {
     const Converted::Reading& r = args[i].readings[best[i]];
     chosen.push_back({lang::convert_host(r.value.value, r.value.type, r.as), r.as});
+  }
+  // An empty list takes the type of the parameter it fills (a library function's
+  // checker needs one; a builtin's binds it as it is).
+  for (size_t p = 0; p < best_order.size(); ++p) {
+    const int a = best_order[p];
+    const Type& want = best_overload->params[p].type;
+    if (a >= 0 && chosen[size_t(a)].type.is_error() && want.array && !want.is_error())
+      chosen[size_t(a)] = {std::make_shared<lang::Array>(want.kind), want};
   }
   return chosen;
 }

@@ -100,6 +100,8 @@ def test_library_functions_take_three_layers():
     expected = script_value("scalarfield[] c = clearlayers(L, 2.0, 0.1);", "c", L=LAYERS)
     assert len(cleared) == 3 and all(np.array_equal(a(POINTS), b(POINTS)) for a, b in zip(cleared, expected))
     assert felt.cumuloreach(LAYERS) == script_value("float r = cumuloreach(L);", "r", L=LAYERS) > 0
+    # An empty list takes the parameter's array type.
+    assert np.array_equal(felt.cumulo(BASE, [], 2)(POINTS), BASE(POINTS)) and felt.cumuloreach([]) == 0
     layers = felt.NoiseLayers(3, 0.3, 2.0, 2.0, 0.5)  # the README's set-up, numbers for fields
     assert len(layers) == 3
     assert np.array_equal(felt.cumulo(BASE, layers, 4)(POINTS),
