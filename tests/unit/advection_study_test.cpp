@@ -99,8 +99,7 @@ TEST(AdvectionStudy, ZalesaksSphereTurnsOnceExactlyWithExtrapolatedMaps) {
   const Measures sl = study({{"flow", "rotation"}, {"method", "sl"}, {"cells", cells}, {"steps", steps}});
   std::printf("Zalesak %s^3: sl %.4f / %.4f / %.4f\n", cells.c_str(), sl.volume, sl.symdiff, sl.l2);
   EXPECT_GT(sl.symdiff, 0.2);
-  const Measures bg =
-      study({{"flow", "rotation"}, {"method", "selma-background"}, {"cells", cells}, {"steps", steps}});
+  const Measures bg = study({{"flow", "rotation"}, {"method", "selma-background"}, {"cells", cells}, {"steps", steps}});
   std::printf("Zalesak %s^3: selma-background %.4f / %.4f / %.4f\n", cells.c_str(), bg.volume, bg.symdiff, bg.l2);
   EXPECT_GT(bg.volume, 1.2);
   EXPECT_GT(bg.symdiff, 0.2);
