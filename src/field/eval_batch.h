@@ -10,8 +10,11 @@
 namespace felt {
 
 // Holds the register file for one thread. Evaluates any number of points, kLanes at a
-// time; each instruction is one tight loop over the lanes. Results for a point never
-// depend on the other points in its batch, so any batching gives the same bits.
+// time; each instruction is one tight loop over the lanes, as many as the batch has (a
+// short last batch computes no padding). Constants that nothing overwrites are filled
+// into their registers once, when the evaluator is made, not every batch. Results for a
+// point never depend on the other points in its batch, so any batching gives the same
+// bits.
 class BatchEvaluator final : public PointEvaluator {
  public:
   static constexpr size_t kLanes = 128;
@@ -24,9 +27,10 @@ class BatchEvaluator final : public PointEvaluator {
   const Tape& program() const { return *program_; }
 
  private:
-  void run(const float* x, const float* y, const float* z);
+  void run(const float* x, const float* y, const float* z, size_t n);
 
   const Tape* program_;
+  std::vector<Instr> body_;  // the tape without its hoisted constants
   std::vector<float> regs_;
 };
 

@@ -46,6 +46,34 @@ TEST(Evaluator, AnyBatchingGivesTheSameBits) {
   EXPECT_EQ(std::memcmp(par.data(), all.data(), all.size() * sizeof(float)), 0);
 }
 
+// A short batch reads and computes only its own points (no padding: under ASan a read
+// past these exactly-sized arrays fails), and the constants filled once when the
+// evaluator was made hold for every later batch, whatever the batches before wrote.
+TEST(Evaluator, ShortBatchesComputeOnlyTheirPointsAndConstantsHold) {
+  const Field x = identity();
+  const Field f = (component(x, 0) + Field(1.0f)) * Field(2.0f) + (component(x, 1) + Field(3.0f)) * Field(4.0f) +
+                  sample_field() * Field(0.5f) - Field(7.0f);
+  const Tape prog = compile({f, grad(f)});
+  BatchEvaluator ev(prog);
+  const auto pts = test::random_points(300, -2, 2, 5);
+  for (size_t n : {size_t(1), size_t(3), size_t(129), size_t(300), size_t(2)}) {
+    std::vector<float> xs(n), ys(n), zs(n);
+    for (size_t i = 0; i < n; ++i) xs[i] = pts[i].x, ys[i] = pts[i].y, zs[i] = pts[i].z;
+    std::vector<std::vector<float>> outs(prog.output_count(), std::vector<float>(n));
+    std::vector<float*> o;
+    for (auto& v : outs) o.push_back(v.data());
+    ev.eval(xs.data(), ys.data(), zs.data(), n, o.data());
+    for (size_t i = 0; i < n; ++i) {
+      BatchEvaluator alone(prog);
+      std::vector<float> one(prog.output_count());
+      std::vector<float*> p1;
+      for (float& v : one) p1.push_back(&v);
+      alone.eval(&xs[i], &ys[i], &zs[i], 1, p1.data());
+      for (size_t k = 0; k < one.size(); ++k) ASSERT_EQ(std::memcmp(&outs[k][i], &one[k], sizeof(float)), 0) << n;
+    }
+  }
+}
+
 TEST(Evaluator, OneAndTwoThreadsGiveTheSameBits) {
   const Tape prog = compile({sample_field(), grad(sample_field())});
   const auto pts = test::random_points(20000, -2, 2, 3);
