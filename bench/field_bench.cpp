@@ -2,9 +2,11 @@
 // the cost of exact gradients, all on the pyroclastic sphere of ch. 3.3.1.
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "field/eval_batch.h"
@@ -130,6 +132,41 @@ void B3_Cachewrite(benchmark::State& state) {
   set_thread_count(0);
 }
 
+// N1: Perlin noise over batches of 128 points (the evaluator's) against the scalar
+// kernel point by point, on the same points; the same bits are checked first.
+void N1_PerlinScalar(benchmark::State& state) {
+  const Points& p = points();
+  const auto& perm = perlin_reference_permutation();
+  std::vector<float> out(kPoints);
+  for (auto _ : state) {
+    for (size_t i = 0; i < kPoints; ++i) out[i] = perlin_noise(perm, 8 * p.x[i], 8 * p.y[i], 8 * p.z[i]);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kPoints));
+}
+
+void N1_PerlinBatch(benchmark::State& state) {
+  const Points& p = points();
+  const auto& perm = perlin_reference_permutation();
+  std::array<int32_t, 512> wide{};
+  for (size_t i = 0; i < 512; ++i) wide[i] = perm[i];
+  std::vector<float> x(kPoints), y(kPoints), z(kPoints), out(kPoints);
+  for (size_t i = 0; i < kPoints; ++i) x[i] = 8 * p.x[i], y[i] = 8 * p.y[i], z[i] = 8 * p.z[i];
+  perlin_noise_batch(perm, wide, x.data(), y.data(), z.data(), kPoints, out.data());
+  for (size_t i = 0; i < kPoints; ++i) {
+    const float one = perlin_noise(perm, x[i], y[i], z[i]);
+    check(std::memcmp(&out[i], &one, sizeof one) == 0, "N1: the batch kernel's bits differ from the scalar kernel's");
+  }
+  for (auto _ : state) {
+    for (size_t s = 0; s < kPoints; s += 128)
+      perlin_noise_batch(perm, wide, x.data() + s, y.data() + s, z.data() + s, 128, out.data() + s);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kPoints));
+}
+
+BENCHMARK(N1_PerlinScalar)->Unit(benchmark::kMillisecond);
+BENCHMARK(N1_PerlinBatch)->Unit(benchmark::kMillisecond);
 BENCHMARK(B1_HandWritten)->Unit(benchmark::kMillisecond);
 BENCHMARK(B1_FeltBatch)->Unit(benchmark::kMillisecond);
 BENCHMARK(B4_FeltGradient)->Unit(benchmark::kMillisecond);
@@ -139,6 +176,8 @@ const RegisterRatio ratio_b1({"B1", "batch pyroclastic sphere / hand-written C++
                               "B1_HandWritten", "<= 1.5", 1.5, true});
 const RegisterRatio ratio_b3({"B3", "cachewrite 128^3: 1 thread / 2 threads (speed-up)", "B3_Cachewrite/1/real_time",
                               "B3_Cachewrite/2/real_time", ">= 1.8", 1.8, false});
+const RegisterRatio ratio_n1({"N1", "Perlin over batches of 128 / the scalar kernel (speed-up)", "N1_PerlinScalar",
+                              "N1_PerlinBatch", ">= 3", 3.0, false});
 const RegisterRatio ratio_b4({"B4", "exact gradient / value of the same field (time)", "B4_FeltGradient",
                               "B1_FeltBatch", "<= 4", 4.0, true});
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace felt {
@@ -15,6 +16,10 @@ void perlin_noise(const std::array<uint8_t, 512>& perm, float x, float y, float 
 
 // Value only: the fast path used by value-only tapes and hand-written baselines.
 float perlin_noise(const std::array<uint8_t, 512>& perm, float x, float y, float z);
+// The value at n points, the same bits as perlin_noise at each: eight lanes at a time
+// where the CPU has AVX2 (noise/perlin_batch.cpp). `wide` is `perm` as int32, for gathers.
+void perlin_noise_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& wide, const float* x,
+                        const float* y, const float* z, size_t n, float* out);
 
 // Guaranteed bounds of perlin_noise over the box [x0, x1] x [y0, y1] x [z0, z1]: the
 // interval extension of the noise's formula in each lattice cell the box touches (at

@@ -1,7 +1,10 @@
 // noise/: Perlin's improved noise, its derivatives, Worley, fractal sums.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include "field/eval_interval.h"
 #include "field/evaluate.h"
@@ -69,6 +72,33 @@ TEST(Noise, NeverNaNSoUnboundedBoxesHaveFiniteBounds) {
     EXPECT_FALSE(b.nan);
     EXPECT_GE(b.v.lo, -1.05f);
     EXPECT_LE(b.v.hi, 1.7321f);
+  }
+}
+
+// The batch kernel (eight lanes with AVX2) gives the scalar kernel's bits at every
+// point: ordinary, negative, near and on lattice points, huge, non-finite, and at every
+// length (lanes past a multiple of eight take the scalar path).
+TEST(Perlin, BatchKernelGivesTheScalarBitsLaneByLane) {
+  for (uint32_t seed : {0u, 7u}) {
+    const auto source = NoiseSource::get(NoiseKind::Perlin, seed);
+    const auto& perm = source->permutation();
+    std::array<int32_t, 512> wide{};
+    for (size_t i = 0; i < 512; ++i) wide[i] = perm[i];
+    std::vector<float> x, y, z;
+    for (const Vec3& p : test::random_points(5000, -300, 300, 17 + seed))
+      x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
+    const float special[] = {0.0f, -0.0f,  1.0f,  -1.0f,    255.0f,    256.0f, 1e-30f,      0.99999994f,
+                             3e9f, -3e38f, 1e30f, INFINITY, -INFINITY, NAN,    16777216.0f, -2.5f};
+    for (float a : special)
+      for (float b : special) x.push_back(a), y.push_back(b), z.push_back(0.5f);
+    for (size_t n : {x.size(), size_t(7), size_t(8), size_t(9), size_t(1)}) {
+      std::vector<float> batch(n);
+      perlin_noise_batch(perm, wide, x.data(), y.data(), z.data(), n, batch.data());
+      for (size_t i = 0; i < n; ++i) {
+        const float one = perlin_noise(perm, x[i], y[i], z[i]);
+        ASSERT_EQ(std::memcmp(&one, &batch[i], sizeof(float)), 0) << x[i] << " " << y[i] << " " << z[i];
+      }
+    }
   }
 }
 

@@ -1,0 +1,116 @@
+// Perlin noise over a batch of points, eight lanes at a time where the CPU has AVX2.
+//
+// Each lane performs exactly the operations of perlin_noise() in the same order (no FMA:
+// the build never contracts), so the bits are the scalar kernel's; the lanes differ only
+// in how the tables are read (gathers). Points past the last multiple of eight, and
+// machines without AVX2, take the scalar kernel.
+#include <immintrin.h>
+
+#include <cfloat>
+
+#include "noise/perlin.h"
+
+namespace felt {
+
+namespace {
+
+// The scalar kernel's gradient table (perlin.cpp's kGradients) by component, split into
+// the entries of hashes 0-7 and 8-15: each half is one register, read with an in-register
+// permute instead of a gather from memory.
+constexpr float kGradientX[2][8] = {{1, -1, 1, -1, 1, -1, 1, -1}, {0, 0, 0, 0, 1, 0, -1, 0}};
+constexpr float kGradientY[2][8] = {{1, 1, -1, -1, 0, 0, 0, 0}, {1, -1, 1, -1, 1, -1, 1, -1}};
+constexpr float kGradientZ[2][8] = {{0, 0, 0, 0, 1, 1, -1, -1}, {1, 1, -1, -1, 0, 1, 0, -1}};
+
+__attribute__((target("avx2"))) inline __m256 fade8(__m256 t) {
+  // t * t * t * (t * (t * 6 - 15) + 10), left to right as C++ evaluates it.
+  const __m256 inner = _mm256_add_ps(
+      _mm256_mul_ps(t, _mm256_sub_ps(_mm256_mul_ps(t, _mm256_set1_ps(6)), _mm256_set1_ps(15))), _mm256_set1_ps(10));
+  return _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(t, t), t), inner);
+}
+
+__attribute__((target("avx2"))) inline __m256 lerp8(__m256 t, __m256 a, __m256 b) {
+  return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
+}
+
+// One component of the gradient the hash selects.
+__attribute__((target("avx2"))) inline __m256 gradient8(const float (&table)[2][8], __m256i hash) {
+  const __m256 low = _mm256_permutevar8x32_ps(_mm256_loadu_ps(table[0]), hash);  // uses hash & 7
+  const __m256 high = _mm256_permutevar8x32_ps(_mm256_loadu_ps(table[1]), hash);
+  const __m256 upper = _mm256_castsi256_ps(_mm256_slli_epi32(hash, 28));  // bit 3 as the sign bit
+  return _mm256_blendv_ps(low, high, upper);
+}
+
+// g[0] * x + g[1] * y + g[2] * z for the gradient the hash selects, as the scalar kernel
+// sums it.
+__attribute__((target("avx2"))) inline __m256 grad_dot8(__m256i hash, __m256 x, __m256 y, __m256 z) {
+  const __m256 gx = gradient8(kGradientX, hash), gy = gradient8(kGradientY, hash), gz = gradient8(kGradientZ, hash);
+  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(gx, x), _mm256_mul_ps(gy, y)), _mm256_mul_ps(gz, z));
+}
+
+// locate(): the lattice cell mod 256 (the clamp keeps the conversion defined; it is
+// exact, the floors being whole numbers within int's range).
+__attribute__((target("avx2"))) inline __m256i wrap8(__m256 f) {
+  const __m256 clamped = _mm256_min_ps(_mm256_max_ps(f, _mm256_set1_ps(-2.0e9f)), _mm256_set1_ps(2.0e9f));
+  return _mm256_and_si256(_mm256_cvttps_epi32(clamped), _mm256_set1_epi32(255));
+}
+
+__attribute__((target("avx2"))) inline __m256i at8(const int32_t* p, __m256i k) {
+  return _mm256_i32gather_epi32(p, k, 4);
+}
+
+__attribute__((target("avx2"))) size_t perlin_avx2(const int32_t* p, const float* xs, const float* ys, const float* zs,
+                                                   size_t n, float* out) {
+  const __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256 largest = _mm256_set1_ps(FLT_MAX), one = _mm256_set1_ps(1);
+  const __m256i next = _mm256_set1_epi32(1);
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    __m256 x = _mm256_loadu_ps(xs + i), y = _mm256_loadu_ps(ys + i), z = _mm256_loadu_ps(zs + i);
+    // The scalar kernel returns 0 where a coordinate is not finite; such lanes compute
+    // on 0 here and are zeroed at the end.
+    const __m256 finite = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(_mm256_and_ps(x, magnitude), largest, _CMP_LE_OQ),
+                                                      _mm256_cmp_ps(_mm256_and_ps(y, magnitude), largest, _CMP_LE_OQ)),
+                                        _mm256_cmp_ps(_mm256_and_ps(z, magnitude), largest, _CMP_LE_OQ));
+    x = _mm256_and_ps(x, finite);
+    y = _mm256_and_ps(y, finite);
+    z = _mm256_and_ps(z, finite);
+    const __m256 flx = _mm256_floor_ps(x), fly = _mm256_floor_ps(y), flz = _mm256_floor_ps(z);
+    const __m256i X = wrap8(flx), Y = wrap8(fly), Z = wrap8(flz);
+    x = _mm256_sub_ps(x, flx);
+    y = _mm256_sub_ps(y, fly);
+    z = _mm256_sub_ps(z, flz);
+    const __m256 u = fade8(x), v = fade8(y), w = fade8(z);
+    const __m256i A = _mm256_add_epi32(at8(p, X), Y), AA = _mm256_add_epi32(at8(p, A), Z),
+                  AB = _mm256_add_epi32(at8(p, _mm256_add_epi32(A, next)), Z);
+    const __m256i B = _mm256_add_epi32(at8(p, _mm256_add_epi32(X, next)), Y), BA = _mm256_add_epi32(at8(p, B), Z),
+                  BB = _mm256_add_epi32(at8(p, _mm256_add_epi32(B, next)), Z);
+    const __m256 x1 = _mm256_sub_ps(x, one), y1 = _mm256_sub_ps(y, one), z1 = _mm256_sub_ps(z, one);
+    const __m256 near = lerp8(v, lerp8(u, grad_dot8(at8(p, AA), x, y, z), grad_dot8(at8(p, BA), x1, y, z)),
+                              lerp8(u, grad_dot8(at8(p, AB), x, y1, z), grad_dot8(at8(p, BB), x1, y1, z)));
+    const __m256 far = lerp8(v,
+                             lerp8(u, grad_dot8(at8(p, _mm256_add_epi32(AA, next)), x, y, z1),
+                                   grad_dot8(at8(p, _mm256_add_epi32(BA, next)), x1, y, z1)),
+                             lerp8(u, grad_dot8(at8(p, _mm256_add_epi32(AB, next)), x, y1, z1),
+                                   grad_dot8(at8(p, _mm256_add_epi32(BB, next)), x1, y1, z1)));
+    _mm256_storeu_ps(out + i, _mm256_and_ps(lerp8(w, near, far), finite));
+  }
+  return i;
+}
+
+bool has_avx2() {
+  static const bool yes = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return yes;
+}
+
+}  // namespace
+
+void perlin_noise_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& wide, const float* x,
+                        const float* y, const float* z, size_t n, float* out) {
+  const size_t done = has_avx2() ? perlin_avx2(wide.data(), x, y, z, n, out) : 0;
+  for (size_t i = done; i < n; ++i) out[i] = perlin_noise(perm, x[i], y[i], z[i]);
+}
+
+}  // namespace felt
