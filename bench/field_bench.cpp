@@ -148,8 +148,7 @@ void N1_PerlinScalar(benchmark::State& state) {
 void N1_PerlinBatch(benchmark::State& state) {
   const Points& p = points();
   const auto& perm = perlin_reference_permutation();
-  std::array<int32_t, 512> wide{};
-  for (size_t i = 0; i < 512; ++i) wide[i] = perm[i];
+  const std::array<int32_t, 512> wide = perlin_pairs(perm);
   std::vector<float> x(kPoints), y(kPoints), z(kPoints), out(kPoints);
   for (size_t i = 0; i < kPoints; ++i) x[i] = 8 * p.x[i], y[i] = 8 * p.y[i], z[i] = 8 * p.z[i];
   perlin_noise_batch(perm, wide, x.data(), y.data(), z.data(), kPoints, out.data());

@@ -24,7 +24,7 @@ NoiseSource::NoiseSource(NoiseKind kind, uint32_t seed) : kind_(kind), seed_(see
     }
     for (int i = 0; i < 512; ++i) perm_[size_t(i)] = p[size_t(i & 255)];
   }
-  for (size_t i = 0; i < 512; ++i) wide_perm_[i] = perm_[i];
+  perm_pairs_ = perlin_pairs(perm_);
 }
 
 std::shared_ptr<const NoiseSource> NoiseSource::get(NoiseKind kind, uint32_t seed) {
@@ -49,7 +49,7 @@ void NoiseSource::eval(float x, float y, float z, int order, float* out) const {
 
 void NoiseSource::eval(int order, const float* x, const float* y, const float* z, size_t n, float* const* out) const {
   if (order == 0 && kind_ == NoiseKind::Perlin) {  // the hot path: value only, no scatter
-    perlin_noise_batch(perm_, wide_perm_, x, y, z, n, out[0]);
+    perlin_noise_batch(perm_, perm_pairs_, x, y, z, n, out[0]);
     return;
   }
   const int k = leaf_output_count(1, order);

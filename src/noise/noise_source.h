@@ -54,7 +54,7 @@ class NoiseSource final : public Leaf {
   NoiseKind kind_;
   uint32_t seed_;
   std::array<uint8_t, 512> perm_{};
-  std::array<int32_t, 512> wide_perm_{};  // perm_ as int32, for the batch kernel's gathers
+  std::array<int32_t, 512> perm_pairs_{};  // perlin_pairs(perm_), for the batch kernel's gathers
 };
 
 }  // namespace felt

@@ -17,9 +17,11 @@ void perlin_noise(const std::array<uint8_t, 512>& perm, float x, float y, float 
 // Value only: the fast path used by value-only tapes and hand-written baselines.
 float perlin_noise(const std::array<uint8_t, 512>& perm, float x, float y, float z);
 // The value at n points, the same bits as perlin_noise at each: eight lanes at a time
-// where the CPU has AVX2 (noise/perlin_batch.cpp). `wide` is `perm` as int32, for gathers.
-void perlin_noise_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& wide, const float* x,
+// where the CPU has AVX2 (noise/perlin_batch.cpp). `pairs` is perlin_pairs(perm).
+void perlin_noise_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& pairs, const float* x,
                         const float* y, const float* z, size_t n, float* out);
+// perm[k] | perm[k + 1] << 16 (k + 1 wrapping), so one gather reads both.
+std::array<int32_t, 512> perlin_pairs(const std::array<uint8_t, 512>& perm);
 
 // Guaranteed bounds of perlin_noise over the box [x0, x1] x [y0, y1] x [z0, z1]: the
 // interval extension of the noise's formula in each lattice cell the box touches (at

@@ -2,8 +2,9 @@
 //
 // Each lane performs exactly the operations of perlin_noise() in the same order (no FMA:
 // the build never contracts), so the bits are the scalar kernel's; the lanes differ only
-// in how the tables are read (gathers). Points past the last multiple of eight, and
-// machines without AVX2, take the scalar kernel.
+// in how the tables are read (gathers of permutation pairs, permutes of the gradient
+// table). Points past the last multiple of eight, and machines without AVX2, take the
+// scalar kernel.
 #include <immintrin.h>
 
 #include <cfloat>
@@ -57,12 +58,15 @@ __attribute__((target("avx2"))) inline __m256i wrap8(__m256 f) {
 __attribute__((target("avx2"))) inline __m256i at8(const int32_t* p, __m256i k) {
   return _mm256_i32gather_epi32(p, k, 4);
 }
+__attribute__((target("avx2"))) inline __m256i low16(__m256i pair) {
+  return _mm256_and_si256(pair, _mm256_set1_epi32(0xffff));
+}
+__attribute__((target("avx2"))) inline __m256i high16(__m256i pair) { return _mm256_srli_epi32(pair, 16); }
 
 __attribute__((target("avx2"))) size_t perlin_avx2(const int32_t* p, const float* xs, const float* ys, const float* zs,
                                                    size_t n, float* out) {
   const __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
   const __m256 largest = _mm256_set1_ps(FLT_MAX), one = _mm256_set1_ps(1);
-  const __m256i next = _mm256_set1_epi32(1);
   size_t i = 0;
   for (; i + 8 <= n; i += 8) {
     __m256 x = _mm256_loadu_ps(xs + i), y = _mm256_loadu_ps(ys + i), z = _mm256_loadu_ps(zs + i);
@@ -80,18 +84,18 @@ __attribute__((target("avx2"))) size_t perlin_avx2(const int32_t* p, const float
     y = _mm256_sub_ps(y, fly);
     z = _mm256_sub_ps(z, flz);
     const __m256 u = fade8(x), v = fade8(y), w = fade8(z);
-    const __m256i A = _mm256_add_epi32(at8(p, X), Y), AA = _mm256_add_epi32(at8(p, A), Z),
-                  AB = _mm256_add_epi32(at8(p, _mm256_add_epi32(A, next)), Z);
-    const __m256i B = _mm256_add_epi32(at8(p, _mm256_add_epi32(X, next)), Y), BA = _mm256_add_epi32(at8(p, B), Z),
-                  BB = _mm256_add_epi32(at8(p, _mm256_add_epi32(B, next)), Z);
+    // Each gather reads perm[k] and perm[k + 1] at once (perlin_pairs): seven, not 14.
+    const __m256i PX = at8(p, X);
+    const __m256i A = _mm256_add_epi32(low16(PX), Y), B = _mm256_add_epi32(high16(PX), Y);
+    const __m256i PA = at8(p, A), PB = at8(p, B);
+    const __m256i AA = _mm256_add_epi32(low16(PA), Z), AB = _mm256_add_epi32(high16(PA), Z);
+    const __m256i BA = _mm256_add_epi32(low16(PB), Z), BB = _mm256_add_epi32(high16(PB), Z);
+    const __m256i HAA = at8(p, AA), HBA = at8(p, BA), HAB = at8(p, AB), HBB = at8(p, BB);
     const __m256 x1 = _mm256_sub_ps(x, one), y1 = _mm256_sub_ps(y, one), z1 = _mm256_sub_ps(z, one);
-    const __m256 near = lerp8(v, lerp8(u, grad_dot8(at8(p, AA), x, y, z), grad_dot8(at8(p, BA), x1, y, z)),
-                              lerp8(u, grad_dot8(at8(p, AB), x, y1, z), grad_dot8(at8(p, BB), x1, y1, z)));
-    const __m256 far = lerp8(v,
-                             lerp8(u, grad_dot8(at8(p, _mm256_add_epi32(AA, next)), x, y, z1),
-                                   grad_dot8(at8(p, _mm256_add_epi32(BA, next)), x1, y, z1)),
-                             lerp8(u, grad_dot8(at8(p, _mm256_add_epi32(AB, next)), x, y1, z1),
-                                   grad_dot8(at8(p, _mm256_add_epi32(BB, next)), x1, y1, z1)));
+    const __m256 near = lerp8(v, lerp8(u, grad_dot8(low16(HAA), x, y, z), grad_dot8(low16(HBA), x1, y, z)),
+                              lerp8(u, grad_dot8(low16(HAB), x, y1, z), grad_dot8(low16(HBB), x1, y1, z)));
+    const __m256 far = lerp8(v, lerp8(u, grad_dot8(high16(HAA), x, y, z1), grad_dot8(high16(HBA), x1, y, z1)),
+                             lerp8(u, grad_dot8(high16(HAB), x, y1, z1), grad_dot8(high16(HBB), x1, y1, z1)));
     _mm256_storeu_ps(out + i, _mm256_and_ps(lerp8(w, near, far), finite));
   }
   return i;
@@ -107,9 +111,15 @@ bool has_avx2() {
 
 }  // namespace
 
-void perlin_noise_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& wide, const float* x,
+std::array<int32_t, 512> perlin_pairs(const std::array<uint8_t, 512>& perm) {
+  std::array<int32_t, 512> pairs{};
+  for (size_t k = 0; k < 512; ++k) pairs[k] = int32_t(perm[k]) | int32_t(perm[(k + 1) % 512]) << 16;
+  return pairs;
+}
+
+void perlin_noise_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& pairs, const float* x,
                         const float* y, const float* z, size_t n, float* out) {
-  const size_t done = has_avx2() ? perlin_avx2(wide.data(), x, y, z, n, out) : 0;
+  const size_t done = has_avx2() ? perlin_avx2(pairs.data(), x, y, z, n, out) : 0;
   for (size_t i = done; i < n; ++i) out[i] = perlin_noise(perm, x[i], y[i], z[i]);
 }
 

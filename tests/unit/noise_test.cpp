@@ -82,8 +82,7 @@ TEST(Perlin, BatchKernelGivesTheScalarBitsLaneByLane) {
   for (uint32_t seed : {0u, 7u}) {
     const auto source = NoiseSource::get(NoiseKind::Perlin, seed);
     const auto& perm = source->permutation();
-    std::array<int32_t, 512> wide{};
-    for (size_t i = 0; i < 512; ++i) wide[i] = perm[i];
+    const std::array<int32_t, 512> wide = perlin_pairs(perm);
     std::vector<float> x, y, z;
     for (const Vec3& p : test::random_points(5000, -300, 300, 17 + seed))
       x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
