@@ -205,37 +205,32 @@ for matrices and vectors). Building costs nothing; call the field on points to e
       py::arg("field"), py::arg("points"), py::arg("repeats"));
   // FELT's tuples of fields: (x, y, z) of scalars is a vectorfield, of vectors (rows) a
   // matrixfield. A Python tuple already means a vector, so these have names.
-  auto components = [](const char* who, FieldType part, py::handle first, py::handle second, py::handle third) {
-    std::array<Field, 3> f;
-    const py::handle given[3] = {first, second, third};
-    for (int i = 0; i < 3; ++i) {
-      const auto operand = field_operand(given[i]);
-      if (!operand || operand->type() != part)
-        throw py::type_error(
-            std::string(who) + ": argument " + std::to_string(i + 1) + " must be a " +
-            (part == FieldType::Scalar ? "scalar field or a number" : "vector field or a 3-vector") + ", got " +
-            (operand ? std::string("a ") + kind_name(operand->type()) + " field"
-                     : "a Python " + py::str(py::type::of(given[i]).attr("__name__")).cast<std::string>()));
-      f[size_t(i)] = *operand;
-    }
-    return f;
+  using MakeTuple = Field (*)(const Field&, const Field&, const Field&);
+  auto bind_tuple = [&m](const char* name, FieldType part, MakeTuple make, std::array<const char*, 3> args,
+                         const char* doc) {
+    m.def(
+        name,
+        [name, part, make](py::handle first, py::handle second, py::handle third) {
+          std::array<Field, 3> f;
+          const py::handle given[3] = {first, second, third};
+          for (int i = 0; i < 3; ++i) {
+            const auto operand = field_operand(given[i]);
+            if (!operand || operand->type() != part)
+              throw py::type_error(
+                  std::string(name) + ": argument " + std::to_string(i + 1) + " must be a " +
+                  (part == FieldType::Scalar ? "scalar field or a number" : "vector field or a 3-vector") + ", got " +
+                  (operand ? std::string("a ") + kind_name(operand->type()) + " field"
+                           : "a Python " + py::str(py::type::of(given[i]).attr("__name__")).cast<std::string>()));
+            f[size_t(i)] = *operand;
+          }
+          return PyField{make(f[0], f[1], f[2]), nullptr};
+        },
+        py::arg(args[0]), py::arg(args[1]), py::arg(args[2]), doc);
   };
-  m.def(
-      "vectorfield",
-      [components](py::handle x, py::handle y, py::handle z) {
-        const auto f = components("vectorfield", FieldType::Scalar, x, y, z);
-        return PyField{make_vector(f[0], f[1], f[2]), nullptr};
-      },
-      py::arg("x"), py::arg("y"), py::arg("z"),
-      "the vectorfield (x, y, z) of three scalar fields (or numbers), as FELT writes (x, y, z)");
-  m.def(
-      "matrixfield",
-      [components](py::handle r0, py::handle r1, py::handle r2) {
-        const auto f = components("matrixfield", FieldType::Vector, r0, r1, r2);
-        return PyField{make_matrix(f[0], f[1], f[2]), nullptr};
-      },
-      py::arg("row0"), py::arg("row1"), py::arg("row2"),
-      "the matrixfield of three vector fields (or 3-vectors) as its rows, as FELT writes (r0, r1, r2)");
+  bind_tuple("vectorfield", FieldType::Scalar, make_vector, {"x", "y", "z"},
+             "the vectorfield (x, y, z) of three scalar fields (or numbers), as FELT writes (x, y, z)");
+  bind_tuple("matrixfield", FieldType::Vector, make_matrix, {"row0", "row1", "row2"},
+             "the matrixfield of three vector fields (or 3-vectors) as its rows, as FELT writes (r0, r1, r2)");
   m.def(
       "constant",
       [](py::handle v) {
