@@ -2,75 +2,65 @@
 #include "geom/knife.h"
 
 #include <algorithm>
-#include <array>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 
-#include "field/eval_batch.h"
-#include "field/eval_interval.h"
+#include "field/region_bounds.h"
 #include "field/tape.h"
 #include "grid/cache.h"
 #include "util/error.h"
+#include "util/parallel.h"
 
 namespace felt {
 
 namespace {
 
-constexpr int64_t kLeafCells = 64;
-
-struct CellBox {
-  std::array<int64_t, 3> lo, hi;  // cells [lo, hi) along each axis
-  int64_t count() const { return (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]); }
-};
-
+// Whether a level set is > 0 at some cell centre of a region: regions its bound puts
+// wholly <= 0 are dropped, the rest halved down to 4^3 cells, whose centres are tested.
 class InsideFinder {
  public:
   InsideFinder(const Field& f, const Domain& region)
-      : tape_(compile({f})), iv_(tape_), batch_(tape_), region_(region) {}
+      : tape_(compile({f})), regions_(tape_, region, Sites::CellCentres), centres_([&] { return Centres(tape_); }) {}
 
-  bool any(const CellBox& b) {
-    // The world box around the box's cell centres (an affine image: its corners span it).
-    Vec3 lo(INFINITY), hi(-INFINITY);
-    for (int c = 0; c < 8; ++c) {
-      const Vec3 p = region_.cell_center(c & 1 ? b.hi[0] - 1 : b.lo[0], c & 2 ? b.hi[1] - 1 : b.lo[1],
-                                         c & 4 ? b.hi[2] - 1 : b.lo[2]);
-      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
-    }
-    // A hair wider for the centres' own rounding.
-    const float pad = 1e-5f * (1 + std::max({std::fabs(lo.x), std::fabs(hi.x), std::fabs(lo.y), std::fabs(hi.y),
-                                             std::fabs(lo.z), std::fabs(hi.z)}));
-    Bound r;
-    iv_.eval(Interval(lo.x - pad, hi.x + pad), Interval(lo.y - pad, hi.y + pad), Interval(lo.z - pad, hi.z + pad), &r);
-    if (!r.nan && r.v.hi <= 0) return false;
-    if (b.count() <= kLeafCells) return centres(b);
-    int axis = 0;
-    for (int a = 1; a < 3; ++a)
-      if (b.hi[a] - b.lo[a] > b.hi[axis] - b.lo[axis]) axis = a;
-    CellBox first = b, second = b;
-    first.hi[axis] = second.lo[axis] = (b.lo[axis] + b.hi[axis]) / 2;
-    return any(first) || any(second);
+  bool any() {
+    std::atomic<bool> found{false};
+    regions_.subdivide(kTop, kUnit, [&](const CellRange& r, const Bound* b) {
+      if (!b->nan && b->v.hi <= 0) return RegionBounds::Next::Done;
+      if (r.count() > kUnit * kUnit * kUnit) return RegionBounds::Next::Split;
+      if (!centres_.local().positive(regions_.lattice(), r)) return RegionBounds::Next::Done;
+      found = true;
+      return RegionBounds::Next::StopAll;
+    });
+    return found;
   }
 
  private:
-  bool centres(const CellBox& b) {
-    x_.clear(), y_.clear(), z_.clear();
-    for (int64_t k = b.lo[2]; k < b.hi[2]; ++k)
-      for (int64_t j = b.lo[1]; j < b.hi[1]; ++j)
-        for (int64_t i = b.lo[0]; i < b.hi[0]; ++i) {
-          const Vec3 p = region_.cell_center(i, j, k);
-          x_.push_back(p.x), y_.push_back(p.y), z_.push_back(p.z);
-        }
-    values_.resize(x_.size());
-    float* out = values_.data();
-    batch_.eval(x_.data(), y_.data(), z_.data(), x_.size(), &out);
-    return std::any_of(values_.begin(), values_.end(), [](float v) { return v > 0; });
-  }
+  static constexpr int64_t kTop = 64, kUnit = 4;
+
+  // A thread's evaluator of the cell centres of a unit region.
+  struct Centres {
+    explicit Centres(const Tape& t) : ev(make_point_evaluator(t)) {}
+    std::unique_ptr<PointEvaluator> ev;
+    std::vector<float> x, y, z, values;
+    bool positive(const Domain& d, const CellRange& r) {
+      x.clear(), y.clear(), z.clear();
+      for (int64_t k = r.lo[2]; k < r.hi[2]; ++k)
+        for (int64_t j = r.lo[1]; j < r.hi[1]; ++j)
+          for (int64_t i = r.lo[0]; i < r.hi[0]; ++i) {
+            const Vec3 p = d.cell_center(i, j, k);
+            x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
+          }
+      values.resize(x.size());
+      float* out = values.data();
+      ev->eval(x.data(), y.data(), z.data(), x.size(), &out);
+      return std::any_of(values.begin(), values.end(), [](float v) { return v > 0; });
+    }
+  };
 
   Tape tape_;
-  IntervalEvaluator iv_;
-  BatchEvaluator batch_;
-  const Domain& region_;
-  std::vector<float> x_, y_, z_, values_;
+  RegionBounds regions_;
+  PerThread<Centres> centres_;
 };
 
 Field cut(const Field& piece, const Field& side, CutForm form) {
@@ -84,9 +74,7 @@ Field cut(const Field& piece, const Field& side, CutForm form) {
 bool has_inside(const Field& levelset, const Domain& region) {
   if (!levelset.valid() || levelset.type() != FieldType::Scalar)
     throw Error("knifecut: level sets must be scalarfields");
-  InsideFinder finder(levelset, region);
-  const auto n = region.cells();
-  return finder.any({{0, 0, 0}, {n[0], n[1], n[2]}});
+  return InsideFinder(levelset, region).any();
 }
 
 std::vector<Field> knife_cut(const Field& l0, const std::vector<Field>& knives, const Domain& region, CutForm form,

@@ -8,8 +8,8 @@
 #include <unordered_set>
 #include <vector>
 
-#include "field/eval_interval.h"
 #include "field/node.h"
+#include "field/region_bounds.h"
 #include "field/tape.h"
 #include "grid/grid_leaf.h"
 #include "util/error.h"
@@ -46,46 +46,59 @@ const Domain* finest_cache(const Field& f) {
   return finest;
 }
 
-struct Box {
-  Vec3 lo;
-  float size;
-};
-
 }  // namespace
 
 Domain levelset_domain(const Field& levelset) {
   if (!levelset.valid() || levelset.type() != FieldType::Scalar) throw Error("ls2shape needs a scalarfield level set");
   const Tape tape = compile({levelset});
-  IntervalEvaluator iv(tape);
-  std::vector<Box> boxes{{Vec3(-kReach), 2 * kReach}};
+  // Regions of a lattice of 2^29 cells a side (a domain's most) over the searched cube,
+  // breadth first: boxes down to 4e-5 wide.
+  constexpr int kLevels = 29;
+  constexpr int64_t kSide = int64_t(1) << kLevels;
+  const RegionBounds regions(tape,
+                             Domain::with_cells(Vec3(-kReach), Vec3(2 * kReach), Vec3(0, 0, 0), {kSide, kSide, kSide}),
+                             Sites::WholeCells);
+  const auto ev = make_box_evaluator(tape);
+  std::vector<CellRange> boxes{regions.all()};
   Vec3 lo, hi;
   for (int level = 0;; ++level) {
     // Keep the boxes where the level set may be >= 0 (or NaN: no bound says otherwise).
-    std::vector<Box> kept;
+    std::vector<CellRange> kept;
     lo = Vec3(INFINITY), hi = Vec3(-INFINITY);
-    for (const Box& b : boxes) {
-      Bound r;
-      iv.eval(Interval(b.lo.x, b.lo.x + b.size), Interval(b.lo.y, b.lo.y + b.size), Interval(b.lo.z, b.lo.z + b.size),
-              &r);
-      if (!r.nan && r.v.hi < 0) continue;
-      kept.push_back(b);
+    bool at_edge = false;
+    for (const CellRange& r : boxes) {
+      Bound b;
+      regions.bound(*ev, r, &b);
+      if (!b.nan && b.v.hi < 0) continue;
+      kept.push_back(r);
+      const WorldBox w = regions.box(r);
       for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(lo[a], b.lo[a]);
-        hi[a] = std::max(hi[a], b.lo[a] + b.size);
+        lo[a] = std::min(lo[a], w.lo[a]);
+        hi[a] = std::max(hi[a], w.hi[a]);
+        at_edge |= r.lo[size_t(a)] == 0 || r.hi[size_t(a)] == kSide;
       }
     }
     if (kept.empty()) throw Error("ls2shape: the level set is negative everywhere: it has no inside to mesh");
     const float span = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-    if (kept.front().size * kSpanCells <= span || kept.size() * 8 > kMostBoxes || level > 40) {
-      if (lo.x <= -kReach || lo.y <= -kReach || lo.z <= -kReach || hi.x >= kReach || hi.y >= kReach || hi.z >= kReach)
+    const int64_t size = kept.front().extent(0);
+    if (float(double(size) * 2 * kReach / double(kSide)) * kSpanCells <= span || kept.size() * 8 > kMostBoxes ||
+        level == kLevels) {
+      if (at_edge)
         throw Error("ls2shape: cannot tell where the level set's inside ends: it may reach 10000 from the origin, as "
                     "a plane's does, or a cache's whose background is not negative; give ls2shape a domain");
       break;
     }
     boxes.clear();
-    for (const Box& b : kept) {
-      const float h = b.size / 2;
-      for (int c = 0; c < 8; ++c) boxes.push_back({b.lo + Vec3(c & 1 ? h : 0, c & 2 ? h : 0, c & 4 ? h : 0), h});
+    for (const CellRange& r : kept) {
+      const int64_t h = r.extent(0) / 2;
+      for (int c = 0; c < 8; ++c) {
+        CellRange child;
+        for (int a = 0; a < 3; ++a) {
+          child.lo[size_t(a)] = r.lo[size_t(a)] + ((c >> a) & 1 ? h : 0);
+          child.hi[size_t(a)] = child.lo[size_t(a)] + h;
+        }
+        boxes.push_back(child);
+      }
     }
   }
   const Domain* cache = finest_cache(levelset);

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "field/eval_interval.h"
+#include "field/region_bounds.h"
 #include "fluid/fftdivfree.h"
 #include "grid/cache.h"
 #include "lang/builtin_kinds.h"
@@ -79,23 +79,14 @@ void register_fluid_builtins(Registry& r) {
                {param("f", SF), param("domain", D)}, F,
                [](const CallArgs& a) { return Value(float(maximum_over_cells(a.field("f"), a.domain("domain")))); });
   {
-    // Bounds over the domain's whole box (its world-aligned hull when it is rotated), from
-    // the interval evaluator: guaranteed, cheap, and as loose as the field's bounds are.
+    // Bounds over the domain's whole box (its world-aligned hull when it is rotated, padded
+    // by field/region_bounds.h's rule, so they hold at every point computed inside it):
+    // guaranteed, cheap, and as loose as the field's bounds are.
     auto bound_over = [](const CallArgs& a, bool upper, bool everywhere) {
-      Vec3 lo(-INFINITY), hi(INFINITY);
-      if (!everywhere) {
-        const Domain& d = a.domain("domain");
-        lo = Vec3(INFINITY), hi = Vec3(-INFINITY);
-        for (int c = 0; c < 8; ++c) {
-          const Vec3 p =
-              d.to_world(Vec3(c & 1 ? d.lengths().x : 0, c & 2 ? d.lengths().y : 0, c & 4 ? d.lengths().z : 0));
-          for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], p[i]), hi[i] = std::max(hi[i], p[i]);
-        }
-      }
+      const WorldBox box = everywhere ? WorldBox{Vec3(-INFINITY), Vec3(INFINITY)} : padded_hull(a.domain("domain"));
       const Tape tape = compile({a.field("f")});
-      IntervalEvaluator iv(tape);
       Bound out;
-      iv.eval(Interval(lo.x, hi.x), Interval(lo.y, hi.y), Interval(lo.z, hi.z), &out);
+      RegionBounds::bound(*make_box_evaluator(tape), box, &out);
       if (out.nan) return Value(float(NAN));
       return Value(upper ? out.v.hi : out.v.lo);
     };

@@ -4,9 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "field/evaluator.h"
+#include "field/region_bounds.h"
 #include "render/ray_box.h"
-#include "util/parallel.h"
 
 namespace felt {
 
@@ -17,51 +16,66 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float zone_len
   const double most_zones = std::clamp(5e7 / double(std::max<size_t>(density.code.size(), 1)), 1.0, 262144.0);
   const double shrink = std::max(
       1.0, std::cbrt(double(L.x / zone_length) * double(L.y / zone_length) * double(L.z / zone_length) / most_zones));
+  std::array<int64_t, 3> zones{};
   for (int a = 0; a < 3; ++a) {
-    zones_[a] = std::clamp<int64_t>(int64_t(std::ceil(double(L[a] / zone_length) / shrink)), 1, 64);
+    zones_[a] = zones[size_t(a)] = std::clamp<int64_t>(int64_t(std::ceil(double(L[a] / zone_length) / shrink)), 1, 64);
     zone_[a] = L[a] / float(zones_[a]);
   }
+  const Domain lattice = Domain::with_cells(bounds.origin(), L, bounds.orientation(), zones);
+  // Zone coordinates (a zone's centre at i + 1/2): the lattice's index map, shifted.
+  to_zone_ = lattice.world_to_index();
+  for (int a = 0; a < 3; ++a) to_zone_.b[a] += 0.5f;
   const int64_t total = zones_[0] * zones_[1] * zones_[2];
-  occupied_.assign(size_t(total), 1);
-  // Whether the density may be > 0 in the zones [i0, i1) x [j0, j1) x [k0, k1).
-  auto may_be_occupied = [&](BoxEvaluator& ev, int64_t i0, int64_t j0, int64_t k0, int64_t i1, int64_t j1, int64_t k1) {
-    // The world-space bounding box of the zones (the bounds may be rotated).
-    Vec3 lo(INFINITY, INFINITY, INFINITY), hi(-INFINITY, -INFINITY, -INFINITY);
-    for (int c = 0; c < 8; ++c) {
-      const Vec3 local(float(c & 1 ? i1 : i0) * zone_.x, float((c >> 1) & 1 ? j1 : j0) * zone_.y,
-                       float((c >> 2) & 1 ? k1 : k0) * zone_.z);
-      const Vec3 w = bounds_.to_world(local);
-      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], w[a]), hi[a] = std::max(hi[a], w[a]);
-    }
-    // A hair wider than the box, for the rounding of to_world.
-    Bound bound;
-    const Vec3 pad = (hi - lo) * 1e-4f + Vec3(1e-6f, 1e-6f, 1e-6f);
-    ev.eval(Interval(lo.x - pad.x, hi.x + pad.x), Interval(lo.y - pad.y, hi.y + pad.y),
-            Interval(lo.z - pad.z, hi.z + pad.z), &bound);
-    return !(bound.v.hi <= 0);
-  };
-  // Groups of kGroup^3 zones first: a group proven empty empties all its zones with one
-  // evaluation (bounds over a box hold over every box inside it), so loose bounds
-  // around a small cloud cost a few hundred evaluations, not one per zone.
-  constexpr int64_t kGroup = 4;
-  const int64_t gx = (zones_[0] + kGroup - 1) / kGroup, gy = (zones_[1] + kGroup - 1) / kGroup,
-                gz = (zones_[2] + kGroup - 1) / kGroup;
-  PerThread<std::unique_ptr<BoxEvaluator>> evaluators([&] { return make_box_evaluator(density); });
-  for_each_batch(gx * gy * gz, 1, evaluators, [&](std::unique_ptr<BoxEvaluator>& ev, int64_t g, int64_t) {
-    const int64_t i0 = g % gx * kGroup, j0 = g / gx % gy * kGroup, k0 = g / (gx * gy) * kGroup;
-    const int64_t i1 = std::min(i0 + kGroup, zones_[0]), j1 = std::min(j0 + kGroup, zones_[1]),
-                  k1 = std::min(k0 + kGroup, zones_[2]);
-    const bool group = may_be_occupied(*ev, i0, j0, k0, i1, j1, k1);
-    for (int64_t k = k0; k < k1; ++k)
-      for (int64_t j = j0; j < j1; ++j)
-        for (int64_t i = i0; i < i1; ++i)
-          occupied_[size_t((k * zones_[1] + j) * zones_[0] + i)] =
-              group && may_be_occupied(*ev, i, j, k, i + 1, j + 1, k + 1);
+  bounds_of_zones_.assign(size_t(total), Bound{Interval::everything(), true});
+  // Groups of 4^3 zones first: a group proven empty or constant decides all its zones
+  // with one evaluation (bounds over a box hold over every box inside it), so loose
+  // bounds around a small cloud cost a few hundred evaluations, not one per zone.
+  const RegionBounds regions(density, lattice, Sites::WholeCells);
+  regions.subdivide(4, 1, [&](const CellRange& r, const Bound* b) {
+    if (!(b->v.hi <= 0) && !is_constant(*b) && !r.single()) return RegionBounds::Next::Split;
+    for (int64_t k = r.lo[2]; k < r.hi[2]; ++k)
+      for (int64_t j = r.lo[1]; j < r.hi[1]; ++j)
+        for (int64_t i = r.lo[0]; i < r.hi[0]; ++i) bounds_of_zones_[size_t((k * zones_[1] + j) * zones_[0] + i)] = *b;
+    return RegionBounds::Next::Done;
   });
+  occupied_.resize(size_t(total));
+  constant_.assign(size_t(total), -1);
   int64_t empty = 0;
-  for (uint8_t o : occupied_) empty += !o;
+  for (int64_t z = 0; z < total; ++z) {
+    const Bound& b = bounds_of_zones_[size_t(z)];
+    // NaN reads as 0 in the march, so only a positive density occupies a zone.
+    occupied_[size_t(z)] = !(b.v.hi <= 0);
+    empty += !occupied_[size_t(z)];
+    if (occupied_[size_t(z)] && is_constant(b)) {
+      const int64_t i = z % zones_[0], j = z / zones_[0] % zones_[1], k = z / (zones_[0] * zones_[1]);
+      constant_[size_t(z)] = int32_t(constant_zones_.size());
+      constant_zones_.push_back({regions.box({{i, j, k}, {i + 1, j + 1, k + 1}}), b.v.lo});
+    }
+  }
   empty_fraction_ = double(empty) / double(total);
   distance_ = chessboard_distances(occupied_, zones_[0], zones_[1], zones_[2]);
+}
+
+const Bound* EmptySpace::zone_at(const Vec3& p, int64_t* zone) const {
+  int64_t c[3];
+  for (int a = 0; a < 3; ++a) {
+    const float* row = to_zone_.a.m[a];
+    const float q = row[0] * p.x + row[1] * p.y + row[2] * p.z + to_zone_.b[a];
+    if (!(q >= 0 && q < float(zones_[a]))) return nullptr;  // outside the bounds (or NaN)
+    c[a] = int64_t(q);                                      // floor, as q >= 0
+  }
+  *zone = (c[2] * zones_[1] + c[1]) * zones_[0] + c[0];
+  return &bounds_of_zones_[size_t(*zone)];
+}
+
+bool EmptySpace::constant_at(const Vec3& p, float* value) const {
+  int64_t z;
+  if (constant_zones_.empty() || !zone_at(p, &z) || constant_[size_t(z)] < 0) return false;
+  // The lookup rounds: the bound holds for p only if p lies in the zone's own box.
+  const ConstantZone& c = constant_zones_[size_t(constant_[size_t(z)])];
+  if (!c.box.contains(p)) return false;
+  *value = c.value;
+  return true;
 }
 
 // The chessboard (26-neighbour, Chebyshev) distance transform in two raster passes: a
@@ -112,9 +126,10 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
   // Spans are widened by a thousandth of the smallest zone, in t.
   const float speed = std::max(length(d), 1e-30f);
   const float pad = 1e-3f * std::min({zone_.x, zone_.y, zone_.z}) / speed;
-  auto add = [&](float b, float e) {
-    if (out.size() > first && b - pad <= out.back().end) out.back().end = std::max(out.back().end, e + pad);
-    else out.push_back({b - pad, e + pad});
+  auto add = [&](float b, float e, bool constant = false) {
+    if (out.size() > first && b - pad <= out.back().end && out.back().constant == constant)
+      out.back().end = std::max(out.back().end, e + pad);
+    else out.push_back({b - pad, e + pad, constant});
   };
   // Outside the bounds nothing is known: those parts of the ray count as occupied.
   float ta, tb;
@@ -178,7 +193,7 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
     }
     const int a = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
     const float exit = std::min(std::max(next[a], t), s1);
-    if (far == 0) add(t, exit);  // occupied
+    if (far == 0) add(t, exit, constant_[size_t((cell[2] * zones_[1] + cell[1]) * zones_[0] + cell[0])] >= 0);
     if (exit >= s1) break;
     t = exit;
     cell[a] += stepdir[a];

@@ -1,13 +1,18 @@
-// Empty-space skipping (docs/rendering.md): the render bounds cut into zones, each marked empty
-// when the interval evaluator proves the density <= 0 (or NaN, which the march also
-// reads as 0) everywhere in it. Marches then skip the steps that lie wholly in empty
-// zones. A skipped step would have added nothing, so images are bit-identical with
-// and without skipping; only the work changes.
+// The render bounds cut into zones, each with the bounds of the density over it
+// (field/region_bounds.h; docs/rendering.md#empty-space-and-constant-zones). A zone is
+// empty when the density is <= 0 (or NaN, which the march also reads as 0) everywhere in
+// it: marches skip the steps that lie wholly in empty zones. A zone is constant when its
+// bound is one value: the march takes that value for the points inside it instead of
+// evaluating the density. A skipped step would have added nothing, and a constant
+// zone's value is the bit the evaluator would return, so images are bit-identical with
+// and without either; only the work changes. Each zone's upper bound is a majorant of
+// the density over it, the one a path tracer's delta tracking needs.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "field/region_bounds.h"
 #include "field/tape.h"
 #include "math/domain.h"
 
@@ -22,31 +27,51 @@ class EmptySpace {
   // A part [begin, end] of a ray (in its parameter t) that crosses occupied zones.
   struct Span {
     float begin, end;
+    bool constant = false;  // it crosses only constant zones: its points may be known unevaluated
   };
 
   // Zones of about `zone_length` (at most 64 per axis, and coarser for a long tape, so
   // that classifying stays cheap), classified in parallel.
   EmptySpace(const Tape& density, const Domain& bounds, float zone_length);
 
-  // Appends to `out` the sorted, disjoint spans of o + t d, t in [t0, t1], that cross
-  // occupied zones, each widened a little against rounding.
+  // Appends to `out` the sorted spans of o + t d, t in [t0, t1], that cross occupied
+  // zones, each widened a little against rounding (so neighbours may overlap by that);
+  // runs of constant zones are spans of their own.
   void occupied(const Vec3& o, const Vec3& d, float t0, float t1, std::vector<Span>& out) const;
 
   // Whether an occupied zone lies within `radius` of p. Points farther than `radius`
   // outside the bounds have no occupied zone near them.
   bool occupied_near(const Vec3& p, float radius) const;
 
+  // The density's bound over the zone holding p, or null when p is outside the bounds.
+  // Its upper end is a majorant of the density over the whole zone.
+  const Bound* zone_at(const Vec3& p, int64_t* zone) const;
+  // Whether the density at p is known without evaluating it: p lies in a constant zone
+  // (inside its padded box, which the check compares exactly). Then *value is its value.
+  bool constant_at(const Vec3& p, float* value) const;
+  const std::vector<Bound>& zone_bounds() const { return bounds_of_zones_; }
+  const int64_t* zones() const { return zones_; }
+
   double empty_fraction() const { return empty_fraction_; }
+  double constant_fraction() const { return double(constant_zones_.size()) / double(occupied_.size()); }
 
  private:
+  struct ConstantZone {
+    WorldBox box;
+    float value;
+  };
   bool is_occupied(int64_t i, int64_t j, int64_t k) const {
     return occupied_[size_t((k * zones_[1] + j) * zones_[0] + i)] != 0;
   }
 
   Domain bounds_;
-  int64_t zones_[3];  // zones along each axis
-  Vec3 zone_;         // zone lengths along the bounds' axes
+  int64_t zones_[3];                    // zones along each axis
+  Vec3 zone_;                           // zone lengths along the bounds' axes
+  Domain::Affine to_zone_;              // world -> zone coordinates (zone i spans [i, i + 1])
+  std::vector<Bound> bounds_of_zones_;  // x fastest
   std::vector<uint8_t> occupied_;
+  std::vector<int32_t> constant_;  // per zone, its index in constant_zones_, or -1
+  std::vector<ConstantZone> constant_zones_;
   // Chebyshev distance, in zones, to the nearest occupied zone (0: occupied): rays
   // jump across the empty cube it guarantees instead of stepping zone by zone.
   std::vector<uint8_t> distance_;

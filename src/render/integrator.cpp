@@ -78,6 +78,7 @@ void PacketIntegrator::shade_tile(MarchWorker& w, int tx, int ty, Image& img) co
   w.z.resize(most);
   w.rho.resize(most);
   w.owner.resize(most);
+  w.candidate.resize(most);
   std::vector<uint32_t>& owner = w.owner;
   std::vector<uint32_t>& lit = w.lit;
   while (!live.empty()) {
@@ -92,8 +93,10 @@ void PacketIntegrator::shade_tile(MarchWorker& w, int tx, int ty, Image& img) co
       st.step = st.k++;
       st.start = st.t0 + float(st.step) * s_.step;
       st.len = std::min(s_.step, st.t1 - st.start);
+      const uint8_t candidate = spans && spans[st.span].constant;
       if (per_ray == 1) {  // constant sampling: the step's start (offset 0)
         owner[n] = r;
+        w.candidate[n] = candidate;
         const Vec3 p = st.ray.origin + st.ray.direction * st.start;
         w.x[n] = p.x;
         w.y[n] = p.y;
@@ -104,6 +107,7 @@ void PacketIntegrator::shade_tile(MarchWorker& w, int tx, int ty, Image& img) co
       if (!fixed_offsets) sampler_.offsets(st.px, st.py, st.step, offsets, lengths);
       for (int j = 0; j < per_ray; ++j, ++n) {
         owner[n] = r;
+        w.candidate[n] = candidate;
         const Vec3 p = st.ray.origin + st.ray.direction * (st.start + offsets[j] * st.len);
         w.x[n] = p.x;
         w.y[n] = p.y;
@@ -113,7 +117,7 @@ void PacketIntegrator::shade_tile(MarchWorker& w, int tx, int ty, Image& img) co
     live.resize(still);
     if (n == 0) break;
     float* o = w.rho.data();
-    w.density.eval(w.x.data(), w.y.data(), w.z.data(), n, &o);
+    w.density.eval(w.x.data(), w.y.data(), w.z.data(), n, &o, w.candidate.data());
     // Colour and light only where the segment carries density: each sub-step's point
     // of a subdivided step, else the step's first point if any of its points has some.
     lit.clear();

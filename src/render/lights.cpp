@@ -54,6 +54,7 @@ void light_transmittance(MarchWorker& w, const Light& l, const RenderSettings& s
     w.lx.clear();
     w.ly.clear();
     w.lz.clear();
+    w.lcandidate.clear();
     for (size_t i = 0; i < n; ++i) {
       if (w.lk[i] < 0) continue;  // done
       if (w.tau[i] > 30 || !next_occupied_step(spans, w.lspan[i], w.lspan_end[i], 0.0f, w.left[i], ds, w.lk[i])) {
@@ -66,11 +67,12 @@ void light_transmittance(MarchWorker& w, const Light& l, const RenderSettings& s
       w.lx.push_back(x[i] + dir[i].x * mid);
       w.ly.push_back(y[i] + dir[i].y * mid);
       w.lz.push_back(z[i] + dir[i].z * mid);
+      w.lcandidate.push_back(spans && spans[w.lspan[i]].constant);
     }
     if (active.empty()) break;
     w.lrho.resize(active.size());
     float* o = w.lrho.data();
-    w.density.eval(w.lx.data(), w.ly.data(), w.lz.data(), active.size(), &o);
+    w.density.eval(w.lx.data(), w.ly.data(), w.lz.data(), active.size(), &o, w.lcandidate.data());
     for (size_t a = 0; a < active.size(); ++a) {
       const size_t i = active[a];
       const float len = std::min(ds, w.left[i] - float(w.lk[i]) * ds);

@@ -61,9 +61,10 @@ struct RenderInputs {
 
 struct RenderStats {
   double seconds = 0;
-  double field_seconds = 0;   // summed over threads: time inside the field evaluator
-  uint64_t samples = 0;       // density evaluations (primary and shadow)
-  double empty_fraction = 0;  // share of the bounds' zones proven empty (and skipped)
+  double field_seconds = 0;       // summed over threads: time inside the field evaluator
+  uint64_t samples = 0;           // density samples (primary and shadow)
+  uint64_t constant_samples = 0;  // of them, those a constant zone answered unevaluated
+  double empty_fraction = 0;      // share of the bounds' zones proven empty (and skipped)
 };
 
 }  // namespace felt

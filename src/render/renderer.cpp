@@ -66,7 +66,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   const EmptySpace* skip = empty ? &*empty : nullptr;
 
   // T_L grids per light (the production path of ch. 1.1).
-  PerThread<MarchWorker> workers([&] { return MarchWorker(tapes); });
+  PerThread<MarchWorker> workers([&] { return MarchWorker(tapes, skip); });
   std::vector<GridRef> shadow_grids;
   if (s.shadows == Shadows::Grid && !lights.empty()) shadow_grids = bake_shadow_grids(lights, s, skip, workers);
 
@@ -95,8 +95,9 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
     stats->empty_fraction = empty ? empty->empty_fraction() : 0.0;
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();
     for (const MarchWorker& w : workers) {
-      stats->field_seconds += w.density.seconds + w.colors.seconds;
-      stats->samples += w.density.samples;
+      stats->field_seconds += w.density.tape().seconds + w.colors.seconds;
+      stats->samples += w.density.tape().samples + w.density.constant_samples;
+      stats->constant_samples += w.density.constant_samples;
     }
   }
   return img;

@@ -1,12 +1,14 @@
 // Random field graphs and the differential checks on them.
 #include "random_graph.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <functional>
 
 #include "field/evaluator.h"
+#include "field/region_bounds.h"
 #include "field/tape.h"
 #include "grid/cache.h"
 #include "math/domain.h"
@@ -364,6 +366,61 @@ std::string check_bounds(const Gen& g, uint64_t seed) {
   return "";
 }
 
+std::string check_regions(const Gen& g, uint64_t seed) {
+  Rng r{seed ^ 0x9e610};
+  // A random lattice, rotated half the time, and a random range of its cells.
+  const Vec3 origin(r.uniform(-3, 1), r.uniform(-3, 1), r.uniform(-3, 1));
+  Vec3 lengths, orientation;
+  std::array<int64_t, 3> cells{};
+  for (int a = 0; a < 3; ++a) {
+    lengths[a] = std::pow(10.0f, r.uniform(-2, 0.5f));
+    cells[size_t(a)] = 1 + r.below(200);
+    orientation[a] = r.below(2) ? r.uniform(-3, 3) : 0.0f;
+  }
+  const Domain lattice = Domain::with_cells(origin, lengths, orientation, cells);
+  CellRange range;
+  for (int a = 0; a < 3; ++a) {
+    range.lo[size_t(a)] = r.below(int(cells[size_t(a)]));
+    range.hi[size_t(a)] = range.lo[size_t(a)] + 1 + r.below(int(cells[size_t(a)] - range.lo[size_t(a)]));
+  }
+  const Sites sites = r.below(2) ? Sites::CellCentres : Sites::WholeCells;
+  Compiled f({build(g)});
+  const RegionBounds regions(f.tape, lattice, sites);
+  const auto boxes = make_box_evaluator(f.tape);
+  std::vector<Bound> bound(f.tape.output_count());
+  regions.bound(*boxes, range, bound.data());
+  for (int s = 0; s < 24; ++s) {
+    // Points as consumers compute them: cell centres (corner cells first), or positions
+    // of the cells' volume through to_world.
+    Vec3 p;
+    if (sites == Sites::CellCentres) {
+      int64_t c[3];
+      for (int a = 0; a < 3; ++a)
+        c[a] = s < 8 ? ((s >> a) & 1 ? range.hi[size_t(a)] - 1 : range.lo[size_t(a)])
+                     : range.lo[size_t(a)] + r.below(int(range.extent(a)));
+      p = lattice.cell_center(c[0], c[1], c[2]);
+    } else {
+      Vec3 local;
+      for (int a = 0; a < 3; ++a) {
+        const float t = s < 8 ? float((s >> a) & 1) : r.uniform(0, 1);
+        local[a] = (float(range.lo[size_t(a)]) + t * float(range.extent(a))) * lattice.cell_size()[a];
+      }
+      p = lattice.to_world(local);
+    }
+    if (!regions.box(range).contains(p)) return "regions: the point " + describe(p) + " lies outside its region's box";
+    const std::vector<float> v = f.at(p);
+    for (size_t i = 0; i < v.size(); ++i) {
+      const bool ok = std::isnan(v[i]) ? bound[i].nan : bound[i].v.lo <= v[i] && v[i] <= bound[i].v.hi;
+      if (!ok)
+        return "regions: component " + std::to_string(i) + " is " + number(v[i]) + " at " + describe(p) +
+               ", outside the region's [" + number(bound[i].v.lo) + ", " + number(bound[i].v.hi) + "]" +
+               (bound[i].nan ? " (maybe NaN)" : "") + " over cells " + std::to_string(range.lo[0]) + ".." +
+               std::to_string(range.hi[0]) + " of " + lattice.describe();
+    }
+  }
+  return "";
+}
+
 namespace {
 
 // Whether every leaf is differentiated no further than it differentiates exactly
@@ -480,14 +537,14 @@ GenRef minimise(const GenRef& g, Check check, uint64_t seed) {
 
 Tally run_fuzz(uint64_t seed, uint64_t count, std::string& report, int most_reports) {
   Tally tally;
-  const Check checks[] = {check_folding, check_bounds, check_gradient};
-  const char* names[] = {"folding", "bounds", "gradient"};
+  const Check checks[] = {check_folding, check_bounds, check_gradient, check_regions};
+  const char* names[] = {"folding", "bounds", "gradient", "regions"};
   for (uint64_t i = 0; i < count; ++i) {
     const uint64_t s = seed * 1000003ull + i;
     const T type = T(i % 3);
     const GenRef g = random_expression(s, type, 2 + int(i % 24));
     ++tally.expressions;
-    for (int k = 0; k < 3; ++k) {
+    for (size_t k = 0; k < std::size(checks); ++k) {
       const std::string why = checks[k](*g, s);
       if (why.empty()) continue;
       ++tally.failures;

@@ -1,6 +1,6 @@
 // Random field expressions for differential testing (in the manner of Halide's
 // test/fuzz): seeded expression trees over every field op, noise and caches, built
-// into FELT fields, printed as FELT scripts, checked three ways, and minimised when a
+// into FELT fields, printed as FELT scripts, checked four ways, and minimised when a
 // check fails.
 #pragma once
 
@@ -46,6 +46,11 @@ std::string check_bounds(const Gen& g, uint64_t seed);
 // Gradients: grad() (exact, by graph rewrite) equals central differences of the batch
 //   evaluator wherever the differences are consistent across four step sizes.
 std::string check_gradient(const Gen& g, uint64_t seed);
+// Regions: a region's bounds (field/region_bounds.h) over a random range of a random,
+//   possibly rotated lattice's cells contain the samples at points computed as their
+//   consumers compute them (cell centres, to_world of the cells' volume), which lie in
+//   the region's padded box.
+std::string check_regions(const Gen& g, uint64_t seed);
 
 using Check = std::string (*)(const Gen&, uint64_t);
 
@@ -58,7 +63,7 @@ struct Tally {
   uint64_t expressions = 0, failures = 0;
 };
 
-// Runs `count` expressions from `seed` through all three checks; failures (minimised,
+// Runs `count` expressions from `seed` through all four checks; failures (minimised,
 // as FELT scripts) go to `report`, at most `most_reports` of them.
 Tally run_fuzz(uint64_t seed, uint64_t count, std::string& report, int most_reports = 5);
 

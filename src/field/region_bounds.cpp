@@ -1,0 +1,120 @@
+// Padded region boxes and the coarse-to-fine subdivision over them.
+#include "field/region_bounds.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <memory>
+
+#include "util/parallel.h"
+
+namespace felt {
+
+namespace {
+
+// The rule's relative widening, 2^-20: twice the error of 8 roundings of 2^-24.
+constexpr double kPadding = 1.0 / (1 << 20);
+
+// The hull of the exact image of the local box [a, b] under world = o + R local, in
+// double, rounded outward to float after the rule's padding.
+WorldBox padded_image(const Domain& d, const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  const Mat3& R = d.rotation();
+  WorldBox w;
+  for (int i = 0; i < 3; ++i) {
+    double lo = d.origin()[i], hi = lo, magnitude = std::fabs(double(d.origin()[i]));
+    for (int j = 0; j < 3; ++j) {
+      const double r = R.m[i][j], u = r * a[size_t(j)], v = r * b[size_t(j)];
+      lo += std::min(u, v);
+      hi += std::max(u, v);
+      magnitude += std::fabs(r) * std::max(std::fabs(a[size_t(j)]), std::fabs(b[size_t(j)]));
+    }
+    const double pad = kPadding * magnitude + 1e-37;
+    w.lo[i] = std::nextafter(float(lo - pad), -INFINITY);
+    w.hi[i] = std::nextafter(float(hi + pad), INFINITY);
+  }
+  return w;
+}
+
+}  // namespace
+
+RegionBounds::RegionBounds(const Tape& program, const Domain& lattice, Sites sites)
+    : program_(&program), lattice_(lattice), sites_(sites) {}
+
+WorldBox RegionBounds::box(const CellRange& r) const {
+  // Cell i spans [i, i + 1] cells of the local box; its centre is i + 1/2.
+  const double inset = sites_ == Sites::CellCentres ? 0.5 : 0.0;
+  std::array<double, 3> a, b;
+  for (int j = 0; j < 3; ++j) {
+    const double h = lattice_.cell_size()[j];
+    a[size_t(j)] = (double(r.lo[size_t(j)]) + inset) * h;
+    b[size_t(j)] = (double(r.hi[size_t(j)]) - inset) * h;
+  }
+  return padded_image(lattice_, a, b);
+}
+
+void RegionBounds::bound(BoxEvaluator& ev, const CellRange& r, Bound* out) const { bound(ev, box(r), out); }
+
+void RegionBounds::bound(BoxEvaluator& ev, const WorldBox& b, Bound* out) {
+  ev.eval(Interval(b.lo.x, b.hi.x), Interval(b.lo.y, b.hi.y), Interval(b.lo.z, b.hi.z), out);
+}
+
+WorldBox padded_hull(const Domain& d) {
+  const Vec3 L = d.lengths();
+  return padded_image(d, {0, 0, 0}, {double(L.x), double(L.y), double(L.z)});
+}
+
+void RegionBounds::subdivide(int64_t top, int64_t unit,
+                             const std::function<Next(const CellRange&, const Bound*)>& visit) const {
+  top = std::max(unit, top / unit * unit);
+  const auto n = lattice_.cells();
+  int64_t blocks[3];
+  for (int a = 0; a < 3; ++a) blocks[a] = (n[size_t(a)] + top - 1) / top;
+  std::atomic<bool> stopped{false};
+  const size_t outputs = std::max<size_t>(program_->output_count(), 1);
+  struct State {
+    std::unique_ptr<BoxEvaluator> ev;
+    std::vector<Bound> bounds;
+  };
+  PerThread<State> states([&] { return State{make_box_evaluator(*program_), {}}; });
+  // Depth first; each level's bounds live in its own slice of `bounds`.
+  auto descend = [&](auto&& self, State& s, const CellRange& r, size_t depth) -> void {
+    if (stopped.load(std::memory_order_relaxed)) return;
+    if (s.bounds.size() < (depth + 1) * outputs) s.bounds.resize((depth + 1) * outputs);
+    Bound* b = s.bounds.data() + depth * outputs;
+    bound(*s.ev, r, b);
+    const Next next = visit(r, b);
+    if (next == Next::StopAll) stopped.store(true, std::memory_order_relaxed);
+    if (next != Next::Split) return;
+    // Halve every axis longer than a unit, at a multiple of the unit.
+    int64_t mid[3];
+    bool splits[3];
+    for (int a = 0; a < 3; ++a) {
+      const int64_t units = (r.extent(a) + unit - 1) / unit;
+      splits[a] = units > 1;
+      mid[a] = r.lo[size_t(a)] + (units + 1) / 2 * unit;
+    }
+    if (!splits[0] && !splits[1] && !splits[2]) return;
+    for (int c = 0; c < 8; ++c) {
+      CellRange child = r;
+      bool exists = true;
+      for (int a = 0; a < 3; ++a) {
+        if (!((c >> a) & 1)) {
+          if (splits[a]) child.hi[size_t(a)] = mid[a];
+        } else if (splits[a]) {
+          child.lo[size_t(a)] = mid[a];
+        } else {
+          exists = false;
+        }
+      }
+      if (exists) self(self, s, child, depth + 1);
+    }
+  };
+  for_each_batch(blocks[0] * blocks[1] * blocks[2], 1, states, [&](State& s, int64_t block, int64_t) {
+    const int64_t i = block % blocks[0], j = block / blocks[0] % blocks[1], k = block / (blocks[0] * blocks[1]);
+    CellRange r{{i * top, j * top, k * top}, {}};
+    for (int a = 0; a < 3; ++a) r.hi[size_t(a)] = std::min(r.lo[size_t(a)] + top, n[size_t(a)]);
+    descend(descend, s, r, 0);
+  });
+}
+
+}  // namespace felt
