@@ -27,7 +27,7 @@ felt_layer(math
 felt_layer(field
   SOURCES field/node.cpp field/field.cpp field/derivative.cpp field/ssa.cpp field/lower.cpp field/dead_code.cpp
           field/register_alloc.cpp field/print.cpp field/compile.cpp field/tape.cpp field/eval_batch.cpp
-          field/eval_interval.cpp field/region_bounds.cpp field/evaluator.cpp field/evaluate.cpp
+          field/eval_interval.cpp field/prune.cpp field/region_bounds.cpp field/evaluator.cpp field/evaluate.cpp
   LAYERS math util
   LIBS TBB::tbb)
 felt_layer(grid

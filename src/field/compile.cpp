@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 
 #include "field/dead_code.h"
 #include "field/derivative.h"
@@ -50,6 +51,7 @@ Tape compile(const std::vector<Field>& roots) {
     eliminate_dead_code(ssa);
     if (dump_requested("dce")) dump("dce", dump_ssa(ssa));
     allocate_registers(ssa, tape);
+    tape.ssa = std::make_shared<const SsaProgram>(std::move(ssa));
     if (dump_requested("tape")) dump("tape", tape.dump());
   };
   // Each nesting level costs up to a few KiB of stack in the recursive passes (more

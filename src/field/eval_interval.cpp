@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "field/leaf.h"
+#include "field/prune.h"
 
 namespace felt {
 
@@ -208,14 +209,16 @@ Bound mask_bound(const Bound& a) {
 
 IntervalEvaluator::IntervalEvaluator(const Tape& program) : program_(&program), regs_(program.register_count) {}
 
-void IntervalEvaluator::eval(Interval x, Interval y, Interval z, Bound* out) {
+void IntervalEvaluator::eval(Interval x, Interval y, Interval z, Bound* out, Choice* choices) {
   const Tape& p = *program_;
   Bound* R = regs_.data();
   const Bound everything{Interval::everything(), true};
-  for (const Instr& ins : p.code) {
+  for (size_t k = 0; k < p.code.size(); ++k) {
+    const Instr& ins = p.code[k];
     const Bound& a = R[ins.in[0]];
     const Bound& b = R[ins.in[1]];
     const Bound& c = R[ins.in[2]];
+    if (choices) choices[k] = decide(ins.op, a, b, c);
     Bound r;
     switch (ins.op) {
       case TapeOp::Input: {

@@ -15,7 +15,8 @@ class IntervalEvaluator final : public BoxEvaluator {
   explicit IntervalEvaluator(const Tape& program);
 
   // out[k] bounds output component k (Tape::outputs order) over x * y * z.
-  void eval(Interval x, Interval y, Interval z, Bound* out) override;
+  using BoxEvaluator::eval;
+  void eval(Interval x, Interval y, Interval z, Bound* out, Choice* choices) override;
 
  private:
   const Tape* program_;

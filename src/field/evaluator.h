@@ -9,12 +9,16 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <unordered_map>
 
 #include "field/tape.h"
 #include "math/interval.h"
 
 namespace felt {
+
+enum class Choice : uint8_t;
 
 class PointEvaluator {
  public:
@@ -27,12 +31,32 @@ class PointEvaluator {
 class BoxEvaluator {
  public:
   virtual ~BoxEvaluator() = default;
-  // out[k] bounds output component k over the box x * y * z.
-  virtual void eval(Interval x, Interval y, Interval z, Bound* out) = 0;
+  // out[k] bounds output component k over the box x * y * z. With `choices` (one per
+  // instruction of the tape), also what each instruction reduces to over the box
+  // (field/prune.h), for pruning the tape there.
+  virtual void eval(Interval x, Interval y, Interval z, Bound* out, Choice* choices) = 0;
+  void eval(Interval x, Interval y, Interval z, Bound* out) { eval(x, y, z, out, nullptr); }
 };
 
 // Evaluators of `tape` for one thread each; the tape must outlive them.
 std::unique_ptr<PointEvaluator> make_point_evaluator(const Tape& tape);
 std::unique_ptr<BoxEvaluator> make_box_evaluator(const Tape& tape);
+
+// One thread's evaluators of several tapes (a full tape and those pruned from it for
+// regions), each made on first use; the tapes must outlive them.
+template <class Evaluator, std::unique_ptr<Evaluator> (*make)(const Tape&)>
+class EvaluatorsByTape {
+ public:
+  Evaluator& of(const Tape& t) {
+    std::unique_ptr<Evaluator>& e = by_tape_[&t];
+    if (!e) e = make(t);
+    return *e;
+  }
+
+ private:
+  std::unordered_map<const Tape*, std::unique_ptr<Evaluator>> by_tape_;
+};
+using PointEvaluators = EvaluatorsByTape<PointEvaluator, make_point_evaluator>;
+using BoxEvaluators = EvaluatorsByTape<BoxEvaluator, make_box_evaluator>;
 
 }  // namespace felt

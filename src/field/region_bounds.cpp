@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "util/parallel.h"
 
@@ -63,26 +64,38 @@ WorldBox padded_hull(const Domain& d) {
   return padded_image(d, {0, 0, 0}, {double(L.x), double(L.y), double(L.z)});
 }
 
-void RegionBounds::subdivide(int64_t top, int64_t unit,
-                             const std::function<Next(const CellRange&, const Bound*)>& visit) const {
+void RegionBounds::subdivide(int64_t top, int64_t unit, const std::function<Next(const Region&)>& visit,
+                             PrunedTapes* pruned) const {
   top = std::max(unit, top / unit * unit);
   const auto n = lattice_.cells();
   int64_t blocks[3];
   for (int a = 0; a < 3; ++a) blocks[a] = (n[size_t(a)] + top - 1) / top;
   std::atomic<bool> stopped{false};
   const size_t outputs = std::max<size_t>(program_->output_count(), 1);
-  struct State {
-    std::unique_ptr<BoxEvaluator> ev;
+  struct Level {
     std::vector<Bound> bounds;
+    std::vector<Choice> choices;
   };
-  PerThread<State> states([&] { return State{make_box_evaluator(*program_), {}}; });
-  // Depth first; each level's bounds live in its own slice of `bounds`.
-  auto descend = [&](auto&& self, State& s, const CellRange& r, size_t depth) -> void {
+  struct State {
+    BoxEvaluators evaluators;
+    std::vector<Level> levels;  // depth first: one per depth
+  };
+  PerThread<State> states;
+  auto descend = [&](auto&& self, State& s, const CellRange& r, const Tape* tape, size_t depth) -> void {
     if (stopped.load(std::memory_order_relaxed)) return;
-    if (s.bounds.size() < (depth + 1) * outputs) s.bounds.resize((depth + 1) * outputs);
-    Bound* b = s.bounds.data() + depth * outputs;
-    bound(*s.ev, r, b);
-    const Next next = visit(r, b);
+    if (s.levels.size() <= depth) s.levels.resize(depth + 1);
+    Level& level = s.levels[depth];
+    level.bounds.resize(outputs);
+    const WorldBox b = box(r);
+    BoxEvaluator& ev = s.evaluators.of(*tape);
+    Choice* choices = nullptr;
+    if (pruned) {
+      level.choices.resize(tape->code.size());
+      choices = level.choices.data();
+    }
+    ev.eval(Interval(b.lo.x, b.hi.x), Interval(b.lo.y, b.hi.y), Interval(b.lo.z, b.hi.z), level.bounds.data(), choices);
+    const Region region(r, level.bounds.data(), tape, pruned, &level.choices);
+    const Next next = visit(region);
     if (next == Next::StopAll) stopped.store(true, std::memory_order_relaxed);
     if (next != Next::Split) return;
     // Halve every axis longer than a unit, at a multiple of the unit.
@@ -106,14 +119,14 @@ void RegionBounds::subdivide(int64_t top, int64_t unit,
           exists = false;
         }
       }
-      if (exists) self(self, s, child, depth + 1);
+      if (exists) self(self, s, child, region.tape(), depth + 1);
     }
   };
   for_each_batch(blocks[0] * blocks[1] * blocks[2], 1, states, [&](State& s, int64_t block, int64_t) {
     const int64_t i = block % blocks[0], j = block / blocks[0] % blocks[1], k = block / (blocks[0] * blocks[1]);
     CellRange r{{i * top, j * top, k * top}, {}};
     for (int a = 0; a < 3; ++a) r.hi[size_t(a)] = std::min(r.lo[size_t(a)] + top, n[size_t(a)]);
-    descend(descend, s, r, 0);
+    descend(descend, s, r, program_, 0);
   });
 }
 

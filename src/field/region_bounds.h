@@ -20,6 +20,7 @@
 #include <functional>
 
 #include "field/evaluator.h"
+#include "field/prune.h"
 #include "field/tape.h"
 #include "math/domain.h"
 #include "math/interval.h"
@@ -65,6 +66,29 @@ class RegionBounds {
   // The same over a whole world box (upperbound of a domain's hull, all space).
   static void bound(BoxEvaluator& ev, const WorldBox& box, Bound* out);
 
+  // What a visit sees of a region.
+  class Region {
+   public:
+    CellRange cells;
+    const Bound* bounds;  // one per output
+    // The tape for the region's points: program(), or with pruning one specialised to
+    // the region (field/prune.h: the same bits at every point of box(cells)). Built on
+    // first demand: regions their bounds decide never need one.
+    const Tape* tape() const {
+      if (!own_) own_ = pruned_ ? pruned_->specialise(from_, *choices_) : from_;
+      return own_;
+    }
+
+   private:
+    friend class RegionBounds;
+    Region(const CellRange& c, const Bound* b, const Tape* from, PrunedTapes* pruned,
+           const std::vector<Choice>* choices)
+        : cells(c), bounds(b), from_(from), pruned_(pruned), choices_(choices) {}
+    const Tape* from_;
+    PrunedTapes* pruned_;
+    const std::vector<Choice>* choices_;
+    mutable const Tape* own_ = nullptr;
+  };
   // What a visit asks for a region after seeing its bounds.
   enum class Next { Done, Split, StopAll };
   // Visits the lattice coarse to fine: blocks of `top` cells a side (a multiple of
@@ -73,8 +97,11 @@ class RegionBounds {
   // bounds)` answers Split; a region of at most `unit` cells a side is never split.
   // StopAll ends the search (knife cuts stop at the first inside they find). `visit` runs
   // on many threads at once and must write only what its region owns. The regions, and
-  // so the results, are the same for any thread count.
-  void subdivide(int64_t top, int64_t unit, const std::function<Next(const CellRange&, const Bound*)>& visit) const;
+  // so the results, are the same for any thread count. With `pruned`, each region's
+  // bounds come from its parent's tape, and its tape is that one pruned by the choices
+  // its bounds decide (so tapes shrink as regions do).
+  void subdivide(int64_t top, int64_t unit, const std::function<Next(const Region&)>& visit,
+                 PrunedTapes* pruned = nullptr) const;
 
  private:
   const Tape* program_;

@@ -6,25 +6,27 @@ namespace felt {
 void allocate_registers(const SsaProgram& program, Tape& tape) {
   const std::vector<SsaInstr>& ssa = program.code;
   const size_t n = ssa.size();
+  // Per output slot, flat: instruction k's slots start at first[k]. (Flat arrays: pruning
+  // allocates a tape per region, so this pass runs thousands of times.)
+  std::vector<uint32_t> first(n + 1, 0);
+  for (size_t i = 0; i < n; ++i) first[i + 1] = first[i] + ssa[i].nout;
+  auto slot = [&](SsaValue v) { return size_t(first[value_instr(v)] + value_slot(v)); };
   // Uses of each output slot still to come; results are read after the tape, forever.
   constexpr uint32_t kForever = 1u << 30;
-  std::vector<std::vector<uint32_t>> uses_left(n);
-  std::vector<std::vector<uint8_t>> slot_read(n);
-  for (size_t i = 0; i < n; ++i) {
-    uses_left[i].assign(ssa[i].nout, 0);
-    slot_read[i].assign(ssa[i].nout, 0);
-  }
+  std::vector<uint32_t> uses_left(first[n], 0);
+  std::vector<uint8_t> slot_read(first[n], 0);
   for (SsaValue v : program.results) {
-    slot_read[value_instr(v)][value_slot(v)] = 1;
-    uses_left[value_instr(v)][value_slot(v)] = kForever;
+    slot_read[slot(v)] = 1;
+    uses_left[slot(v)] = kForever;
   }
   for (const SsaInstr& s : ssa)
     for (int j = 0; j < tape_op_inputs(s.op); ++j) {
-      const SsaValue v = s.in[j];
-      slot_read[value_instr(v)][value_slot(v)] = 1;
-      if (uses_left[value_instr(v)][value_slot(v)] != kForever) ++uses_left[value_instr(v)][value_slot(v)];
+      const size_t q = slot(s.in[j]);
+      slot_read[q] = 1;
+      if (uses_left[q] != kForever) ++uses_left[q];
     }
-  std::vector<std::vector<uint32_t>> reg(n);
+  constexpr uint32_t kUnassigned = ~0u;
+  std::vector<uint32_t> reg(first[n], kUnassigned);
   std::vector<uint32_t> free_regs;
   uint32_t next_reg = 0;
   auto take = [&]() {
@@ -35,17 +37,16 @@ void allocate_registers(const SsaProgram& program, Tape& tape) {
     }
     return next_reg++;
   };
-  constexpr uint32_t kUnassigned = ~0u;
   uint32_t sink = kUnassigned;  // for outputs nothing reads
+  tape.code.reserve(tape.code.size() + n);
   for (size_t k = 0; k < n; ++k) {
     const SsaInstr& s = ssa[k];
-    reg[k].assign(s.nout, kUnassigned);
-    for (int j = 0; j < s.nout; ++j) {
-      if (slot_read[k][size_t(j)]) {
-        reg[k][size_t(j)] = take();
+    for (uint32_t q = first[k]; q < first[k + 1]; ++q) {
+      if (slot_read[q]) {
+        reg[q] = take();
       } else {
         if (sink == kUnassigned) sink = next_reg++;
-        reg[k][size_t(j)] = sink;
+        reg[q] = sink;
       }
     }
     Instr ins{s.op};
@@ -53,21 +54,20 @@ void allocate_registers(const SsaProgram& program, Tape& tape) {
     ins.nout = s.nout;
     ins.imm = s.imm;
     ins.aux = s.aux;
-    for (int j = 0; j < tape_op_inputs(s.op); ++j) ins.in[j] = reg[value_instr(s.in[j])][value_slot(s.in[j])];
+    for (int j = 0; j < tape_op_inputs(s.op); ++j) ins.in[j] = reg[slot(s.in[j])];
     if (!has_multi_out(s.op)) {
-      ins.dst = reg[k][0];
+      ins.dst = reg[first[k]];
     } else {
       ins.dst = uint32_t(tape.multi_out.size());
-      tape.multi_out.insert(tape.multi_out.end(), reg[k].begin(), reg[k].end());
+      tape.multi_out.insert(tape.multi_out.end(), reg.begin() + first[k], reg.begin() + first[k + 1]);
     }
     tape.code.push_back(ins);
     for (int j = 0; j < tape_op_inputs(s.op); ++j) {
-      const SsaValue v = s.in[j];
-      uint32_t& left = uses_left[value_instr(v)][value_slot(v)];
-      if (left != kForever && --left == 0) free_regs.push_back(reg[value_instr(v)][value_slot(v)]);
+      const size_t q = slot(s.in[j]);
+      if (uses_left[q] != kForever && --uses_left[q] == 0) free_regs.push_back(reg[q]);
     }
   }
-  for (SsaValue v : program.results) tape.outputs.push_back(reg[value_instr(v)][value_slot(v)]);
+  for (SsaValue v : program.results) tape.outputs.push_back(reg[slot(v)]);
   tape.register_count = next_reg;
 }
 

@@ -1,4 +1,4 @@
-// Names and arities of the tape instructions, from tape_ops.def.
+// Names of the tape instructions, from tape_ops.def.
 #include "field/tape.h"
 
 namespace felt {
@@ -12,17 +12,6 @@ const char* tape_op_name(TapeOp op) {
 #undef FELT_TAPE_OP
   }
   return "?";
-}
-
-int tape_op_inputs(TapeOp op) {
-  switch (op) {
-#define FELT_TAPE_OP(name, inputs, doc) \
-  case TapeOp::name:                    \
-    return inputs;
-#include "field/tape_ops.def"
-#undef FELT_TAPE_OP
-  }
-  return 0;
 }
 
 }  // namespace felt

@@ -10,6 +10,8 @@
 
 namespace felt {
 
+struct SsaProgram;
+
 enum class TapeOp : unsigned char {
 #define FELT_TAPE_OP(name, inputs, doc) name,
 #include "field/tape_ops.def"
@@ -19,7 +21,18 @@ enum class TapeOp : unsigned char {
 const char* tape_op_name(TapeOp op);
 // A Leaf instruction writes a variable number of outputs, listed in Tape::multi_out.
 constexpr bool has_multi_out(TapeOp op) { return op == TapeOp::Leaf; }
-int tape_op_inputs(TapeOp op);
+// Inline: the passes over tapes (register allocation, pruning per region) ask it for
+// every instruction.
+constexpr int tape_op_inputs(TapeOp op) {
+  switch (op) {
+#define FELT_TAPE_OP(name, inputs, doc) \
+  case TapeOp::name:                    \
+    return inputs;
+#include "field/tape_ops.def"
+#undef FELT_TAPE_OP
+  }
+  return 0;
+}
 
 struct Instr {
   TapeOp op;
@@ -42,6 +55,9 @@ class Tape {
   std::vector<uint32_t> outputs;
   std::vector<FieldType> root_types;
   std::vector<std::shared_ptr<const Leaf>> leaves;
+  // The live SSA the code was allocated from, instruction k for code[k]: what pruning
+  // (field/prune.h) rewrites into a shorter tape for a region.
+  std::shared_ptr<const SsaProgram> ssa;
 
   size_t output_count() const { return outputs.size(); }
   // Whether any output depends on the query point (else every point gives the same).

@@ -25,8 +25,9 @@ class InsideFinder {
 
   bool any() {
     std::atomic<bool> found{false};
-    regions_.subdivide(kTop, kUnit, [&](const CellRange& r, const Bound* b) {
-      if (!b->nan && b->v.hi <= 0) return RegionBounds::Next::Done;
+    regions_.subdivide(kTop, kUnit, [&](const RegionBounds::Region& region) {
+      const CellRange& r = region.cells;
+      if (!region.bounds->nan && region.bounds->v.hi <= 0) return RegionBounds::Next::Done;
       if (r.count() > kUnit * kUnit * kUnit) return RegionBounds::Next::Split;
       if (!centres_.local().positive(regions_.lattice(), r)) return RegionBounds::Next::Done;
       found = true;

@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "field/prune.h"
 #include "field/tape.h"
 #include "math/domain.h"
 
@@ -28,7 +30,11 @@ struct BrickPlan {
   int components = 1;
   std::vector<uint8_t> evaluate;  // per brick, x fastest: 1 where the field must be sampled
   std::vector<float> constant;    // components per brick: its value where not sampled
-  int64_t evaluated = 0;          // bricks to sample
+  // Per brick to sample, a tape pruned for its region (same bits as the program there),
+  // owned by `pruned`; null where the program itself serves.
+  std::vector<const Tape*> tape;
+  std::shared_ptr<PrunedTapes> pruned;
+  int64_t evaluated = 0;  // bricks to sample
 
   int64_t bricks() const { return bx * by * bz; }
 };

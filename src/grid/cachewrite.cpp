@@ -23,18 +23,22 @@ const char* kind_name(int components) {
   return components == 1 ? "scalarcache" : (components == 3 ? "vectorcache" : "matrixcache");
 }
 
-// Evaluates the program at the cells of the listed bricks, on all cores, handing each
-// cell's components to put(i, j, k, values) after the clamp.
+// Evaluates the program at the cells of the listed bricks, each with its plan's tape (the
+// program or one pruned for the brick's region), on all cores, handing each cell's
+// components to put(i, j, k, values) after the clamp.
 template <class Put>
-void evaluate_bricks(const Tape& program, const Domain& domain, int nc, const ValueClamp& clamp,
-                     const std::vector<int64_t>& bricks, int64_t bx, int64_t by, Put&& put) {
-  PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(program); });
+void evaluate_bricks(const Tape& program, const BrickPlan& plan, const Domain& domain, int nc, const ValueClamp& clamp,
+                     const std::vector<int64_t>& bricks, Put&& put) {
+  PerThread<PointEvaluators> evaluators;
   Progress progress("cachewrite", int64_t(bricks.size()));
   const int64_t n[3] = {domain.cells()[0], domain.cells()[1], domain.cells()[2]};
+  const int64_t bx = plan.bx, by = plan.by;
   for_each_batch(
       int64_t(bricks.size()), 1, evaluators,
-      [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t) {
+      [&](PointEvaluators& evs, int64_t begin, int64_t) {
         const int64_t b = bricks[size_t(begin)];
+        const Tape* tape = plan.tape[size_t(b)];
+        PointEvaluator* ev = &evs.of(tape ? *tape : program);
         const int64_t i0 = (b % bx) * kSide, j0 = ((b / bx) % by) * kSide, k0 = (b / (bx * by)) * kSide;
         const int64_t mx = std::min(kSide, n[0] - i0), my = std::min(kSide, n[1] - j0), mz = std::min(kSide, n[2] - k0);
         float xs[kBlock], ys[kBlock], zs[kBlock], vals[3][kBlock];
@@ -117,10 +121,9 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Ou
           for (int64_t i = i0; i < std::min(i0 + kSide, nx); ++i)
             for (int c = 0; c < nc; ++c) out[grid->offset(i, j, k) + size_t(c)] = v[c];
     }
-    evaluate_bricks(program, domain, nc, clamp, evaluated, plan.bx, plan.by,
-                    [&](int64_t i, int64_t j, int64_t k, const float* v) {
-                      for (int c = 0; c < nc; ++c) out[grid->offset(i, j, k) + size_t(c)] = v[c];
-                    });
+    evaluate_bricks(program, plan, domain, nc, clamp, evaluated, [&](int64_t i, int64_t j, int64_t k, const float* v) {
+      for (int c = 0; c < nc; ++c) out[grid->offset(i, j, k) + size_t(c)] = v[c];
+    });
     grid->set_outside(outside);
     return grid;
   }
@@ -141,12 +144,11 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Ou
   float* pool = s.pool.get();
   const uint32_t* table = s.table.data();
   const int64_t bx = s.bx, by = s.by;
-  evaluate_bricks(
-      program, domain, nc, clamp, evaluated, plan.bx, plan.by, [&](int64_t i, int64_t j, int64_t k, const float* v) {
-        const size_t brick = size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
-        float* cell = pool + (size_t(table[brick]) * size_t(kBlock) + SparseBricks::in_brick(i, j, k)) * size_t(nc);
-        for (int c = 0; c < nc; ++c) cell[c] = v[c];
-      });
+  evaluate_bricks(program, plan, domain, nc, clamp, evaluated, [&](int64_t i, int64_t j, int64_t k, const float* v) {
+    const size_t brick = size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
+    float* cell = pool + (size_t(table[brick]) * size_t(kBlock) + SparseBricks::in_brick(i, j, k)) * size_t(nc);
+    for (int c = 0; c < nc; ++c) cell[c] = v[c];
+  });
   auto grid = std::make_shared<GridData>(domain, nc, background, std::move(s));
   grid->set_outside(outside);
   return grid;

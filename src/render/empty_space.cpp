@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "field/region_bounds.h"
 #include "render/ray_box.h"
@@ -31,26 +32,47 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float zone_len
   // with one evaluation (bounds over a box hold over every box inside it), so loose
   // bounds around a small cloud cost a few hundred evaluations, not one per zone.
   const RegionBounds regions(density, lattice, Sites::WholeCells);
-  regions.subdivide(4, 1, [&](const CellRange& r, const Bound* b) {
-    if (!(b->v.hi <= 0) && !is_constant(*b) && !r.single()) return RegionBounds::Next::Split;
-    for (int64_t k = r.lo[2]; k < r.hi[2]; ++k)
-      for (int64_t j = r.lo[1]; j < r.hi[1]; ++j)
-        for (int64_t i = r.lo[0]; i < r.hi[0]; ++i) bounds_of_zones_[size_t((k * zones_[1] + j) * zones_[0] + i)] = *b;
-    return RegionBounds::Next::Done;
-  });
+  if (pruning_enabled()) pruned_ = std::make_unique<PrunedTapes>(density);
+  std::vector<const Tape*> zone_tape(size_t(total), &density);
+  regions.subdivide(
+      4, 1,
+      [&](const RegionBounds::Region& region) {
+        const CellRange& r = region.cells;
+        const Bound* b = region.bounds;
+        if (!(b->v.hi <= 0) && !is_constant(*b) && !r.single()) return RegionBounds::Next::Split;
+        // Only an occupied zone that is not constant is evaluated, so needs a tape.
+        const Tape* tape = b->v.hi > 0 && !is_constant(*b) ? region.tape() : &density;
+        for (int64_t k = r.lo[2]; k < r.hi[2]; ++k)
+          for (int64_t j = r.lo[1]; j < r.hi[1]; ++j)
+            for (int64_t i = r.lo[0]; i < r.hi[0]; ++i) {
+              const size_t z = size_t((k * zones_[1] + j) * zones_[0] + i);
+              bounds_of_zones_[z] = *b;
+              zone_tape[z] = tape;
+            }
+        return RegionBounds::Next::Done;
+      },
+      pruned_.get());
   occupied_.resize(size_t(total));
-  constant_.assign(size_t(total), -1);
+  special_.assign(size_t(total), -1);
+  tapes_.assign(1, &density);
+  std::unordered_map<const Tape*, uint32_t> tape_index{{&density, kFullTape}};
   int64_t empty = 0;
   for (int64_t z = 0; z < total; ++z) {
     const Bound& b = bounds_of_zones_[size_t(z)];
     // NaN reads as 0 in the march, so only a positive density occupies a zone.
     occupied_[size_t(z)] = !(b.v.hi <= 0);
     empty += !occupied_[size_t(z)];
-    if (occupied_[size_t(z)] && is_constant(b)) {
-      const int64_t i = z % zones_[0], j = z / zones_[0] % zones_[1], k = z / (zones_[0] * zones_[1]);
-      constant_[size_t(z)] = int32_t(constant_zones_.size());
-      constant_zones_.push_back({regions.box({{i, j, k}, {i + 1, j + 1, k + 1}}), b.v.lo});
+    if (!occupied_[size_t(z)]) continue;
+    uint32_t tape = kConstant;
+    if (!is_constant(b)) {
+      const auto [it, added] = tape_index.emplace(zone_tape[size_t(z)], uint32_t(tapes_.size()));
+      if (added) tapes_.push_back(it->first);
+      tape = it->second;
+      if (tape == kFullTape) continue;
     }
+    const int64_t i = z % zones_[0], j = z / zones_[0] % zones_[1], k = z / (zones_[0] * zones_[1]);
+    special_[size_t(z)] = int32_t(special_zones_.size());
+    special_zones_.push_back({regions.box({{i, j, k}, {i + 1, j + 1, k + 1}}), b.v.lo, tape});
   }
   empty_fraction_ = double(empty) / double(total);
   distance_ = chessboard_distances(occupied_, zones_[0], zones_[1], zones_[2]);
@@ -68,14 +90,14 @@ const Bound* EmptySpace::zone_at(const Vec3& p, int64_t* zone) const {
   return &bounds_of_zones_[size_t(*zone)];
 }
 
-bool EmptySpace::constant_at(const Vec3& p, float* value) const {
+uint32_t EmptySpace::special_at(const Vec3& p, float* value) const {
   int64_t z;
-  if (constant_zones_.empty() || !zone_at(p, &z) || constant_[size_t(z)] < 0) return false;
-  // The lookup rounds: the bound holds for p only if p lies in the zone's own box.
-  const ConstantZone& c = constant_zones_[size_t(constant_[size_t(z)])];
-  if (!c.box.contains(p)) return false;
+  if (special_zones_.empty() || !zone_at(p, &z) || special_[size_t(z)] < 0) return kFullTape;
+  // The lookup rounds: the zone's bound, and its tape, hold for p only inside its box.
+  const SpecialZone& c = special_zones_[size_t(special_[size_t(z)])];
+  if (!c.box.contains(p)) return kFullTape;
   *value = c.value;
-  return true;
+  return c.tape;
 }
 
 // The chessboard (26-neighbour, Chebyshev) distance transform in two raster passes: a
@@ -126,10 +148,10 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
   // Spans are widened by a thousandth of the smallest zone, in t.
   const float speed = std::max(length(d), 1e-30f);
   const float pad = 1e-3f * std::min({zone_.x, zone_.y, zone_.z}) / speed;
-  auto add = [&](float b, float e, bool constant = false) {
-    if (out.size() > first && b - pad <= out.back().end && out.back().constant == constant)
+  auto add = [&](float b, float e, bool special = false) {
+    if (out.size() > first && b - pad <= out.back().end && out.back().special == special)
       out.back().end = std::max(out.back().end, e + pad);
-    else out.push_back({b - pad, e + pad, constant});
+    else out.push_back({b - pad, e + pad, special});
   };
   // Outside the bounds nothing is known: those parts of the ray count as occupied.
   float ta, tb;
@@ -193,7 +215,7 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
     }
     const int a = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
     const float exit = std::min(std::max(next[a], t), s1);
-    if (far == 0) add(t, exit, constant_[size_t((cell[2] * zones_[1] + cell[1]) * zones_[0] + cell[0])] >= 0);
+    if (far == 0) add(t, exit, special_[size_t((cell[2] * zones_[1] + cell[1]) * zones_[0] + cell[0])] >= 0);
     if (exit >= s1) break;
     t = exit;
     cell[a] += stepdir[a];

@@ -93,7 +93,7 @@ void PacketIntegrator::shade_tile(MarchWorker& w, int tx, int ty, Image& img) co
       st.step = st.k++;
       st.start = st.t0 + float(st.step) * s_.step;
       st.len = std::min(s_.step, st.t1 - st.start);
-      const uint8_t candidate = spans && spans[st.span].constant;
+      const uint8_t candidate = spans && spans[st.span].special;
       if (per_ray == 1) {  // constant sampling: the step's start (offset 0)
         owner[n] = r;
         w.candidate[n] = candidate;

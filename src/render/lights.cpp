@@ -67,7 +67,7 @@ void light_transmittance(MarchWorker& w, const Light& l, const RenderSettings& s
       w.lx.push_back(x[i] + dir[i].x * mid);
       w.ly.push_back(y[i] + dir[i].y * mid);
       w.lz.push_back(z[i] + dir[i].z * mid);
-      w.lcandidate.push_back(spans && spans[w.lspan[i]].constant);
+      w.lcandidate.push_back(spans && spans[w.lspan[i]].special);
     }
     if (active.empty()) break;
     w.lrho.resize(active.size());

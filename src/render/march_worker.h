@@ -31,44 +31,85 @@ class TimedEval {
   std::unique_ptr<PointEvaluator> ev_;
 };
 
-// The density at march points: the zone's value where a point lies in a constant zone
-// (the bit the tape would give), else the timed tape. Only the points flagged as
-// candidates (their step lies in a constant span) are looked up, so scenes and rays
-// without constant zones pay nothing.
+// The density at march points: where a point lies in a special zone of `zones`, the
+// zone's value (constant zones: the bit the tape would give) or its pruned tape (the
+// same bits); elsewhere the full tape. Only points flagged as candidates (their step
+// lies in a special span) are looked up, so rays and scenes without special zones pay
+// nothing. Timed, for the statistics.
 class DensityEval {
  public:
-  DensityEval(const Tape& t, const EmptySpace* zones) : tape_(t), zones_(zones) {}
+  DensityEval(const Tape& t, const EmptySpace* zones) : full_(&t), zones_(zones) {}
+
   void eval(const float* x, const float* y, const float* z, size_t n, float* const* out,
             const uint8_t* candidates = nullptr) {
-    known_.clear();
+    if (n == 0) return;
+    const auto start = std::chrono::steady_clock::now();
+    samples += n;
+    tape_of_.assign(n, EmptySpace::kFullTape);
+    bool any = false;
     if (zones_ && candidates)
       for (size_t i = 0; i < n; ++i)
-        if (candidates[i] && zones_->constant_at(Vec3(x[i], y[i], z[i]), &out[0][i])) known_.push_back(uint32_t(i));
-    if (known_.empty()) return tape_.eval(x, y, z, n, out);
-    constant_samples += known_.size();
-    // The others, gathered, evaluated, scattered back.
-    gx_.clear(), gy_.clear(), gz_.clear(), where_.clear();
-    size_t next = 0;
-    for (size_t i = 0; i < n; ++i) {
-      if (next < known_.size() && known_[next] == i) {
-        ++next;
-        continue;
-      }
-      gx_.push_back(x[i]), gy_.push_back(y[i]), gz_.push_back(z[i]), where_.push_back(uint32_t(i));
+        if (candidates[i]) {
+          tape_of_[i] = zones_->special_at(Vec3(x[i], y[i], z[i]), &out[0][i]);
+          any |= tape_of_[i] != EmptySpace::kFullTape;
+        }
+    if (!any) {
+      evaluators_.of(*full_).eval(x, y, z, n, out);
+    } else {
+      evaluate_grouped(x, y, z, n, out[0]);
     }
-    values_.resize(where_.size());
-    float* v = values_.data();
-    tape_.eval(gx_.data(), gy_.data(), gz_.data(), where_.size(), &v);
-    for (size_t q = 0; q < where_.size(); ++q) out[0][where_[q]] = values_[q];
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
-  const TimedEval& tape() const { return tape_; }
-  uint64_t constant_samples = 0;  // points whose density a constant zone gave
+
+  double seconds = 0;
+  uint64_t samples = 0;           // points asked for
+  uint64_t constant_samples = 0;  // of them, those a constant zone gave
+  uint64_t pruned_samples = 0;    // and those a pruned tape evaluated
 
  private:
-  TimedEval tape_;
+  // The points grouped by tape (a counting sort), each group evaluated by its tape.
+  void evaluate_grouped(const float* x, const float* y, const float* z, size_t n, float* out) {
+    const std::vector<const Tape*>& tapes = zones_->tapes();
+    count_.resize(tapes.size(), 0);
+    touched_.clear();
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t t = tape_of_[i];
+      if (t == EmptySpace::kConstant) {
+        ++constant_samples;
+        continue;
+      }
+      if (count_[t]++ == 0) touched_.push_back(t);
+    }
+    size_t at = 0;
+    for (const uint32_t t : touched_) {
+      const size_t c = count_[t];
+      count_[t] = uint32_t(at);  // now the group's first slot
+      at += c;
+    }
+    gx_.resize(at), gy_.resize(at), gz_.resize(at), values_.resize(at), where_.resize(at);
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t t = tape_of_[i];
+      if (t == EmptySpace::kConstant) continue;
+      const size_t q = count_[t]++;
+      gx_[q] = x[i], gy_[q] = y[i], gz_[q] = z[i], where_[q] = uint32_t(i);
+    }
+    size_t first = 0;
+    for (const uint32_t t : touched_) {
+      const size_t end = count_[t];
+      float* v = values_.data() + first;
+      evaluators_.of(*tapes[t]).eval(gx_.data() + first, gy_.data() + first, gz_.data() + first, end - first, &v);
+      if (t != EmptySpace::kFullTape) pruned_samples += end - first;
+      first = end;
+      count_[t] = 0;
+    }
+    for (size_t q = 0; q < at; ++q) out[where_[q]] = values_[q];
+  }
+
+  const Tape* full_;
   const EmptySpace* zones_;
+  PointEvaluators evaluators_;
+  std::vector<uint32_t> tape_of_, count_, touched_, where_;
   std::vector<float> gx_, gy_, gz_, values_;
-  std::vector<uint32_t> known_, where_;
 };
 
 // The density tape, and the emission and scattering colours compiled together.

@@ -64,6 +64,7 @@ struct RenderStats {
   double field_seconds = 0;       // summed over threads: time inside the field evaluator
   uint64_t samples = 0;           // density samples (primary and shadow)
   uint64_t constant_samples = 0;  // of them, those a constant zone answered unevaluated
+  uint64_t pruned_samples = 0;    // and those a zone's pruned tape evaluated
   double empty_fraction = 0;      // share of the bounds' zones proven empty (and skipped)
 };
 

@@ -95,9 +95,10 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
     stats->empty_fraction = empty ? empty->empty_fraction() : 0.0;
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();
     for (const MarchWorker& w : workers) {
-      stats->field_seconds += w.density.tape().seconds + w.colors.seconds;
-      stats->samples += w.density.tape().samples + w.density.constant_samples;
+      stats->field_seconds += w.density.seconds + w.colors.seconds;
+      stats->samples += w.density.samples;
       stats->constant_samples += w.density.constant_samples;
+      stats->pruned_samples += w.density.pruned_samples;
     }
   }
   return img;

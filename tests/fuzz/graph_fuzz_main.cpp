@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("%s", report.c_str());
-  std::printf("felt_graph_fuzz: %llu expressions (seed %llu), 4 checks each, %llu failures, %.1f s\n",
+  std::printf("felt_graph_fuzz: %llu expressions (seed %llu), 5 checks each, %llu failures, %.1f s\n",
               (unsigned long long)expressions, (unsigned long long)seed, (unsigned long long)failures, seconds);
   return failures ? 1 : 0;
 }

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "field/evaluator.h"
+#include "field/prune.h"
 #include "field/region_bounds.h"
 #include "field/tape.h"
 #include "grid/cache.h"
@@ -366,6 +367,42 @@ std::string check_bounds(const Gen& g, uint64_t seed) {
   return "";
 }
 
+std::string check_pruning(const Gen& g, uint64_t seed) {
+  Rng r{seed ^ 0x9a7e};
+  const Vec3 centre(r.uniform(-2, 2), r.uniform(-2, 2), r.uniform(-2, 2));
+  Vec3 half;
+  for (int a = 0; a < 3; ++a) half[a] = std::pow(10.0f, r.uniform(-3, 0.5f));
+  Compiled f({build(g)});
+  std::vector<Bound> bound(f.tape.output_count());
+  std::vector<Choice> choices(f.tape.code.size());
+  make_box_evaluator(f.tape)->eval({centre.x - half.x, centre.x + half.x}, {centre.y - half.y, centre.y + half.y},
+                                   {centre.z - half.z, centre.z + half.z}, bound.data(), choices.data());
+  const Tape pruned = prune(f.tape, choices);
+  if (pruned.code.size() > f.tape.code.size())
+    return "pruning: the pruned tape is longer (" + std::to_string(pruned.code.size()) +
+           " instructions) than the full one";
+  const auto ev = make_point_evaluator(pruned);
+  for (int s = 0; s < 24; ++s) {
+    Vec3 p;
+    for (int a = 0; a < 3; ++a) {
+      const float t = s < 8 ? ((s >> a) & 1 ? 1.0f : -1.0f) : r.uniform(-1, 1);
+      p[a] = centre[a] + t * half[a];
+    }
+    const std::vector<float> want = f.at(p);
+    std::vector<float> got(want.size());
+    std::vector<float*> outs;
+    for (float& x : got) outs.push_back(&x);
+    ev->eval(&p.x, &p.y, &p.z, 1, outs.data());
+    if (std::memcmp(want.data(), got.data(), want.size() * sizeof(float)) != 0)
+      for (size_t i = 0; i < want.size(); ++i)
+        if (std::memcmp(&want[i], &got[i], sizeof(float)) != 0)
+          return "pruning: component " + std::to_string(i) + " is " + number(got[i]) + " on the pruned tape, " +
+                 number(want[i]) + " on the full one, at " + describe(p) + " in the box centred at " +
+                 describe(centre) + " with half-widths " + describe(half);
+  }
+  return "";
+}
+
 std::string check_regions(const Gen& g, uint64_t seed) {
   Rng r{seed ^ 0x9e610};
   // A random lattice, rotated half the time, and a random range of its cells.
@@ -537,8 +574,8 @@ GenRef minimise(const GenRef& g, Check check, uint64_t seed) {
 
 Tally run_fuzz(uint64_t seed, uint64_t count, std::string& report, int most_reports) {
   Tally tally;
-  const Check checks[] = {check_folding, check_bounds, check_gradient, check_regions};
-  const char* names[] = {"folding", "bounds", "gradient", "regions"};
+  const Check checks[] = {check_folding, check_bounds, check_gradient, check_regions, check_pruning};
+  const char* names[] = {"folding", "bounds", "gradient", "regions", "pruning"};
   for (uint64_t i = 0; i < count; ++i) {
     const uint64_t s = seed * 1000003ull + i;
     const T type = T(i % 3);

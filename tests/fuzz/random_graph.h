@@ -1,6 +1,6 @@
 // Random field expressions for differential testing (in the manner of Halide's
 // test/fuzz): seeded expression trees over every field op, noise and caches, built
-// into FELT fields, printed as FELT scripts, checked four ways, and minimised when a
+// into FELT fields, printed as FELT scripts, checked five ways, and minimised when a
 // check fails.
 #pragma once
 
@@ -51,6 +51,9 @@ std::string check_gradient(const Gen& g, uint64_t seed);
 //   consumers compute them (cell centres, to_world of the cells' volume), which lie in
 //   the region's padded box.
 std::string check_regions(const Gen& g, uint64_t seed);
+// Pruning: the tape pruned by its choices over a random box (field/prune.h) gives the
+//   full tape's bits, NaN payloads and signed zeros included, at points of the box.
+std::string check_pruning(const Gen& g, uint64_t seed);
 
 using Check = std::string (*)(const Gen&, uint64_t);
 
@@ -63,7 +66,7 @@ struct Tally {
   uint64_t expressions = 0, failures = 0;
 };
 
-// Runs `count` expressions from `seed` through all four checks; failures (minimised,
+// Runs `count` expressions from `seed` through all five checks; failures (minimised,
 // as FELT scripts) go to `report`, at most `most_reports` of them.
 Tally run_fuzz(uint64_t seed, uint64_t count, std::string& report, int most_reports = 5);
 

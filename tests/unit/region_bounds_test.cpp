@@ -26,7 +26,8 @@ using Leaf = std::tuple<int64_t, int64_t, int64_t, int64_t, int64_t, int64_t>;
 std::set<Leaf> leaves(const RegionBounds& regions, int64_t top, int64_t unit) {
   std::set<Leaf> out;
   std::mutex m;
-  regions.subdivide(top, unit, [&](const CellRange& r, const Bound*) {
+  regions.subdivide(top, unit, [&](const RegionBounds::Region& region) {
+    const CellRange& r = region.cells;
     for (int a = 0; a < 3; ++a)
       if (r.extent(a) > unit) return RegionBounds::Next::Split;
     const std::lock_guard<std::mutex> lock(m);
@@ -66,9 +67,9 @@ TEST(RegionBounds, StopAllEndsTheSearch) {
   const RegionBounds regions(tape, Domain::with_cells({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {64, 64, 64}),
                              Sites::WholeCells);
   std::atomic<int> visits{0};
-  regions.subdivide(64, 1, [&](const CellRange& r, const Bound*) {
+  regions.subdivide(64, 1, [&](const RegionBounds::Region& r) {
     ++visits;
-    return r.single() ? RegionBounds::Next::StopAll : RegionBounds::Next::Split;
+    return r.cells.single() ? RegionBounds::Next::StopAll : RegionBounds::Next::Split;
   });
   // Down one branch to a single cell (7 levels), plus what other threads had begun.
   EXPECT_LT(visits.load(), 200);

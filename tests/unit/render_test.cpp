@@ -312,7 +312,13 @@ TEST(Render, OccupiedSpansCoverEveryPointWithDensity) {
     const float t0 = 0, t1 = 4;
     std::vector<EmptySpace::Span> spans;
     empty.occupied(o, d, t0, t1, spans);
-    for (size_t k = 1; k < spans.size(); ++k) EXPECT_LT(spans[k - 1].end, spans[k].begin);
+    // Sorted; a span overlaps its predecessor only where they differ in kind (their
+    // widening against rounding), never by more than that widening twice.
+    for (size_t k = 1; k < spans.size(); ++k) {
+      EXPECT_LT(spans[k - 1].begin, spans[k].begin);
+      if (spans[k - 1].special == spans[k].special) EXPECT_LT(spans[k - 1].end, spans[k].begin);
+      else EXPECT_LT(spans[k - 1].end - spans[k].begin, 2e-3f * 0.15f * 1.01f);
+    }
     for (int q = 0; q <= 400; ++q) {
       const float t = t0 + (t1 - t0) * float(q) / 400;
       const Vec3 p = o + d * t;
