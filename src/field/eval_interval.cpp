@@ -147,6 +147,9 @@ Bound mod_bound(const Bound& a, const Bound& b) {
 Bound pow_bound(const Bound& a, const Bound& b) {
   const bool nan_in = a.nan || b.nan;
   if (a.v.lo >= 0) {
+    // A base that may be zero may be -0, and pow(-0, y < 0) is -inf for an odd integer y
+    // but +inf for any other: no corner order holds (the region fuzzer found it).
+    if (a.v.lo == 0 && b.v.lo < 0) return {Interval::everything(), nan_in};
     // For a >= 0, pow is monotone in a for fixed b and in b for fixed a: the corners
     // bound it (pow(0, 0) = 1 lies between the corners' 0 and inf).
     double l = kInf, h = -kInf;

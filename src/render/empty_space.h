@@ -1,5 +1,5 @@
 // The render bounds cut into zones, each with the bounds of the density over it
-// (field/region_bounds.h; docs/rendering.md#empty-space-and-constant-zones). A zone is
+// (field/region_bounds.h; docs/engine.md#regions-of-space). A zone is
 // empty when the density is <= 0 (or NaN, which the march also reads as 0) everywhere in
 // it: marches skip the steps that lie wholly in empty zones. A zone is constant when its
 // bound is one value: the march takes that value for the points inside it instead of

@@ -572,7 +572,7 @@ GenRef minimise(const GenRef& g, Check check, uint64_t seed) {
   return best;
 }
 
-Tally run_fuzz(uint64_t seed, uint64_t count, std::string& report, int most_reports) {
+Tally run_fuzz(uint64_t seed, uint64_t count, std::string& report, int most_reports, bool gradients) {
   Tally tally;
   const Check checks[] = {check_folding, check_bounds, check_gradient, check_regions, check_pruning};
   const char* names[] = {"folding", "bounds", "gradient", "regions", "pruning"};
@@ -582,6 +582,7 @@ Tally run_fuzz(uint64_t seed, uint64_t count, std::string& report, int most_repo
     const GenRef g = random_expression(s, type, 2 + int(i % 24));
     ++tally.expressions;
     for (size_t k = 0; k < std::size(checks); ++k) {
+      if (!gradients && checks[k] == check_gradient) continue;
       const std::string why = checks[k](*g, s);
       if (why.empty()) continue;
       ++tally.failures;

@@ -68,6 +68,8 @@ struct Tally {
 
 // Runs `count` expressions from `seed` through all five checks; failures (minimised,
 // as FELT scripts) go to `report`, at most `most_reports` of them.
-Tally run_fuzz(uint64_t seed, uint64_t count, std::string& report, int most_reports = 5);
+// Without `gradients`, the gradient check is left out (it is the slowest, and the one
+// that meets ill-conditioned expressions: see docs/reliability.md).
+Tally run_fuzz(uint64_t seed, uint64_t count, std::string& report, int most_reports = 5, bool gradients = true);
 
 }  // namespace felt::fuzz

@@ -423,6 +423,16 @@ TEST(Conformance, IntervalBoundsContainEveryValue) {
   // Powers of negative bases with integer exponents, as x^2 and x^3 are written.
   for (float e : {2.0f, 3.0f, -1.0f, -2.0f, 0.0f, 0.5f})
     expect_bounds_contain_values(pow(x0, Field(e)), -3, 3, {{0, 0, 0}}, "pow(x, " + std::to_string(e) + ")");
+  // A base whose bound is [0, 0] may be -0: pow(-0, -0.5) is +inf, pow(-0, -1) is -inf,
+  // so no corner bounds it (the random-graph fuzzer's regions check found this).
+  const Field negative_zero = Field(-1.0f) * (x0 - x0 + Field(0.0f));
+  const Tape t = compile({pow(negative_zero, x1)});
+  Bound b;
+  make_box_evaluator(t)->eval(Interval(1, 2), Interval(-1, 1), Interval(0, 1), &b);
+  for (const float y : {-1.0f, -0.5f, 0.5f, 1.0f}) {
+    const float v = evaluate(pow(negative_zero, x1), Vec3(1.5f, y, 0)).scalar();
+    EXPECT_TRUE(b.v.lo <= v && v <= b.v.hi) << "pow(-0, " << y << ") = " << v;
+  }
 }
 
 TEST(Conformance, IntervalBoundsOfNoiseAndCachesContainEveryValue) {
