@@ -40,8 +40,11 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float zone_len
         const CellRange& r = region.cells;
         const Bound* b = region.bounds;
         if (!(b->v.hi <= 0) && !is_constant(*b) && !r.single()) return RegionBounds::Next::Split;
-        // Only an occupied zone that is not constant is evaluated, so needs a tape.
+        // Only an occupied zone that is not constant is evaluated, so needs a tape; and a
+        // zone's own tape splits the march's batches by zone, which pays only where it is
+        // much shorter (a quarter, measured on the CSG and bunny scenes).
         const Tape* tape = b->v.hi > 0 && !is_constant(*b) ? region.tape() : &density;
+        if (tape->code.size() * 4 > density.code.size()) tape = &density;
         for (int64_t k = r.lo[2]; k < r.hi[2]; ++k)
           for (int64_t j = r.lo[1]; j < r.hi[1]; ++j)
             for (int64_t i = r.lo[0]; i < r.hi[0]; ++i) {
