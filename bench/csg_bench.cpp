@@ -39,6 +39,12 @@ Field csg_union(int primitives) {
 
 Field csg_density() { return Field(30.0f) * clamp(Field(-40.0f) * csg_union(200), Field(0.0f), Field(1.0f)); }
 
+}  // namespace
+
+Field csg_union_density() { return csg_density(); }  // for compiled_bench.cpp
+
+namespace {
+
 const Domain& csg_domain() {
   static const Domain d({-1.1f, -1.1f, -1.1f}, {2.2f, 2.2f, 2.2f}, {0, 0, 0}, {2.2f / 128, 2.2f / 128, 2.2f / 128});
   return d;

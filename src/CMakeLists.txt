@@ -24,12 +24,20 @@ felt_layer(util
 felt_layer(math
   SOURCES math/domain.cpp math/rotation.cpp
   LAYERS util)
+# The compiled backend compiles field/scalar_ops.h into every kernel: a copy in the binary.
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/scalar_ops_text.cpp
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/field/scalar_ops.h -DNAME=scalar_ops_source
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scalar_ops_text.cpp -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/field/scalar_ops.h ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding field/scalar_ops.h for compiled kernels")
 felt_layer(field
   SOURCES field/node.cpp field/field.cpp field/derivative.cpp field/ssa.cpp field/lower.cpp field/dead_code.cpp
           field/register_alloc.cpp field/print.cpp field/compile.cpp field/tape.cpp field/eval_batch.cpp
           field/eval_interval.cpp field/prune.cpp field/region_bounds.cpp field/evaluator.cpp field/evaluate.cpp
+          field/compiled.cpp ${CMAKE_CURRENT_BINARY_DIR}/scalar_ops_text.cpp
   LAYERS math util
-  LIBS TBB::tbb)
+  LIBS TBB::tbb ${CMAKE_DL_LIBS})
 felt_layer(grid
   SOURCES grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/brick_plan.cpp grid/cache.cpp grid/cachewrite.cpp grid/grid_leaf.cpp grid/vdb_io.cpp grid/vdb_check.cpp grid/vdb_chunk_guard.cpp
   LAYERS field math util

@@ -26,7 +26,7 @@ set(unit_test_sources
   unit/notes_scripts_test.cpp unit/knife_test.cpp unit/closest_point_test.cpp unit/render_golden_test.cpp
   unit/geom_test.cpp unit/fft_noise_test.cpp unit/cloud_figures_test.cpp unit/sdf_gradient_test.cpp
   unit/builtin_args_test.cpp unit/files_test.cpp unit/script_limits_test.cpp unit/memory_limit_test.cpp
-  unit/vdb_corrupt_test.cpp unit/particles_test.cpp unit/prune_test.cpp)
+  unit/vdb_corrupt_test.cpp unit/particles_test.cpp unit/prune_test.cpp unit/compiled_test.cpp)
 set(parallel_test_sources
   unit/parallel_test.cpp unit/evaluator_test.cpp unit/cache_test.cpp unit/sparse_cache_test.cpp
   unit/fftdivfree_test.cpp unit/render_test.cpp unit/particles_parallel_test.cpp unit/region_bounds_test.cpp)
@@ -91,6 +91,11 @@ set_tests_properties(fuzz.language PROPERTIES LABELS fuzz TIMEOUT 600 COST 20)
 add_executable(felt_graph_fuzz fuzz/graph_fuzz_main.cpp fuzz/random_graph.cpp)
 target_link_libraries(felt_graph_fuzz PRIVATE felt felt_warnings felt_fp)
 add_test(NAME fuzz.graphs COMMAND felt_graph_fuzz)
+# The compiled backend against the interpreter, kernels of 250 random expressions each,
+# compiled into a cache in the build tree.
+add_test(NAME fuzz.graphs_compiled COMMAND felt_graph_fuzz --compiled 1000)
+set_tests_properties(fuzz.graphs_compiled PROPERTIES LABELS fuzz TIMEOUT 900 COST 20
+  ENVIRONMENT FELT_KERNEL_CACHE=${CMAKE_CURRENT_BINARY_DIR}/tmp/kernels)
 set_tests_properties(fuzz.graphs PROPERTIES LABELS fuzz TIMEOUT 900 COST 20)
 
 # Coverage-guided fuzz targets (tests/fuzz/libfuzzer). With FELT_LIBFUZZER (the `fuzz`
@@ -155,6 +160,10 @@ add_test(NAME examples.bunny_cloud_perlin
           --set cell=0.4 --set basecell=0.4 --set shadowres=16 -o ${CMAKE_CURRENT_BINARY_DIR}/tmp/bunny_cloud_perlin.png
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(examples.bunny_cloud examples.bunny_cloud_perlin PROPERTIES LABELS examples)
+add_test(NAME examples.csg_union
+  COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/csg_union.felt --set width=32 --set height=24 --set shapes=40
+          -o ${CMAKE_CURRENT_BINARY_DIR}/tmp/csg_union.png)
+set_tests_properties(examples.csg_union PROPERTIES LABELS examples)
 add_test(NAME examples.hotcold
   COMMAND felt_cli run ${PROJECT_SOURCE_DIR}/examples/hotcold.felt --frames 1-2 --set cellsize=0.5 --set size=24 --set renderevery=2
           --set save=false --set gridless=true --set name=${CMAKE_CURRENT_BINARY_DIR}/tmp/hotcold_example)

@@ -13,7 +13,29 @@
 #include "random_graph.h"
 #include "util/parallel.h"
 
+// felt_graph_fuzz --compiled [count] [seed]: the compiled backend against the interpreter,
+// `count` expressions (default 2000) in kernels of 250 each.
+int compiled_fuzz(int argc, char** argv) {
+  const uint64_t count = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 2000;
+  const uint64_t seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 1;
+  const auto start = std::chrono::steady_clock::now();
+  constexpr uint64_t kGroup = 250;
+  uint64_t expressions = 0, failures = 0;
+  std::string report;
+  for (uint64_t g = 0; g * kGroup < count; ++g) {
+    const felt::fuzz::Tally t = felt::fuzz::run_compiled(seed * 7919 + g, std::min(kGroup, count - g * kGroup), report);
+    expressions += t.expressions;
+    failures += t.failures;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("%s", report.c_str());
+  std::printf("felt_graph_fuzz --compiled: %llu expressions (seed %llu), %llu differ from the interpreter, %.1f s\n",
+              (unsigned long long)expressions, (unsigned long long)seed, (unsigned long long)failures, seconds);
+  return failures ? 1 : 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--compiled") return compiled_fuzz(argc, argv);
   const char* size = std::getenv("FELT_TEST_SIZE");
   const bool small = size != nullptr && std::string(size) == "small";
   const uint64_t count = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : (small ? 2000 : 100000);

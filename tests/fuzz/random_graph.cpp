@@ -7,6 +7,8 @@
 #include <cstring>
 #include <functional>
 
+#include "field/compiled.h"
+#include "field/eval_batch.h"
 #include "field/evaluator.h"
 #include "field/prune.h"
 #include "field/region_bounds.h"
@@ -594,6 +596,54 @@ Tally run_fuzz(uint64_t seed, uint64_t count, std::string& report, int most_repo
                 std::to_string(seed) + ": " + checks[k](*small, s) + "\n" + prelude + field_type_name(small->type) +
                 " f = " + expr + ";\n";
     }
+  }
+  return tally;
+}
+
+Tally run_compiled(uint64_t seed, uint64_t count, std::string& report) {
+  Tally tally;
+  std::vector<GenRef> gens;
+  std::vector<Field> roots;
+  for (uint64_t i = 0; i < count; ++i) {
+    const uint64_t s = seed * 1000003ull + i;
+    gens.push_back(random_expression(s, T(i % 3), 2 + int(i % 24)));
+    roots.push_back(build(*gens.back()));
+  }
+  tally.expressions = count;
+  const Tape tape = compile(roots);
+  std::string why;
+  const auto kernel = compile_kernel(tape, &why);
+  if (!kernel) {
+    ++tally.failures;
+    report += "--- compiled: no kernel: " + why + "\n";
+    return tally;
+  }
+  Rng r{seed ^ 0xc0de};
+  std::vector<float> x, y, z;
+  for (const float v : {0.0f, -0.0f, 1.0f, -1.0f, INFINITY, NAN}) x.push_back(v), y.push_back(-v), z.push_back(v);
+  for (int i = 0; i < 64; ++i)
+    x.push_back(r.uniform(-3, 3)), y.push_back(r.uniform(-3, 3)), z.push_back(r.uniform(-3, 3));
+  const size_t n = x.size();
+  std::vector<float> want(tape.output_count() * n), got(want.size());
+  std::vector<float*> wo, go;
+  for (size_t k = 0; k < tape.output_count(); ++k) wo.push_back(want.data() + k * n), go.push_back(got.data() + k * n);
+  BatchEvaluator(tape).eval(x.data(), y.data(), z.data(), n, wo.data());  // the interpreter, whatever FELT_BACKEND says
+  make_compiled_evaluator(tape, kernel)->eval(x.data(), y.data(), z.data(), n, go.data());
+  size_t component = 0;
+  for (size_t e = 0; e < gens.size(); ++e) {
+    const size_t width = size_t(component_count(tape.root_types[e]));
+    size_t differ = SIZE_MAX;
+    for (size_t q = component * n; q < (component + width) * n && differ == SIZE_MAX; ++q)
+      if (!same_value(want[q], got[q])) differ = q;  // any NaN for a NaN: see field/compiled.h
+    component += width;
+    if (differ == SIZE_MAX) continue;
+    if (++tally.failures > 3) continue;
+    std::string prelude;
+    const std::string expr = felt_source(*gens[e], prelude);
+    report += "--- compiled backend, expression " + std::to_string(e) + " of seed " + std::to_string(seed) +
+              ": component " + std::to_string(differ / n) + " is " + number(got[differ]) + ", the interpreter's " +
+              number(want[differ]) + ", at " + describe(Vec3(x[differ % n], y[differ % n], z[differ % n])) + "\n" +
+              prelude + field_type_name(gens[e]->type) + " f = " + expr + ";\n";
   }
   return tally;
 }

@@ -72,4 +72,9 @@ struct Tally {
 // that meets ill-conditioned expressions: see docs/reliability.md).
 Tally run_fuzz(uint64_t seed, uint64_t count, std::string& report, int most_reports = 5, bool gradients = true);
 
+// The compiled backend against the interpreter: `count` expressions from `seed` as the
+// roots of one tape (one compile), at 64 random points and the special values, bit for
+// bit; failures (each expression whose outputs differ, as a FELT script) go to `report`.
+Tally run_compiled(uint64_t seed, uint64_t count, std::string& report);
+
 }  // namespace felt::fuzz
