@@ -27,9 +27,9 @@ felt_layer(math
 # The compiled backend compiles field/scalar_ops.h into every kernel: a copy in the binary.
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/scalar_ops_text.cpp
-  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/field/scalar_ops.h -DNAME=scalar_ops_source
-          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scalar_ops_text.cpp -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/field/scalar_ops.h ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/field/scalar_ops.h -DFUNCTION=scalar_ops_source
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scalar_ops_text.cpp -P ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/field/scalar_ops.h ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
   COMMENT "Embedding field/scalar_ops.h for compiled kernels")
 felt_layer(field
   SOURCES field/node.cpp field/field.cpp field/derivative.cpp field/ssa.cpp field/lower.cpp field/dead_code.cpp
@@ -60,7 +60,7 @@ felt_layer(image
   LIBS PNG::PNG)
 felt_layer(render
   SOURCES render/phase.cpp render/camera.cpp render/image.cpp render/ray_box.cpp render/step_sampling.cpp
-          render/lights.cpp render/integrator.cpp render/empty_space.cpp render/renderer.cpp
+          render/lights.cpp render/integrator.cpp render/empty_space.cpp render/density_eval.cpp render/renderer.cpp
   LAYERS image grid field math util
   LIBS TBB::tbb OpenEXR::OpenEXR)
 felt_layer(geom

@@ -27,7 +27,7 @@ extern char** environ;
 
 namespace felt {
 
-const char* scalar_ops_source();  // field/scalar_ops.h, embedded (cmake/embed_text.cmake)
+const char* scalar_ops_source();  // field/scalar_ops.h, embedded (cmake/embed_file.cmake)
 
 namespace {
 

@@ -340,6 +340,21 @@ std::string check_folding(const Gen& g, uint64_t seed) {
   return "";
 }
 
+namespace {
+
+// Sample s of the box centre +- half: its 8 corners first (where interval bounds are
+// tight), then random points inside.
+Vec3 box_sample(const Vec3& centre, const Vec3& half, int s, Rng& r) {
+  Vec3 p;
+  for (int a = 0; a < 3; ++a) {
+    const float t = s < 8 ? ((s >> a) & 1 ? 1.0f : -1.0f) : r.uniform(-1, 1);
+    p[a] = centre[a] + t * half[a];
+  }
+  return p;
+}
+
+}  // namespace
+
 std::string check_bounds(const Gen& g, uint64_t seed) {
   Rng r{seed ^ 0xb0c5};
   const Vec3 centre(r.uniform(-2, 2), r.uniform(-2, 2), r.uniform(-2, 2));
@@ -351,12 +366,7 @@ std::string check_bounds(const Gen& g, uint64_t seed) {
   boxes->eval({centre.x - half.x, centre.x + half.x}, {centre.y - half.y, centre.y + half.y},
               {centre.z - half.z, centre.z + half.z}, bound.data());
   for (int s = 0; s < 24; ++s) {
-    Vec3 p;
-    for (int a = 0; a < 3; ++a) {
-      // Corners first (where interval bounds are tight), then interior points.
-      const float t = s < 8 ? ((s >> a) & 1 ? 1.0f : -1.0f) : r.uniform(-1, 1);
-      p[a] = centre[a] + t * half[a];
-    }
+    const Vec3 p = box_sample(centre, half, s, r);
     const std::vector<float> v = f.at(p);
     for (size_t i = 0; i < v.size(); ++i) {
       const bool ok = std::isnan(v[i]) ? bound[i].nan : bound[i].v.lo <= v[i] && v[i] <= bound[i].v.hi;
@@ -385,11 +395,7 @@ std::string check_pruning(const Gen& g, uint64_t seed) {
            " instructions) than the full one";
   const auto ev = make_point_evaluator(pruned);
   for (int s = 0; s < 24; ++s) {
-    Vec3 p;
-    for (int a = 0; a < 3; ++a) {
-      const float t = s < 8 ? ((s >> a) & 1 ? 1.0f : -1.0f) : r.uniform(-1, 1);
-      p[a] = centre[a] + t * half[a];
-    }
+    const Vec3 p = box_sample(centre, half, s, r);
     const std::vector<float> want = f.at(p);
     std::vector<float> got(want.size());
     std::vector<float*> outs;
