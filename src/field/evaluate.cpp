@@ -28,7 +28,7 @@ constexpr int64_t kChunk = BatchEvaluator::kLanes * 8;
 template <class Load, class Store>
 void evaluate_chunks(const Tape& program, size_t n, Load&& load, Store&& store) {
   FELT_ASSERT(program.output_count() <= 9);  // one field: a scalar, vector or matrix
-  PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(program); });
+  PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(program, double(n)); });
   for_each_batch(int64_t(n), kChunk, evaluators, [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t end) {
     float xs[kChunk], ys[kChunk], zs[kChunk];
     const size_t start = size_t(begin), m = size_t(end - begin);

@@ -1,6 +1,7 @@
-// Which evaluators run tapes: the tape interpreters, or with FELT_BACKEND=compiled the
-// compiled backend (field/compiled.h), falling back to the interpreter where it cannot
-// compile.
+// Which evaluators run tapes: the tape interpreters, or the compiled backend
+// (field/compiled.h) where FELT_BACKEND=compiled forces it or, by default, where a
+// consumer's work is large enough to repay compiling; the interpreter wherever no
+// compiler works.
 #include "field/evaluator.h"
 
 #include <cstdio>
@@ -16,26 +17,47 @@ namespace felt {
 
 namespace {
 
-bool compiled_backend() {
-  static const bool on = [] {
+enum class Backend { Interp, Compiled, Auto };
+
+Backend backend() {
+  static const Backend b = [] {
     const char* env = std::getenv("FELT_BACKEND");
-    return env && std::strcmp(env, "compiled") == 0;
+    if (env && std::strcmp(env, "compiled") == 0) return Backend::Compiled;
+    if (env && std::strcmp(env, "interp") == 0) return Backend::Interp;
+    return Backend::Auto;
   }();
-  return on;
+  return b;
+}
+
+// Where compiling pays (evaluator.h): long, arithmetic-heavy, over many points.
+bool compiling_pays(const Tape& tape, double points) {
+  size_t leaves = 0;
+  for (const Instr& i : tape.code) leaves += i.op == TapeOp::Leaf;
+  const double n = double(tape.code.size());
+  return n >= 500 && double(leaves) * 16 < n && points * n >= 2e9;
+}
+
+std::unique_ptr<PointEvaluator> make(const Tape& tape, bool compiled) {
+  if (compiled) {
+    std::string why;
+    if (auto kernel = compile_kernel(tape, &why)) return make_compiled_evaluator(tape, std::move(kernel));
+    static std::once_flag warned;
+    std::call_once(warned, [&] {
+      std::fprintf(stderr, "felt: the compiled backend: %s; the interpreter evaluates instead\n", why.c_str());
+    });
+  }
+  return std::make_unique<BatchEvaluator>(tape);
 }
 
 }  // namespace
 
 std::unique_ptr<PointEvaluator> make_point_evaluator(const Tape& tape) {
-  if (compiled_backend()) {
-    std::string why;
-    if (auto kernel = compile_kernel(tape, &why)) return make_compiled_evaluator(tape, std::move(kernel));
-    static std::once_flag warned;
-    std::call_once(warned, [&] {
-      std::fprintf(stderr, "felt: FELT_BACKEND=compiled: %s; the interpreter evaluates instead\n", why.c_str());
-    });
-  }
-  return std::make_unique<BatchEvaluator>(tape);
+  return make(tape, backend() == Backend::Compiled);
+}
+
+std::unique_ptr<PointEvaluator> make_point_evaluator(const Tape& tape, double points) {
+  const Backend b = backend();
+  return make(tape, b == Backend::Compiled || (b == Backend::Auto && compiling_pays(tape, points)));
 }
 
 std::unique_ptr<BoxEvaluator> make_box_evaluator(const Tape& tape) { return std::make_unique<IntervalEvaluator>(tape); }

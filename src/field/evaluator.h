@@ -40,6 +40,12 @@ class BoxEvaluator {
 
 // Evaluators of `tape` for one thread each; the tape must outlive them.
 std::unique_ptr<PointEvaluator> make_point_evaluator(const Tape& tape);
+// The same for a consumer that knows about how many points it will evaluate (all its
+// threads together): with FELT_BACKEND=auto (the default) a long, arithmetic-heavy tape
+// over enough points gets the compiled backend (field/compiled.h, docs/engine.md#the-compiled-backend:
+// at least 500 instructions, leaves under 1 in 16 of them, and points x instructions at
+// least 2e9, about a second of interpreting, which repays the compile).
+std::unique_ptr<PointEvaluator> make_point_evaluator(const Tape& tape, double points);
 std::unique_ptr<BoxEvaluator> make_box_evaluator(const Tape& tape);
 
 // One thread's evaluators of several tapes (a full tape and those pruned from it for

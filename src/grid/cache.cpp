@@ -28,7 +28,8 @@ constexpr int64_t kBatch = int64_t(BatchEvaluator::kLanes);
 template <class Consume>
 void evaluate_cells(const Field& f, const Domain& domain, Progress* progress, Consume&& consume) {
   const Tape prog = compile({f});
-  PerThread<std::unique_ptr<PointEvaluator>> evaluators([&] { return make_point_evaluator(prog); });
+  PerThread<std::unique_ptr<PointEvaluator>> evaluators(
+      [&] { return make_point_evaluator(prog, double(domain.cell_count())); });
   for_each_batch(
       domain.cell_count(), kBatch, evaluators,
       [&](std::unique_ptr<PointEvaluator>& ev, int64_t begin, int64_t end) {

@@ -29,16 +29,24 @@ const char* kind_name(int components) {
 template <class Put>
 void evaluate_bricks(const Tape& program, const BrickPlan& plan, const Domain& domain, int nc, const ValueClamp& clamp,
                      const std::vector<int64_t>& bricks, Put&& put) {
-  PerThread<PointEvaluators> evaluators;
+  // Per thread: the evaluators of the bricks' pruned tapes, and of the full program
+  // (told how much work it has, so that a long one may be compiled).
+  struct Evaluators {
+    PointEvaluators pruned;
+    std::unique_ptr<PointEvaluator> full;
+  };
+  PerThread<Evaluators> evaluators;
+  const double points = double(bricks.size()) * double(kSide * kSide * kSide);
   Progress progress("cachewrite", int64_t(bricks.size()));
   const int64_t n[3] = {domain.cells()[0], domain.cells()[1], domain.cells()[2]};
   const int64_t bx = plan.bx, by = plan.by;
   for_each_batch(
       int64_t(bricks.size()), 1, evaluators,
-      [&](PointEvaluators& evs, int64_t begin, int64_t) {
+      [&](Evaluators& evs, int64_t begin, int64_t) {
         const int64_t b = bricks[size_t(begin)];
         const Tape* tape = plan.tape[size_t(b)];
-        PointEvaluator* ev = &evs.of(tape ? *tape : program);
+        if (!tape && !evs.full) evs.full = make_point_evaluator(program, points);
+        PointEvaluator* ev = tape ? &evs.pruned.of(*tape) : evs.full.get();
         const int64_t i0 = (b % bx) * kSide, j0 = ((b / bx) % by) * kSide, k0 = (b / (bx * by)) * kSide;
         const int64_t mx = std::min(kSide, n[0] - i0), my = std::min(kSide, n[1] - j0), mz = std::min(kSide, n[2] - k0);
         float xs[kBlock], ys[kBlock], zs[kBlock], vals[3][kBlock];

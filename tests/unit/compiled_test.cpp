@@ -167,5 +167,39 @@ TEST_F(Compiled, TheCacheIsSharedAndRebuildsWhatItCannotTrust) {
     EXPECT_EQ(e.path().extension(), ".so") << "a temporary was left: " << e.path();
 }
 
+// FELT_BACKEND=auto, the default (the tests run without it): a long arithmetic tape over
+// a million cells is compiled, a short one is not, and either gives the interpreter's
+// values.
+TEST_F(Compiled, CachewriteCompilesWhereItPays) {
+  if (const char* b = std::getenv("FELT_BACKEND"); b && *b) GTEST_SKIP() << "FELT_BACKEND=" << b << " forces a backend";
+  const Field x = identity();
+  Field sum(0.0f);
+  for (int i = 0; i < 200; ++i) {
+    const Field d = x - Field(Vec3(0.01f * float(i), -0.02f * float(i), 0.5f));
+    sum = sum + Field(1.0f / float(1 + i)) * dot(d, d);
+  }
+  const Domain d({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.02f, 0.02f, 0.02f});  // 100^3 cells
+  auto kernels = [&] {
+    size_t n = 0;
+    if (fs::exists(cache_))
+      for (const auto& e : fs::directory_iterator(cache_)) n += e.path().extension() == ".so";
+    return n;
+  };
+  const GridRef small = sample_to_grid(dot(x, x), d);
+  EXPECT_EQ(kernels(), 0u) << "a short tape is interpreted";
+  const GridRef big = sample_to_grid(sum, d);
+  EXPECT_EQ(kernels(), 1u) << "a long arithmetic tape over 10^6 cells is compiled";
+  const Tape tape = compile({sum});
+  BatchEvaluator interp(tape);
+  for (uint32_t q = 0; q < 2000; ++q) {
+    const int64_t i = hash32(4, q, 0) % 100, j = hash32(4, q, 1) % 100, k = hash32(4, q, 2) % 100;
+    const Vec3 p = d.cell_center(i, j, k);
+    float v;
+    float* o = &v;
+    interp.eval(&p.x, &p.y, &p.z, 1, &o);
+    ASSERT_TRUE(same_or_nan(v, big->at(i, j, k))) << i << " " << j << " " << k;
+  }
+}
+
 }  // namespace
 }  // namespace felt
