@@ -92,13 +92,16 @@ float perlin_noise(const std::array<uint8_t, 512>& p, float x, float y, float z)
 }
 
 void perlin_noise(const std::array<uint8_t, 512>& p, float x, float y, float z, int order, float* out) {
-  if (order == 0) {
-    out[0] = perlin_noise(p, x, y, z);
-    return;
-  }
+  // The value comes from the reference evaluation order, so a tape that also needs
+  // derivatives returns bit-for-bit the same value as a value-only tape.
+  out[0] = perlin_noise(p, x, y, z);
+  if (order > 0) perlin_derivatives(p, x, y, z, order, out);
+}
+
+void perlin_derivatives(const std::array<uint8_t, 512>& p, float x, float y, float z, int order, float* out) {
   const int n = order == 1 ? 4 : 10;
   if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) {
-    for (int i = 0; i < n; ++i) out[i] = 0;
+    for (int i = 1; i < n; ++i) out[i] = 0;
     return;
   }
   const Cell c = locate(x, y, z);
@@ -143,9 +146,6 @@ void perlin_noise(const std::array<uint8_t, 512>& p, float x, float y, float z, 
       }
     }
   }
-  // The value comes from the reference evaluation order, so a tape that also needs
-  // derivatives returns bit-for-bit the same value as a value-only tape.
-  out[0] = perlin_noise(p, x, y, z);
   out[1] = gr[0];
   out[2] = gr[1];
   out[3] = gr[2];

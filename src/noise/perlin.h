@@ -13,6 +13,9 @@ const std::array<uint8_t, 512>& perlin_reference_permutation();
 // Writes 1, 4 or 10 values (leaf_output_count(1, order)) for order 0, 1, 2.
 // The noise is zero at every integer lattice point and has period 256.
 void perlin_noise(const std::array<uint8_t, 512>& perm, float x, float y, float z, int order, float* out);
+// Only the derivatives of that (out[1] on; out[0] untouched): a batch takes the values
+// from perlin_noise_batch, eight lanes at a time, and these point by point.
+void perlin_derivatives(const std::array<uint8_t, 512>& perm, float x, float y, float z, int order, float* out);
 
 // Value only: the fast path used by value-only tapes and hand-written baselines.
 float perlin_noise(const std::array<uint8_t, 512>& perm, float x, float y, float z);

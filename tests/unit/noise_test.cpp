@@ -98,6 +98,22 @@ TEST(Perlin, BatchKernelGivesTheScalarBitsLaneByLane) {
         ASSERT_EQ(std::memcmp(&one, &batch[i], sizeof(float)), 0) << x[i] << " " << y[i] << " " << z[i];
       }
     }
+    // The leaf's batches with derivatives (values at SIMD width, derivatives point by
+    // point) against the scalar kernel's every output.
+    for (const int order : {1, 2}) {
+      const int k = leaf_output_count(1, order);
+      std::vector<std::vector<float>> outs(size_t(k), std::vector<float>(x.size()));
+      std::vector<float*> o;
+      for (auto& v : outs) o.push_back(v.data());
+      source->eval(order, x.data(), y.data(), z.data(), x.size(), o.data());
+      for (size_t i = 0; i < x.size(); ++i) {
+        float one[10];
+        perlin_noise(perm, x[i], y[i], z[i], order, one);
+        for (int s = 0; s < k; ++s)
+          ASSERT_EQ(std::memcmp(&one[s], &outs[size_t(s)][i], sizeof(float)), 0)
+              << "order " << order << " output " << s << " at " << x[i] << " " << y[i] << " " << z[i];
+      }
+    }
   }
 }
 
