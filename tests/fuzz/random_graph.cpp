@@ -353,18 +353,27 @@ Vec3 box_sample(const Vec3& centre, const Vec3& half, int s, Rng& r) {
   return p;
 }
 
+// A random box: centre in [-2, 2]^3, half-widths 10^-3 to 10^most_exponent.
+struct Box {
+  Vec3 centre, half;
+  Box(Rng& r, float most_exponent) : centre(r.uniform(-2, 2), r.uniform(-2, 2), r.uniform(-2, 2)) {
+    for (int a = 0; a < 3; ++a) half[a] = std::pow(10.0f, r.uniform(-3, most_exponent));
+  }
+  void bound(BoxEvaluator& ev, Bound* out, Choice* choices = nullptr) const {
+    ev.eval({centre.x - half.x, centre.x + half.x}, {centre.y - half.y, centre.y + half.y},
+            {centre.z - half.z, centre.z + half.z}, out, choices);
+  }
+};
+
 }  // namespace
 
 std::string check_bounds(const Gen& g, uint64_t seed) {
   Rng r{seed ^ 0xb0c5};
-  const Vec3 centre(r.uniform(-2, 2), r.uniform(-2, 2), r.uniform(-2, 2));
-  Vec3 half;
-  for (int a = 0; a < 3; ++a) half[a] = std::pow(10.0f, r.uniform(-3, 0));
+  const Box box(r, 0);
+  const Vec3 &centre = box.centre, &half = box.half;
   Compiled f({build(g)});
-  const auto boxes = make_box_evaluator(f.tape);
   std::vector<Bound> bound(f.tape.output_count());
-  boxes->eval({centre.x - half.x, centre.x + half.x}, {centre.y - half.y, centre.y + half.y},
-              {centre.z - half.z, centre.z + half.z}, bound.data());
+  box.bound(*make_box_evaluator(f.tape), bound.data());
   for (int s = 0; s < 24; ++s) {
     const Vec3 p = box_sample(centre, half, s, r);
     const std::vector<float> v = f.at(p);
@@ -381,14 +390,12 @@ std::string check_bounds(const Gen& g, uint64_t seed) {
 
 std::string check_pruning(const Gen& g, uint64_t seed) {
   Rng r{seed ^ 0x9a7e};
-  const Vec3 centre(r.uniform(-2, 2), r.uniform(-2, 2), r.uniform(-2, 2));
-  Vec3 half;
-  for (int a = 0; a < 3; ++a) half[a] = std::pow(10.0f, r.uniform(-3, 0.5f));
+  const Box box(r, 0.5f);
+  const Vec3 &centre = box.centre, &half = box.half;
   Compiled f({build(g)});
   std::vector<Bound> bound(f.tape.output_count());
   std::vector<Choice> choices(f.tape.code.size());
-  make_box_evaluator(f.tape)->eval({centre.x - half.x, centre.x + half.x}, {centre.y - half.y, centre.y + half.y},
-                                   {centre.z - half.z, centre.z + half.z}, bound.data(), choices.data());
+  box.bound(*make_box_evaluator(f.tape), bound.data(), choices.data());
   const Tape pruned = prune(f.tape, choices);
   if (pruned.code.size() > f.tape.code.size())
     return "pruning: the pruned tape is longer (" + std::to_string(pruned.code.size()) +
