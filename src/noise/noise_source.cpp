@@ -50,10 +50,11 @@ void NoiseSource::eval(float x, float y, float z, int order, float* out) const {
 void NoiseSource::eval(int order, const float* x, const float* y, const float* z, size_t n, float* const* out) const {
   const int k = leaf_output_count(1, order);
   float tmp[10];
-  if (kind_ == NoiseKind::Perlin) {  // values at SIMD width (the same bits), then derivatives
+  if (kind_ == NoiseKind::Perlin) {  // values and gradients at SIMD width (the same bits)
     perlin_noise_batch(perm_, perm_pairs_, x, y, z, n, out[0]);
     if (order == 0) return;
-    for (size_t i = 0; i < n; ++i) {
+    if (order == 1) return perlin_gradient_batch(perm_, perm_pairs_, x, y, z, n, out[1], out[2], out[3]);
+    for (size_t i = 0; i < n; ++i) {  // the Hessian, point by point
       perlin_derivatives(perm_, x[i], y[i], z[i], order, tmp);
       for (int s = 1; s < k; ++s) out[s][i] = tmp[s];
     }

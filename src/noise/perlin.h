@@ -23,6 +23,10 @@ float perlin_noise(const std::array<uint8_t, 512>& perm, float x, float y, float
 // where the CPU has AVX2 (noise/perlin_batch.cpp). `pairs` is perlin_pairs(perm).
 void perlin_noise_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& pairs, const float* x,
                         const float* y, const float* z, size_t n, float* out);
+// The gradient perlin_derivatives gives at order 1 (out[1..3]), the same bits, eight
+// lanes at a time where the CPU has AVX2.
+void perlin_gradient_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& pairs, const float* x,
+                           const float* y, const float* z, size_t n, float* gx, float* gy, float* gz);
 // perm[k] | perm[k + 1] << 16 (k + 1 wrapping), so one gather reads both.
 std::array<int32_t, 512> perlin_pairs(const std::array<uint8_t, 512>& perm);
 

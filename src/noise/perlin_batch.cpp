@@ -1,4 +1,5 @@
-// Perlin noise over a batch of points, eight lanes at a time where the CPU has AVX2.
+// Perlin noise and its gradient over a batch of points, eight lanes at a time where the
+// CPU has AVX2.
 //
 // Each lane performs exactly the operations of perlin_noise() in the same order (no FMA:
 // the build never contracts), so the bits are the scalar kernel's; the lanes differ only
@@ -101,6 +102,74 @@ __attribute__((target("avx2"))) size_t perlin_avx2(const int32_t* p, const float
   return i;
 }
 
+__attribute__((target("avx2"))) inline __m256 dfade8(__m256 t) {
+  // 30 * t * t * (t * (t - 2) + 1), left to right.
+  const __m256 inner = _mm256_add_ps(_mm256_mul_ps(t, _mm256_sub_ps(t, _mm256_set1_ps(2))), _mm256_set1_ps(1));
+  return _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(30), t), t), inner);
+}
+
+// The gradient of perlin_noise (perlin_derivatives at order 1), eight lanes at a time:
+// per corner, in the scalar kernel's order, W = prod (b ? s : 1 - s), g = G . (f - b),
+// and gr_a += dW_a W_b1 W_b2 g + W G_a.
+__attribute__((target("avx2"))) size_t perlin_gradient_avx2(const int32_t* p, const float* xs, const float* ys,
+                                                            const float* zs, size_t n, float* gx_out, float* gy_out,
+                                                            float* gz_out) {
+  const __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256 largest = _mm256_set1_ps(FLT_MAX), one = _mm256_set1_ps(1);
+  const __m256 sign = _mm256_castsi256_ps(_mm256_set1_epi32(int(0x80000000u)));
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    __m256 f[3] = {_mm256_loadu_ps(xs + i), _mm256_loadu_ps(ys + i), _mm256_loadu_ps(zs + i)};
+    const __m256 finite =
+        _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(_mm256_and_ps(f[0], magnitude), largest, _CMP_LE_OQ),
+                                    _mm256_cmp_ps(_mm256_and_ps(f[1], magnitude), largest, _CMP_LE_OQ)),
+                      _mm256_cmp_ps(_mm256_and_ps(f[2], magnitude), largest, _CMP_LE_OQ));
+    __m256i cell[3];
+    __m256 s[3], ds[3];
+    for (int a = 0; a < 3; ++a) {
+      f[a] = _mm256_and_ps(f[a], finite);
+      const __m256 fl = _mm256_floor_ps(f[a]);
+      cell[a] = wrap8(fl);
+      f[a] = _mm256_sub_ps(f[a], fl);
+      s[a] = fade8(f[a]);
+      ds[a] = dfade8(f[a]);
+    }
+    const __m256i PX = at8(p, cell[0]);
+    const __m256i A = _mm256_add_epi32(low16(PX), cell[1]), B = _mm256_add_epi32(high16(PX), cell[1]);
+    const __m256i PA = at8(p, A), PB = at8(p, B);
+    const __m256i AA = _mm256_add_epi32(low16(PA), cell[2]), AB = _mm256_add_epi32(high16(PA), cell[2]);
+    const __m256i BA = _mm256_add_epi32(low16(PB), cell[2]), BB = _mm256_add_epi32(high16(PB), cell[2]);
+    const __m256i HAA = at8(p, AA), HBA = at8(p, BA), HAB = at8(p, AB), HBB = at8(p, BB);
+    // Corner hashes by bits (bx | by << 1 | bz << 2), as perlin_derivatives orders them.
+    const __m256i hashes[8] = {low16(HAA),  low16(HBA),  low16(HAB),  low16(HBB),
+                               high16(HAA), high16(HBA), high16(HAB), high16(HBB)};
+    __m256 gr[3] = {_mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps()};
+    for (int corner = 0; corner < 8; ++corner) {
+      const __m256 G[3] = {gradient8(kGradientX, hashes[corner]), gradient8(kGradientY, hashes[corner]),
+                           gradient8(kGradientZ, hashes[corner])};
+      __m256 W[3], dW[3], rel[3];
+      for (int a = 0; a < 3; ++a) {
+        const bool b = (corner >> a) & 1;
+        W[a] = b ? s[a] : _mm256_sub_ps(one, s[a]);
+        dW[a] = b ? ds[a] : _mm256_xor_ps(ds[a], sign);  // -ds, exactly
+        rel[a] = _mm256_sub_ps(f[a], b ? one : _mm256_setzero_ps());
+      }
+      const __m256 g = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(G[0], rel[0]), _mm256_mul_ps(G[1], rel[1])),
+                                     _mm256_mul_ps(G[2], rel[2]));
+      const __m256 w = _mm256_mul_ps(_mm256_mul_ps(W[0], W[1]), W[2]);
+      for (int a = 0; a < 3; ++a) {
+        const __m256 others = _mm256_mul_ps(W[(a + 1) % 3], W[(a + 2) % 3]);
+        gr[a] =
+            _mm256_add_ps(gr[a], _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(dW[a], others), g), _mm256_mul_ps(w, G[a])));
+      }
+    }
+    _mm256_storeu_ps(gx_out + i, _mm256_and_ps(gr[0], finite));
+    _mm256_storeu_ps(gy_out + i, _mm256_and_ps(gr[1], finite));
+    _mm256_storeu_ps(gz_out + i, _mm256_and_ps(gr[2], finite));
+  }
+  return i;
+}
+
 bool has_avx2() {
   static const bool yes = [] {
     __builtin_cpu_init();
@@ -121,6 +190,16 @@ void perlin_noise_batch(const std::array<uint8_t, 512>& perm, const std::array<i
                         const float* y, const float* z, size_t n, float* out) {
   const size_t done = has_avx2() ? perlin_avx2(pairs.data(), x, y, z, n, out) : 0;
   for (size_t i = done; i < n; ++i) out[i] = perlin_noise(perm, x[i], y[i], z[i]);
+}
+
+void perlin_gradient_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& pairs, const float* x,
+                           const float* y, const float* z, size_t n, float* gx, float* gy, float* gz) {
+  const size_t done = has_avx2() ? perlin_gradient_avx2(pairs.data(), x, y, z, n, gx, gy, gz) : 0;
+  float tmp[4];
+  for (size_t i = done; i < n; ++i) {
+    perlin_derivatives(perm, x[i], y[i], z[i], 1, tmp);
+    gx[i] = tmp[1], gy[i] = tmp[2], gz[i] = tmp[3];
+  }
 }
 
 }  // namespace felt
