@@ -12,8 +12,7 @@ namespace felt {
 
 // Each rule returns an operand only where the op's definition returns it at every point
 // of the region. A bound's interval holds every non-NaN value; `nan` says NaN may occur.
-Choice decide(TapeOp op, const Bound& a, const Bound& b, const Bound& c) {
-  (void)c;
+Choice decide(TapeOp op, const Bound& a, const Bound& b) {
   switch (op) {
     case TapeOp::Min:
       // b < a ? b : a. With a <= b wherever both are numbers, b < a is false; it is also

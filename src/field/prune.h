@@ -34,8 +34,8 @@ enum class Choice : uint8_t {
 };
 
 // The decision the operands' bounds allow for an instruction (Keep for ops that never
-// branch).
-Choice decide(TapeOp op, const Bound& a, const Bound& b, const Bound& c);
+// branch). Only the first two operands' bounds matter: select decides on its first.
+Choice decide(TapeOp op, const Bound& a, const Bound& b);
 
 // The tape with each decided instruction replaced by what it reduces to, then dead code
 // removed and registers allocated afresh. `choices` has one entry per instruction of
@@ -52,15 +52,12 @@ void set_pruning_enabled(bool on);
 // choices, and hashing the choices cost more than it saved).
 class PrunedTapes {
  public:
-  explicit PrunedTapes(const Tape& full) : full_(&full) {}
-  const Tape& full() const { return *full_; }
-  // The tape for `choices` over `from`'s instructions (full() or one of ours): `from`
+  // The tape for `choices` over `from`'s instructions (a full tape or one of ours): `from`
   // itself when under one instruction in 64 is decided, or pruning saves under a tenth.
   const Tape* specialise(const Tape* from, const std::vector<Choice>& choices);
   size_t size() const;
 
  private:
-  const Tape* full_;
   mutable std::mutex mutex_;
   std::vector<std::unique_ptr<const Tape>> tapes_;
 };

@@ -37,7 +37,7 @@ BrickPlan plan_bricks(const Tape& program, const Domain& domain, int components,
   plan.constant.assign(size_t(bricks) * size_t(components), 0.0f);
   // Regions of whole bricks, coarse to fine; each writes only its own bricks.
   const RegionBounds regions(program, domain, Sites::CellCentres);
-  if (pruning_enabled()) plan.pruned = std::make_shared<PrunedTapes>(program);
+  if (pruning_enabled()) plan.pruned = std::make_shared<PrunedTapes>();
   plan.tape.assign(size_t(bricks), nullptr);
   regions.subdivide(
       kTop, BrickPlan::kSide,

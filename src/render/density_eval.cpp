@@ -10,14 +10,15 @@ void DensityEval::eval(const float* x, const float* y, const float* z, size_t n,
   if (n == 0) return;
   const auto start = std::chrono::steady_clock::now();
   samples += n;
-  tape_of_.assign(n, EmptySpace::kFullTape);
   bool any = false;
-  if (zones_ && candidates)
+  if (zones_ && candidates) {
+    tape_of_.assign(n, EmptySpace::kFullTape);
     for (size_t i = 0; i < n; ++i)
       if (candidates[i]) {
         tape_of_[i] = zones_->special_at(Vec3(x[i], y[i], z[i]), &out[0][i]);
         any |= tape_of_[i] != EmptySpace::kFullTape;
       }
+  }
   if (!any) {
     evaluators_.of(*full_).eval(x, y, z, n, out);
   } else {

@@ -32,7 +32,7 @@ EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float zone_len
   // with one evaluation (bounds over a box hold over every box inside it), so loose
   // bounds around a small cloud cost a few hundred evaluations, not one per zone.
   const RegionBounds regions(density, lattice, Sites::WholeCells);
-  if (pruning_enabled()) pruned_ = std::make_unique<PrunedTapes>(density);
+  if (pruning_enabled()) pruned_ = std::make_unique<PrunedTapes>();
   std::vector<const Tape*> zone_tape(size_t(total), &density);
   regions.subdivide(
       4, 1,

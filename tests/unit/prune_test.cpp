@@ -74,7 +74,7 @@ TEST(Prune, EveryDecisionGivesTheOpsOwnBitsWhereverItsBoundsHold) {
     for (const Bound& a : bounds)
       for (const Bound& b : bounds)
         for (const Bound& c : {bounds[0], bounds[7]}) {
-          const Choice choice = decide(op, a, b, c);
+          const Choice choice = decide(op, a, b);
           if (choice == Choice::Keep) continue;
           ++decided;
           for (const float x : values_in(a))
@@ -85,10 +85,10 @@ TEST(Prune, EveryDecisionGivesTheOpsOwnBitsWhereverItsBoundsHold) {
         }
   EXPECT_GT(decided, 500);
   // And the rules that must not fire: |x| over [0, 1] may be |-0| = +0, not x.
-  EXPECT_EQ(decide(TapeOp::Abs, {Interval(0, 1), false}, {}, {}), Choice::Keep);
+  EXPECT_EQ(decide(TapeOp::Abs, {Interval(0, 1), false}, {}), Choice::Keep);
   // min's second operand needs both free of NaN: a NaN b makes b < a false.
-  EXPECT_EQ(decide(TapeOp::Min, {Interval(2, 3), false}, {Interval(0, 1), true}, {}), Choice::Keep);
-  EXPECT_EQ(decide(TapeOp::Min, {Interval(2, 3), false}, {Interval(0, 1), false}, {}), Choice::Second);
+  EXPECT_EQ(decide(TapeOp::Min, {Interval(2, 3), false}, {Interval(0, 1), true}), Choice::Keep);
+  EXPECT_EQ(decide(TapeOp::Min, {Interval(2, 3), false}, {Interval(0, 1), false}), Choice::Second);
 }
 
 // A union of spheres along the x axis, as a script's loop builds it.
@@ -124,7 +124,7 @@ TEST(Prune, AUnionNearOneShapeKeepsOnlyThatShape) {
     b->eval(&x, &y, &z, 1, &pb);
     ASSERT_TRUE(same_bits(va, vb)) << x << " " << y << " " << z;
   }
-  PrunedTapes tapes(full);
+  PrunedTapes tapes;
   EXPECT_EQ(tapes.specialise(&full, std::vector<Choice>(full.code.size(), Choice::Keep)), &full);
   const Tape* kept = tapes.specialise(&full, choices);
   EXPECT_EQ(kept->code.size(), pruned.code.size());
