@@ -1,3 +1,11 @@
 find_package(benchmark CONFIG REQUIRED)
-add_executable(felt_bench bench_main.cpp field_bench.cpp sampler_bench.cpp render_bench.cpp cloud_bench.cpp fluid_bench.cpp advection_bench.cpp particle_bench.cpp sparse_bench.cpp csg_bench.cpp compiled_bench.cpp)
+add_executable(felt_bench bench_main.cpp field_bench.cpp sampler_bench.cpp render_bench.cpp cloud_bench.cpp fluid_bench.cpp advection_bench.cpp particle_bench.cpp sparse_bench.cpp csg_bench.cpp compiled_bench.cpp p3_bench.cpp)
 target_link_libraries(felt_bench PRIVATE felt felt_warnings felt_fp benchmark::benchmark OpenVDB::openvdb PkgConfig::FFTW3F ${FFTW3F_THREADS_LIB})
+# The peer P3 measures against, where it is installed (FELT_DEPS_PEERS=1 scripts/install-deps.sh).
+find_library(OPENVDB_AX_LIB openvdb_ax)
+find_path(OPENVDB_AX_INCLUDE openvdb_ax/ax.h)
+if(OPENVDB_AX_LIB AND OPENVDB_AX_INCLUDE)
+  target_compile_definitions(felt_bench PRIVATE FELT_BENCH_HAVE_AX)
+  target_link_libraries(felt_bench PRIVATE ${OPENVDB_AX_LIB})
+  message(STATUS "felt_bench: OpenVDB AX found, P3 measures against it")
+endif()

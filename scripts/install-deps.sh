@@ -9,6 +9,8 @@ packages=(cmake ninja-build g++ pkg-config ccache clang-format
   libopenexr-dev libimath-dev libpng-dev libcli11-dev libgtest-dev libbenchmark-dev)
 # scripts/fuzz.sh builds the libFuzzer targets with clang: FELT_DEPS_FUZZ=1 adds it.
 if [ "${FELT_DEPS_FUZZ:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
+# The peers felt_bench measures against (P3: OpenVDB AX): FELT_DEPS_PEERS=1 adds them.
+if [ "${FELT_DEPS_PEERS:-0}" = 1 ]; then packages+=(libopenvdb-ax-dev); fi
 
 # Installs those of the given packages that are missing (with apt-get, as root).
 install_missing() {

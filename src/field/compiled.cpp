@@ -34,11 +34,13 @@ namespace {
 constexpr size_t kLanes = 128;  // points per kernel call
 // The compiler's flags: no contraction and no fast-math (the contract), and AVX2 where
 // this CPU has it (eight lanes at once; IEEE arithmetic gives the same bits at any
-// width). The flags are part of the cache key, so a machine without AVX2 never loads a
-// kernel built with it: it compiles its own.
+// width). GCC's -O2 vectorizes only loops whose trip count needs no scalar epilogue;
+// a batch is any length, so the cost model is GCC -O3's (P3c: 1.2x slower without). The flags are part of the cache
+// key, so a machine without AVX2 never loads a kernel built with it: it compiles its own.
 const std::string& flags() {
-  static const std::string f = std::string("-std=c++20 -O2 -ffp-contract=off -fno-math-errno -fPIC -shared") +
-                               (__builtin_cpu_supports("avx2") ? " -mavx2" : "");
+  static const std::string f =
+      std::string("-std=c++20 -O2 -fvect-cost-model=dynamic -ffp-contract=off -fno-math-errno -fPIC -shared") +
+      (__builtin_cpu_supports("avx2") ? " -mavx2" : "");
   return f;
 }
 
@@ -124,10 +126,15 @@ std::string kernel_source(const Tape& tape) {
     << scalar_ops_source() << "\nnamespace s = felt::scalar_ops;\n"
     << "using LeafCall = void (*)(const void*, unsigned, int, const float*, const float*, const float*, std::size_t, "
        "float* const*);\n"
-    << "extern \"C\" const unsigned felt_kernel_slots = " << l.slots << ";\n"
+    << "extern \"C\" const unsigned felt_kernel_slots = " << l.slots
+    << ";\n"
+    // No two arrays overlap (the evaluator's contract): saying so lets the compiler run
+    // each segment's loop at vector width without checking at run time.
+    << "#if defined(__clang__)\n#define FELT_INDEPENDENT_LANES _Pragma(\"clang loop vectorize(assume_safety)\")\n"
+    << "#else\n#define FELT_INDEPENDENT_LANES _Pragma(\"GCC ivdep\")\n#endif\n"
     << "extern \"C\" void felt_kernel(const float* x, const float* y, const float* z, std::size_t n, float* const* "
-       "out, "
-       "float* S, const void* tape, LeafCall leaf) {\n";
+       "out_, float* S, const void* tape, LeafCall leaf) {\n";
+  for (size_t r = 0; r < p.results.size(); ++r) s << "  float* const out" << r << " = out_[" << r << "];\n";
   auto array = [&](uint32_t k, uint32_t slot) {
     return "(S + " + std::to_string((uint64_t(l.first_slot[k]) + slot) * kLanes) + ")";
   };
@@ -149,7 +156,7 @@ std::string kernel_source(const Tape& tape) {
   };
   size_t k = 0;
   for (uint32_t seg = 0; seg < l.segments; ++seg) {
-    s << "  for (std::size_t i = 0; i < n; ++i) {\n";
+    s << "  FELT_INDEPENDENT_LANES\n  for (std::size_t i = 0; i < n; ++i) {\n";
     for (; k < p.code.size() && p.code[k].op != TapeOp::Leaf; ++k) {
       const SsaInstr& ins = p.code[k];
       if (ins.op == TapeOp::Input || ins.op == TapeOp::Const) {
@@ -163,8 +170,7 @@ std::string kernel_source(const Tape& tape) {
       if (l.first_slot[k] >= 0) s << "    " << array(uint32_t(k), 0) << "[i] = v" << k << ";\n";
     }
     if (seg + 1 == l.segments)
-      for (size_t r = 0; r < p.results.size(); ++r)
-        s << "    out[" << r << "][i] = " << ref(p.results[r], seg) << ";\n";
+      for (size_t r = 0; r < p.results.size(); ++r) s << "    out" << r << "[i] = " << ref(p.results[r], seg) << ";\n";
     s << "  }\n";
     if (k < p.code.size()) {  // the leaf that ends this segment
       const SsaInstr& ins = p.code[k];

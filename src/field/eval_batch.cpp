@@ -22,10 +22,9 @@ inline void binary(float* __restrict d, const float* __restrict a, const float* 
   for (size_t i = 0; i < n; ++i) d[i] = f(a[i], b[i]);
 }
 
-// Registers written by exactly one instruction, a Const: they hold its value for the
-// evaluator's life (register allocation may give a register to several values; those
-// constants stay in the body).
-std::vector<bool> hoistable_constants(const Tape& p) {
+// How many instructions write each register (register allocation may give a register
+// to several values).
+std::vector<int> writes_per_register(const Tape& p) {
   std::vector<int> writes(p.register_count, 0);
   for (const Instr& ins : p.code) {
     if (has_multi_out(ins.op)) {
@@ -34,19 +33,21 @@ std::vector<bool> hoistable_constants(const Tape& p) {
       ++writes[ins.dst];
     }
   }
-  std::vector<bool> hoist(p.code.size(), false);
-  for (size_t k = 0; k < p.code.size(); ++k) hoist[k] = p.code[k].op == TapeOp::Const && writes[p.code[k].dst] == 1;
-  return hoist;
+  return writes;
 }
 
 }  // namespace
 
+// A register only a Const writes holds its value for the evaluator's life; one only an
+// Input writes is the caller's coordinate array itself (read in place, not copied).
 BatchEvaluator::BatchEvaluator(const Tape& program)
-    : program_(&program), regs_(size_t(program.register_count) * L, 0.0f) {
-  const std::vector<bool> hoist = hoistable_constants(program);
-  for (size_t k = 0; k < program.code.size(); ++k) {
-    const Instr& ins = program.code[k];
-    if (hoist[k]) std::fill_n(regs_.data() + size_t(ins.dst) * L, L, ins.imm);
+    : program_(&program), regs_(size_t(program.register_count) * L, 0.0f), reads_(program.register_count) {
+  const std::vector<int> writes = writes_per_register(program);
+  for (uint32_t r = 0; r < program.register_count; ++r) reads_[r] = regs_.data() + size_t(r) * L;
+  for (const Instr& ins : program.code) {
+    const bool sole = !has_multi_out(ins.op) && writes[ins.dst] == 1;
+    if (sole && ins.op == TapeOp::Const) std::fill_n(regs_.data() + size_t(ins.dst) * L, L, ins.imm);
+    else if (sole && ins.op == TapeOp::Input) in_place_.push_back({ins.dst, int(ins.imm)});
     else body_.push_back(ins);
   }
 }
@@ -55,13 +56,15 @@ void BatchEvaluator::run(const float* x, const float* y, const float* z, size_t 
   namespace s = scalar_ops;
   float* R = regs_.data();
   const Tape& p = *program_;
+  const float* const coordinates[3] = {x, y, z};
+  for (const InPlace& in : in_place_) reads_[in.reg] = coordinates[in.coordinate];
   float* outs[64];
   for (const Instr& ins : body_) {
     // For multi-output instructions dst indexes Tape::multi_out, not a register.
     float* d = R + size_t(has_multi_out(ins.op) ? 0 : ins.dst) * L;
-    const float* a = R + size_t(ins.in[0]) * L;
-    const float* b = R + size_t(ins.in[1]) * L;
-    const float* c = R + size_t(ins.in[2]) * L;
+    const float* a = reads_[ins.in[0]];
+    const float* b = reads_[ins.in[1]];
+    const float* c = reads_[ins.in[2]];
     switch (ins.op) {
       case TapeOp::Input: {
         const float* src = ins.imm == 0 ? x : (ins.imm == 1 ? y : z);
@@ -110,8 +113,7 @@ void BatchEvaluator::eval(const float* x, const float* y, const float* z, size_t
   for (size_t start = 0; start < n; start += L) {
     const size_t m = std::min(L, n - start);
     run(x + start, y + start, z + start, m);
-    for (size_t k = 0; k < p.outputs.size(); ++k)
-      std::memcpy(out[k] + start, regs_.data() + size_t(p.outputs[k]) * L, m * sizeof(float));
+    for (size_t k = 0; k < p.outputs.size(); ++k) std::memcpy(out[k] + start, reads_[p.outputs[k]], m * sizeof(float));
   }
 }
 

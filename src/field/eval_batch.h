@@ -20,6 +20,8 @@ class BatchEvaluator final : public PointEvaluator {
   static constexpr size_t kLanes = 128;
 
   explicit BatchEvaluator(const Tape& program);
+  BatchEvaluator(const BatchEvaluator&) = delete;  // reads_ points into its own registers
+  BatchEvaluator& operator=(const BatchEvaluator&) = delete;
 
   // out[k] receives n floats of output component k (Tape::outputs order).
   void eval(const float* x, const float* y, const float* z, size_t n, float* const* out) override;
@@ -30,8 +32,14 @@ class BatchEvaluator final : public PointEvaluator {
   void run(const float* x, const float* y, const float* z, size_t n);
 
   const Tape* program_;
-  std::vector<Instr> body_;  // the tape without its hoisted constants
+  std::vector<Instr> body_;  // the tape without its hoisted constants and in-place inputs
   std::vector<float> regs_;
+  std::vector<const float*> reads_;  // where each register is read: regs_, or a coordinate array
+  struct InPlace {
+    uint32_t reg;
+    int coordinate;  // 0, 1, 2: x, y, z
+  };
+  std::vector<InPlace> in_place_;
 };
 
 }  // namespace felt

@@ -4,6 +4,7 @@
 // compiler works.
 #include "field/evaluator.h"
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,17 +18,7 @@ namespace felt {
 
 namespace {
 
-enum class Backend { Interp, Compiled, Auto };
-
-Backend backend() {
-  static const Backend b = [] {
-    const char* env = std::getenv("FELT_BACKEND");
-    if (env && std::strcmp(env, "compiled") == 0) return Backend::Compiled;
-    if (env && std::strcmp(env, "interp") == 0) return Backend::Interp;
-    return Backend::Auto;
-  }();
-  return b;
-}
+std::atomic<int> chosen{-1};  // a Backend, or -1: not yet read from the environment
 
 // Where compiling pays (evaluator.h): long, arithmetic-heavy, over many points.
 bool compiling_pays(const Tape& tape, double points) {
@@ -50,6 +41,20 @@ std::unique_ptr<PointEvaluator> make(const Tape& tape, bool compiled) {
 }
 
 }  // namespace
+
+Backend backend() {
+  int b = chosen.load();
+  if (b < 0) {
+    const char* env = std::getenv("FELT_BACKEND");
+    b = int(env && std::strcmp(env, "compiled") == 0 ? Backend::Compiled
+            : env && std::strcmp(env, "interp") == 0 ? Backend::Interp
+                                                     : Backend::Auto);
+    chosen.store(b);
+  }
+  return Backend(b);
+}
+
+void set_backend(Backend b) { chosen.store(int(b)); }
 
 std::unique_ptr<PointEvaluator> make_point_evaluator(const Tape& tape) {
   return make(tape, backend() == Backend::Compiled);

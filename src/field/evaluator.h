@@ -46,6 +46,13 @@ std::unique_ptr<PointEvaluator> make_point_evaluator(const Tape& tape);
 // at least 500 instructions, leaves under 1 in 16 of them, and points x instructions at
 // least 2e9, about a second of interpreting, which repays the compile).
 std::unique_ptr<PointEvaluator> make_point_evaluator(const Tape& tape, double points);
+
+// Which backend make_point_evaluator gives: FELT_BACKEND=interp|compiled forces one,
+// anything else (or nothing) is Auto; set_backend overrides the environment (benchmarks
+// compare both in one process). Results are the same bits either way (field/compiled.h).
+enum class Backend { Interp, Compiled, Auto };
+Backend backend();
+void set_backend(Backend b);
 std::unique_ptr<BoxEvaluator> make_box_evaluator(const Tape& tape);
 
 // One thread's evaluators of several tapes (a full tape and those pruned from it for

@@ -24,11 +24,11 @@ const char* kind_name(int components) {
 }
 
 // Evaluates the program at the cells of the listed bricks, each with its plan's tape (the
-// program or one pruned for the brick's region), on all cores, handing each cell's
-// components to put(i, j, k, values) after the clamp.
-template <class Put>
+// program or one pruned for the brick's region), on all cores, handing each row of a
+// brick's cells to put_row(i, j, k, count, values per component) after the clamp.
+template <class PutRow>
 void evaluate_bricks(const Tape& program, const BrickPlan& plan, const Domain& domain, int nc, const ValueClamp& clamp,
-                     const std::vector<int64_t>& bricks, Put&& put) {
+                     const std::vector<int64_t>& bricks, PutRow&& put_row) {
   // Per thread: the evaluators of the bricks' pruned tapes, and of the full program
   // (told how much work it has, so that a long one may be compiled).
   struct Evaluators {
@@ -50,25 +50,22 @@ void evaluate_bricks(const Tape& program, const BrickPlan& plan, const Domain& d
         const int64_t i0 = (b % bx) * kSide, j0 = ((b / bx) % by) * kSide, k0 = (b / (bx * by)) * kSide;
         const int64_t mx = std::min(kSide, n[0] - i0), my = std::min(kSide, n[1] - j0), mz = std::min(kSide, n[2] - k0);
         float xs[kBlock], ys[kBlock], zs[kBlock], vals[3][kBlock];
-        int64_t m = 0;
-        for (int64_t k = 0; k < mz; ++k)
-          for (int64_t j = 0; j < my; ++j)
-            for (int64_t i = 0; i < mx; ++i, ++m) {
-              const Vec3 p = domain.cell_center(i0 + i, j0 + j, k0 + k);
-              xs[m] = p.x, ys[m] = p.y, zs[m] = p.z;
-            }
+        const int64_t m = mx * my * mz;
+        for (int64_t k = 0, row = 0; k < mz; ++k)
+          for (int64_t j = 0; j < my; ++j, row += mx)
+            domain.cell_centres(i0, mx, j0 + j, k0 + k, xs + row, ys + row, zs + row);
         for (int64_t q = 0; q < m; q += kLanes) {
           float* outs[3] = {vals[0] + q, vals[1] + q, vals[2] + q};
           ev->eval(xs + q, ys + q, zs + q, size_t(std::min(kLanes, m - q)), outs);
         }
-        m = 0;
-        for (int64_t k = 0; k < mz; ++k)
-          for (int64_t j = 0; j < my; ++j)
-            for (int64_t i = 0; i < mx; ++i, ++m) {
-              float v[3];
-              for (int c = 0; c < nc; ++c) v[c] = clamp.apply(vals[c][m]);
-              put(i0 + i, j0 + j, k0 + k, v);
-            }
+        if (clamp.clamps())
+          for (int c = 0; c < nc; ++c)
+            for (int64_t q = 0; q < m; ++q) vals[c][q] = clamp.apply(vals[c][q]);
+        for (int64_t k = 0, row = 0; k < mz; ++k)
+          for (int64_t j = 0; j < my; ++j, row += mx) {
+            const float* v[3] = {vals[0] + row, vals[1] + row, vals[2] + row};
+            put_row(i0, j0 + j, k0 + k, mx, v);
+          }
       },
       &progress);
 }
@@ -129,9 +126,12 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Ou
           for (int64_t i = i0; i < std::min(i0 + kSide, nx); ++i)
             for (int c = 0; c < nc; ++c) out[grid->offset(i, j, k) + size_t(c)] = v[c];
     }
-    evaluate_bricks(program, plan, domain, nc, clamp, evaluated, [&](int64_t i, int64_t j, int64_t k, const float* v) {
-      for (int c = 0; c < nc; ++c) out[grid->offset(i, j, k) + size_t(c)] = v[c];
-    });
+    evaluate_bricks(program, plan, domain, nc, clamp, evaluated,
+                    [&](int64_t i, int64_t j, int64_t k, int64_t count, const float* const* v) {
+                      float* row = out + grid->offset(i, j, k);
+                      for (int c = 0; c < nc; ++c)
+                        for (int64_t q = 0; q < count; ++q) row[q * nc + c] = v[c][q];
+                    });
     grid->set_outside(outside);
     return grid;
   }
@@ -152,11 +152,15 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Ou
   float* pool = s.pool.get();
   const uint32_t* table = s.table.data();
   const int64_t bx = s.bx, by = s.by;
-  evaluate_bricks(program, plan, domain, nc, clamp, evaluated, [&](int64_t i, int64_t j, int64_t k, const float* v) {
-    const size_t brick = size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
-    float* cell = pool + (size_t(table[brick]) * size_t(kBlock) + SparseBricks::in_brick(i, j, k)) * size_t(nc);
-    for (int c = 0; c < nc; ++c) cell[c] = v[c];
-  });
+  // A row of a brick's cells is contiguous in its block (x fastest, as in a dense grid).
+  evaluate_bricks(program, plan, domain, nc, clamp, evaluated,
+                  [&](int64_t i, int64_t j, int64_t k, int64_t count, const float* const* v) {
+                    const size_t brick = size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
+                    float* row =
+                        pool + (size_t(table[brick]) * size_t(kBlock) + SparseBricks::in_brick(i, j, k)) * size_t(nc);
+                    for (int c = 0; c < nc; ++c)
+                      for (int64_t q = 0; q < count; ++q) row[q * nc + c] = v[c][q];
+                  });
   auto grid = std::make_shared<GridData>(domain, nc, background, std::move(s));
   grid->set_outside(outside);
   return grid;

@@ -57,15 +57,9 @@ Domain Domain::with_cells(const Vec3& origin, const Vec3& lengths, const Vec3& o
 
 Vec3 Domain::to_local(const Vec3& world) const { return (world - origin_) * rotation_; }
 
-Vec3 Domain::to_world(const Vec3& local) const { return origin_ + rotation_ * local; }
-
 Vec3 Domain::to_index(const Vec3& world) const {
   const Vec3 l = to_local(world);
   return {l.x / cell_size_.x - 0.5f, l.y / cell_size_.y - 0.5f, l.z / cell_size_.z - 0.5f};
-}
-
-Vec3 Domain::index_to_world(const Vec3& index) const {
-  return to_world({(index.x + 0.5f) * cell_size_.x, (index.y + 0.5f) * cell_size_.y, (index.z + 0.5f) * cell_size_.z});
 }
 
 bool Domain::contains(const Vec3& world) const {

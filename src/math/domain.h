@@ -34,11 +34,25 @@ class Domain {
 
   // World position -> coordinates along the domain's axes, relative to its origin.
   Vec3 to_local(const Vec3& world) const;
-  Vec3 to_world(const Vec3& local) const;
+  // Inline, as index_to_world and cell_center: consumers visiting millions of cell
+  // centres (cachewrite) then compute them in registers, the same bits.
+  Vec3 to_world(const Vec3& local) const { return origin_ + rotation_ * local; }
   // Continuous index coordinates: cell (i,j,k)'s centre is at (i,j,k).
   Vec3 to_index(const Vec3& world) const;
-  Vec3 index_to_world(const Vec3& index) const;
+  Vec3 index_to_world(const Vec3& index) const {
+    return to_world(
+        {(index.x + 0.5f) * cell_size_.x, (index.y + 0.5f) * cell_size_.y, (index.z + 0.5f) * cell_size_.z});
+  }
   Vec3 cell_center(int64_t i, int64_t j, int64_t k) const { return index_to_world(Vec3(float(i), float(j), float(k))); }
+  // The centres of cells (i0, j, k) .. (i0 + count - 1, j, k) into x, y, z: cell_center's
+  // bits, computed from copies of the members so that the loop runs at vector width.
+  void cell_centres(int64_t i0, int64_t count, int64_t j, int64_t k, float* x, float* y, float* z) const {
+    const Domain d = *this;
+    for (int64_t q = 0; q < count; ++q) {
+      const Vec3 p = d.cell_center(i0 + q, j, k);
+      x[q] = p.x, y[q] = p.y, z[q] = p.z;
+    }
+  }
   // Inside the closed box (boundary included).
   bool contains(const Vec3& world) const;
 

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include "math/domain.h"
 #include "math/hash_rng.h"
@@ -100,6 +102,27 @@ TEST(Domain, RotatedDomainMapsAxesAndRoundTrips) {
     const Vec3 i1 = a.a * p + a.b, i2 = d.to_index(p);
     EXPECT_NEAR(i1.x, i2.x, 1e-5f);
     EXPECT_NEAR(i1.z, i2.z, 1e-5f);
+  }
+}
+
+// Rows of centres (cachewrite's) are cell_center's bits, not a running sum of steps
+// (which drifts by roundings along a row of thousands of cells).
+TEST(Domain, RowsOfCellCentresAreCellCentersBits) {
+  const Domain d({-3.1f, 2.2f, 0.7f}, {40, 3, 2}, {0.3f, -0.7f, 1.1f}, {0.01f, 0.05f, 0.1f});
+  std::vector<float> x(4000), y(4000), z(4000);
+  d.cell_centres(0, 4000, 17, 13, x.data(), y.data(), z.data());
+  for (int64_t i = 0; i < 4000; ++i) {
+    const Vec3 p = d.cell_center(i, 17, 13);
+    ASSERT_EQ(
+        std::memcmp(&p.x, &x[size_t(i)], 4) | std::memcmp(&p.y, &y[size_t(i)], 4) | std::memcmp(&p.z, &z[size_t(i)], 4),
+        0)
+        << "cell " << i;
+    // And cell_center is the documented map: origin + R ((i, j, k) + 1/2) h, in double.
+    const Vec3 l{float((i + 0.5) * d.cell_size().x), float(17.5 * d.cell_size().y), float(13.5 * d.cell_size().z)};
+    const Vec3 w = d.origin() + d.rotation() * l;
+    EXPECT_NEAR(p.x, w.x, 1e-5f);
+    EXPECT_NEAR(p.y, w.y, 1e-5f);
+    EXPECT_NEAR(p.z, w.z, 1e-5f);
   }
 }
 
