@@ -39,7 +39,8 @@ constexpr size_t kLanes = 128;  // points per kernel call
 // key, so a machine without AVX2 never loads a kernel built with it: it compiles its own.
 const std::string& flags() {
   static const std::string f =
-      std::string("-std=c++20 -O2 -fvect-cost-model=dynamic -ffp-contract=off -fno-math-errno -fPIC -shared") +
+      std::string("-std=c++20 -O1 -fexpensive-optimizations -ftree-vectorize -fvect-cost-model=dynamic "
+                  "--param=vect-epilogues-nomask=0 -ffp-contract=off -fno-math-errno -fPIC -shared") +
       (__builtin_cpu_supports("avx2") ? " -mavx2" : "");
   return f;
 }
@@ -70,16 +71,29 @@ struct Layout {
   uint32_t segments = 1;
 };
 
+// A segment ends at each leaf, and after kMaxRun operations: GCC vectorizes no loop
+// whose body it cannot if-convert whole, and gives up on bodies of thousands of min
+// and max (K1's union of 200 shapes ran scalar); short loops also spill less.
+constexpr uint32_t kMaxRun = 32;
+
 Layout lay_out(const SsaProgram& p) {
   const size_t n = p.code.size();
   Layout l;
   l.segment.resize(n);
-  uint32_t leaves = 0;
+  uint32_t seg = 0, run = 0;
   for (size_t k = 0; k < n; ++k) {
-    l.segment[k] = leaves;
-    if (p.code[k].op == TapeOp::Leaf) ++leaves;
+    const TapeOp op = p.code[k].op;
+    if (op == TapeOp::Input || op == TapeOp::Const) {
+      l.segment[k] = seg;
+      continue;
+    }
+    if (op != TapeOp::Leaf && run == kMaxRun) ++seg, run = 0;
+    l.segment[k] = seg;
+    if (op == TapeOp::Leaf) ++seg, run = 0;
+    else ++run;
   }
-  l.segments = leaves + 1;
+  l.segments = seg + 1;
+  const uint32_t last = seg;
   std::vector<uint8_t> stored(n, 0);
   for (size_t k = 0; k < n; ++k) {
     const SsaInstr& ins = p.code[k];
@@ -96,7 +110,7 @@ Layout lay_out(const SsaProgram& p) {
   }
   for (SsaValue v : p.results) {
     const uint32_t d = value_instr(v);
-    if (p.code[d].op != TapeOp::Input && p.code[d].op != TapeOp::Const && l.segment[d] != leaves) stored[d] = 1;
+    if (p.code[d].op != TapeOp::Input && p.code[d].op != TapeOp::Const && l.segment[d] != last) stored[d] = 1;
   }
   l.first_slot.assign(n, -1);
   for (size_t k = 0; k < n; ++k)
@@ -157,7 +171,7 @@ std::string kernel_source(const Tape& tape) {
   size_t k = 0;
   for (uint32_t seg = 0; seg < l.segments; ++seg) {
     s << "  FELT_INDEPENDENT_LANES\n  for (std::size_t i = 0; i < n; ++i) {\n";
-    for (; k < p.code.size() && p.code[k].op != TapeOp::Leaf; ++k) {
+    for (; k < p.code.size() && l.segment[k] == seg && p.code[k].op != TapeOp::Leaf; ++k) {
       const SsaInstr& ins = p.code[k];
       if (ins.op == TapeOp::Input || ins.op == TapeOp::Const) {
         if (l.first_slot[k] >= 0)
@@ -172,7 +186,7 @@ std::string kernel_source(const Tape& tape) {
     if (seg + 1 == l.segments)
       for (size_t r = 0; r < p.results.size(); ++r) s << "    out" << r << "[i] = " << ref(p.results[r], seg) << ";\n";
     s << "  }\n";
-    if (k < p.code.size()) {  // the leaf that ends this segment
+    if (k < p.code.size() && p.code[k].op == TapeOp::Leaf) {  // the leaf that ends this segment
       const SsaInstr& ins = p.code[k];
       s << "  {\n    float* const o[] = {";
       for (uint32_t j = 0; j < ins.nout; ++j) s << (j ? ", " : "") << array(uint32_t(k), j);

@@ -45,12 +45,24 @@ class Domain {
   }
   Vec3 cell_center(int64_t i, int64_t j, int64_t k) const { return index_to_world(Vec3(float(i), float(j), float(k))); }
   // The centres of cells (i0, j, k) .. (i0 + count - 1, j, k) into x, y, z: cell_center's
-  // bits, computed from copies of the members so that the loop runs at vector width.
-  void cell_centres(int64_t i0, int64_t count, int64_t j, int64_t k, float* x, float* y, float* z) const {
-    const Domain d = *this;
-    for (int64_t q = 0; q < count; ++q) {
-      const Vec3 p = d.cell_center(i0 + q, j, k);
-      x[q] = p.x, y[q] = p.y, z[q] = p.z;
+  // operations, spelled out over locals so that the loop runs at vector width (the same
+  // bits: Domain.RowsOfCellCentresAreCellCentersBits). Indices convert from 32 bits
+  // where they fit (the same float; AVX2 converts no 64-bit integers).
+  void cell_centres(int64_t i0, int64_t count, int64_t j, int64_t k, float* __restrict x, float* __restrict y,
+                    float* __restrict z) const {
+    const Vec3 o = origin_, h = cell_size_, r0 = rotation_.row(0), r1 = rotation_.row(1), r2 = rotation_.row(2);
+    const float ly = (float(j) + 0.5f) * h.y, lz = (float(k) + 0.5f) * h.z;
+    const auto put = [&](int64_t q, float fi) {
+      const float lx = (fi + 0.5f) * h.x;
+      x[q] = o.x + (r0.x * lx + r0.y * ly + r0.z * lz);
+      y[q] = o.y + (r1.x * lx + r1.y * ly + r1.z * lz);
+      z[q] = o.z + (r2.x * lx + r2.y * ly + r2.z * lz);
+    };
+    if (i0 >= 0 && i0 + count <= INT32_MAX) {
+      const int32_t first = int32_t(i0), n = int32_t(count);
+      for (int32_t q = 0; q < n; ++q) put(q, float(first + q));
+    } else {
+      for (int64_t q = 0; q < count; ++q) put(q, float(i0 + q));
     }
   }
   // Inside the closed box (boundary included).
