@@ -32,15 +32,22 @@ const char* scalar_ops_source();  // field/scalar_ops.h, embedded (cmake/embed_f
 namespace {
 
 constexpr size_t kLanes = 128;  // points per kernel call
-// The compiler's flags: no contraction and no fast-math (the contract), and AVX2 where
-// this CPU has it (eight lanes at once; IEEE arithmetic gives the same bits at any
-// width). GCC's -O2 vectorizes only loops whose trip count needs no scalar epilogue;
-// a batch is any length, so the cost model is GCC -O3's (P3c: 1.2x slower without). The flags are part of the cache
-// key, so a machine without AVX2 never loads a kernel built with it: it compiles its own.
+// The compiler's flags. The contract: no contraction, no fast-math. AVX2 where this CPU
+// has it (eight lanes at once; IEEE arithmetic gives the same bits at any width); the
+// flags are part of the cache key, so a machine without AVX2 never loads a kernel built
+// with it. Vectorizing (docs/engine.md#the-compiled-backend): GCC -O2's cost model
+// vectorizes no loop that needs a scalar epilogue, and a batch is any length, so the
+// model is -O3's, without vector epilogues (they doubled the compile time);
+// -fno-trapping-math lets it if-convert a select or min whose operands divide (it
+// changes no value: FELT reads no floating-point exception flags). -O1 with the
+// expensive passes compiles in 0.6 of -O2's time and runs as fast; the expensive
+// passes include the vzeroupper insertion, without which the process's SSE code ran
+// 4x slower after calling a kernel.
 const std::string& flags() {
   static const std::string f =
       std::string("-std=c++20 -O1 -fexpensive-optimizations -ftree-vectorize -fvect-cost-model=dynamic "
-                  "--param=vect-epilogues-nomask=0 -ffp-contract=off -fno-math-errno -fPIC -shared") +
+                  "--param=vect-epilogues-nomask=0 -fno-trapping-math -ffp-contract=off -fno-math-errno -fPIC "
+                  "-shared") +
       (__builtin_cpu_supports("avx2") ? " -mavx2" : "");
   return f;
 }
@@ -71,26 +78,45 @@ struct Layout {
   uint32_t segments = 1;
 };
 
-// A segment ends at each leaf, and after kMaxRun operations: GCC vectorizes no loop
-// whose body it cannot if-convert whole, and gives up on bodies of thousands of min
-// and max (K1's union of 200 shapes ran scalar); short loops also spill less.
+// A segment ends at each leaf and after kMaxRun operations, and a call of the libm is
+// a segment of its own: GCC vectorizes no loop whose body it cannot if-convert whole (a
+// call cannot be; K4's eigenvalues ran scalar around its acos and cos), and gives up on
+// bodies of thousands of min and max (K1's union of 200 shapes ran scalar at 256).
 constexpr uint32_t kMaxRun = 32;
+
+bool calls_libm(TapeOp op) {
+  switch (op) {
+    case TapeOp::Exp:
+    case TapeOp::Log:
+    case TapeOp::Sin:
+    case TapeOp::Cos:
+    case TapeOp::Tan:
+    case TapeOp::Acos:
+    case TapeOp::Asin:
+    case TapeOp::Atan2:
+    case TapeOp::Pow: return true;
+    default: return false;
+  }
+}
 
 Layout lay_out(const SsaProgram& p) {
   const size_t n = p.code.size();
   Layout l;
   l.segment.resize(n);
   uint32_t seg = 0, run = 0;
+  bool after_call = false;
   for (size_t k = 0; k < n; ++k) {
     const TapeOp op = p.code[k].op;
     if (op == TapeOp::Input || op == TapeOp::Const) {
       l.segment[k] = seg;
       continue;
     }
-    if (op != TapeOp::Leaf && run == kMaxRun) ++seg, run = 0;
+    const bool call = calls_libm(op);
+    if (op != TapeOp::Leaf && run > 0 && (run == kMaxRun || call || after_call)) ++seg, run = 0;
     l.segment[k] = seg;
     if (op == TapeOp::Leaf) ++seg, run = 0;
     else ++run;
+    after_call = call;
   }
   l.segments = seg + 1;
   const uint32_t last = seg;
