@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 #include <vector>
 
@@ -22,7 +23,7 @@
 
 namespace felt::bench {
 
-Field csg_union_density();  // csg_bench.cpp
+Field csg_union_density(int primitives = 200);  // csg_bench.cpp
 
 namespace {
 
@@ -131,6 +132,50 @@ void K4_Interpreter(benchmark::State& state) {
 void K4_Compiled(benchmark::State& state) {
   eigen().run(*make_compiled_evaluator(eigen().tape, eigen().kernel), state);
 }
+
+// KC: the latency of compile_kernel on a tape of about 1000 instructions (a union of 60
+// of K1's shapes), cold (an empty cache: the compiler runs) and warm (a new process's
+// first call: the object loads from the disk cache).
+struct ScratchCache {
+  std::string dir;
+  ScratchCache() {
+    char t[] = "/tmp/felt-bench-kernels-XXXXXX";
+    dir = mkdtemp(t);
+    setenv("FELT_KERNEL_CACHE", dir.c_str(), 1);
+  }
+  ~ScratchCache() {
+    unsetenv("FELT_KERNEL_CACHE");
+    std::filesystem::remove_all(dir);
+  }
+};
+
+const Tape& thousand() {
+  static const Tape t = compile({csg_union_density(60)});
+  return t;
+}
+
+void KC_CompileCold(benchmark::State& state) {
+  state.counters["instructions"] = double(thousand().code.size());
+  for (auto _ : state) {
+    state.PauseTiming();
+    ScratchCache cache;
+    detail::forget_loaded_kernels();
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(compile_kernel(thousand()));
+  }
+}
+
+void KC_LoadWarm(benchmark::State& state) {
+  ScratchCache cache;
+  compile_kernel(thousand());
+  for (auto _ : state) {
+    detail::forget_loaded_kernels();
+    benchmark::DoNotOptimize(compile_kernel(thousand()));
+  }
+}
+
+BENCHMARK(KC_CompileCold)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+BENCHMARK(KC_LoadWarm)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK(K1_Interpreter)->Unit(benchmark::kMillisecond);
 BENCHMARK(K1_Compiled)->Unit(benchmark::kMillisecond);

@@ -41,7 +41,10 @@ Field csg_density() { return Field(30.0f) * clamp(Field(-40.0f) * csg_union(200)
 
 }  // namespace
 
-Field csg_union_density() { return csg_density(); }  // for compiled_bench.cpp
+// For compiled_bench.cpp: the density over the union of the first `primitives` shapes.
+Field csg_union_density(int primitives) {
+  return Field(30.0f) * clamp(Field(-40.0f) * csg_union(primitives), Field(0.0f), Field(1.0f));
+}
 
 namespace {
 

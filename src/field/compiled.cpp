@@ -151,7 +151,7 @@ std::string float_literal(float v) {
   uint32_t bits;
   std::memcpy(&bits, &v, sizeof bits);
   char buf[48];
-  std::snprintf(buf, sizeof buf, "std::bit_cast<float>(0x%08xu)", bits);
+  std::snprintf(buf, sizeof buf, "__builtin_bit_cast(float, 0x%08xu)", bits);
   return buf;
 }
 
@@ -161,10 +161,10 @@ std::string kernel_source(const Tape& tape) {
   const SsaProgram& p = *tape.ssa;
   const Layout l = lay_out(p);
   std::ostringstream s;
-  s << "// A FELT kernel (field/compiled.cpp): " << p.code.size() << " instructions, " << l.segments
-    << " segments.\n#include <bit>\n#include <cstddef>\n"
+  s << "// A FELT kernel (field/compiled.cpp): " << p.code.size() << " instructions, " << l.segments << " segments.\n"
     << scalar_ops_source() << "\nnamespace s = felt::scalar_ops;\n"
-    << "using LeafCall = void (*)(const void*, unsigned, int, const float*, const float*, const float*, std::size_t, "
+    << "using Size = decltype(sizeof 0);  // std::size_t, without <cstddef>\n"
+    << "using LeafCall = void (*)(const void*, unsigned, int, const float*, const float*, const float*, Size, "
        "float* const*);\n"
     << "extern \"C\" const unsigned felt_kernel_slots = " << l.slots
     << ";\n"
@@ -172,7 +172,7 @@ std::string kernel_source(const Tape& tape) {
     // each segment's loop at vector width without checking at run time.
     << "#if defined(__clang__)\n#define FELT_INDEPENDENT_LANES _Pragma(\"clang loop vectorize(assume_safety)\")\n"
     << "#else\n#define FELT_INDEPENDENT_LANES _Pragma(\"GCC ivdep\")\n#endif\n"
-    << "extern \"C\" void felt_kernel(const float* x, const float* y, const float* z, std::size_t n, float* const* "
+    << "extern \"C\" void felt_kernel(const float* x, const float* y, const float* z, Size n, float* const* "
        "out_, float* S, const void* tape, LeafCall leaf) {\n";
   for (size_t r = 0; r < p.results.size(); ++r) s << "  float* const out" << r << " = out_[" << r << "];\n";
   auto array = [&](uint32_t k, uint32_t slot) {
@@ -196,7 +196,7 @@ std::string kernel_source(const Tape& tape) {
   };
   size_t k = 0;
   for (uint32_t seg = 0; seg < l.segments; ++seg) {
-    s << "  FELT_INDEPENDENT_LANES\n  for (std::size_t i = 0; i < n; ++i) {\n";
+    s << "  FELT_INDEPENDENT_LANES\n  for (Size i = 0; i < n; ++i) {\n";
     for (; k < p.code.size() && l.segment[k] == seg && p.code[k].op != TapeOp::Leaf; ++k) {
       const SsaInstr& ins = p.code[k];
       if (ins.op == TapeOp::Input || ins.op == TapeOp::Const) {
