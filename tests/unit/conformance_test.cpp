@@ -1,7 +1,8 @@
 // The conformance table: every field op once, with an independent double-precision
 // reference, checked against each evaluator: the batch tape (random inputs and edge
-// cases), constant folding (the same op on constant inputs), exact derivatives, and the
-// interval evaluator (its bounds over a box contain the batch value at every point).
+// cases), constant folding (the same op on constant inputs), exact derivatives, the
+// interval evaluator (its bounds over a box contain the batch value at every point), and
+// the other backends against the interpreter's bits (compiled kernels, pruned tapes).
 //
 // Documented edge-case behaviour (IEEE unless stated):
 //   sqrt(x<0) = NaN, log(0) = -inf, log(x<0) = NaN, x/0 = +-inf, 0/0 = NaN,
@@ -15,13 +16,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 
+#include "field/compiled.h"
 #include "field/eval_batch.h"
 #include "field/eval_interval.h"
 #include "field/field.h"
+#include "field/prune.h"
 #include "grid/cache.h"
+#include "math/hash_rng.h"
 #include "noise/noise_fields.h"
 #include "test_util.h"
 
@@ -467,6 +472,95 @@ TEST(Conformance, IntervalBoundsOfNoiseAndCachesContainEveryValue) {
   // Composition: a cache read at positions moved by another cache.
   expect_bounds_contain_values(compose(grid_field(g), x - Field(0.3f) * grid_field(v)), -1.6f, 1.6f, {},
                                "advected cache");
+}
+
+// Every backend gives the interpreter's bits over the table: the compiled backend
+// (field/compiled.h: except which NaN a NaN is) and tapes pruned for boxes (field/prune.h:
+// every bit). All ops are one tape of many outputs, at every op's random inputs and
+// edges.
+class ConformanceBackends : public test::ScratchTest {
+ protected:
+  void SetUp() override {
+    ScratchTest::SetUp();
+    setenv("FELT_KERNEL_CACHE", (dir_ / "kernels").c_str(), 1);
+  }
+  void TearDown() override {
+    unsetenv("FELT_KERNEL_CACHE");
+    ScratchTest::TearDown();
+  }
+  // The table's ops as one tape, and the points: each op's random inputs and edges.
+  void SetUpTable() {
+    const Field x0 = component(identity(), 0), x1 = component(identity(), 1), x2 = component(identity(), 2);
+    std::vector<Field> fields;
+    for (const OpCase& op : table()) {
+      fields.push_back(op.build(x0, x1, x2));
+      for (const Vec3& q : test::random_points(200, op.lo, op.hi, 41)) add(q);
+      for (const auto& e : op.edges) add(Vec3(float(e[0]), float(e[1]), float(e[2])));
+    }
+    tape_ = compile(fields);
+  }
+  void add(const Vec3& q) { x_.push_back(q.x), y_.push_back(q.y), z_.push_back(q.z); }
+  std::vector<float> run(PointEvaluator& ev, const Tape& tape, size_t first, size_t n) {
+    std::vector<float> out(tape.output_count() * n);
+    std::vector<float*> outs;
+    for (size_t k = 0; k < tape.output_count(); ++k) outs.push_back(out.data() + k * n);
+    ev.eval(x_.data() + first, y_.data() + first, z_.data() + first, n, outs.data());
+    return out;
+  }
+  const char* op_name(size_t output) const { return table()[output].name; }
+  Tape tape_;
+  std::vector<float> x_, y_, z_;
+};
+
+TEST_F(ConformanceBackends, CompiledKernelsGiveTheInterpretersBits) {
+  SetUpTable();
+  std::string why;
+  const auto kernel = compile_kernel(tape_, &why);
+  ASSERT_TRUE(kernel) << why;
+  BatchEvaluator interp(tape_);
+  const auto compiled = make_compiled_evaluator(tape_, kernel);
+  const size_t n = x_.size();
+  const std::vector<float> want = run(interp, tape_, 0, n), got = run(*compiled, tape_, 0, n);
+  for (size_t i = 0; i < want.size(); ++i)
+    ASSERT_TRUE(std::memcmp(&want[i], &got[i], 4) == 0 || (std::isnan(want[i]) && std::isnan(got[i])))
+        << op_name(i / n) << "(" << x_[i % n] << ", " << y_[i % n] << ", " << z_[i % n] << "): compiled " << got[i]
+        << ", interpreter " << want[i];
+}
+
+TEST_F(ConformanceBackends, TapesPrunedForABoxGiveTheFullTapesBitsInIt) {
+  SetUpTable();
+  BatchEvaluator full(tape_);
+  const auto bounds = make_box_evaluator(tape_);
+  std::vector<Bound> out(tape_.output_count());
+  std::vector<Choice> choices(tape_.code.size());
+  size_t decided = 0;
+  for (uint32_t b = 0; b < 300; ++b) {
+    // Boxes from a cell's width to the whole range, around the ops' inputs.
+    const float w = std::ldexp(1.0f, -int(b % 12)) * 9;
+    auto at = [&](uint32_t k) { return -9 + 18 * unit_float(hash32(43, b, k)); };
+    const Interval ix(at(0), at(0) + w), iy(at(1), at(1) + w), iz(at(2), at(2) + w);
+    std::fill(choices.begin(), choices.end(), Choice::Keep);
+    bounds->eval(ix, iy, iz, out.data(), choices.data());
+    for (const Choice c : choices) decided += c != Choice::Keep;
+    const Tape pruned = prune(tape_, choices);
+    BatchEvaluator short_tape(pruned);
+    // Points in the box: its corners and random ones.
+    x_.clear(), y_.clear(), z_.clear();
+    for (int c = 0; c < 8; ++c) add(Vec3(c & 1 ? ix.hi : ix.lo, c & 2 ? iy.hi : iy.lo, c & 4 ? iz.hi : iz.lo));
+    for (uint32_t i = 0; i < 64; ++i)
+      add(Vec3(ix.lo + w * unit_float(hash32(44, b, 3 * i)), iy.lo + w * unit_float(hash32(44, b, 3 * i + 1)),
+               iz.lo + w * unit_float(hash32(44, b, 3 * i + 2))));
+    for (float& v : x_) v = std::min(v, ix.hi);  // rounding may step past the top
+    for (float& v : y_) v = std::min(v, iy.hi);
+    for (float& v : z_) v = std::min(v, iz.hi);
+    const size_t n = x_.size();
+    const std::vector<float> want = run(full, tape_, 0, n), got = run(short_tape, pruned, 0, n);
+    for (size_t i = 0; i < want.size(); ++i)
+      ASSERT_EQ(std::memcmp(&want[i], &got[i], 4), 0)
+          << op_name(i / n) << " at (" << x_[i % n] << ", " << y_[i % n] << ", " << z_[i % n] << ") in box " << b
+          << ": pruned " << got[i] << ", full " << want[i];
+  }
+  EXPECT_GT(decided, 1000u);  // the boxes decide many of min, max, select, abs, sign, mask
 }
 
 TEST(Conformance, IntervalBoundsAreTightEnoughToCull) {
