@@ -394,6 +394,8 @@ class CompiledEvaluator final : public PointEvaluator {
         scratch_(size_t(kernel_->slots()) * kLanes),
         outs_(tape.output_count()) {}
 
+  // K1 and K3 (bench/compiled_bench.cpp): 5-7.5x the interpreter on arithmetic.
+  double relative_cost() const override { return 1.0 / 6; }
   void eval(const float* x, const float* y, const float* z, size_t n, float* const* out) override {
     for (size_t start = 0; start < n; start += kLanes) {
       const size_t m = std::min(kLanes, n - start);

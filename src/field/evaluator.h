@@ -26,6 +26,9 @@ class PointEvaluator {
   // out[k] receives n floats of output component k (Tape::outputs order). A point's
   // result never depends on the other points, so any batching gives the same bits.
   virtual void eval(const float* x, const float* y, const float* z, size_t n, float* const* out) = 0;
+  // About what an instruction costs per point, relative to the interpreter's: consumers
+  // choosing between a long tape here and a shorter one elsewhere weigh by it.
+  virtual double relative_cost() const { return 1.0; }
 };
 
 class BoxEvaluator {

@@ -5,6 +5,14 @@
 
 namespace felt {
 
+PointEvaluator& DensityEval::full_tape() {
+  if (!full_tape_) {
+    full_tape_ = make_point_evaluator(*full_, expected_points_);
+    full_cost_ = full_tape_->relative_cost() * double(full_->code.size());
+  }
+  return *full_tape_;
+}
+
 void DensityEval::eval(const float* x, const float* y, const float* z, size_t n, float* const* out,
                        const uint8_t* candidates) {
   if (n == 0) return;
@@ -20,16 +28,26 @@ void DensityEval::eval(const float* x, const float* y, const float* z, size_t n,
       }
   }
   if (!any) {
-    evaluators_.of(*full_).eval(x, y, z, n, out);
+    full_tape().eval(x, y, z, n, out);
   } else {
     evaluate_grouped(x, y, z, n, out[0]);
   }
   seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// A group of c points on a zone's tape of n instructions costs the interpreter about
+// n (kDispatch + c) lane-operations (each instruction's dispatch is worth about 32 lanes:
+// K1's interpreter at 128 lanes against batches of a few points), the same points on the
+// full tape c times its length and relative cost (its batch is full): a group that would
+// cost more on its own joins the full tape's. The same bits either way.
+constexpr double kDispatch = 32;
+
 void DensityEval::evaluate_grouped(const float* x, const float* y, const float* z, size_t n, float* out) {
   const std::vector<const Tape*>& tapes = zones_->tapes();
+  PointEvaluator& full = full_tape();
   count_.resize(tapes.size(), 0);
+  group_.resize(tapes.size());
+  if (zone_evaluators_.size() < tapes.size()) zone_evaluators_.resize(tapes.size());
   touched_.clear();
   for (size_t i = 0; i < n; ++i) {
     const uint32_t t = tape_of_[i];
@@ -38,6 +56,13 @@ void DensityEval::evaluate_grouped(const float* x, const float* y, const float* 
       continue;
     }
     if (count_[t]++ == 0) touched_.push_back(t);
+  }
+  // Which group each tape's points join, and where each group starts.
+  if (count_[EmptySpace::kFullTape] == 0) touched_.push_back(EmptySpace::kFullTape);
+  for (const uint32_t t : touched_) {
+    const double c = double(count_[t]), len = double(tapes[t]->code.size());
+    group_[t] = t == EmptySpace::kFullTape || len * (kDispatch + c) <= c * full_cost_ ? t : EmptySpace::kFullTape;
+    if (group_[t] != t) count_[EmptySpace::kFullTape] += count_[t], count_[t] = 0;
   }
   size_t at = 0;
   for (const uint32_t t : touched_) {
@@ -49,18 +74,26 @@ void DensityEval::evaluate_grouped(const float* x, const float* y, const float* 
   for (size_t i = 0; i < n; ++i) {
     const uint32_t t = tape_of_[i];
     if (t == EmptySpace::kConstant) continue;
-    const size_t q = count_[t]++;
+    const size_t q = count_[group_[t]]++;
     gx_[q] = x[i], gy_[q] = y[i], gz_[q] = z[i], where_[q] = uint32_t(i);
   }
   size_t first = 0;
   for (const uint32_t t : touched_) {
+    if (group_[t] != t) continue;  // its points are in the full tape's group
     const size_t end = count_[t];
-    float* v = values_.data() + first;
-    evaluators_.of(*tapes[t]).eval(gx_.data() + first, gy_.data() + first, gz_.data() + first, end - first, &v);
-    if (t != EmptySpace::kFullTape) pruned_samples += end - first;
-    first = end;
     count_[t] = 0;
+    if (end == first) continue;
+    float* v = values_.data() + first;
+    PointEvaluator* ev = &full;
+    if (t != EmptySpace::kFullTape) {
+      if (!zone_evaluators_[t]) zone_evaluators_[t] = make_point_evaluator(*tapes[t]);
+      ev = zone_evaluators_[t].get();
+      pruned_samples += end - first;
+    }
+    ev->eval(gx_.data() + first, gy_.data() + first, gz_.data() + first, end - first, &v);
+    first = end;
   }
+  for (const uint32_t t : touched_) count_[t] = 0;
   for (size_t q = 0; q < at; ++q) out[where_[q]] = values_[q];
 }
 

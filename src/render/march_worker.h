@@ -69,7 +69,9 @@ struct MarchWorker {
   // Occupied spans of each ray (view rays, light rays), for empty-space skipping.
   std::vector<EmptySpace::Span> spans, lspans;
 
-  MarchWorker(const Tapes& t, const EmptySpace* zones) : density(t.density, zones), colors(t.colors) {}
+  // `expected_points`: about how many density points the render evaluates (DensityEval).
+  MarchWorker(const Tapes& t, const EmptySpace* zones, double expected_points = 0)
+      : density(t.density, zones, expected_points), colors(t.colors) {}
 };
 
 }  // namespace felt

@@ -12,6 +12,7 @@
 #include "render/empty_space.h"
 #include "render/integrator.h"
 #include "render/lights.h"
+#include "render/step_sampling.h"
 #include "util/error.h"
 #include "util/parallel.h"
 #include "util/progress.h"
@@ -45,6 +46,22 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
     throw Error("render: shadow step is absurdly small for the bounds (more than 10^7 steps per light ray)");
 }
 
+// About how many points the render evaluates the density at (at most: rays that turn
+// opaque stop sooner): every pixel's march and every shadow cell's march through the
+// occupied share of the bounds. For the backend's choice (field/evaluator.h).
+double expected_density_points(const Camera& camera, const std::vector<Light>& lights, const RenderSettings& s,
+                               int rows, const EmptySpace* empty) {
+  const double occupied = empty ? 1.0 - empty->empty_fraction() : 1.0;
+  const double through = double(length(s.bounds.lengths()));
+  const double per_step = double(StepSampler(s.sampling, s.samples, s.seed).points_per_step());
+  double points = double(camera.width()) * rows * per_step * through / double(s.step);
+  if (s.shadows == Shadows::Grid) {
+    const double cells = std::pow(double(s.shadow_resolution), 3);
+    points += cells * double(lights.size()) * through / double(s.shadow_step.value_or(s.step));
+  }
+  return points * occupied;
+}
+
 }  // namespace
 
 Image render(const Camera& camera, const RenderInputs& in, const std::vector<Light>& lights, const RenderSettings& s,
@@ -66,7 +83,8 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   const EmptySpace* skip = empty ? &*empty : nullptr;
 
   // T_L grids per light (the production path of ch. 1.1).
-  PerThread<MarchWorker> workers([&] { return MarchWorker(tapes, skip); });
+  const double points = expected_density_points(camera, lights, s, row_end - row_begin, skip);
+  PerThread<MarchWorker> workers([&] { return MarchWorker(tapes, skip, points); });
   std::vector<GridRef> shadow_grids;
   if (s.shadows == Shadows::Grid && !lights.empty()) shadow_grids = bake_shadow_grids(lights, s, skip, workers);
 

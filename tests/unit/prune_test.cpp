@@ -156,7 +156,7 @@ TEST(Prune, CachesAndRendersAreTheSameBitsWithAndWithout) {
   s.shadow_resolution = 24;
   Light sun;
   sun.direction = normalize(Vec3(-0.3f, -1, -0.5f));
-  const Camera cam = Camera::perspective({-5.5f, 0.5f, 4}, {-5.5f, 0, 0}, {0, 1, 0}, 60, 64, 24);
+  const Camera cam = Camera::perspective({-5.5f, 0.5f, 4}, {-5.5f, 0, 0}, {0, 1, 0}, 60, 160, 60);
   RenderStats with, without;
   const Image a = render(cam, in, {sun}, s, &with);
   set_pruning_enabled(false);
