@@ -39,7 +39,7 @@ felt_layer(field
   LAYERS math util
   LIBS TBB::tbb ${CMAKE_DL_LIBS})
 felt_layer(grid
-  SOURCES grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/brick_plan.cpp grid/cache.cpp grid/cachewrite.cpp grid/grid_leaf.cpp grid/vdb_io.cpp grid/vdb_check.cpp grid/vdb_chunk_guard.cpp
+  SOURCES grid/grid_data.cpp grid/grid_bounds.cpp grid/sampler.cpp grid/sampler_avx2.cpp grid/brick_plan.cpp grid/cache.cpp grid/cachewrite.cpp grid/grid_leaf.cpp grid/vdb_io.cpp grid/vdb_check.cpp grid/vdb_chunk_guard.cpp
   LAYERS field math util
   LIBS TBB::tbb OpenVDB::openvdb ${BLOSC_LIB})
 felt_layer(noise

@@ -22,6 +22,7 @@
 
 #include "field/leaf.h"
 #include "field/ssa.h"
+#include "util/cpu.h"
 
 extern char** environ;
 
@@ -48,7 +49,7 @@ const std::string& flags() {
       std::string("-std=c++20 -O1 -fexpensive-optimizations -ftree-vectorize -fvect-cost-model=dynamic "
                   "--param=vect-epilogues-nomask=0 -fno-trapping-math -ffp-contract=off -fno-math-errno -fPIC "
                   "-shared") +
-      (__builtin_cpu_supports("avx2") ? " -mavx2" : "");
+      (cpu_has_avx2() ? " -mavx2" : "");
   return f;
 }
 

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "grid/sampler_avx2.h"
+
 namespace felt {
 
 namespace {
@@ -330,6 +332,8 @@ void sample_linear_scalar(const GridData& g, const float* x, const float* y, con
 
 void sample_linear_scalar_dense(const GridData& g, const float* x, const float* y, const float* z, size_t n,
                                 float* out) {
+  const size_t done = sample_linear_scalar_dense_avx2(g, x, y, z, n, out);  // eight lanes at a time
+  x += done, y += done, z += done, out += done, n -= done;
   const int64_t nx = g.nx(), ny = g.ny();
   const int64_t sx = nx > 1 ? 1 : 0, sy = ny > 1 ? nx : 0, sz = g.nz() > 1 ? nx * ny : 0;
   const float* data = g.data();

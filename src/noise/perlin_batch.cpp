@@ -11,6 +11,7 @@
 #include <cfloat>
 
 #include "noise/perlin.h"
+#include "util/cpu.h"
 
 namespace felt {
 
@@ -170,14 +171,6 @@ __attribute__((target("avx2"))) size_t perlin_gradient_avx2(const int32_t* p, co
   return i;
 }
 
-bool has_avx2() {
-  static const bool yes = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return yes;
-}
-
 }  // namespace
 
 std::array<int32_t, 512> perlin_pairs(const std::array<uint8_t, 512>& perm) {
@@ -188,13 +181,13 @@ std::array<int32_t, 512> perlin_pairs(const std::array<uint8_t, 512>& perm) {
 
 void perlin_noise_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& pairs, const float* x,
                         const float* y, const float* z, size_t n, float* out) {
-  const size_t done = has_avx2() ? perlin_avx2(pairs.data(), x, y, z, n, out) : 0;
+  const size_t done = cpu_has_avx2() ? perlin_avx2(pairs.data(), x, y, z, n, out) : 0;
   for (size_t i = done; i < n; ++i) out[i] = perlin_noise(perm, x[i], y[i], z[i]);
 }
 
 void perlin_gradient_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& pairs, const float* x,
                            const float* y, const float* z, size_t n, float* gx, float* gy, float* gz) {
-  const size_t done = has_avx2() ? perlin_gradient_avx2(pairs.data(), x, y, z, n, gx, gy, gz) : 0;
+  const size_t done = cpu_has_avx2() ? perlin_gradient_avx2(pairs.data(), x, y, z, n, gx, gy, gz) : 0;
   float tmp[4];
   for (size_t i = done; i < n; ++i) {
     perlin_derivatives(perm, x[i], y[i], z[i], 1, tmp);

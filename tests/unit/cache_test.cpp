@@ -3,10 +3,13 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <vector>
 
 #include "field/eval_interval.h"
 #include "field/evaluate.h"
 #include "grid/cache.h"
+#include "grid/sampler.h"
 #include "noise/noise_fields.h"
 #include "test_util.h"
 #include "util/error.h"
@@ -38,6 +41,51 @@ TEST(Cache, TrilinearReadReproducesTrilinearFunctionExactly) {
     const Vec3 lo = d.cell_center(0, 0, 0), hi = d.cell_center(d.cells()[0] - 1, d.cells()[1] - 1, d.cells()[2] - 1);
     const Vec3 p(lo.x + u.x * (hi.x - lo.x), lo.y + u.y * (hi.y - lo.y), lo.z + u.z * (hi.z - lo.z));
     EXPECT_NEAR(got.s(p), want.s(p), 2e-5f * (1 + std::fabs(want.s(p))));
+  }
+}
+
+// The eight-lane trilinear kernel (grid/sampler_avx2.cpp) against the scalar loop, point
+// by point (a batch of one point takes the scalar loop): every bit, over rotated grids,
+// axes of one cell, signed zeros in the data, and points inside, on the edges, outside,
+// infinite and NaN.
+TEST(Cache, Avx2TrilinearGivesTheScalarBitsLaneByLane) {
+  const Field x = identity();
+  const Field wavy = sin(Field(3.0f) * component(x, 0)) * cos(Field(2.0f) * component(x, 1)) - length(x);
+  const std::vector<Domain> domains = {
+      Domain({-1, -1, -1}, {2, 2, 2}, {0.3f, -0.2f, 0.5f}, {0.1f, 0.1f, 0.1f}),
+      Domain({-1, -0.5f, -1}, {2, 0.1f, 2}, {0, 0, 0}, {0.25f, 0.1f, 0.125f}),  // one cell along y
+      Domain({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {1, 1, 1})};                      // one cell
+  for (const Domain& d : domains) {
+    const GridRef sampled = sample_to_grid(wavy, d, 0.25f);
+    auto g = std::make_shared<GridData>(d, 1, 0.25f);
+    float* v = g->mutable_data();
+    std::copy(sampled->data(), sampled->data() + sampled->value_count(), v);
+    for (size_t i = 0; i < g->value_count(); i += 7) v[i] = (i / 7) % 2 ? 0.0f : -0.0f;
+    std::vector<float> px, py, pz;
+    for (const Vec3& p : test::random_points(4000, -1.3f, 1.3f, 71))
+      px.push_back(p.x), py.push_back(p.y), pz.push_back(p.z);
+    // Cell centres and the edges of the cells' hull, exactly: u = -0.5 and n - 0.5.
+    for (int64_t c = 0; c < d.cells()[0]; ++c) {
+      for (const float e : {-0.5f, 0.0f, float(d.cells()[1]) - 0.5f}) {
+        const Vec3 p = d.index_to_world(Vec3(float(c), e - 0.5f, 0.0f));
+        px.push_back(p.x), py.push_back(p.y), pz.push_back(p.z);
+      }
+    }
+    const float odd[] = {NAN, INFINITY, -INFINITY, 0.0f, -0.0f, 1e30f};
+    for (const float a : odd)
+      for (const float b : odd) px.push_back(a), py.push_back(b), pz.push_back(0.5f);
+    while (px.size() % 8) px.push_back(0.1f), py.push_back(0.2f), pz.push_back(0.3f);
+    const size_t n = px.size();
+    std::vector<float> batch(n), one(n);
+    float* o = batch.data();
+    sample_grid(*g, Interpolation::Linear, 0, px.data(), py.data(), pz.data(), n, &o);
+    for (size_t i = 0; i < n; ++i) {
+      float* q = &one[i];
+      sample_grid(*g, Interpolation::Linear, 0, &px[i], &py[i], &pz[i], 1, &q);
+      ASSERT_EQ(std::memcmp(&batch[i], &one[i], 4), 0)
+          << "at (" << px[i] << ", " << py[i] << ", " << pz[i] << "): " << batch[i] << " in a batch, " << one[i]
+          << " alone, in " << d.describe();
+    }
   }
 }
 
