@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "field/evaluator.h"
 #include "field/prune.h"
 #include "grid/cache.h"
 #include "math/hash_rng.h"
@@ -67,11 +68,20 @@ GridRef cache_csg(bool prune) {
   return g;
 }
 
+// range(0): 0 runs both sides on the interpreter (what pruning alone is worth), 1 lets
+// FELT_BACKEND=auto choose (a long full tape over many points is compiled).
+struct BackendOf {
+  explicit BackendOf(const benchmark::State& state) { set_backend(state.range(0) ? Backend::Auto : Backend::Interp); }
+  ~BackendOf() { set_backend(Backend::Auto); }
+};
+
 void X1_CachewriteFullTape(benchmark::State& state) {
+  const BackendOf backend(state);
   for (auto _ : state) benchmark::DoNotOptimize(cache_csg(false)->data());
 }
 
 void X1_CachewritePruned(benchmark::State& state) {
+  const BackendOf backend(state);
   const GridRef a = cache_csg(true), b = cache_csg(false);
   if (std::memcmp(a->data(), b->data(), size_t(csg_domain().cell_count()) * sizeof(float)) != 0)
     fail("X1: pruned tapes cached different bits");
@@ -97,25 +107,35 @@ Image render_csg(bool prune) {
 }
 
 void X2_RenderFullTape(benchmark::State& state) {
+  const BackendOf backend(state);
   for (auto _ : state) benchmark::DoNotOptimize(render_csg(false).rgba.data());
 }
 
 void X2_RenderPruned(benchmark::State& state) {
+  const BackendOf backend(state);
   const Image a = render_csg(true), b = render_csg(false);
   if (a.rgba != b.rgba) fail("X2: pruned tapes rendered different bits");
   for (auto _ : state) benchmark::DoNotOptimize(render_csg(true).rgba.data());
 }
 
-BENCHMARK(X1_CachewriteFullTape)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(X1_CachewritePruned)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(X2_RenderFullTape)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(X2_RenderPruned)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(X1_CachewriteFullTape)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(X1_CachewritePruned)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(X2_RenderFullTape)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(X2_RenderPruned)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-const RegisterRatio ratio_x1({"X1", "CSG union of 200 cached at 128^3: full tape / pruned tapes (speed-up)",
-                              "X1_CachewriteFullTape/real_time", "X1_CachewritePruned/real_time", ">= 10", 10.0,
+const RegisterRatio ratio_x1({"X1",
+                              "CSG union of 200 cached at 128^3, interpreter: full tape / pruned tapes (speed-up)",
+                              "X1_CachewriteFullTape/0/real_time", "X1_CachewritePruned/0/real_time", ">= 10", 10.0,
                               false});
-const RegisterRatio ratio_x2({"X2", "CSG union of 200 rendered 160x120: full tape / pruned tapes (speed-up)",
-                              "X2_RenderFullTape/real_time", "X2_RenderPruned/real_time", ">= 10", 10.0, false});
+const RegisterRatio ratio_x2({"X2", "CSG union of 200 rendered 160x120, interpreter: full tape / pruned tapes",
+                              "X2_RenderFullTape/0/real_time", "X2_RenderPruned/0/real_time", ">= 10", 10.0, false});
+const RegisterRatio ratio_x1a({"X1a", "the same cached, backend auto: full tape / pruned tapes",
+                               "X1_CachewriteFullTape/1/real_time", "X1_CachewritePruned/1/real_time", "reported", 1.0,
+                               false});
+const RegisterRatio ratio_x2a({"X2a", "the same rendered, backend auto: full tape / pruned tapes",
+                               "X2_RenderFullTape/1/real_time", "X2_RenderPruned/1/real_time", "reported", 1.0, false});
+const RegisterRatio ratio_x2c({"X2c", "the render, pruned: interpreter / backend auto (speed-up)",
+                               "X2_RenderPruned/0/real_time", "X2_RenderPruned/1/real_time", "reported", 1.0, false});
 
 }  // namespace
 }  // namespace felt::bench

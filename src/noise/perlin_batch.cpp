@@ -4,10 +4,11 @@
 // Each lane performs exactly the operations of perlin_noise() in the same order (no FMA:
 // the build never contracts), so the bits are the scalar kernel's; the lanes differ only
 // in how the tables are read (gathers of permutation pairs, permutes of the gradient
-// table). Points past the last multiple of eight, and machines without AVX2, take the
-// scalar kernel.
+// table). A batch's last few values pad a vector of eight; its gradients, and machines
+// without AVX2, take the scalar kernel.
 #include <immintrin.h>
 
+#include <algorithm>
 #include <cfloat>
 
 #include "noise/perlin.h"
@@ -181,8 +182,18 @@ std::array<int32_t, 512> perlin_pairs(const std::array<uint8_t, 512>& perm) {
 
 void perlin_noise_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& pairs, const float* x,
                         const float* y, const float* z, size_t n, float* out) {
-  const size_t done = cpu_has_avx2() ? perlin_avx2(pairs.data(), x, y, z, n, out) : 0;
-  for (size_t i = done; i < n; ++i) out[i] = perlin_noise(perm, x[i], y[i], z[i]);
+  if (!cpu_has_avx2()) {
+    for (size_t i = 0; i < n; ++i) out[i] = perlin_noise(perm, x[i], y[i], z[i]);
+    return;
+  }
+  const size_t done = perlin_avx2(pairs.data(), x, y, z, n, out);
+  if (done == n) return;
+  // The last few points through the same kernel, padded to eight lanes (each lane's bits
+  // are its own): the scalar kernel costs 3.4x per point (N1), and most batches end so.
+  float px[8] = {}, py[8] = {}, pz[8] = {}, po[8];
+  std::copy(x + done, x + n, px), std::copy(y + done, y + n, py), std::copy(z + done, z + n, pz);
+  perlin_avx2(pairs.data(), px, py, pz, 8, po);
+  std::copy(po, po + (n - done), out + done);
 }
 
 void perlin_gradient_batch(const std::array<uint8_t, 512>& perm, const std::array<int32_t, 512>& pairs, const float* x,
