@@ -104,6 +104,86 @@ __attribute__((target("avx2"))) size_t perlin_avx2(const int32_t* p, const float
   return i;
 }
 
+// The same kernel sixteen lanes at a time where the CPU has AVX-512F: each gradient
+// component is one 16-entry permute (hash & 15), not two permutes and a blend.
+// (The masked forms with every lane set throughout: GCC 12 warns that the plain ones'
+// undefined source may be used uninitialized.)
+constexpr __mmask16 kAll = 0xffff;
+constexpr float kGradientX16[16] = {1, -1, 1, -1, 1, -1, 1, -1, 0, 0, 0, 0, 1, 0, -1, 0};
+constexpr float kGradientY16[16] = {1, 1, -1, -1, 0, 0, 0, 0, 1, -1, 1, -1, 1, -1, 1, -1};
+constexpr float kGradientZ16[16] = {0, 0, 0, 0, 1, 1, -1, -1, 1, 1, -1, -1, 0, 1, 0, -1};
+
+__attribute__((target("avx512f"))) inline __m512 fade16(__m512 t) {
+  const __m512 inner = _mm512_add_ps(
+      _mm512_mul_ps(t, _mm512_sub_ps(_mm512_mul_ps(t, _mm512_set1_ps(6)), _mm512_set1_ps(15))), _mm512_set1_ps(10));
+  return _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(t, t), t), inner);
+}
+
+__attribute__((target("avx512f"))) inline __m512 lerp16(__m512 t, __m512 a, __m512 b) {
+  return _mm512_add_ps(a, _mm512_mul_ps(t, _mm512_sub_ps(b, a)));
+}
+
+__attribute__((target("avx512f"))) inline __m512 grad_dot16(__m512i hash, __m512 x, __m512 y, __m512 z) {
+  const __m512 gx = _mm512_maskz_permutexvar_ps(kAll, hash, _mm512_loadu_ps(kGradientX16));
+  const __m512 gy = _mm512_maskz_permutexvar_ps(kAll, hash, _mm512_loadu_ps(kGradientY16));
+  const __m512 gz = _mm512_maskz_permutexvar_ps(kAll, hash, _mm512_loadu_ps(kGradientZ16));
+  return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(gx, x), _mm512_mul_ps(gy, y)), _mm512_mul_ps(gz, z));
+}
+
+__attribute__((target("avx512f"))) inline __m512i wrap16(__m512 f) {
+  const __m512 clamped =
+      _mm512_maskz_min_ps(kAll, _mm512_maskz_max_ps(kAll, f, _mm512_set1_ps(-2.0e9f)), _mm512_set1_ps(2.0e9f));
+  return _mm512_and_epi32(_mm512_maskz_cvttps_epi32(kAll, clamped), _mm512_set1_epi32(255));
+}
+
+__attribute__((target("avx512f"))) inline __m512 floor16(__m512 x) {
+  return _mm512_maskz_roundscale_ps(kAll, x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+}
+
+__attribute__((target("avx512f"))) inline __m512i at16(const int32_t* p, __m512i k) {
+  return _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), kAll, k, p, 4);
+}
+__attribute__((target("avx512f"))) inline __m512i low16x(__m512i pair) {
+  return _mm512_and_epi32(pair, _mm512_set1_epi32(0xffff));
+}
+__attribute__((target("avx512f"))) inline __m512i high16x(__m512i pair) {
+  return _mm512_maskz_srli_epi32(kAll, pair, 16);
+}
+
+__attribute__((target("avx512f"))) size_t perlin_avx512(const int32_t* p, const float* xs, const float* ys,
+                                                        const float* zs, size_t n, float* out) {
+  const __m512 largest = _mm512_set1_ps(FLT_MAX), one = _mm512_set1_ps(1);
+  size_t i = 0;
+  for (; i + 16 <= n; i += 16) {
+    __m512 x = _mm512_loadu_ps(xs + i), y = _mm512_loadu_ps(ys + i), z = _mm512_loadu_ps(zs + i);
+    const __mmask16 finite = _mm512_cmp_ps_mask(_mm512_abs_ps(x), largest, _CMP_LE_OQ) &
+                             _mm512_cmp_ps_mask(_mm512_abs_ps(y), largest, _CMP_LE_OQ) &
+                             _mm512_cmp_ps_mask(_mm512_abs_ps(z), largest, _CMP_LE_OQ);
+    x = _mm512_maskz_mov_ps(finite, x);
+    y = _mm512_maskz_mov_ps(finite, y);
+    z = _mm512_maskz_mov_ps(finite, z);
+    const __m512 flx = floor16(x), fly = floor16(y), flz = floor16(z);
+    const __m512i X = wrap16(flx), Y = wrap16(fly), Z = wrap16(flz);
+    x = _mm512_sub_ps(x, flx);
+    y = _mm512_sub_ps(y, fly);
+    z = _mm512_sub_ps(z, flz);
+    const __m512 u = fade16(x), v = fade16(y), w = fade16(z);
+    const __m512i PX = at16(p, X);
+    const __m512i A = _mm512_add_epi32(low16x(PX), Y), B = _mm512_add_epi32(high16x(PX), Y);
+    const __m512i PA = at16(p, A), PB = at16(p, B);
+    const __m512i AA = _mm512_add_epi32(low16x(PA), Z), AB = _mm512_add_epi32(high16x(PA), Z);
+    const __m512i BA = _mm512_add_epi32(low16x(PB), Z), BB = _mm512_add_epi32(high16x(PB), Z);
+    const __m512i HAA = at16(p, AA), HBA = at16(p, BA), HAB = at16(p, AB), HBB = at16(p, BB);
+    const __m512 x1 = _mm512_sub_ps(x, one), y1 = _mm512_sub_ps(y, one), z1 = _mm512_sub_ps(z, one);
+    const __m512 near = lerp16(v, lerp16(u, grad_dot16(low16x(HAA), x, y, z), grad_dot16(low16x(HBA), x1, y, z)),
+                               lerp16(u, grad_dot16(low16x(HAB), x, y1, z), grad_dot16(low16x(HBB), x1, y1, z)));
+    const __m512 far = lerp16(v, lerp16(u, grad_dot16(high16x(HAA), x, y, z1), grad_dot16(high16x(HBA), x1, y, z1)),
+                              lerp16(u, grad_dot16(high16x(HAB), x, y1, z1), grad_dot16(high16x(HBB), x1, y1, z1)));
+    _mm512_storeu_ps(out + i, _mm512_maskz_mov_ps(finite, lerp16(w, near, far)));
+  }
+  return i;
+}
+
 __attribute__((target("avx2"))) inline __m256 dfade8(__m256 t) {
   // 30 * t * t * (t * (t - 2) + 1), left to right.
   const __m256 inner = _mm256_add_ps(_mm256_mul_ps(t, _mm256_sub_ps(t, _mm256_set1_ps(2))), _mm256_set1_ps(1));
@@ -186,7 +266,8 @@ void perlin_noise_batch(const std::array<uint8_t, 512>& perm, const std::array<i
     for (size_t i = 0; i < n; ++i) out[i] = perlin_noise(perm, x[i], y[i], z[i]);
     return;
   }
-  const size_t done = perlin_avx2(pairs.data(), x, y, z, n, out);
+  size_t done = cpu_has_avx512f() ? perlin_avx512(pairs.data(), x, y, z, n, out) : 0;
+  done += perlin_avx2(pairs.data(), x + done, y + done, z + done, n - done, out + done);
   if (done == n) return;
   // The last few points through the same kernel, padded to eight lanes (each lane's bits
   // are its own): the scalar kernel costs 3.4x per point (N1), and most batches end so.

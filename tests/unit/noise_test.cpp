@@ -12,6 +12,7 @@
 #include "noise/perlin.h"
 #include "noise/worley.h"
 #include "test_util.h"
+#include "util/cpu.h"
 #include "util/error.h"
 
 namespace felt {
@@ -75,7 +76,7 @@ TEST(Noise, NeverNaNSoUnboundedBoxesHaveFiniteBounds) {
   }
 }
 
-// The batch kernel (eight lanes with AVX2) gives the scalar kernel's bits at every
+// The batch kernels (sixteen lanes with AVX-512F, eight with AVX2) give the scalar bits at every
 // point: ordinary, negative, near and on lattice points, huge, non-finite, and at every
 // length (lanes past a multiple of eight take the scalar path).
 TEST(Perlin, BatchKernelGivesTheScalarBitsLaneByLane) {
@@ -90,14 +91,21 @@ TEST(Perlin, BatchKernelGivesTheScalarBitsLaneByLane) {
                              3e9f, -3e38f, 1e30f, INFINITY, -INFINITY, NAN,    16777216.0f, -2.5f};
     for (float a : special)
       for (float b : special) x.push_back(a), y.push_back(b), z.push_back(0.5f);
-    for (size_t n : {x.size(), size_t(7), size_t(8), size_t(9), size_t(1)}) {
-      std::vector<float> batch(n);
-      perlin_noise_batch(perm, wide, x.data(), y.data(), z.data(), n, batch.data());
-      for (size_t i = 0; i < n; ++i) {
-        const float one = perlin_noise(perm, x[i], y[i], z[i]);
-        ASSERT_EQ(std::memcmp(&one, &batch[i], sizeof(float)), 0) << x[i] << " " << y[i] << " " << z[i];
+    // Every instruction set this CPU has (sixteen lanes, eight, none), at lengths that
+    // leave every kind of tail.
+    for (const Simd simd : {Simd::Avx512, Simd::Avx2, Simd::Scalar}) {
+      set_simd_limit(simd);
+      for (size_t n : {x.size(), size_t(7), size_t(8), size_t(9), size_t(1), size_t(16), size_t(23), size_t(31)}) {
+        std::vector<float> batch(n);
+        perlin_noise_batch(perm, wide, x.data(), y.data(), z.data(), n, batch.data());
+        for (size_t i = 0; i < n; ++i) {
+          const float one = perlin_noise(perm, x[i], y[i], z[i]);
+          ASSERT_EQ(std::memcmp(&one, &batch[i], sizeof(float)), 0)
+              << x[i] << " " << y[i] << " " << z[i] << " (limit " << int(simd) << ")";
+        }
       }
     }
+    set_simd_limit(Simd::Avx512);
     // The leaf's batches with derivatives (values at SIMD width, derivatives point by
     // point) against the scalar kernel's every output.
     for (const int order : {1, 2}) {
