@@ -44,12 +44,18 @@ constexpr size_t kLanes = 128;  // points per kernel call
 // expensive passes compiles in 0.6 of -O2's time and runs as fast; the expensive
 // passes include the vzeroupper insertion, without which the process's SSE code ran
 // 4x slower after calling a kernel.
+// Clang (FELT_CXX=clang++) takes none of GCC's vectorizer options and needs none: its -O2
+// vectorizes loops of any trip count and always inserts vzeroupper.
+const std::string& compiler_identity();
 const std::string& flags() {
-  static const std::string f =
-      std::string("-std=c++20 -O1 -fexpensive-optimizations -ftree-vectorize -fvect-cost-model=dynamic "
-                  "--param=vect-epilogues-nomask=0 -fno-trapping-math -ffp-contract=off -fno-math-errno -fPIC "
-                  "-shared") +
-      (cpu_has_avx2() ? " -mavx2" : "");
+  static const std::string f = [] {
+    const bool clang = compiler_identity().find("clang") != std::string::npos;
+    return std::string(clang ? "-std=c++20 -O2 -fno-trapping-math -ffp-contract=off -fno-math-errno -fPIC -shared"
+                             : "-std=c++20 -O1 -fexpensive-optimizations -ftree-vectorize -fvect-cost-model=dynamic "
+                               "--param=vect-epilogues-nomask=0 -fno-trapping-math -ffp-contract=off -fno-math-errno "
+                               "-fPIC -shared") +
+           (cpu_has_avx2() ? " -mavx2" : "");
+  }();
   return f;
 }
 
