@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "field/compiled.h"
@@ -139,8 +140,8 @@ const RegisterRatio ratio_p3sc({"P3sc", "with three sines: compiled backend / ha
 
 #ifdef FELT_BENCH_HAVE_AX
 // The same expression in AX; `getvoxelpws()` is the voxel's centre in world space.
-const char* ax_code(bool waves) {
-  return waves ? R"(
+std::string ax_code(bool waves) {
+  return std::string(R"(
     vec3d p = getvoxelpws();
     float x = p.x; float y = p.y; float z = p.z;
     float q = sqrt(x * x + z * z) - 0.6f;
@@ -148,19 +149,8 @@ const char* ax_code(bool waves) {
     float sphere = sqrt(x * x + y * y + z * z) - 0.5f;
     float h = min(max(0.5f + 0.5f * (torus - sphere) / 0.1f, 0.0f), 1.0f);
     float d = torus * (1.0f - h) + sphere * h - 0.1f * h * (1.0f - h);
-    d = d + 0.05f * (sin(10.0f * x) * sin(10.0f * y) * sin(10.0f * z));
-    @density = min(max(-20.0f * d, 0.0f), 1.0f);
-  )"
-               : R"(
-    vec3d p = getvoxelpws();
-    float x = p.x; float y = p.y; float z = p.z;
-    float q = sqrt(x * x + z * z) - 0.6f;
-    float torus = sqrt(q * q + y * y) - 0.2f;
-    float sphere = sqrt(x * x + y * y + z * z) - 0.5f;
-    float h = min(max(0.5f + 0.5f * (torus - sphere) / 0.1f, 0.0f), 1.0f);
-    float d = torus * (1.0f - h) + sphere * h - 0.1f * h * (1.0f - h);
-    @density = min(max(-20.0f * d, 0.0f), 1.0f);
-  )";
+  )") + (waves ? "d = d + 0.05f * (sin(10.0f * x) * sin(10.0f * y) * sin(10.0f * z));\n" : "") +
+         "@density = min(max(-20.0f * d, 0.0f), 1.0f);\n";
 }
 
 // A dense 128^3 grid whose voxel (i, j, k) is FELT's cell (i, j, k).
