@@ -193,12 +193,13 @@ void register_render_builtins(Registry& r) {
         std::snprintf(line, sizeof line,
                       "render: %s (%dx%d) in %.2f s, %.2f M samples, %.2f M samples/s, %.0f%% in field evaluation, "
                       "%.0f%% of the bounds skipped as empty, %.0f%% of the samples from constant zones, %.0f%% on "
-                      "pruned tapes\n",
+                      "pruned tapes%s\n",
                       to_file ? ("wrote " + path).c_str() : "rendered", img.width, img.height, stats.seconds,
                       double(stats.samples) * 1e-6, double(stats.samples) * 1e-6 / std::max(stats.seconds, 1e-9),
                       100.0 * std::min(share, 1.0), 100.0 * stats.empty_fraction,
                       100.0 * double(stats.constant_samples) / double(std::max<uint64_t>(stats.samples, 1)),
-                      100.0 * double(stats.pruned_samples) / double(std::max<uint64_t>(stats.samples, 1)));
+                      100.0 * double(stats.pruned_samples) / double(std::max<uint64_t>(stats.samples, 1)),
+                      stats.compiled_density ? ", the density compiled" : "");
         (a.err ? *a.err : std::cerr) << line << std::flush;
         if (ov.images) ov.images->push_back(std::move(img));
         return Value();

@@ -29,6 +29,9 @@ class DensityEval {
   void eval(const float* x, const float* y, const float* z, size_t n, float* const* out,
             const uint8_t* candidates = nullptr);
 
+  // Whether the full tape's evaluator is the compiled backend's.
+  bool compiled() const { return full_tape_ && full_tape_->relative_cost() < 1; }
+
   double seconds = 0;
   uint64_t samples = 0;           // points asked for
   uint64_t constant_samples = 0;  // of them, those a constant zone gave

@@ -66,6 +66,7 @@ struct RenderStats {
   uint64_t constant_samples = 0;  // of them, those a constant zone answered unevaluated
   uint64_t pruned_samples = 0;    // and those a zone's pruned tape evaluated
   double empty_fraction = 0;      // share of the bounds' zones proven empty (and skipped)
+  bool compiled_density = false;  // the density's full tape ran on the compiled backend
 };
 
 }  // namespace felt

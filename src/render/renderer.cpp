@@ -117,6 +117,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
       stats->samples += w.density.samples;
       stats->constant_samples += w.density.constant_samples;
       stats->pruned_samples += w.density.pruned_samples;
+      stats->compiled_density |= w.density.compiled();
     }
   }
   return img;

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include "grid/cache.h"
 #include "math/hash_rng.h"
 #include "noise/noise_fields.h"
+#include "render/renderer.h"
 #include "test_util.h"
 
 namespace felt {
@@ -199,6 +201,46 @@ TEST_F(Compiled, CachewriteCompilesWhereItPays) {
     interp.eval(&p.x, &p.y, &p.z, 1, &o);
     ASSERT_TRUE(same_or_nan(v, big->at(i, j, k))) << i << " " << j << " " << k;
   }
+}
+
+// The renderer compiles its density's full tape where its estimated points repay it
+// (pixels and steps through the occupied bounds), and not for a small render; the
+// compiled render's rows are the interpreted render's bits.
+TEST_F(Compiled, RenderCompilesWhereItPays) {
+  if (const char* b = std::getenv("FELT_BACKEND"); b && *b) GTEST_SKIP() << "FELT_BACKEND=" << b << " forces a backend";
+  const Field x = identity();
+  Field sum(0.0f);
+  for (int i = 0; i < 200; ++i) {
+    const Field d = x - Field(Vec3(0.01f * float(i), -0.02f * float(i), 0.5f));
+    sum = sum + Field(1.0f / float(1 + i)) * dot(d, d);
+  }
+  RenderInputs in;
+  in.density = Field(60.0f) * exp(Field(-0.01f) * sum);  // opaque within a few steps
+  in.emission = Field(Vec3(0.3f, 0.2f, 0.1f));
+  RenderSettings s;
+  s.bounds = Domain({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.05f, 0.05f, 0.05f});
+  s.step = 0.05f;
+  auto kernels = [&] {
+    size_t n = 0;
+    if (fs::exists(cache_))
+      for (const auto& e : fs::directory_iterator(cache_)) n += e.path().extension() == ".so";
+    return n;
+  };
+  RenderStats small_stats, big_stats;
+  render(Camera::perspective({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 40, 16, 16), in, {}, s, &small_stats);
+  EXPECT_EQ(kernels(), 0u) << "16x16 pixels of 70 steps do not repay a compile";
+  EXPECT_FALSE(small_stats.compiled_density);
+  s.step = 0.002f;  // about 1700 steps through the bounds: 10^8 points expected at 256x256
+  const Camera cam = Camera::perspective({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 40, 256, 256);
+  const Image compiled = render(cam, in, {}, s, &big_stats);
+  EXPECT_EQ(kernels(), 1u);
+  EXPECT_TRUE(big_stats.compiled_density);
+  set_backend(Backend::Interp);
+  s.strips = 8;  // the top eighth of the rows, interpreted: a strip has the whole image's bits
+  const Image interpreted = render(cam, in, {}, s);
+  set_backend(Backend::Auto);
+  ASSERT_EQ(interpreted.rgba.size() * 8, compiled.rgba.size());
+  EXPECT_TRUE(std::equal(interpreted.rgba.begin(), interpreted.rgba.end(), compiled.rgba.begin()));
 }
 
 }  // namespace
