@@ -178,10 +178,7 @@ std::string kernel_source(const Tape& tape) {
     // No two arrays overlap (the evaluator's contract): saying so lets the compiler run
     // each segment's loop at vector width without checking at run time.
     << "#if defined(__clang__)\n#define FELT_INDEPENDENT_LANES _Pragma(\"clang loop vectorize(assume_safety)\")\n"
-    << "#else\n#define FELT_INDEPENDENT_LANES _Pragma(\"GCC ivdep\")\n#endif\n"
-    << "extern \"C\" void felt_kernel(const float* x, const float* y, const float* z, Size n, float* const* "
-       "out_, float* S, const void* tape, LeafCall leaf) {\n";
-  for (size_t r = 0; r < p.results.size(); ++r) s << "  float* const out" << r << " = out_[" << r << "];\n";
+    << "#else\n#define FELT_INDEPENDENT_LANES _Pragma(\"GCC ivdep\")\n#endif\n";
   auto array = [&](uint32_t k, uint32_t slot) {
     return "(S + " + std::to_string((uint64_t(l.first_slot[k]) + slot) * kLanes) + ")";
   };
@@ -201,34 +198,53 @@ std::string kernel_source(const Tape& tape) {
     if (ins.op == TapeOp::Input) return ins.imm == 0 ? "x" : (ins.imm == 1 ? "y" : "z");
     return array(d, value_slot(v));
   };
+  // Each segment is a function of its own, called once per batch: the register
+  // allocator's time grows faster than a function's length (a fuzzer kernel of 150
+  // segments in one function took 19 s to compile, 69% of it allocating registers).
+  std::ostringstream body;
   size_t k = 0;
   for (uint32_t seg = 0; seg < l.segments; ++seg) {
-    s << "  FELT_INDEPENDENT_LANES\n  for (Size i = 0; i < n; ++i) {\n";
+    const bool last = seg + 1 == l.segments;
+    std::ostringstream loop;
+    bool any = last;
     for (; k < p.code.size() && l.segment[k] == seg && p.code[k].op != TapeOp::Leaf; ++k) {
       const SsaInstr& ins = p.code[k];
       if (ins.op == TapeOp::Input || ins.op == TapeOp::Const) {
         if (l.first_slot[k] >= 0)
-          s << "    " << array(uint32_t(k), 0) << "[i] = " << ref(make_value(uint32_t(k), 0), seg) << ";\n";
+          loop << "    " << array(uint32_t(k), 0) << "[i] = " << ref(make_value(uint32_t(k), 0), seg) << ";\n",
+              any = true;
         continue;
       }
-      s << "    const float v" << k << " = s::" << lower(tape_op_name(ins.op)) << "(";
-      for (int j = 0; j < tape_op_inputs(ins.op); ++j) s << (j ? ", " : "") << ref(ins.in[j], seg);
-      s << ");\n";
-      if (l.first_slot[k] >= 0) s << "    " << array(uint32_t(k), 0) << "[i] = v" << k << ";\n";
+      any = true;
+      loop << "    const float v" << k << " = s::" << lower(tape_op_name(ins.op)) << "(";
+      for (int j = 0; j < tape_op_inputs(ins.op); ++j) loop << (j ? ", " : "") << ref(ins.in[j], seg);
+      loop << ");\n";
+      if (l.first_slot[k] >= 0) loop << "    " << array(uint32_t(k), 0) << "[i] = v" << k << ";\n";
     }
-    if (seg + 1 == l.segments)
-      for (size_t r = 0; r < p.results.size(); ++r) s << "    out" << r << "[i] = " << ref(p.results[r], seg) << ";\n";
-    s << "  }\n";
+    if (any) {
+      s << "static __attribute__((noinline)) void segment" << seg
+        << "(const float* x, const float* y, const float* z, Size n, float* const* out_, float* S) {\n";
+      if (last)
+        for (size_t r = 0; r < p.results.size(); ++r) s << "  float* const out" << r << " = out_[" << r << "];\n";
+      s << "  FELT_INDEPENDENT_LANES\n  for (Size i = 0; i < n; ++i) {\n" << loop.str();
+      if (last)
+        for (size_t r = 0; r < p.results.size(); ++r)
+          s << "    out" << r << "[i] = " << ref(p.results[r], seg) << ";\n";
+      s << "  }\n  (void)x, (void)y, (void)z, (void)out_, (void)S;\n}\n";
+      body << "  segment" << seg << "(x, y, z, n, out_, S);\n";
+    }
     if (k < p.code.size() && p.code[k].op == TapeOp::Leaf) {  // the leaf that ends this segment
       const SsaInstr& ins = p.code[k];
-      s << "  {\n    float* const o[] = {";
-      for (uint32_t j = 0; j < ins.nout; ++j) s << (j ? ", " : "") << array(uint32_t(k), j);
-      s << "};\n    leaf(tape, " << ins.aux << "u, " << int(ins.order) << ", " << pointer(ins.in[0]) << ", "
-        << pointer(ins.in[1]) << ", " << pointer(ins.in[2]) << ", n, o);\n  }\n";
+      body << "  {\n    float* const o[] = {";
+      for (uint32_t j = 0; j < ins.nout; ++j) body << (j ? ", " : "") << array(uint32_t(k), j);
+      body << "};\n    leaf(tape, " << ins.aux << "u, " << int(ins.order) << ", " << pointer(ins.in[0]) << ", "
+           << pointer(ins.in[1]) << ", " << pointer(ins.in[2]) << ", n, o);\n  }\n";
       ++k;
     }
   }
-  s << "}\n";
+  s << "extern \"C\" void felt_kernel(const float* x, const float* y, const float* z, Size n, float* const* out_, "
+       "float* S, const void* tape, LeafCall leaf) {\n"
+    << body.str() << "  (void)tape, (void)leaf;\n}\n";
   return s.str();
 }
 
