@@ -36,10 +36,11 @@ void DensityEval::eval(const float* x, const float* y, const float* z, size_t n,
 }
 
 // A group of c points on a zone's tape of n instructions costs the interpreter about
-// n (kDispatch + c) lane-operations (each instruction's dispatch is worth about 32 lanes:
-// K1's interpreter at 128 lanes against batches of a few points), the same points on the
-// full tape c times its length and relative cost (its batch is full): a group that would
-// cost more on its own joins the full tape's. The same bits either way.
+// n (kDispatch + c) lane-operations, the same points on the full tape c times its length
+// and relative cost (its batch is full): a group that would cost more on its own joins
+// the full tape's. The same bits either way. kDispatch, an instruction's dispatch in
+// lanes of arithmetic, is an estimate, not a study; with it the CSG render (bench X2a)
+// went from 123 to 98 ms with its full tape compiled, and no slower interpreted.
 constexpr double kDispatch = 32;
 
 void DensityEval::evaluate_grouped(const float* x, const float* y, const float* z, size_t n, float* out) {
