@@ -169,24 +169,33 @@ TEST_F(Compiled, TheCacheIsSharedAndRebuildsWhatItCannotTrust) {
     EXPECT_EQ(e.path().extension(), ".so") << "a temporary was left: " << e.path();
 }
 
-// FELT_BACKEND=auto, the default (the tests run without it): a long arithmetic tape over
-// a million cells is compiled, a short one is not, and either gives the interpreter's
-// values.
-TEST_F(Compiled, CachewriteCompilesWhereItPays) {
-  if (const char* b = std::getenv("FELT_BACKEND"); b && *b) GTEST_SKIP() << "FELT_BACKEND=" << b << " forces a backend";
+// A long arithmetic tape (about 1600 instructions, no leaves).
+Field long_sum() {
   const Field x = identity();
   Field sum(0.0f);
   for (int i = 0; i < 200; ++i) {
     const Field d = x - Field(Vec3(0.01f * float(i), -0.02f * float(i), 0.5f));
     sum = sum + Field(1.0f / float(1 + i)) * dot(d, d);
   }
+  return sum;
+}
+
+size_t kernels_in(const fs::path& cache) {
+  size_t n = 0;
+  if (fs::exists(cache))
+    for (const auto& e : fs::directory_iterator(cache)) n += e.path().extension() == ".so";
+  return n;
+}
+
+// FELT_BACKEND=auto, the default (the tests run without it): a long arithmetic tape over
+// a million cells is compiled, a short one is not, and either gives the interpreter's
+// values.
+TEST_F(Compiled, CachewriteCompilesWhereItPays) {
+  if (const char* b = std::getenv("FELT_BACKEND"); b && *b) GTEST_SKIP() << "FELT_BACKEND=" << b << " forces a backend";
+  const Field x = identity();
+  const Field sum = long_sum();
   const Domain d({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.02f, 0.02f, 0.02f});  // 100^3 cells
-  auto kernels = [&] {
-    size_t n = 0;
-    if (fs::exists(cache_))
-      for (const auto& e : fs::directory_iterator(cache_)) n += e.path().extension() == ".so";
-    return n;
-  };
+  auto kernels = [&] { return kernels_in(cache_); };
   const GridRef small = sample_to_grid(dot(x, x), d);
   EXPECT_EQ(kernels(), 0u) << "a short tape is interpreted";
   const GridRef big = sample_to_grid(sum, d);
@@ -208,24 +217,14 @@ TEST_F(Compiled, CachewriteCompilesWhereItPays) {
 // compiled render's rows are the interpreted render's bits.
 TEST_F(Compiled, RenderCompilesWhereItPays) {
   if (const char* b = std::getenv("FELT_BACKEND"); b && *b) GTEST_SKIP() << "FELT_BACKEND=" << b << " forces a backend";
-  const Field x = identity();
-  Field sum(0.0f);
-  for (int i = 0; i < 200; ++i) {
-    const Field d = x - Field(Vec3(0.01f * float(i), -0.02f * float(i), 0.5f));
-    sum = sum + Field(1.0f / float(1 + i)) * dot(d, d);
-  }
+  const Field sum = long_sum();
   RenderInputs in;
   in.density = Field(60.0f) * exp(Field(-0.01f) * sum);  // opaque within a few steps
   in.emission = Field(Vec3(0.3f, 0.2f, 0.1f));
   RenderSettings s;
   s.bounds = Domain({-1, -1, -1}, {2, 2, 2}, {0, 0, 0}, {0.05f, 0.05f, 0.05f});
   s.step = 0.05f;
-  auto kernels = [&] {
-    size_t n = 0;
-    if (fs::exists(cache_))
-      for (const auto& e : fs::directory_iterator(cache_)) n += e.path().extension() == ".so";
-    return n;
-  };
+  auto kernels = [&] { return kernels_in(cache_); };
   RenderStats small_stats, big_stats;
   render(Camera::perspective({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 40, 16, 16), in, {}, s, &small_stats);
   EXPECT_EQ(kernels(), 0u) << "16x16 pixels of 70 steps do not repay a compile";
