@@ -206,22 +206,19 @@ std::string kernel_source(const Tape& tape) {
   for (uint32_t seg = 0; seg < l.segments; ++seg) {
     const bool last = seg + 1 == l.segments;
     std::ostringstream loop;
-    bool any = last;
     for (; k < p.code.size() && l.segment[k] == seg && p.code[k].op != TapeOp::Leaf; ++k) {
       const SsaInstr& ins = p.code[k];
       if (ins.op == TapeOp::Input || ins.op == TapeOp::Const) {
         if (l.first_slot[k] >= 0)
-          loop << "    " << array(uint32_t(k), 0) << "[i] = " << ref(make_value(uint32_t(k), 0), seg) << ";\n",
-              any = true;
+          loop << "    " << array(uint32_t(k), 0) << "[i] = " << ref(make_value(uint32_t(k), 0), seg) << ";\n";
         continue;
       }
-      any = true;
       loop << "    const float v" << k << " = s::" << lower(tape_op_name(ins.op)) << "(";
       for (int j = 0; j < tape_op_inputs(ins.op); ++j) loop << (j ? ", " : "") << ref(ins.in[j], seg);
       loop << ");\n";
       if (l.first_slot[k] >= 0) loop << "    " << array(uint32_t(k), 0) << "[i] = v" << k << ";\n";
     }
-    if (any) {
+    if (last || loop.tellp() > 0) {
       s << "static __attribute__((noinline)) void segment" << seg
         << "(const float* x, const float* y, const float* z, Size n, float* const* out_, float* S) {\n";
       if (last)
@@ -230,7 +227,7 @@ std::string kernel_source(const Tape& tape) {
       if (last)
         for (size_t r = 0; r < p.results.size(); ++r)
           s << "    out" << r << "[i] = " << ref(p.results[r], seg) << ";\n";
-      s << "  }\n  (void)x, (void)y, (void)z, (void)out_, (void)S;\n}\n";
+      s << "  }\n}\n";
       body << "  segment" << seg << "(x, y, z, n, out_, S);\n";
     }
     if (k < p.code.size() && p.code[k].op == TapeOp::Leaf) {  // the leaf that ends this segment
@@ -244,7 +241,7 @@ std::string kernel_source(const Tape& tape) {
   }
   s << "extern \"C\" void felt_kernel(const float* x, const float* y, const float* z, Size n, float* const* out_, "
        "float* S, const void* tape, LeafCall leaf) {\n"
-    << body.str() << "  (void)tape, (void)leaf;\n}\n";
+    << body.str() << "}\n";
   return s.str();
 }
 

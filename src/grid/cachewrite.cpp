@@ -24,11 +24,13 @@ const char* kind_name(int components) {
 }
 
 // Evaluates the program at the cells of the listed bricks, each with its plan's tape (the
-// program or one pruned for the brick's region), on all cores, handing each row of a
-// brick's cells to put_row(i, j, k, count, values per component) after the clamp.
-template <class PutRow>
+// program or one pruned for the brick's region), on all cores, writing each row of a
+// brick's cells, clamped, at row_at(i, j, k): where cell (i, j, k)'s components start,
+// the row's cells following it contiguously (x fastest, as dense grids and sparse
+// blocks both lay them out).
+template <class RowAt>
 void evaluate_bricks(const Tape& program, const BrickPlan& plan, const Domain& domain, int nc, const ValueClamp& clamp,
-                     const std::vector<int64_t>& bricks, PutRow&& put_row) {
+                     const std::vector<int64_t>& bricks, RowAt&& row_at) {
   // Per thread: the evaluators of the bricks' pruned tapes, and of the full program
   // (told how much work it has, so that a long one may be compiled).
   struct Evaluators {
@@ -63,8 +65,9 @@ void evaluate_bricks(const Tape& program, const BrickPlan& plan, const Domain& d
             for (int64_t q = 0; q < m; ++q) vals[c][q] = clamp.apply(vals[c][q]);
         for (int64_t k = 0, row = 0; k < mz; ++k)
           for (int64_t j = 0; j < my; ++j, row += mx) {
-            const float* v[3] = {vals[0] + row, vals[1] + row, vals[2] + row};
-            put_row(i0, j0 + j, k0 + k, mx, v);
+            float* to = row_at(i0, j0 + j, k0 + k);
+            for (int c = 0; c < nc; ++c)
+              for (int64_t q = 0; q < mx; ++q) to[q * nc + c] = vals[c][row + q];
           }
       },
       &progress);
@@ -127,11 +130,7 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Ou
             for (int c = 0; c < nc; ++c) out[grid->offset(i, j, k) + size_t(c)] = v[c];
     }
     evaluate_bricks(program, plan, domain, nc, clamp, evaluated,
-                    [&](int64_t i, int64_t j, int64_t k, int64_t count, const float* const* v) {
-                      float* row = out + grid->offset(i, j, k);
-                      for (int c = 0; c < nc; ++c)
-                        for (int64_t q = 0; q < count; ++q) row[q * nc + c] = v[c][q];
-                    });
+                    [&](int64_t i, int64_t j, int64_t k) { return out + grid->offset(i, j, k); });
     grid->set_outside(outside);
     return grid;
   }
@@ -152,15 +151,10 @@ GridRef sample_to_grid(const Field& f, const Domain& domain, Vec3 background, Ou
   float* pool = s.pool.get();
   const uint32_t* table = s.table.data();
   const int64_t bx = s.bx, by = s.by;
-  // A row of a brick's cells is contiguous in its block (x fastest, as in a dense grid).
-  evaluate_bricks(program, plan, domain, nc, clamp, evaluated,
-                  [&](int64_t i, int64_t j, int64_t k, int64_t count, const float* const* v) {
-                    const size_t brick = size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
-                    float* row =
-                        pool + (size_t(table[brick]) * size_t(kBlock) + SparseBricks::in_brick(i, j, k)) * size_t(nc);
-                    for (int c = 0; c < nc; ++c)
-                      for (int64_t q = 0; q < count; ++q) row[q * nc + c] = v[c][q];
-                  });
+  evaluate_bricks(program, plan, domain, nc, clamp, evaluated, [&](int64_t i, int64_t j, int64_t k) {
+    const size_t brick = size_t(((k >> 3) * by + (j >> 3)) * bx + (i >> 3));
+    return pool + (size_t(table[brick]) * size_t(kBlock) + SparseBricks::in_brick(i, j, k)) * size_t(nc);
+  });
   auto grid = std::make_shared<GridData>(domain, nc, background, std::move(s));
   grid->set_outside(outside);
   return grid;

@@ -82,7 +82,6 @@ void DensityEval::evaluate_grouped(const float* x, const float* y, const float* 
   for (const uint32_t t : touched_) {
     if (group_[t] != t) continue;  // its points are in the full tape's group
     const size_t end = count_[t];
-    count_[t] = 0;
     if (end == first) continue;
     float* v = values_.data() + first;
     PointEvaluator* ev = &full;

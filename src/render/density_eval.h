@@ -48,7 +48,7 @@ class DensityEval {
   double expected_points_;
   std::unique_ptr<PointEvaluator> full_tape_;                     // made when first asked for
   double full_cost_ = 0;                                          // its length times its relative cost
-  std::vector<std::unique_ptr<PointEvaluator>> zone_evaluators_;  // by zone tape, made when first asked for
+  std::vector<std::unique_ptr<PointEvaluator>> zone_evaluators_;  // by zone tape index (not hashed), made when needed
   std::vector<uint32_t> group_;                                   // per zone tape, the group its points join this batch
   std::vector<uint32_t> tape_of_, count_, touched_, where_;
   std::vector<float> gx_, gy_, gz_, values_;
