@@ -18,12 +18,12 @@ namespace felt {
 
 namespace {
 
-// The scalar kernel's gradient table (perlin.cpp's kGradients) by component, split into
-// the entries of hashes 0-7 and 8-15: each half is one register, read with an in-register
-// permute instead of a gather from memory.
-constexpr float kGradientX[2][8] = {{1, -1, 1, -1, 1, -1, 1, -1}, {0, 0, 0, 0, 1, 0, -1, 0}};
-constexpr float kGradientY[2][8] = {{1, 1, -1, -1, 0, 0, 0, 0}, {1, -1, 1, -1, 1, -1, 1, -1}};
-constexpr float kGradientZ[2][8] = {{0, 0, 0, 0, 1, 1, -1, -1}, {1, 1, -1, -1, 0, 1, 0, -1}};
+// The scalar kernel's gradient table (perlin.cpp's kGradients) by component, read with
+// in-register permutes instead of gathers: at sixteen lanes one permute of the whole
+// table, at eight one of each half (hashes 0-7 and 8-15) and a blend.
+constexpr float kGradientX[16] = {1, -1, 1, -1, 1, -1, 1, -1, 0, 0, 0, 0, 1, 0, -1, 0};
+constexpr float kGradientY[16] = {1, 1, -1, -1, 0, 0, 0, 0, 1, -1, 1, -1, 1, -1, 1, -1};
+constexpr float kGradientZ[16] = {0, 0, 0, 0, 1, 1, -1, -1, 1, 1, -1, -1, 0, 1, 0, -1};
 
 __attribute__((target("avx2"))) inline __m256 fade8(__m256 t) {
   // t * t * t * (t * (t * 6 - 15) + 10), left to right as C++ evaluates it.
@@ -37,9 +37,9 @@ __attribute__((target("avx2"))) inline __m256 lerp8(__m256 t, __m256 a, __m256 b
 }
 
 // One component of the gradient the hash selects.
-__attribute__((target("avx2"))) inline __m256 gradient8(const float (&table)[2][8], __m256i hash) {
-  const __m256 low = _mm256_permutevar8x32_ps(_mm256_loadu_ps(table[0]), hash);  // uses hash & 7
-  const __m256 high = _mm256_permutevar8x32_ps(_mm256_loadu_ps(table[1]), hash);
+__attribute__((target("avx2"))) inline __m256 gradient8(const float (&table)[16], __m256i hash) {
+  const __m256 low = _mm256_permutevar8x32_ps(_mm256_loadu_ps(table), hash);  // uses hash & 7
+  const __m256 high = _mm256_permutevar8x32_ps(_mm256_loadu_ps(table + 8), hash);
   const __m256 upper = _mm256_castsi256_ps(_mm256_slli_epi32(hash, 28));  // bit 3 as the sign bit
   return _mm256_blendv_ps(low, high, upper);
 }
@@ -104,14 +104,10 @@ __attribute__((target("avx2"))) size_t perlin_avx2(const int32_t* p, const float
   return i;
 }
 
-// The same kernel sixteen lanes at a time where the CPU has AVX-512F: each gradient
-// component is one 16-entry permute (hash & 15), not two permutes and a blend.
+// The same kernel sixteen lanes at a time where the CPU has AVX-512F.
 // (The masked forms with every lane set throughout: GCC 12 warns that the plain ones'
 // undefined source may be used uninitialized.)
 constexpr __mmask16 kAll = 0xffff;
-constexpr float kGradientX16[16] = {1, -1, 1, -1, 1, -1, 1, -1, 0, 0, 0, 0, 1, 0, -1, 0};
-constexpr float kGradientY16[16] = {1, 1, -1, -1, 0, 0, 0, 0, 1, -1, 1, -1, 1, -1, 1, -1};
-constexpr float kGradientZ16[16] = {0, 0, 0, 0, 1, 1, -1, -1, 1, 1, -1, -1, 0, 1, 0, -1};
 
 __attribute__((target("avx512f"))) inline __m512 fade16(__m512 t) {
   const __m512 inner = _mm512_add_ps(
@@ -124,9 +120,9 @@ __attribute__((target("avx512f"))) inline __m512 lerp16(__m512 t, __m512 a, __m5
 }
 
 __attribute__((target("avx512f"))) inline __m512 grad_dot16(__m512i hash, __m512 x, __m512 y, __m512 z) {
-  const __m512 gx = _mm512_maskz_permutexvar_ps(kAll, hash, _mm512_loadu_ps(kGradientX16));
-  const __m512 gy = _mm512_maskz_permutexvar_ps(kAll, hash, _mm512_loadu_ps(kGradientY16));
-  const __m512 gz = _mm512_maskz_permutexvar_ps(kAll, hash, _mm512_loadu_ps(kGradientZ16));
+  const __m512 gx = _mm512_maskz_permutexvar_ps(kAll, hash, _mm512_loadu_ps(kGradientX));
+  const __m512 gy = _mm512_maskz_permutexvar_ps(kAll, hash, _mm512_loadu_ps(kGradientY));
+  const __m512 gz = _mm512_maskz_permutexvar_ps(kAll, hash, _mm512_loadu_ps(kGradientZ));
   return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(gx, x), _mm512_mul_ps(gy, y)), _mm512_mul_ps(gz, z));
 }
 
