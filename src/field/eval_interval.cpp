@@ -221,7 +221,7 @@ void IntervalEvaluator::eval(Interval x, Interval y, Interval z, Bound* out, Cho
     const Bound& a = R[ins.in[0]];
     const Bound& b = R[ins.in[1]];
     const Bound& c = R[ins.in[2]];
-    if (choices) choices[k] = decide(ins.op, a, b);
+    if (choices) choices[k] = decidable(ins.op) ? decide(ins.op, a, b) : Choice::Keep;
     Bound r;
     switch (ins.op) {
       case TapeOp::Input: {

@@ -53,8 +53,8 @@ namespace {
 // live decided instruction passes its liveness to the operand it reduces to (or to
 // none, for a constant), a live kept one to all its inputs. One sweep: it is the dead
 // code pass, with the choices applied.
-std::vector<uint8_t> live_under(const SsaProgram& p, const std::vector<Choice>& choices) {
-  std::vector<uint8_t> live(p.code.size(), 0);
+void live_under(const SsaProgram& p, const std::vector<Choice>& choices, std::vector<uint8_t>& live) {
+  live.assign(p.code.size(), 0);
   for (SsaValue v : p.results) live[value_instr(v)] = 1;
   for (size_t k = p.code.size(); k-- > 0;) {
     if (!live[k]) continue;
@@ -72,19 +72,23 @@ std::vector<uint8_t> live_under(const SsaProgram& p, const std::vector<Choice>& 
       case Choice::MinusOne: break;
     }
   }
-  return live;
 }
 
 // The live instructions forward: decided ones become the value they reduce to (a Neg,
 // a new Const, or an operand's value), kept ones are copied with their inputs renamed.
 // No folding and no identities: every kept instruction computes what it computed.
 SsaProgram rewrite(const SsaProgram& in, const std::vector<Choice>& choices) {
-  const std::vector<uint8_t> live = live_under(in, choices);
+  // Scratch kept per thread: this runs once per region with a tape of its own.
+  thread_local std::vector<uint8_t> live;
+  thread_local std::vector<SsaValue> now;
+  live_under(in, choices, live);
+  size_t kept = 0;
+  for (const uint8_t l : live) kept += l;
   SsaProgram out;
-  out.code.reserve(in.code.size());
+  out.code.reserve(kept);
   // A value of `in` as a value of `out`; a multi-output instruction's slots follow its
   // first, so renaming adds the slot.
-  std::vector<SsaValue> now(in.code.size(), 0);
+  now.resize(in.code.size());
   auto renamed = [&](SsaValue v) { return now[value_instr(v)] + value_slot(v); };
   auto push = [&](const SsaInstr& i) {
     out.code.push_back(i);
@@ -112,9 +116,11 @@ SsaProgram rewrite(const SsaProgram& in, const std::vector<Choice>& choices) {
         break;
       }
       case Choice::Keep: {
-        SsaInstr copy = ins;
+        // Copied, then renamed in place (renaming a local copy and pushing it stalled on
+        // store forwarding).
+        now[k] = push(ins);
+        SsaInstr& copy = out.code.back();
         for (int j = 0; j < tape_op_inputs(ins.op); ++j) copy.in[j] = renamed(ins.in[j]);
-        now[k] = push(copy);
         break;
       }
     }

@@ -33,6 +33,13 @@ enum class Choice : uint8_t {
   MinusOne,  // -1 (sign of a negative)
 };
 
+// The ops a region's bounds may decide; every other op is always kept. Inline: the
+// interval evaluator asks it for every instruction of every region.
+constexpr bool decidable(TapeOp op) {
+  return op == TapeOp::Min || op == TapeOp::Max || op == TapeOp::Select || op == TapeOp::Abs || op == TapeOp::Sign ||
+         op == TapeOp::Mask;
+}
+
 // The decision the operands' bounds allow for an instruction (Keep for ops that never
 // branch). Only the first two operands' bounds matter: select decides on its first.
 Choice decide(TapeOp op, const Bound& a, const Bound& b);

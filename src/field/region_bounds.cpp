@@ -67,9 +67,6 @@ WorldBox padded_hull(const Domain& d) {
 void RegionBounds::subdivide(int64_t top, int64_t unit, const std::function<Next(const Region&)>& visit,
                              PrunedTapes* pruned) const {
   top = std::max(unit, top / unit * unit);
-  const auto n = lattice_.cells();
-  int64_t blocks[3];
-  for (int a = 0; a < 3; ++a) blocks[a] = (n[size_t(a)] + top - 1) / top;
   std::atomic<bool> stopped{false};
   const size_t outputs = std::max<size_t>(program_->output_count(), 1);
   struct Level {
@@ -81,8 +78,14 @@ void RegionBounds::subdivide(int64_t top, int64_t unit, const std::function<Next
     std::vector<Level> levels;  // depth first: one per depth
   };
   PerThread<State> states;
-  auto descend = [&](auto&& self, State& s, const CellRange& r, const Tape* tape, size_t depth) -> void {
-    if (stopped.load(std::memory_order_relaxed)) return;
+  struct Part {
+    CellRange cells;
+    const Tape* tape;  // its parent's: what its bounds are computed from
+  };
+  // Bounds r on `tape` and visits it: the tape r's parts start from where it is split
+  // (with pruning, that one pruned by r's choices), else null.
+  auto examine = [&](State& s, const CellRange& r, const Tape* tape, size_t depth) -> const Tape* {
+    if (stopped.load(std::memory_order_relaxed)) return nullptr;
     if (s.levels.size() <= depth) s.levels.resize(depth + 1);
     Level& level = s.levels[depth];
     level.bounds.resize(outputs);
@@ -97,8 +100,10 @@ void RegionBounds::subdivide(int64_t top, int64_t unit, const std::function<Next
     const Region region(r, level.bounds.data(), tape, pruned, &level.choices);
     const Next next = visit(region);
     if (next == Next::StopAll) stopped.store(true, std::memory_order_relaxed);
-    if (next != Next::Split) return;
-    // Halve every axis longer than a unit, at a multiple of the unit.
+    return next == Next::Split ? region.tape() : nullptr;
+  };
+  // r's parts: every axis longer than a unit halved, at a multiple of the unit.
+  auto parts_of = [unit](const CellRange& r, auto&& each) {
     int64_t mid[3];
     bool splits[3];
     for (int a = 0; a < 3; ++a) {
@@ -108,25 +113,44 @@ void RegionBounds::subdivide(int64_t top, int64_t unit, const std::function<Next
     }
     if (!splits[0] && !splits[1] && !splits[2]) return;
     for (int c = 0; c < 8; ++c) {
-      CellRange child = r;
+      CellRange part = r;
       bool exists = true;
       for (int a = 0; a < 3; ++a) {
         if (!((c >> a) & 1)) {
-          if (splits[a]) child.hi[size_t(a)] = mid[a];
+          if (splits[a]) part.hi[size_t(a)] = mid[a];
         } else if (splits[a]) {
-          child.lo[size_t(a)] = mid[a];
+          part.lo[size_t(a)] = mid[a];
         } else {
           exists = false;
         }
       }
-      if (exists) self(self, s, child, region.tape(), depth + 1);
+      if (exists) each(part);
     }
   };
-  for_each_batch(blocks[0] * blocks[1] * blocks[2], 1, states, [&](State& s, int64_t block, int64_t) {
-    const int64_t i = block % blocks[0], j = block / blocks[0] % blocks[1], k = block / (blocks[0] * blocks[1]);
-    CellRange r{{i * top, j * top, k * top}, {}};
-    for (int a = 0; a < 3; ++a) r.hi[size_t(a)] = std::min(r.lo[size_t(a)] + top, n[size_t(a)]);
-    descend(descend, s, r, program_, 0);
+  auto descend = [&](auto&& self, State& s, const CellRange& r, const Tape* tape, size_t depth) -> void {
+    const Tape* parts_tape = examine(s, r, tape, depth);
+    if (parts_tape) parts_of(r, [&](const CellRange& part) { self(self, s, part, parts_tape, depth + 1); });
+  };
+  auto fits = [top](const CellRange& r) { return r.extent(0) <= top && r.extent(1) <= top && r.extent(2) <= top; };
+  // Regions larger than `top` a side, level by level from the whole lattice, each level
+  // in parallel: their tapes, pruned once here, start every block below them (starting
+  // each block from the full program would prune it once per block).
+  std::vector<Part> blocks, level{{all(), program_}};
+  while (!level.empty()) {
+    std::vector<Part> coarse;
+    for (const Part& p : level) (fits(p.cells) ? blocks : coarse).push_back(p);
+    std::vector<std::vector<Part>> parts(coarse.size());
+    for_each_batch(int64_t(coarse.size()), 1, states, [&](State& s, int64_t q, int64_t) {
+      const Part& p = coarse[size_t(q)];
+      if (const Tape* t = examine(s, p.cells, p.tape, 0))
+        parts_of(p.cells, [&](const CellRange& part) { parts[size_t(q)].push_back({part, t}); });
+    });
+    level.clear();
+    for (const std::vector<Part>& ps : parts) level.insert(level.end(), ps.begin(), ps.end());
+  }
+  // Then each block depth first, on one thread.
+  for_each_batch(int64_t(blocks.size()), 1, states, [&](State& s, int64_t q, int64_t) {
+    descend(descend, s, blocks[size_t(q)].cells, blocks[size_t(q)].tape, 0);
   });
 }
 

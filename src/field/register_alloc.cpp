@@ -6,15 +6,25 @@ namespace felt {
 void allocate_registers(const SsaProgram& program, Tape& tape) {
   const std::vector<SsaInstr>& ssa = program.code;
   const size_t n = ssa.size();
-  // Per output slot, flat: instruction k's slots start at first[k]. (Flat arrays: pruning
-  // allocates a tape per region, so this pass runs thousands of times.)
-  std::vector<uint32_t> first(n + 1, 0);
+  // Per output slot, flat: instruction k's slots start at first[k]. Flat arrays, kept
+  // per thread: pruning allocates a tape per region, so this pass runs thousands of
+  // times a cachewrite, and allocating its scratch cost as much as the pass.
+  struct Scratch {
+    std::vector<uint32_t> first, uses_left, reg, free_regs;
+    std::vector<uint8_t> slot_read;
+  };
+  thread_local Scratch scratch;
+  std::vector<uint32_t>& first = scratch.first;
+  first.resize(n + 1);
+  first[0] = 0;
   for (size_t i = 0; i < n; ++i) first[i + 1] = first[i] + ssa[i].nout;
   auto slot = [&](SsaValue v) { return size_t(first[value_instr(v)] + value_slot(v)); };
   // Uses of each output slot still to come; results are read after the tape, forever.
   constexpr uint32_t kForever = 1u << 30;
-  std::vector<uint32_t> uses_left(first[n], 0);
-  std::vector<uint8_t> slot_read(first[n], 0);
+  std::vector<uint32_t>& uses_left = scratch.uses_left;
+  std::vector<uint8_t>& slot_read = scratch.slot_read;
+  uses_left.assign(first[n], 0);
+  slot_read.assign(first[n], 0);
   for (SsaValue v : program.results) {
     slot_read[slot(v)] = 1;
     uses_left[slot(v)] = kForever;
@@ -26,8 +36,10 @@ void allocate_registers(const SsaProgram& program, Tape& tape) {
       if (uses_left[q] != kForever) ++uses_left[q];
     }
   constexpr uint32_t kUnassigned = ~0u;
-  std::vector<uint32_t> reg(first[n], kUnassigned);
-  std::vector<uint32_t> free_regs;
+  std::vector<uint32_t>& reg = scratch.reg;
+  reg.assign(first[n], kUnassigned);
+  std::vector<uint32_t>& free_regs = scratch.free_regs;
+  free_regs.clear();
   uint32_t next_reg = 0;
   auto take = [&]() {
     if (!free_regs.empty()) {
@@ -49,7 +61,10 @@ void allocate_registers(const SsaProgram& program, Tape& tape) {
         reg[q] = sink;
       }
     }
-    Instr ins{s.op};
+    // Built in place: a local Instr written field by field, then copied whole, stalled
+    // on store forwarding (half this pass's time, where pruning calls it per region).
+    Instr& ins = tape.code.emplace_back();
+    ins.op = s.op;
     ins.order = s.order;
     ins.nout = s.nout;
     ins.imm = s.imm;
@@ -61,7 +76,6 @@ void allocate_registers(const SsaProgram& program, Tape& tape) {
       ins.dst = uint32_t(tape.multi_out.size());
       tape.multi_out.insert(tape.multi_out.end(), reg.begin() + first[k], reg.begin() + first[k + 1]);
     }
-    tape.code.push_back(ins);
     for (int j = 0; j < tape_op_inputs(s.op); ++j) {
       const size_t q = slot(s.in[j]);
       if (uses_left[q] != kForever && --uses_left[q] == 0) free_regs.push_back(reg[q]);
