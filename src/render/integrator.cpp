@@ -67,70 +67,69 @@ void PacketIntegrator::shade_tile(MarchWorker& w, int tx, int ty, Image& img) co
     }
   const EmptySpace::Span* spans = empty_ ? w.spans.data() : nullptr;
   const int per_ray = sampler_.points_per_step();
+  // Each round takes up to `steps` next steps of every live ray (as the light march
+  // does, render/lights.cpp): a zone's pruned tape gets several of a ray's points at
+  // once. The steps are accumulated in order and a ray stops at the step where it
+  // stopped one step a round, so the image keeps its bits; the density is evaluated at
+  // most steps - 1 steps past an opaque point, colour and light never.
+  const int steps = std::clamp(32 / per_ray, 1, 16);
   const bool subdivide = s_.sampling == Sampling::Subdivide;
   // Constant and linear steps put their points at the same fractions every time.
   const bool fixed_offsets = s_.sampling == Sampling::Constant || s_.sampling == Sampling::Linear;
   float offsets[StepSampler::kMostPoints], lengths[StepSampler::kMostPoints];
   if (fixed_offsets) sampler_.offsets(0, 0, 0, offsets, lengths);
-  const size_t most = rays.size() * size_t(per_ray);
+  const size_t most = rays.size() * size_t(per_ray) * size_t(steps);
   w.x.resize(most);
   w.y.resize(most);
   w.z.resize(most);
   w.rho.resize(most);
   w.owner.resize(most);
   w.candidate.resize(most);
+  w.segment.resize(most);
   std::vector<uint32_t>& owner = w.owner;
-  std::vector<uint32_t>& lit = w.lit;
   while (!live.empty()) {
-    // Gather the points of each live ray's next occupied step (rays that became
-    // opaque, or ran out of occupied steps, leave the packet).
+    // Gather the points of each live ray's next occupied steps (rays that became
+    // opaque, or ran out of occupied steps, leave the packet): a ray's points are
+    // consecutive, step by step.
     size_t n = 0, still = 0;
     for (const uint32_t r : live) {
       RayState& st = rays[r];
-      if (st.T < s_.threshold || !next_occupied_step(spans, st.span, st.span_end, st.t0, st.t1, s_.step, st.k))
-        continue;
-      live[still++] = r;
-      st.step = st.k++;
-      st.start = st.t0 + float(st.step) * s_.step;
-      st.len = std::min(s_.step, st.t1 - st.start);
-      const uint8_t candidate = spans && spans[st.span].special;
-      if (per_ray == 1) {  // constant sampling: the step's start (offset 0)
-        owner[n] = r;
-        w.candidate[n] = candidate;
-        const Vec3 p = st.ray.origin + st.ray.direction * st.start;
-        w.x[n] = p.x;
-        w.y[n] = p.y;
-        w.z[n] = p.z;
-        ++n;
-        continue;
+      if (st.T < s_.threshold) continue;
+      int taken = 0;
+      for (; taken < steps && next_occupied_step(spans, st.span, st.span_end, st.t0, st.t1, s_.step, st.k); ++taken) {
+        const int step = st.k++;
+        const float start = st.t0 + float(step) * s_.step;
+        const float len = std::min(s_.step, st.t1 - start);
+        const uint8_t candidate = spans && spans[st.span].special;
+        if (per_ray == 1) {  // constant sampling: the step's start (offset 0)
+          owner[n] = r;
+          w.candidate[n] = candidate;
+          w.segment[n] = len;
+          const Vec3 p = st.ray.origin + st.ray.direction * start;
+          w.x[n] = p.x;
+          w.y[n] = p.y;
+          w.z[n] = p.z;
+          ++n;
+          continue;
+        }
+        if (!fixed_offsets) sampler_.offsets(st.px, st.py, step, offsets, lengths);
+        for (int j = 0; j < per_ray; ++j, ++n) {
+          owner[n] = r;
+          w.candidate[n] = candidate;
+          w.segment[n] = subdivide ? lengths[j] * len : len;
+          const Vec3 p = st.ray.origin + st.ray.direction * (start + offsets[j] * len);
+          w.x[n] = p.x;
+          w.y[n] = p.y;
+          w.z[n] = p.z;
+        }
       }
-      if (!fixed_offsets) sampler_.offsets(st.px, st.py, st.step, offsets, lengths);
-      for (int j = 0; j < per_ray; ++j, ++n) {
-        owner[n] = r;
-        w.candidate[n] = candidate;
-        const Vec3 p = st.ray.origin + st.ray.direction * (st.start + offsets[j] * st.len);
-        w.x[n] = p.x;
-        w.y[n] = p.y;
-        w.z[n] = p.z;
-      }
+      if (taken > 0) live[still++] = r;
     }
     live.resize(still);
     if (n == 0) break;
     float* o = w.rho.data();
     w.density.eval(w.x.data(), w.y.data(), w.z.data(), n, &o, w.candidate.data());
-    // Colour and light only where the segment carries density: each sub-step's point
-    // of a subdivided step, else the step's first point if any of its points has some.
-    lit.clear();
-    if (subdivide) {
-      for (size_t i = 0; i < n; ++i)
-        if (w.rho[i] > 0) lit.push_back(uint32_t(i));
-    } else {
-      for (size_t i = 0; i < n; i += size_t(per_ray)) {
-        bool any = false;
-        for (size_t q = i; q < i + size_t(per_ray); ++q) any |= w.rho[q] > 0;
-        if (any) lit.push_back(uint32_t(i));
-      }
-    }
+    select_lit_points(w, n);
     shade_lit_points(w);
     accumulate(w);
   }
@@ -191,42 +190,59 @@ void PacketIntegrator::shade_lit_points(MarchWorker& w) const {
   }
 }
 
-// A.22-A.25 over the step just evaluated. Only lit points can add light or take away
-// transmissivity (a step without density changes nothing), so only they are visited, in
-// order; each carries its colour in w.ct.
-void PacketIntegrator::accumulate(MarchWorker& w) const {
+// Which points carry density into A.22-A.25, ray by ray and step by step: each
+// sub-step's point of a subdivided step, else the step's first point, with the density
+// its step's sampling gives it (A.0.2). A ray's steps are taken while its transmissivity
+// (updated here exactly as accumulate() will) stays at the threshold or above, so a
+// round of several steps stops where one step a round would.
+void PacketIntegrator::select_lit_points(MarchWorker& w, size_t n) const {
   const int per_ray = sampler_.points_per_step();
   const float* rho_at = w.rho.data();
   const float kappa = s_.kappa;
-  float offsets[StepSampler::kMostPoints], lengths[StepSampler::kMostPoints];
-  uint32_t offsets_of = ~0u;  // the ray whose sub-steps `lengths` holds
-  for (size_t li = 0; li < w.lit.size(); ++li) {
-    const size_t i = w.lit[li];
-    RayState& st = w.rays[w.owner[i]];
-    const Vec3 c(w.ct[3 * li], w.ct[3 * li + 1], w.ct[3 * li + 2]);
-    float rho = 0, ds = st.len;
-    switch (s_.sampling) {
-      case Sampling::Subdivide: {
-        // Point j of the step (its points start at a multiple of per_ray) and its sub-step.
-        if (offsets_of != w.owner[i]) sampler_.offsets(st.px, st.py, st.step, offsets, lengths);
-        offsets_of = w.owner[i];
-        rho = rho_at[i];
-        ds = lengths[i % size_t(per_ray)] * st.len;
-        break;
-      }
-      case Sampling::Constant: rho = rho_at[i]; break;
-      case Sampling::Linear: rho = 0.5f * (rho_at[i] + rho_at[i + 1]); break;
-      case Sampling::Jittered: {
-        double sum = 0;
-        for (int j = 1; j < per_ray; ++j) sum += rho_at[i + size_t(j)];
-        rho = float(sum / double(per_ray - 1));
-        break;
+  w.lit.clear();
+  w.lit_depth.clear();
+  w.lit_rho_ds.clear();
+  auto light = [&](size_t i, float rho, float ds, float& T) {
+    rho = std::max(0.0f, rho);
+    if (!(rho > 0)) return;
+    const float x = kappa * rho * ds;
+    w.lit.push_back(uint32_t(i));
+    w.lit_depth.push_back(x);
+    w.lit_rho_ds.push_back(rho * ds);
+    T *= std::exp(-x);
+  };
+  for (size_t i = 0; i < n;) {
+    const uint32_t r = w.owner[i];
+    float T = w.rays[r].T;
+    size_t end = i;
+    while (end < n && w.owner[end] == r) ++end;
+    for (size_t q = i; q < end && !(T < s_.threshold); q += size_t(per_ray)) {
+      switch (s_.sampling) {
+        case Sampling::Subdivide:
+          for (size_t j = q; j < q + size_t(per_ray); ++j) light(j, rho_at[j], w.segment[j], T);
+          break;
+        case Sampling::Constant: light(q, rho_at[q], w.segment[q], T); break;
+        case Sampling::Linear: light(q, 0.5f * (rho_at[q] + rho_at[q + 1]), w.segment[q], T); break;
+        case Sampling::Jittered: {
+          double sum = 0;
+          for (int j = 1; j < per_ray; ++j) sum += rho_at[q + size_t(j)];
+          light(q, float(sum / double(per_ray - 1)), w.segment[q], T);
+          break;
+        }
       }
     }
-    rho = std::max(0.0f, rho);
-    if (!(rho > 0)) continue;
-    const float x = kappa * rho * ds;
-    st.L += c * (st.T * one_minus_dt_over_kappa(x, kappa, rho * ds));
+    i = end;
+  }
+}
+
+// A.22-A.25 over the lit points, in order; each carries its colour in w.ct.
+void PacketIntegrator::accumulate(MarchWorker& w) const {
+  const float kappa = s_.kappa;
+  for (size_t li = 0; li < w.lit.size(); ++li) {
+    RayState& st = w.rays[w.owner[w.lit[li]]];
+    const Vec3 c(w.ct[3 * li], w.ct[3 * li + 1], w.ct[3 * li + 2]);
+    const float x = w.lit_depth[li];
+    st.L += c * (st.T * one_minus_dt_over_kappa(x, kappa, w.lit_rho_ds[li]));
     st.T *= std::exp(-x);
   }
 }

@@ -29,9 +29,11 @@ class PacketIntegrator {
   void shade_tile(MarchWorker& w, int tx, int ty, Image& img) const;
 
  private:
-  // The colour (emission plus lit scattering) at each of the step's lit points.
+  // The lit points of the round's n points, with their optical depths.
+  void select_lit_points(MarchWorker& w, size_t n) const;
+  // The colour (emission plus lit scattering) at each lit point.
   void shade_lit_points(MarchWorker& w) const;
-  // Adds the step's lit points to their rays' L and T.
+  // Adds the lit points to their rays' L and T.
   void accumulate(MarchWorker& w) const;
 
   const Camera& cam_;

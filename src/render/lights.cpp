@@ -48,26 +48,44 @@ void light_transmittance(MarchWorker& w, const Light& l, const RenderSettings& s
     }
   }
   const EmptySpace::Span* spans = empty ? w.lspans.data() : nullptr;
-  std::vector<size_t>& active = w.active;
+  // Each round takes up to kSteps next steps of every ray still marching, so that a
+  // zone's pruned tape gets a ray's several points in it at once, not one (the batch
+  // interpreter's cost per instruction is mostly its dispatch when a zone has few
+  // points). The steps are summed in order, and a ray stops where it did one step at a
+  // time (at tau > 30): the same bits, at the cost of evaluating at most kSteps - 1
+  // steps past an opaque point.
+  constexpr int kSteps = 16;
+  constexpr int kExhausted = -2;           // no step left after this round's
+  std::vector<size_t>& active = w.active;  // per point, its ray
+  w.lstep.clear();
   for (;;) {
     active.clear();
     w.lx.clear();
     w.ly.clear();
     w.lz.clear();
     w.lcandidate.clear();
+    w.lstep.clear();
     for (size_t i = 0; i < n; ++i) {
       if (w.lk[i] < 0) continue;  // done
-      if (w.tau[i] > 30 || !next_occupied_step(spans, w.lspan[i], w.lspan_end[i], 0.0f, w.left[i], ds, w.lk[i])) {
-        w.lk[i] = -1;  // opaque, or past the volume
+      if (w.tau[i] > 30) {        // opaque
+        w.lk[i] = -1;
         continue;
       }
-      const float start = float(w.lk[i]) * ds;
-      const float mid = start + 0.5f * std::min(ds, w.left[i] - start);
-      active.push_back(i);
-      w.lx.push_back(x[i] + dir[i].x * mid);
-      w.ly.push_back(y[i] + dir[i].y * mid);
-      w.lz.push_back(z[i] + dir[i].z * mid);
-      w.lcandidate.push_back(spans && spans[w.lspan[i]].special);
+      for (int taken = 0; taken < kSteps; ++taken) {
+        if (!next_occupied_step(spans, w.lspan[i], w.lspan_end[i], 0.0f, w.left[i], ds, w.lk[i])) {
+          w.lk[i] = taken == 0 ? -1 : kExhausted;  // past the volume
+          break;
+        }
+        const float start = float(w.lk[i]) * ds;
+        const float mid = start + 0.5f * std::min(ds, w.left[i] - start);
+        active.push_back(i);
+        w.lstep.push_back(w.lk[i]);
+        w.lx.push_back(x[i] + dir[i].x * mid);
+        w.ly.push_back(y[i] + dir[i].y * mid);
+        w.lz.push_back(z[i] + dir[i].z * mid);
+        w.lcandidate.push_back(spans && spans[w.lspan[i]].special);
+        ++w.lk[i];
+      }
     }
     if (active.empty()) break;
     w.lrho.resize(active.size());
@@ -75,10 +93,12 @@ void light_transmittance(MarchWorker& w, const Light& l, const RenderSettings& s
     w.density.eval(w.lx.data(), w.ly.data(), w.lz.data(), active.size(), &o, w.lcandidate.data());
     for (size_t a = 0; a < active.size(); ++a) {
       const size_t i = active[a];
-      const float len = std::min(ds, w.left[i] - float(w.lk[i]) * ds);
+      if (w.tau[i] > 30) continue;  // opaque before this step
+      const float len = std::min(ds, w.left[i] - float(w.lstep[a]) * ds);
       w.tau[i] += s.kappa * std::max(0.0f, w.lrho[a]) * len;
-      ++w.lk[i];
     }
+    for (size_t i = 0; i < n; ++i)
+      if (w.lk[i] == kExhausted) w.lk[i] = -1;
   }
   for (size_t i = 0; i < n; ++i) t_out[i] = std::exp(-w.tau[i]);
 }

@@ -43,9 +43,7 @@ struct RayState {
   float t0 = 0, t1 = 0, T = 1;  // the march's extent; transmissivity so far
   Vec3 L;                       // light gathered so far
   int px = 0, py = 0;
-  int k = 0;     // the next step
-  int step = 0;  // the step being evaluated, its start and length
-  float start = 0, len = 0;
+  int k = 0;                        // the next step
   uint32_t span = 0, span_end = 0;  // its occupied spans in MarchWorker::spans
 };
 
@@ -59,12 +57,14 @@ struct MarchWorker {
   std::vector<uint32_t> live, owner, lit;
   std::vector<uint8_t> candidate, lcandidate;  // per point: its step lies in a special span
   std::vector<float> x, y, z, rho, c[6], px, py, pz, ct, tl;
+  std::vector<float> segment;                // per point: the length of march its density stands for
+  std::vector<float> lit_depth, lit_rho_ds;  // per lit point: kappa rho ds, and rho ds
   // The light march's own buffers: it runs between the view march's density
   // evaluation and its accumulation, so it must not touch the ones above.
   std::vector<float> tau, left, lx, ly, lz, lrho;
   std::vector<Vec3> ldir;
   std::vector<size_t> active;
-  std::vector<int> lk;
+  std::vector<int> lk, lstep;
   std::vector<uint32_t> lspan, lspan_end;
   // Occupied spans of each ray (view rays, light rays), for empty-space skipping.
   std::vector<EmptySpace::Span> spans, lspans;

@@ -11,6 +11,7 @@
 #include "math/hash_rng.h"
 #include "noise/noise_fields.h"
 #include "render/empty_space.h"
+#include "render/ray_box.h"
 #include "render/renderer.h"
 #include "test_util.h"
 #include "util/error.h"
@@ -67,6 +68,62 @@ TEST(Render, SphereChordTransmittance) {
     const double want = 1 - std::exp(-rho * 2 * std::sqrt(R * R - b * b));
     // A hard edge is found to within one step at each end.
     EXPECT_NEAR(img.pixel(px, 8)[3], want, 2 * rho * step * 1.5) << px;
+  }
+}
+
+// The march takes several steps of a ray per round (render/integrator.cpp); a ray must
+// still stop at the step where T first falls below the threshold, with the bits of a
+// march that takes one step at a time and stops there, written out here.
+TEST(Render, ThresholdStopsAtTheStepAOneStepMarchStopsAt) {
+  const Field x = identity();
+  Field density = Field(3.0f) * mask(Field(0.35f) - length(x - Field(Vec3(0.2f, 0.1f, 0))));
+  density = max(density, Field(1.5f) * mask(Field(0.3f) - length(x - Field(Vec3(-0.3f, -0.2f, 0.2f)))));
+  const Vec3 ce(0.4f, 0.7f, 1.0f);
+  RenderInputs in;
+  in.density = density;
+  in.emission = Field(ce);
+  const Domain bounds({-0.8f, -0.8f, -0.8f}, {1.6f, 1.6f, 1.6f}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  const Camera cam = Camera::perspective({0.2f, 0.3f, 3}, {0, 0, 0}, {0, 1, 0}, 35, 24, 18);
+  const float kappa = 2, step = 0.013f;
+  const Tape tape = compile({density});
+  const auto ev = make_point_evaluator(tape);
+  for (const float threshold : {0.0f, 0.05f, 0.4f}) {
+    RenderSettings s = settings_for(bounds, step, kappa);
+    s.threshold = threshold;
+    const Image img = render(cam, in, {}, s);
+    int stopped = 0;
+    for (int py = 0; py < cam.height(); ++py)
+      for (int px = 0; px < cam.width(); ++px) {
+        const Ray ray = cam.ray(float(px) + 0.5f, float(py) + 0.5f);
+        float t0, t1, T = 1;
+        Vec3 L;
+        if (intersect(bounds, ray, t0, t1) && t1 > t0)
+          for (int k = 0;; ++k) {
+            const float start = t0 + float(k) * step;
+            if (start >= t1) break;
+            if (T < threshold) {
+              ++stopped;
+              break;
+            }
+            const float len = std::min(step, t1 - start);
+            const Vec3 p = ray.origin + ray.direction * start;
+            float rho;
+            float* out = &rho;
+            ev->eval(&p.x, &p.y, &p.z, 1, &out);
+            rho = std::max(0.0f, rho);
+            if (!(rho > 0)) continue;
+            const float depth = kappa * rho * len;
+            L += ce * (T * float(-std::expm1(-double(depth)) / double(kappa)));
+            T *= std::exp(-depth);
+          }
+        const float* got = img.pixel(px, py);
+        const float want[4] = {L.x, L.y, L.z, 1 - T};
+        EXPECT_EQ(std::memcmp(got, want, sizeof want), 0)
+            << "pixel " << px << ", " << py << ", threshold " << threshold;
+      }
+    if (threshold > 0.3f) {
+      EXPECT_GT(stopped, 20);  // the case is exercised
+    }
   }
 }
 
