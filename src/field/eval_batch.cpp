@@ -6,6 +6,7 @@
 
 #include "field/leaf.h"
 #include "field/scalar_ops.h"
+#include "util/cpu.h"
 
 namespace felt {
 
@@ -41,7 +42,10 @@ std::vector<int> writes_per_register(const Tape& p) {
 // A register only a Const writes holds its value for the evaluator's life; one only an
 // Input writes is the caller's coordinate array itself (read in place, not copied).
 BatchEvaluator::BatchEvaluator(const Tape& program)
-    : program_(&program), regs_(size_t(program.register_count) * L, 0.0f), reads_(program.register_count) {
+    : program_(&program),
+      regs_(size_t(program.register_count) * L, 0.0f),
+      reads_(program.register_count),
+      avx2_(cpu_has_avx2()) {
   const std::vector<int> writes = writes_per_register(program);
   for (uint32_t r = 0; r < program.register_count; ++r) reads_[r] = regs_.data() + size_t(r) * L;
   for (const Instr& ins : program.code) {
@@ -52,7 +56,12 @@ BatchEvaluator::BatchEvaluator(const Tape& program)
   }
 }
 
-void BatchEvaluator::run(const float* x, const float* y, const float* z, size_t n) {
+// The interpreter's loop, inlined into one function per instruction set below: its
+// elementwise loops vectorize at the width of the function they land in. Every lane
+// computes the same IEEE operation at either width (the build never contracts to FMA,
+// and the libm calls and leaves are the same functions), so the bits are the same.
+__attribute__((always_inline)) inline void BatchEvaluator::run_body(const float* x, const float* y, const float* z,
+                                                                    size_t n) {
   namespace s = scalar_ops;
   float* R = regs_.data();
   const Tape& p = *program_;
@@ -106,6 +115,18 @@ void BatchEvaluator::run(const float* x, const float* y, const float* z, size_t 
       }
     }
   }
+}
+
+void BatchEvaluator::run_baseline(const float* x, const float* y, const float* z, size_t n) { run_body(x, y, z, n); }
+
+__attribute__((target("avx2"))) void BatchEvaluator::run_avx2(const float* x, const float* y, const float* z,
+                                                              size_t n) {
+  run_body(x, y, z, n);
+}
+
+void BatchEvaluator::run(const float* x, const float* y, const float* z, size_t n) {
+  if (avx2_) run_avx2(x, y, z, n);
+  else run_baseline(x, y, z, n);
 }
 
 void BatchEvaluator::eval(const float* x, const float* y, const float* z, size_t n, float* const* out) {

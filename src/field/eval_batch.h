@@ -29,7 +29,11 @@ class BatchEvaluator final : public PointEvaluator {
   const Tape& program() const { return *program_; }
 
  private:
+  // The tape over n <= kLanes points, with the widest loops the CPU allows.
   void run(const float* x, const float* y, const float* z, size_t n);
+  void run_body(const float* x, const float* y, const float* z, size_t n);
+  void run_baseline(const float* x, const float* y, const float* z, size_t n);
+  void run_avx2(const float* x, const float* y, const float* z, size_t n);
 
   const Tape* program_;
   std::vector<Instr> body_;  // the tape without its hoisted constants and in-place inputs
@@ -40,6 +44,7 @@ class BatchEvaluator final : public PointEvaluator {
     int coordinate;  // 0, 1, 2: x, y, z
   };
   std::vector<InPlace> in_place_;
+  bool avx2_;  // run_avx2 (FELT_SIMD=scalar or a CPU without AVX2: run_baseline)
 };
 
 }  // namespace felt

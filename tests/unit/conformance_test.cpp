@@ -29,6 +29,7 @@
 #include "math/hash_rng.h"
 #include "noise/noise_fields.h"
 #include "test_util.h"
+#include "util/cpu.h"
 
 namespace felt {
 namespace {
@@ -525,6 +526,23 @@ TEST_F(ConformanceBackends, CompiledKernelsGiveTheInterpretersBits) {
     ASSERT_TRUE(std::memcmp(&want[i], &got[i], 4) == 0 || (std::isnan(want[i]) && std::isnan(got[i])))
         << op_name(i / n) << "(" << x_[i % n] << ", " << y_[i % n] << ", " << z_[i % n] << "): compiled " << got[i]
         << ", interpreter " << want[i];
+}
+
+// The interpreter's loops at AVX2 width (field/eval_batch.cpp) against the baseline's,
+// over whole batches and short ones (their vector epilogues).
+TEST_F(ConformanceBackends, TheInterpreterGivesTheSameBitsAtEveryWidth) {
+  SetUpTable();
+  set_simd_limit(Simd::Scalar);
+  BatchEvaluator baseline(tape_);
+  set_simd_limit(Simd::Avx512);
+  BatchEvaluator widest(tape_);
+  for (const size_t n : {x_.size(), size_t(1), size_t(13), size_t(133)}) {
+    const std::vector<float> want = run(baseline, tape_, 0, n), got = run(widest, tape_, 0, n);
+    for (size_t i = 0; i < want.size(); ++i)
+      ASSERT_TRUE(std::memcmp(&want[i], &got[i], 4) == 0 || (std::isnan(want[i]) && std::isnan(got[i])))
+          << op_name(i / n) << "(" << x_[i % n] << ", " << y_[i % n] << ", " << z_[i % n] << "), " << n
+          << " points: widest " << got[i] << ", baseline " << want[i];
+  }
 }
 
 TEST_F(ConformanceBackends, TapesPrunedForABoxGiveTheFullTapesBitsInIt) {
