@@ -408,9 +408,24 @@ void sample_grid(const GridData& grid, Interpolation interpolation, int order, c
         else sample_linear_scalar_dense(grid, x, y, z, n, out[0]);
         return;
       }
+      if (order == 1 && grid.components() == 1 && grid.outside() == Outside::Background && !grid.sparse()) {
+        const size_t done = sample_linear_gradient_scalar_dense_avx2(grid, x, y, z, n, out);  // eight lanes at a time
+        float* const rest[4] = {out[0] + done, out[1] + done, out[2] + done, out[3] + done};
+        sample_taps<2>(grid, order, x + done, y + done, z + done, n - done, rest);
+        return;
+      }
       sample_taps<2>(grid, order, x, y, z, n, out);
       return;
-    case Interpolation::Cubic: sample_taps<4>(grid, order, x, y, z, n, out); return;
+    case Interpolation::Cubic:
+      if (order == 0 && grid.components() == 1 && !grid.sparse() &&
+          (grid.outside() == Outside::Background || grid.outside() == Outside::Periodic)) {
+        const size_t done = sample_cubic_scalar_dense_avx2(grid, x, y, z, n, out[0]);  // eight lanes at a time
+        float* const rest = out[0] + done;
+        sample_taps<4>(grid, order, x + done, y + done, z + done, n - done, &rest);
+        return;
+      }
+      sample_taps<4>(grid, order, x, y, z, n, out);
+      return;
   }
 }
 

@@ -44,17 +44,24 @@ TEST(Cache, TrilinearReadReproducesTrilinearFunctionExactly) {
   }
 }
 
-// The eight-lane trilinear kernel (grid/sampler_avx2.cpp) against the scalar loop, point
-// by point (a batch of one point takes the scalar loop): every bit, over rotated grids,
-// axes of one cell, signed zeros in the data, and points inside, on the edges, outside,
-// infinite and NaN.
-TEST(Cache, Avx2TrilinearGivesTheScalarBitsLaneByLane) {
+// The eight-lane kernels (grid/sampler_avx2.cpp: trilinear values, with gradients, and
+// Catmull-Rom values) against the scalar loops, point by point (a batch of one point
+// takes the scalar loop): every bit, over rotated grids, the smallest grids they take,
+// axes of one cell, background and periodic outsides, signed zeros in the data, and
+// points inside, on the edges, outside, far away, infinite and NaN.
+TEST(Cache, Avx2KernelsGiveTheScalarBitsLaneByLane) {
   const Field x = identity();
   const Field wavy = sin(Field(3.0f) * component(x, 0)) * cos(Field(2.0f) * component(x, 1)) - length(x);
   const std::vector<Domain> domains = {
       Domain({-1, -1, -1}, {2, 2, 2}, {0.3f, -0.2f, 0.5f}, {0.1f, 0.1f, 0.1f}),
-      Domain({-1, -0.5f, -1}, {2, 0.1f, 2}, {0, 0, 0}, {0.25f, 0.1f, 0.125f}),  // one cell along y
-      Domain({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {1, 1, 1})};                      // one cell
+      Domain({-0.9f, -1, -0.8f}, {0.8f, 1, 1.2f}, {0, 0, 0}, {0.2f, 0.2f, 0.2f}),  // 4 x 5 x 6: the kernels' least
+      Domain({-1, -0.5f, -1}, {2, 0.1f, 2}, {0, 0, 0}, {0.25f, 0.1f, 0.125f}),     // one cell along y
+      Domain({0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {1, 1, 1})};                         // one cell
+  struct Kernel {
+    Interpolation interpolation;
+    int order;
+  };
+  const Kernel kernels[] = {{Interpolation::Linear, 0}, {Interpolation::Linear, 1}, {Interpolation::Cubic, 0}};
   for (const Domain& d : domains) {
     const GridRef sampled = sample_to_grid(wavy, d, 0.25f);
     auto g = std::make_shared<GridData>(d, 1, 0.25f);
@@ -71,20 +78,30 @@ TEST(Cache, Avx2TrilinearGivesTheScalarBitsLaneByLane) {
         px.push_back(p.x), py.push_back(p.y), pz.push_back(p.z);
       }
     }
-    const float odd[] = {NAN, INFINITY, -INFINITY, 0.0f, -0.0f, 1e30f};
+    const float odd[] = {NAN, INFINITY, -INFINITY, 0.0f, -0.0f, 1e30f, -7.3e6f};
     for (const float a : odd)
       for (const float b : odd) px.push_back(a), py.push_back(b), pz.push_back(0.5f);
     while (px.size() % 8) px.push_back(0.1f), py.push_back(0.2f), pz.push_back(0.3f);
     const size_t n = px.size();
-    std::vector<float> batch(n), one(n);
-    float* o = batch.data();
-    sample_grid(*g, Interpolation::Linear, 0, px.data(), py.data(), pz.data(), n, &o);
-    for (size_t i = 0; i < n; ++i) {
-      float* q = &one[i];
-      sample_grid(*g, Interpolation::Linear, 0, &px[i], &py[i], &pz[i], 1, &q);
-      ASSERT_EQ(std::memcmp(&batch[i], &one[i], 4), 0)
-          << "at (" << px[i] << ", " << py[i] << ", " << pz[i] << "): " << batch[i] << " in a batch, " << one[i]
-          << " alone, in " << d.describe();
+    for (const Outside outside : {Outside::Background, Outside::Periodic}) {
+      g->set_outside(outside);
+      for (const Kernel& k : kernels) {
+        const size_t outputs = k.order ? 4 : 1;
+        std::vector<float> batch(n * outputs), one(n * outputs);
+        std::vector<float*> b(outputs), o(outputs);
+        for (size_t c = 0; c < outputs; ++c) b[c] = batch.data() + c * n;
+        sample_grid(*g, k.interpolation, k.order, px.data(), py.data(), pz.data(), n, b.data());
+        for (size_t i = 0; i < n; ++i) {
+          for (size_t c = 0; c < outputs; ++c) o[c] = one.data() + c * n + i;
+          sample_grid(*g, k.interpolation, k.order, &px[i], &py[i], &pz[i], 1, o.data());
+          for (size_t c = 0; c < outputs; ++c)
+            ASSERT_EQ(std::memcmp(&batch[c * n + i], &one[c * n + i], 4), 0)
+                << "output " << c << " at (" << px[i] << ", " << py[i] << ", " << pz[i] << "): " << batch[c * n + i]
+                << " in a batch, " << one[c * n + i] << " alone, in " << d.describe() << ", "
+                << (k.interpolation == Interpolation::Cubic ? "cubic" : "linear") << " order " << k.order
+                << (outside == Outside::Periodic ? ", periodic" : "");
+        }
+      }
     }
   }
 }
