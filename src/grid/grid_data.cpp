@@ -162,34 +162,49 @@ const GridData::Bricks& GridData::patch_bricks() const {
     fine.nz = (np[2] + kBrick - 1) / kBrick;
     fine.lo.assign(size_t(fine.nx * fine.ny * fine.nz) * nc, INFINITY);
     fine.hi.assign(fine.lo.size(), -INFINITY);
-    // The cell a patch's tap t (0..3) reads along an axis, as the sampler's cubic taps do.
-    auto tap = [&](int a, int64_t p, int t) {
-      const int64_t i = p - 1 + t;
-      return periodic() ? ((i % n[a]) + n[a]) % n[a] : std::clamp<int64_t>(i, 0, n[a] - 1);
-    };
-    // Each z-row of bricks is one batch: it writes only its own bricks.
-    PerThread<int> none;
+    // The cells patch p's taps t = 0..3 read along each axis, as the sampler's cubic
+    // taps do.
+    std::vector<int64_t> taps[3];
+    for (int a = 0; a < 3; ++a)
+      for (int64_t p = 0; p < np[a]; ++p)
+        for (int t = 0; t < 4; ++t) {
+          const int64_t i = p - 1 + t;
+          taps[a].push_back(periodic() ? ((i % n[a]) + n[a]) % n[a] : std::clamp<int64_t>(i, 0, n[a] - 1));
+        }
+    // Each z-row of bricks is one batch: it writes only its own bricks. The Bernstein
+    // form is separable: per row of patches (pj, pk), each cell column i along x is
+    // transformed along y and z once (16 coefficients), and each patch then along x
+    // from its four columns' (not all 64 taps per patch, three times over).
+    PerThread<std::vector<float>> columns;
     std::atomic<bool> nan{false};
-    auto bound_row = [&](int&, int64_t bk, int64_t) {
-      float taps[64], bx_[64], by_[64], bz_[64];
+    auto bound_row = [&](std::vector<float>& yz, int64_t bk, int64_t) {
+      yz.resize(size_t(n[0]) * 16);
+      float t16[16], ty[16], bx_[4];
       for (int64_t pk = bk * kBrick; pk < std::min(np[2], (bk + 1) * kBrick); ++pk)
         for (int64_t pj = 0; pj < np[1]; ++pj)
-          for (int64_t pi = 0; pi < np[0]; ++pi) {
-            const size_t brick = size_t(((pk / kBrick) * fine.ny + pj / kBrick) * fine.nx + pi / kBrick) * nc;
-            for (size_t c = 0; c < nc; ++c) {
-              for (int tk = 0; tk < 4; ++tk)
-                for (int tj = 0; tj < 4; ++tj)
-                  for (int ti = 0; ti < 4; ++ti)
-                    taps[(tk * 4 + tj) * 4 + ti] = at(tap(0, pi, ti), tap(1, pj, tj), tap(2, pk, tk), int(c));
-              for (int r = 0; r < 16; ++r) to_bernstein(taps + 4 * r, 1, bx_ + 4 * r, 1);  // along x
-              for (int r = 0; r < 16; ++r)
-                to_bernstein(bx_ + (r / 4) * 16 + r % 4, 4, by_ + (r / 4) * 16 + r % 4, 4);  // y
-              for (int r = 0; r < 16; ++r) to_bernstein(by_ + r, 16, bz_ + r, 16);           // z
+          for (size_t c = 0; c < nc; ++c) {
+            const int64_t* tj = &taps[1][size_t(pj) * 4];
+            const int64_t* tk = &taps[2][size_t(pk) * 4];
+            for (int64_t i = 0; i < n[0]; ++i) {
+              for (int k = 0; k < 4; ++k)
+                for (int j = 0; j < 4; ++j) t16[k * 4 + j] = at(i, tj[j], tk[k], int(c));
+              for (int k = 0; k < 4; ++k) to_bernstein(t16 + 4 * k, 1, ty + 4 * k, 1);  // along y
+              float* out = &yz[size_t(i) * 16];
+              for (int j = 0; j < 4; ++j) to_bernstein(ty + j, 4, out + j, 4);  // along z
+            }
+            for (int64_t pi = 0; pi < np[0]; ++pi) {
+              const int64_t* ti = &taps[0][size_t(pi) * 4];
+              const size_t brick = size_t(((pk / kBrick) * fine.ny + pj / kBrick) * fine.nx + pi / kBrick) * nc;
               float lo = fine.lo[brick + c], hi = fine.hi[brick + c];
-              for (const float b : bz_) {
-                if (std::isnan(b)) nan = true;
-                lo = std::min(lo, b);
-                hi = std::max(hi, b);
+              for (int q = 0; q < 16; ++q) {
+                const float column[4] = {yz[size_t(ti[0]) * 16 + size_t(q)], yz[size_t(ti[1]) * 16 + size_t(q)],
+                                         yz[size_t(ti[2]) * 16 + size_t(q)], yz[size_t(ti[3]) * 16 + size_t(q)]};
+                to_bernstein(column, 1, bx_, 1);  // along x
+                for (const float b : bx_) {
+                  if (std::isnan(b)) nan = true;
+                  lo = std::min(lo, b);
+                  hi = std::max(hi, b);
+                }
               }
               fine.lo[brick + c] = lo;
               fine.hi[brick + c] = hi;
@@ -197,7 +212,7 @@ const GridData::Bricks& GridData::patch_bricks() const {
           }
     };
     // Isolated: this runs under call_once, and may be asked for from inside a parallel loop.
-    isolated([&] { for_each_batch(fine.nz, 1, none, bound_row); });
+    isolated([&] { for_each_batch(fine.nz, 1, columns, bound_row); });
     patches_.has_nan = nan;
     patches_.levels.push_back(std::move(fine));
     add_coarser_levels(patches_, nc);
