@@ -13,7 +13,9 @@
 #include "grid/cache.h"
 #include "math/hash_rng.h"
 #include "noise/noise_fields.h"
+#include "noise/noise_source.h"
 #include "noise/perlin.h"
+#include "noise/worley.h"
 #include "ratio.h"
 #include "util/parallel.h"
 
@@ -164,6 +166,45 @@ void N1_PerlinBatch(benchmark::State& state) {
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kPoints));
 }
 
+// N2: Worley noise (values and gradients, as grad() asks for them) through the leaf's
+// batches of 128 against the scalar search point by point; the same bits first.
+void N2_WorleyScalar(benchmark::State& state) {
+  const Points& p = points();
+  std::vector<float> out(4 * kPoints);
+  for (auto _ : state) {
+    for (size_t i = 0; i < kPoints; ++i) worley_noise(5, 4 * p.x[i], 4 * p.y[i], 4 * p.z[i], 1, &out[4 * i]);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kPoints));
+}
+
+void N2_WorleyBatch(benchmark::State& state) {
+  const Points& p = points();
+  const auto source = NoiseSource::get(NoiseKind::Worley, 5);
+  std::vector<float> x(kPoints), y(kPoints), z(kPoints), out(4 * kPoints);
+  for (size_t i = 0; i < kPoints; ++i) x[i] = 4 * p.x[i], y[i] = 4 * p.y[i], z[i] = 4 * p.z[i];
+  auto run = [&](size_t s, size_t n) {
+    float* o[4] = {out.data() + s, out.data() + kPoints + s, out.data() + 2 * kPoints + s,
+                   out.data() + 3 * kPoints + s};
+    source->eval(1, x.data() + s, y.data() + s, z.data() + s, n, o);
+  };
+  run(0, kPoints);
+  for (size_t i = 0; i < kPoints; ++i) {
+    float one[4];
+    worley_noise(5, x[i], y[i], z[i], 1, one);
+    for (size_t c = 0; c < 4; ++c)
+      check(std::memcmp(&out[c * kPoints + i], &one[c], sizeof(float)) == 0,
+            "N2: the batch kernel's bits differ from the scalar search's");
+  }
+  for (auto _ : state) {
+    for (size_t s = 0; s < kPoints; s += 128) run(s, std::min<size_t>(128, kPoints - s));
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kPoints));
+}
+
+BENCHMARK(N2_WorleyScalar)->Unit(benchmark::kMillisecond);
+BENCHMARK(N2_WorleyBatch)->Unit(benchmark::kMillisecond);
 BENCHMARK(N1_PerlinScalar)->Unit(benchmark::kMillisecond);
 BENCHMARK(N1_PerlinBatch)->Unit(benchmark::kMillisecond);
 BENCHMARK(B1_HandWritten)->Unit(benchmark::kMillisecond);
@@ -177,6 +218,8 @@ const RegisterRatio ratio_b3({"B3", "cachewrite 128^3: 1 thread / 2 threads (spe
                               "B3_Cachewrite/2/real_time", ">= 1.8", 1.8, false});
 const RegisterRatio ratio_n1({"N1", "Perlin over batches of 128 / the scalar kernel (speed-up)", "N1_PerlinScalar",
                               "N1_PerlinBatch", ">= 3", 3.0, false});
+const RegisterRatio ratio_n2({"N2", "Worley values and gradients over batches of 128 / the scalar search (speed-up)",
+                              "N2_WorleyScalar", "N2_WorleyBatch", ">= 3", 3.0, false});
 const RegisterRatio ratio_b4({"B4", "exact gradient / value of the same field (time)", "B4_FeltGradient",
                               "B1_FeltBatch", "<= 4", 4.0, true});
 

@@ -43,7 +43,7 @@ felt_layer(grid
   LAYERS field math util
   LIBS TBB::tbb OpenVDB::openvdb ${BLOSC_LIB})
 felt_layer(noise
-  SOURCES noise/perlin.cpp noise/perlin_batch.cpp noise/worley.cpp noise/noise_source.cpp noise/noise_fields.cpp noise/fft_noise.cpp
+  SOURCES noise/perlin.cpp noise/perlin_batch.cpp noise/worley.cpp noise/worley_batch.cpp noise/noise_source.cpp noise/noise_fields.cpp noise/fft_noise.cpp
   LAYERS grid field math util
   LIBS PkgConfig::FFTW3F)
 felt_layer(fluid

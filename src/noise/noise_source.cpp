@@ -60,7 +60,10 @@ void NoiseSource::eval(int order, const float* x, const float* y, const float* z
     }
     return;
   }
-  for (size_t i = 0; i < n; ++i) {
+  // Worley: values and gradients eight lanes at a time (the same bits), the rest and the
+  // Hessian point by point.
+  const size_t done = worley_noise_batch_avx2(seed_, order, x, y, z, n, out);
+  for (size_t i = done; i < n; ++i) {
     eval(x[i], y[i], z[i], order, tmp);
     for (int s = 0; s < k; ++s) out[s][i] = tmp[s];
   }

@@ -175,6 +175,52 @@ TEST(Worley, IsTheExactDistanceToTheNearestFeaturePoint) {
   }
 }
 
+// The eight-lane search (noise/worley_batch.cpp) against the scalar one, point by
+// point, values and gradients: ordinary, negative, on cell faces, at the 1e7 limit and
+// beyond, non-finite, on a feature point, and at lengths that leave every tail.
+TEST(Worley, BatchKernelGivesTheScalarBitsLaneByLane) {
+  for (uint32_t seed : {0u, 3u}) {
+    const auto source = NoiseSource::get(NoiseKind::Worley, seed);
+    std::vector<float> x, y, z;
+    for (const Vec3& p : test::random_points(3000, -300, 300, 19 + seed))
+      x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
+    for (const Vec3& p : test::random_points(1000, -2, 2, 23)) x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
+    const float special[] = {0.0f,  -0.0f,        1.0f, -1.0f,    0.99999994f, -1e-30f, 1e7f,
+                             -1e7f, 1.0000001e7f, 3e9f, INFINITY, -INFINITY,   NAN,     2.5f};
+    for (float a : special)
+      for (float b : special) x.push_back(a), y.push_back(b), z.push_back(0.5f);
+    // The feature point of cell (0, 0, 0) itself: a distance of 0.
+    const uint32_t h = hash32(seed, 0u, 0u, 0u);
+    x.push_back(unit_float(mix32(h ^ 1u))), y.push_back(unit_float(mix32(h ^ 2u))),
+        z.push_back(unit_float(mix32(h ^ 3u)));
+    for (const Simd simd : {Simd::Avx2, Simd::Scalar}) {
+      set_simd_limit(simd);
+      for (const int order : {0, 1, 2}) {
+        const int k = leaf_output_count(1, order);
+        for (size_t n : {x.size(), size_t(7), size_t(8), size_t(9), size_t(23)}) {
+          std::vector<std::vector<float>> outs(static_cast<size_t>(k), std::vector<float>(n));
+          std::vector<float*> o;
+          for (auto& v : outs) o.push_back(v.data());
+          source->eval(order, x.data(), y.data(), z.data(), n, o.data());
+          for (size_t i = 0; i < n; ++i) {
+            float one[10];
+            worley_noise(seed, x[i], y[i], z[i], order, one);
+            for (int s = 0; s < k; ++s)
+              ASSERT_EQ(std::memcmp(&one[s], &outs[size_t(s)][i], sizeof(float)), 0)
+                  << "order " << order << " output " << s << " at " << x[i] << " " << y[i] << " " << z[i] << ": "
+                  << outs[size_t(s)][i] << " in a batch, " << one[s] << " alone (limit " << int(simd) << ")";
+          }
+        }
+      }
+    }
+    set_simd_limit(Simd::Avx512);
+  }
+  float at_feature[4];
+  const uint32_t h = hash32(3, 0u, 0u, 0u);
+  worley_noise(3, unit_float(mix32(h ^ 1u)), unit_float(mix32(h ^ 2u)), unit_float(mix32(h ^ 3u)), 1, at_feature);
+  EXPECT_EQ(at_feature[0], 0.0f);  // the case is exercised
+}
+
 TEST(FractalSum, EqualsEquation3_6TermByTerm) {
   const float f = 1.7f, fjump = 2.2f, r = 0.6f;
   Probe fs(fractal_sum(perlin(4), 4, f, fjump, r));
