@@ -9,6 +9,7 @@
 
 #include "field/evaluator.h"
 #include "field/prune.h"
+#include "grid/brick_plan.h"
 #include "grid/cache.h"
 #include "math/hash_rng.h"
 #include "ratio.h"
@@ -88,6 +89,32 @@ void X1_CachewritePruned(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(cache_csg(true)->data());
 }
 
+// Where X1's time goes: lowering the field to its tape, and the brick plan alone
+// (interval bounds of the regions, coarse to fine, and with pruning their tapes), with
+// the plan's counts: bricks to evaluate, the pruned tapes built, and the instructions a
+// brick's tape has on average.
+void X1_Compile(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(compile({csg_density()}).code.size());
+}
+
+void X1_Plan(benchmark::State& state) {
+  const Tape t = compile({csg_density()});
+  set_pruning_enabled(state.range(0) != 0);
+  BrickPlan plan;
+  for (auto _ : state) {
+    plan = plan_bricks(t, csg_domain(), 1, ValueClamp{});
+    benchmark::DoNotOptimize(plan.evaluate.data());
+  }
+  set_pruning_enabled(true);
+  double instructions = 0;
+  for (int64_t b = 0; b < plan.bricks(); ++b)
+    if (plan.evaluate[size_t(b)])
+      instructions += double((plan.tape[size_t(b)] ? *plan.tape[size_t(b)] : t).code.size());
+  state.counters["bricks"] = double(plan.evaluated);
+  state.counters["tapes"] = plan.pruned ? double(plan.pruned->size()) : 0;
+  state.counters["instr_per_brick"] = instructions / double(std::max<int64_t>(plan.evaluated, 1));
+}
+
 Image render_csg(bool prune) {
   set_pruning_enabled(prune);
   RenderInputs in;
@@ -120,6 +147,8 @@ void X2_RenderPruned(benchmark::State& state) {
 
 BENCHMARK(X1_CachewriteFullTape)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(X1_CachewritePruned)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(X1_Compile)->Unit(benchmark::kMillisecond);
+BENCHMARK(X1_Plan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(X2_RenderFullTape)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(X2_RenderPruned)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
