@@ -12,9 +12,11 @@
 
 #include <immintrin.h>
 
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 
+#include "util/avx2_lanes.h"
 #include "util/cpu.h"
 
 namespace felt {
@@ -105,15 +107,6 @@ __attribute__((target("avx2"))) inline __m256 in_cells8(__m256 q, int64_t cells)
 }
 __attribute__((target("avx2"))) inline __m256 in_cells8(__m256 u, __m256 v, __m256 w, const int64_t* n) {
   return _mm256_and_ps(_mm256_and_ps(in_cells8(u, n[0]), in_cells8(v, n[1])), in_cells8(w, n[2]));
-}
-
-// std::isfinite on every axis.
-__attribute__((target("avx2"))) inline __m256 finite8(__m256 q) {
-  const __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
-  return _mm256_cmp_ps(_mm256_and_ps(q, magnitude), _mm256_set1_ps(INFINITY), _CMP_LT_OQ);
-}
-__attribute__((target("avx2"))) inline __m256 finite8(__m256 u, __m256 v, __m256 w) {
-  return _mm256_and_ps(_mm256_and_ps(finite8(u), finite8(v)), finite8(w));
 }
 
 // linear_axis for n >= 2: taps i0, i0 + 1; weights 1 - f, f; their slopes -1, 1 where
@@ -241,7 +234,7 @@ __attribute__((target("avx2"))) size_t cubic_avx2(const GridData& g, const float
   for (; p + 8 <= n; p += 8) {
     const __m256 x = _mm256_loadu_ps(xs + p), y = _mm256_loadu_ps(ys + p), z = _mm256_loadu_ps(zs + p);
     __m256 u = index8(t, 0, x, y, z), v = index8(t, 1, x, y, z), w = index8(t, 2, x, y, z);
-    const __m256 inside = periodic ? finite8(u, v, w) : in_cells8(u, v, w, cells);
+    const __m256 inside = periodic ? within8(u, v, w, FLT_MAX) : in_cells8(u, v, w, cells);  // periodic: finite
     u = _mm256_and_ps(u, inside), v = _mm256_and_ps(v, inside), w = _mm256_and_ps(w, inside);
     const CubicAxis8 ax = periodic ? periodic_axis8(u, cells[0]) : cubic_axis8(u, cells[0]);
     const CubicAxis8 ay = periodic ? periodic_axis8(v, cells[1]) : cubic_axis8(v, cells[1]);

@@ -12,6 +12,7 @@
 #include <cfloat>
 
 #include "noise/perlin.h"
+#include "util/avx2_lanes.h"
 #include "util/cpu.h"
 
 namespace felt {
@@ -68,16 +69,13 @@ __attribute__((target("avx2"))) inline __m256i high16(__m256i pair) { return _mm
 
 __attribute__((target("avx2"))) size_t perlin_avx2(const int32_t* p, const float* xs, const float* ys, const float* zs,
                                                    size_t n, float* out) {
-  const __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
-  const __m256 largest = _mm256_set1_ps(FLT_MAX), one = _mm256_set1_ps(1);
+  const __m256 one = _mm256_set1_ps(1);
   size_t i = 0;
   for (; i + 8 <= n; i += 8) {
     __m256 x = _mm256_loadu_ps(xs + i), y = _mm256_loadu_ps(ys + i), z = _mm256_loadu_ps(zs + i);
     // The scalar kernel returns 0 where a coordinate is not finite; such lanes compute
     // on 0 here and are zeroed at the end.
-    const __m256 finite = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(_mm256_and_ps(x, magnitude), largest, _CMP_LE_OQ),
-                                                      _mm256_cmp_ps(_mm256_and_ps(y, magnitude), largest, _CMP_LE_OQ)),
-                                        _mm256_cmp_ps(_mm256_and_ps(z, magnitude), largest, _CMP_LE_OQ));
+    const __m256 finite = within8(x, y, z, FLT_MAX);
     x = _mm256_and_ps(x, finite);
     y = _mm256_and_ps(y, finite);
     z = _mm256_and_ps(z, finite);
@@ -192,16 +190,12 @@ __attribute__((target("avx2"))) inline __m256 dfade8(__m256 t) {
 __attribute__((target("avx2"))) size_t perlin_gradient_avx2(const int32_t* p, const float* xs, const float* ys,
                                                             const float* zs, size_t n, float* gx_out, float* gy_out,
                                                             float* gz_out) {
-  const __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
-  const __m256 largest = _mm256_set1_ps(FLT_MAX), one = _mm256_set1_ps(1);
+  const __m256 one = _mm256_set1_ps(1);
   const __m256 sign = _mm256_castsi256_ps(_mm256_set1_epi32(int(0x80000000u)));
   size_t i = 0;
   for (; i + 8 <= n; i += 8) {
     __m256 f[3] = {_mm256_loadu_ps(xs + i), _mm256_loadu_ps(ys + i), _mm256_loadu_ps(zs + i)};
-    const __m256 finite =
-        _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(_mm256_and_ps(f[0], magnitude), largest, _CMP_LE_OQ),
-                                    _mm256_cmp_ps(_mm256_and_ps(f[1], magnitude), largest, _CMP_LE_OQ)),
-                      _mm256_cmp_ps(_mm256_and_ps(f[2], magnitude), largest, _CMP_LE_OQ));
+    const __m256 finite = within8(f[0], f[1], f[2], FLT_MAX);
     __m256i cell[3];
     __m256 s[3], ds[3];
     for (int a = 0; a < 3; ++a) {

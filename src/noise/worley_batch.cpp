@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "noise/worley.h"
+#include "util/avx2_lanes.h"
 #include "util/cpu.h"
 
 namespace felt {
@@ -42,7 +43,6 @@ __attribute__((target("avx2"))) inline __m256 gap8(__m256 f, int d) {
 
 __attribute__((target("avx2"))) size_t worley_avx2(uint32_t seed, int order, const float* xs, const float* ys,
                                                    const float* zs, size_t n, float* const* out) {
-  const __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff)), limit = _mm256_set1_ps(1e7f);
   const __m256 zero = _mm256_setzero_ps();
   const __m256i vseed = _mm256_set1_epi32(int32_t(seed));
   size_t p = 0;
@@ -50,9 +50,7 @@ __attribute__((target("avx2"))) size_t worley_avx2(uint32_t seed, int order, con
     __m256 x = _mm256_loadu_ps(xs + p), y = _mm256_loadu_ps(ys + p), z = _mm256_loadu_ps(zs + p);
     // The scalar search returns zeros beyond |coordinate| 1e7 and at non-finite ones
     // (NaN fails the comparison too); those lanes search from 0 and are zeroed.
-    const __m256 valid = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(_mm256_and_ps(x, magnitude), limit, _CMP_LE_OQ),
-                                                     _mm256_cmp_ps(_mm256_and_ps(y, magnitude), limit, _CMP_LE_OQ)),
-                                       _mm256_cmp_ps(_mm256_and_ps(z, magnitude), limit, _CMP_LE_OQ));
+    const __m256 valid = within8(x, y, z, 1e7f);
     x = _mm256_and_ps(x, valid), y = _mm256_and_ps(y, valid), z = _mm256_and_ps(z, valid);
     const __m256 flx = _mm256_floor_ps(x), fly = _mm256_floor_ps(y), flz = _mm256_floor_ps(z);
     const __m256i cx = _mm256_cvttps_epi32(flx), cy = _mm256_cvttps_epi32(fly), cz = _mm256_cvttps_epi32(flz);
