@@ -30,6 +30,12 @@ Shadows shadows_named(const std::string& s) {
   throw Error("shadows must be \"exact\" or \"grid\", got \"" + s + "\"");
 }
 
+Integrator integrator_named(const std::string& s) {
+  if (s == "march") return Integrator::March;
+  if (s == "volpath") return Integrator::VolPath;
+  throw Error("integrator must be \"march\" or \"volpath\", got \"" + s + "\"");
+}
+
 Phase phase_named(const std::string& s, float g, float n, float mu) {
   if (s == "isotropic") return Phase::isotropic();
   if (s == "hg" || s == "henyey-greenstein") return Phase::henyey_greenstein(g);
@@ -94,8 +100,13 @@ void register_render_builtins(Registry& r) {
       "       samples = 4, shadows = \"exact\" | \"grid\", shadowstep = step, shadowres = 64, shadowdomain = bounds,\n"
       "       phase = \"isotropic\" | \"hg\" | \"ff\", g = 0, n = 1.1, mu = 3.5, backscatter = B (ff by (n, B) instead "
       "of mu),\n"
-      "       threshold = 0.001, frame = F (fills %04d in path), background = (0,0,0) (png only), seed = 0)\n"
+      "       threshold = 0.001, frame = F (fills %04d in path), background = (0,0,0) (png only), seed = 0,\n"
+      "       integrator = \"march\" | \"volpath\", spp = 16, maxdepth = 64, sky = (0,0,0))\n"
       "The march runs where camera rays cross `bounds`. EXR holds premultiplied RGBA (A = 1 - T).\n"
+      "integrator = \"volpath\" traces multiple scattering without bias (delta and ratio tracking against the\n"
+      "density's interval bounds): spp paths per pixel, at most maxdepth scatterings, albedo = scattering (clamped\n"
+      "to [0,1]), lights of irradiance 4 pi their colour, a constant sky lighting the volume (composite over a\n"
+      "background = sky to see it through the volume); kappa must be > 0. docs/rendering.md#volpath.\n"
       "felt run --width W --height H --step S -o PATH override the script; -o names one image, so a second\n"
       "render() onto the same file is an error (give -o a %04d pattern and each render() its own frame).\n"
       "Statistics of each render go to the error stream.";
@@ -125,7 +136,11 @@ void register_render_builtins(Registry& r) {
        unset_param("frame", I, "none"),
        optional_param("background", V, Vec3(0, 0, 0)),
        optional_param("seed", I, int64_t(0)),
-       unset_param("light", L, "none")},
+       unset_param("light", L, "none"),
+       optional_param("integrator", S, std::string("march")),
+       optional_param("spp", I, int64_t(16)),
+       optional_param("maxdepth", I, int64_t(64)),
+       optional_param("sky", V, Vec3(0, 0, 0))},
       Kind::Void, [](const CallArgs& a) {
         const RenderOverrides ov = a.render ? *a.render : RenderOverrides{};
         Camera cam = a.get("camera").as_camera();
@@ -153,6 +168,10 @@ void register_render_builtins(Registry& r) {
                       : phase_named(a.string("phase"), a.number("g"), a.number("n"), a.number("mu"));
         s.threshold = a.number("threshold");
         s.seed = uint32_t(a.integer("seed") & 0xffffffff);
+        s.integrator = integrator_named(a.string("integrator"));
+        s.spp = int(std::clamp<int64_t>(a.integer("spp"), 0, int64_t(1) << 30));
+        s.max_depth = int(std::clamp<int64_t>(a.integer("maxdepth"), 0, int64_t(1) << 30));
+        s.sky = a.vector("sky");
         s.progress = progress_enabled();
         if (ov.strips > 0) {
           s.strip = ov.strip;
@@ -201,6 +220,14 @@ void register_render_builtins(Registry& r) {
                       100.0 * double(stats.pruned_samples) / double(std::max<uint64_t>(stats.samples, 1)),
                       stats.compiled_density ? ", the density compiled" : "");
         (a.err ? *a.err : std::cerr) << line << std::flush;
+        if (s.integrator == Integrator::VolPath) {
+          std::snprintf(line, sizeof line,
+                        "render: volpath, %d paths a pixel: %.2f M tentative collisions, tracking efficiency %.2f, "
+                        "%llu majorant violations\n",
+                        s.spp, double(stats.tentative_collisions) * 1e-6, stats.tracking_efficiency,
+                        static_cast<unsigned long long>(stats.majorant_violations));
+          (a.err ? *a.err : std::cerr) << line << std::flush;
+        }
         if (ov.images) ov.images->push_back(std::move(img));
         return Value();
       });

@@ -1,6 +1,7 @@
 // Phase function evaluation, with the Fournier-Forand removable singularity handled.
 #include "render/phase.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "util/error.h"
@@ -91,6 +92,57 @@ double Phase::operator()(double cos_theta) const {
     case PhaseKind::FournierForand: return ff(n_, (3 - mu_) / 2, std::max((1 - cos_theta) / 2, 2.5e-9));
   }
   return 1.0;
+}
+
+PhaseSampler::PhaseSampler(const Phase& phase) : phase_(phase) {
+  if (phase.kind() != PhaseKind::FournierForand) return;
+  // Bin edges theta_i = pi (i / N)^3: the first bins a few 1e-10 wide, where the forward
+  // peak lives; each bin's mass 2 pi int p(theta) sin(theta) dtheta by Simpson's rule.
+  constexpr int kBins = 4096;
+  theta_.resize(kBins + 1);
+  cdf_.assign(kBins + 1, 0.0);
+  for (int i = 0; i <= kBins; ++i) theta_[size_t(i)] = kPi * std::pow(double(i) / kBins, 3);
+  auto f = [&](double t) { return 2 * kPi * phase.at_angle(t) * std::sin(t); };
+  for (int i = 0; i < kBins; ++i) {
+    const double a = theta_[size_t(i)], b = theta_[size_t(i) + 1];
+    cdf_[size_t(i) + 1] = cdf_[size_t(i)] + (b - a) / 6 * (f(a) + 4 * f(0.5 * (a + b)) + f(b));
+  }
+  const double total = cdf_.back();
+  for (double& c : cdf_) c /= total;
+}
+
+double PhaseSampler::value(double cos_theta) const {
+  return phase_.kind() == PhaseKind::Isotropic ? 1 / (4 * kPi) : phase_(cos_theta);
+}
+
+double PhaseSampler::sample(double u, double* weight) const {
+  *weight = 1;
+  switch (phase_.kind()) {
+    case PhaseKind::Isotropic: return 1 - 2 * u;
+    case PhaseKind::HenyeyGreenstein: {
+      const double g = phase_.g();
+      if (std::fabs(g) < 1e-3) {  // too near isotropic to invert stably: a uniform draw, weighed
+        const double c = 1 - 2 * u;
+        *weight = 4 * kPi * phase_(c);
+        return c;
+      }
+      const double q = (1 - g * g) / (1 - g + 2 * g * u);
+      return std::clamp((1 + g * g - q * q) / (2 * g), -1.0, 1.0);
+    }
+    case PhaseKind::FournierForand: {
+      // The bin u falls in, then theta uniform within it: the density over the sphere
+      // there is (its mass / its width) / (2 pi sin theta).
+      const size_t i = size_t(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin());
+      const size_t bin = std::clamp<size_t>(i, 1, cdf_.size() - 1) - 1;
+      const double a = theta_[bin], b = theta_[bin + 1], mass = cdf_[bin + 1] - cdf_[bin];
+      const double within = mass > 0 ? (u - cdf_[bin]) / mass : 0.5;
+      const double theta = a + std::clamp(within, 0.0, 1.0) * (b - a);
+      const double density = mass / (b - a) / (2 * kPi * std::max(std::sin(theta), 1e-300));
+      *weight = density > 0 ? phase_.at_angle(theta) / density : 0;
+      return std::cos(theta);
+    }
+  }
+  return 1 - 2 * u;
 }
 
 double Phase::backscatter_fraction() const {

@@ -1,6 +1,8 @@
 // Phase functions of appendix A: how much light scatters through an angle.
 #pragma once
 
+#include <vector>
+
 namespace felt {
 
 enum class PhaseKind { Isotropic, HenyeyGreenstein, FournierForand };
@@ -32,6 +34,25 @@ class Phase {
  private:
   PhaseKind kind_ = PhaseKind::Isotropic;
   double g_ = 0, n_ = 1.1, mu_ = 3.5;
+};
+
+// Draws scattering angles from a phase function: cos theta (theta measured from the
+// direction of travel) and the weight value / density the draw needs to be unbiased.
+// Isotropic and Henyey-Greenstein invert their distributions exactly (weight 1);
+// Fournier-Forand, which has no closed-form inverse, draws from a table of its
+// distribution over theta (bins packed toward its forward peak, uniform within a bin)
+// and weighs by the true value over the table's density, so it is unbiased too, with
+// weights within a few percent of 1.
+class PhaseSampler {
+ public:
+  explicit PhaseSampler(const Phase& phase);
+  // The normalised phase function (isotropic: 1 / (4 pi)).
+  double value(double cos_theta) const;
+  double sample(double u, double* weight) const;
+
+ private:
+  Phase phase_;
+  std::vector<double> theta_, cdf_;  // bin edges in theta, and the distribution at them
 };
 
 }  // namespace felt

@@ -31,7 +31,14 @@ enum class Shadows {
   Grid,   // precompute T_L per light on a grid over `shadow_domain` (the production path)
 };
 
+// Which estimator render() runs.
+enum class Integrator {
+  March,    // the notes' single-scattering march (A.22), the default
+  VolPath,  // unbiased multiple scattering by delta and ratio tracking (render/volpath.h)
+};
+
 struct RenderSettings {
+  Integrator integrator = Integrator::March;
   float kappa = 1;     // extinction coefficient
   float step = 0.01f;  // march step Delta s
   Sampling sampling = Sampling::Constant;
@@ -51,6 +58,11 @@ struct RenderSettings {
   // Render only strip `strip` of `strips`: horizontal strips of whole tile rows (16
   // pixels), the pieces of a farm render; each pixel has the bits of the whole render.
   int strip = 0, strips = 1;
+  // volpath: paths per pixel, scatterings per path at most, and the radiance of a
+  // constant environment lighting the volume.
+  int spp = 16;
+  int max_depth = 64;
+  Vec3 sky{0, 0, 0};
 };
 
 struct RenderInputs {
@@ -67,6 +79,11 @@ struct RenderStats {
   uint64_t pruned_samples = 0;    // and those a zone's pruned tape evaluated
   double empty_fraction = 0;      // share of the bounds' zones proven empty (and skipped)
   bool compiled_density = false;  // the density's full tape ran on the compiled backend
+  // volpath: tentative collisions of its trackers, those where the extinction exceeded
+  // the majorant (0 by construction: a debug count), and the mean extinction / majorant
+  // over them (the tracking efficiency).
+  uint64_t tentative_collisions = 0, majorant_violations = 0;
+  double tracking_efficiency = 0;
 };
 
 }  // namespace felt

@@ -13,6 +13,7 @@
 #include "render/integrator.h"
 #include "render/lights.h"
 #include "render/step_sampling.h"
+#include "render/volpath.h"
 #include "util/error.h"
 #include "util/parallel.h"
 #include "util/progress.h"
@@ -38,6 +39,13 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
   if (s.shadow_resolution < 2 || s.shadow_resolution > 2048)
     throw Error("render: shadow resolution must be between 2 and 2048");
   if (!(s.threshold >= 0 && s.threshold < 1)) throw Error("render: threshold must be in [0, 1)");
+  if (s.integrator == Integrator::VolPath) {
+    if (!(s.kappa > 0)) throw Error("render: integrator \"volpath\" needs kappa > 0 (it samples collisions)");
+    if (s.spp < 1 || s.spp > 1 << 20) throw Error("render: spp must be between 1 and 2^20");
+    if (s.max_depth < 1 || s.max_depth > 100000) throw Error("render: maxdepth must be between 1 and 100000");
+    for (int c = 0; c < 3; ++c)
+      if (!(s.sky[c] >= 0) || !std::isfinite(s.sky[c])) throw Error("render: sky must be finite and non-negative");
+  }
   // A march longer than 10^7 steps per ray is a mistake, not a render.
   const Vec3 l = s.bounds.lengths();
   if (double(length(l)) / double(s.step) > 1e7)
@@ -62,6 +70,62 @@ double expected_density_points(const Camera& camera, const std::vector<Light>& l
   return points * occupied;
 }
 
+Image blank_image(const Camera& camera) {
+  Image img;
+  img.width = camera.width();
+  img.height = camera.height();
+  img.rgba.assign(size_t(img.width) * size_t(img.height) * 4, 0.0f);
+  return img;
+}
+
+// A strip keeps its rows only.
+void keep_strip(Image& img, const RenderSettings& s, int row_begin, int row_end) {
+  if (s.strips <= 1) return;
+  img.rgba.erase(img.rgba.begin() + ptrdiff_t(row_end) * img.width * 4, img.rgba.end());
+  img.rgba.erase(img.rgba.begin(), img.rgba.begin() + ptrdiff_t(row_begin) * img.width * 4);
+  img.full_height = img.height;
+  img.y0 = row_begin;
+  img.height = row_end - row_begin;
+}
+
+Image render_volpath(const Camera& camera, const Tapes& tapes, const std::vector<Light>& lights,
+                     const RenderSettings& s, int row_begin, int row_end, RenderStats* stats) {
+  constexpr int kTile = VolPathIntegrator::kTile;
+  const auto start = Clock::now();
+  // The zones' bounds are the majorants (of about eight march steps, as the march's).
+  const EmptySpace zones(tapes.density, s.bounds, 8 * s.step);
+  const Majorants majorants(zones, s.bounds, s.kappa);
+  PerThread<VolPathWorker> workers([&] { return VolPathWorker(tapes, &zones, 0); });
+  Image img = blank_image(camera);
+  const VolPathIntegrator integrator(camera, lights, s, majorants);
+  const int tiles_x = (img.width + kTile - 1) / kTile, first_tile_row = row_begin / kTile;
+  const int tiles = tiles_x * ((row_end - row_begin + kTile - 1) / kTile);
+  Progress progress("render", tiles, s.progress);
+  for_each_batch(
+      tiles, 1, workers,
+      [&](VolPathWorker& w, int64_t t, int64_t) {
+        integrator.shade_tile(w, int(t % tiles_x), first_tile_row + int(t / tiles_x), img);
+      },
+      &progress);
+  keep_strip(img, s, row_begin, row_end);
+  if (stats) {
+    stats->empty_fraction = zones.empty_fraction();
+    stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    double efficiency = 0;
+    for (const VolPathWorker& w : workers) {
+      stats->field_seconds += w.density.seconds + w.colors.seconds;
+      stats->samples += w.density.samples;
+      stats->constant_samples += w.density.constant_samples;
+      stats->pruned_samples += w.density.pruned_samples;
+      stats->tentative_collisions += w.tentative;
+      stats->majorant_violations += w.violations;
+      efficiency += w.efficiency_sum;
+    }
+    stats->tracking_efficiency = efficiency / double(std::max<uint64_t>(stats->tentative_collisions, 1));
+  }
+  return img;
+}
+
 }  // namespace
 
 Image render(const Camera& camera, const RenderInputs& in, const std::vector<Light>& lights, const RenderSettings& s,
@@ -76,6 +140,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
                    "a " + std::to_string(camera.width()) + "x" + std::to_string(camera.height()) + " image");
   const auto start = Clock::now();
   Tapes tapes{compile({in.density}), compile({in.emission, in.scattering})};
+  if (s.integrator == Integrator::VolPath) return render_volpath(camera, tapes, lights, s, row_begin, row_end, stats);
   // Zones of about eight march steps: fine enough to hug a cloud, coarse enough that a
   // ray crosses few of them.
   std::optional<EmptySpace> empty;
@@ -88,10 +153,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   std::vector<GridRef> shadow_grids;
   if (s.shadows == Shadows::Grid && !lights.empty()) shadow_grids = bake_shadow_grids(lights, s, skip, workers);
 
-  Image img;
-  img.width = camera.width();
-  img.height = camera.height();
-  img.rgba.assign(size_t(img.width) * size_t(img.height) * 4, 0.0f);
+  Image img = blank_image(camera);
   const PacketIntegrator integrator(camera, lights, s, tapes, shadow_grids, skip);
   const int tiles_x = (img.width + kTile - 1) / kTile, first_tile_row = row_begin / kTile;
   const int tiles = tiles_x * ((row_end - row_begin + kTile - 1) / kTile);
@@ -102,13 +164,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
         integrator.shade_tile(w, int(t % tiles_x), first_tile_row + int(t / tiles_x), img);
       },
       &progress);
-  if (s.strips > 1) {  // keep the strip's rows only
-    img.rgba.erase(img.rgba.begin() + ptrdiff_t(row_end) * img.width * 4, img.rgba.end());
-    img.rgba.erase(img.rgba.begin(), img.rgba.begin() + ptrdiff_t(row_begin) * img.width * 4);
-    img.full_height = img.height;
-    img.y0 = row_begin;
-    img.height = row_end - row_begin;
-  }
+  keep_strip(img, s, row_begin, row_end);
   if (stats) {
     stats->empty_fraction = empty ? empty->empty_fraction() : 0.0;
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -78,3 +78,18 @@ def test_render_returns_the_image():
     assert os.path.getsize("sphere.exr") > 0 and np.array_equal(img, again)
     with pytest.raises(felt.Error):
         felt.render(cam, density, bounds, "sphere.tiff")
+
+
+def test_volpath_renders_multiple_scattering_brighter_than_one():
+    # The same white ball under a sun, volpath with one scattering and with many: more
+    # scatterings only add light, and the opaque middle is opaque either way.
+    cam = felt.camera((0, 0, 4), (0, 0, 0), (0, 1, 0), 40, 16, 12)
+    density = 5 * felt.mask(felt.sphere((0, 0, 0), 1))
+    bounds = felt.Domain((-1.2, -1.2, -1.2), (2.4, 2.4, 2.4), cell_size=0.1)
+    sun = felt.directionallight((0, -1, -1), (1, 1, 1))
+    once = felt.render(cam, density, bounds, light=sun, step=0.05, integrator="volpath", spp=16, maxdepth=1)
+    many = felt.render(cam, density, bounds, light=sun, step=0.05, integrator="volpath", spp=16, maxdepth=64)
+    assert once.shape == (12, 16, 4) and once[6, 8, 3] > 0.9
+    assert many[..., :3].sum() > 1.5 * once[..., :3].sum()
+    with pytest.raises(felt.Error):
+        felt.render(cam, density, bounds, light=sun, integrator="pathtracer")

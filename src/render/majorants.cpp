@@ -1,0 +1,106 @@
+// Dilated zone majorants and the 3D DDA that reads them along a ray.
+#include "render/majorants.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/ray_box.h"
+#include "util/error.h"
+
+namespace felt {
+
+Majorants::Majorants(const EmptySpace& zones, const Domain& bounds, float kappa) : bounds_(bounds) {
+  const Vec3 L = bounds.lengths();
+  for (int a = 0; a < 3; ++a) {
+    zones_[a] = zones.zones()[a];
+    zone_[a] = L[a] / float(zones_[a]);  // EmptySpace's own zone lengths
+  }
+  const std::vector<Bound>& b = zones.zone_bounds();
+  const int64_t nx = zones_[0], ny = zones_[1], nz = zones_[2];
+  // The upper bound per zone (0 below zero: the march and the trackers read a negative
+  // or NaN density as 0), then the largest over each zone's neighbourhood.
+  std::vector<float> hi(b.size());
+  for (size_t z = 0; z < b.size(); ++z) {
+    if (std::isinf(b[z].v.hi) || std::isnan(b[z].v.hi))
+      throw Error(
+          "render: integrator \"volpath\" needs a finite bound of the density over every part of the bounds, and "
+          "interval arithmetic finds none for this density somewhere (a division by something that may be 0, a "
+          "log of something that may be 0, an unbounded pow); clamp it (min(density, D)) or use the march");
+    hi[z] = std::max(b[z].v.hi, 0.0f);
+  }
+  majorant_.resize(b.size());
+  for (int64_t k = 0; k < nz; ++k)
+    for (int64_t j = 0; j < ny; ++j)
+      for (int64_t i = 0; i < nx; ++i) {
+        float m = 0;
+        for (int64_t c = std::max<int64_t>(k - 1, 0); c <= std::min(k + 1, nz - 1); ++c)
+          for (int64_t r = std::max<int64_t>(j - 1, 0); r <= std::min(j + 1, ny - 1); ++r)
+            for (int64_t q = std::max<int64_t>(i - 1, 0); q <= std::min(i + 1, nx - 1); ++q)
+              m = std::max(m, hi[size_t((c * ny + r) * nx + q)]);
+        // Rounded up: kappa * m in float may round below the product.
+        const float mu = m > 0 ? std::nextafter(kappa * m, INFINITY) : 0.0f;
+        majorant_[size_t((k * ny + j) * nx + i)] = mu;
+        largest_ = std::max(largest_, mu);
+      }
+  if (std::isinf(largest_))
+    throw Error("render: kappa times the density's bound overflows a float somewhere in the bounds");
+}
+
+bool Majorants::Walk::begin(const Majorants& m, const Vec3& o, const Vec3& d, float t0, float t1) {
+  m_ = &m;
+  done_ = true;
+  rest_ = false;
+  start_ = t0;
+  float ta, tb;
+  if (!intersect(m.bounds_, {o, d}, ta, tb)) return false;
+  const float s0 = std::max(t0, ta);
+  s1_ = std::min(t1, tb);
+  if (!(s1_ > s0)) return false;
+  start_ = t_ = s0;
+  done_ = false;
+  // Zone coordinates q(t) = qo + t qd, as EmptySpace's.
+  const Vec3 lo = m.bounds_.to_local(o), ld = d * m.bounds_.rotation();
+  for (int a = 0; a < 3; ++a) {
+    qo_[a] = lo[a] / m.zone_[a];
+    qd_[a] = ld[a] / m.zone_[a];
+    cell_[a] = std::clamp<int64_t>(int64_t(std::floor(qo_[a] + s0 * qd_[a])), 0, m.zones_[a] - 1);
+    step_[a] = qd_[a] > 0 ? 1 : (qd_[a] < 0 ? -1 : 0);
+    delta_[a] = step_[a] != 0 ? 1 / std::fabs(qd_[a]) : INFINITY;
+    next_[a] = step_[a] > 0   ? (float(cell_[a] + 1) - qo_[a]) / qd_[a]
+               : step_[a] < 0 ? (float(cell_[a]) - qo_[a]) / qd_[a]
+                              : INFINITY;
+  }
+  return true;
+}
+
+bool Majorants::Walk::next(float* end, float* mu) {
+  if (done_) return false;
+  if (rest_) {  // left the zones early (rounding): the rest of the ray gets the largest
+    done_ = true;
+    *end = s1_;
+    *mu = m_->largest_;
+    return true;
+  }
+  const int64_t* n = m_->zones_;
+  *mu = m_->majorant_[size_t((cell_[2] * n[1] + cell_[1]) * n[0] + cell_[0])];
+  // Along the zones while the majorant stays the same.
+  for (;;) {
+    const int a = next_[0] <= next_[1] ? (next_[0] <= next_[2] ? 0 : 2) : (next_[1] <= next_[2] ? 1 : 2);
+    const float exit = std::min(std::max(next_[a], t_), s1_);
+    t_ = exit;
+    *end = exit;
+    if (exit >= s1_) {
+      done_ = true;
+      return true;
+    }
+    cell_[a] += step_[a];
+    next_[a] += delta_[a];
+    if (cell_[a] < 0 || cell_[a] >= n[a]) {
+      rest_ = true;
+      return true;
+    }
+    if (m_->majorant_[size_t((cell_[2] * n[1] + cell_[1]) * n[0] + cell_[0])] != *mu) return true;
+  }
+}
+
+}  // namespace felt

@@ -1,0 +1,54 @@
+// Piecewise-constant majorants of the extinction along rays, for delta and ratio
+// tracking (render/volpath.h): kappa times the interval upper bound of the density over
+// each zone of render/empty_space.h (docs/engine.md#regions-of-space), taken over the
+// zone and its 26 neighbours. A zone's bound holds at every point of its padded box; a
+// point that a ray's float arithmetic puts a little across a zone's face lies in a
+// neighbour, whose bound the dilation includes, so the majorant is never below the
+// extinction at any point a tracker samples (the renderer counts it: RenderStats).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "math/domain.h"
+#include "render/empty_space.h"
+
+namespace felt {
+
+class Majorants {
+ public:
+  // Throws felt::Error where a zone's bound is infinite (a density interval arithmetic
+  // cannot bound, such as 1 / x near 0): no tracker can be unbiased there.
+  Majorants(const EmptySpace& zones, const Domain& bounds, float kappa);
+
+  // A walk along o + t d, t in [t0, t1] inside the bounds, zone by zone (a 3D DDA),
+  // made as a tracker needs it: most scattered rays collide within a few zones.
+  class Walk {
+   public:
+    // From the ray's entry into the bounds (`start()`); false if it misses them.
+    bool begin(const Majorants& m, const Vec3& o, const Vec3& d, float t0, float t1);
+    float start() const { return start_; }
+    // The next run of zones of one majorant: it ends at *end and has majorant *mu (0:
+    // empty, to be crossed without sampling); false when the walk has left the bounds.
+    bool next(float* end, float* mu);
+
+   private:
+    const Majorants* m_ = nullptr;
+    float qo_[3], qd_[3], next_[3], delta_[3];
+    int64_t cell_[3];
+    int step_[3];
+    float t_ = 0, s1_ = 0, start_ = 0;
+    bool done_ = true, rest_ = false;  // rest_: rounding left the zones early
+  };
+
+  float largest() const { return largest_; }
+
+ private:
+  Domain bounds_;
+  int64_t zones_[3];
+  Vec3 zone_;                    // zone lengths along the bounds' axes
+  std::vector<float> majorant_;  // per zone, x fastest: kappa times the dilated upper bound
+  float largest_ = 0;
+};
+
+}  // namespace felt

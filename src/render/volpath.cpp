@@ -1,0 +1,262 @@
+// Delta tracking, ratio tracking and next-event estimation, a tile's paths at a time.
+#include "render/volpath.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "math/hash_rng.h"
+#include "render/lights.h"
+
+namespace felt {
+
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+float max_component(const Vec3& v) { return std::max({v.x, v.y, v.z}); }
+
+// Any unit vector perpendicular to the unit d, and a third completing the frame.
+void frame_of(const Vec3& d, Vec3& e1, Vec3& e2) {
+  e1 = std::fabs(d.x) < 0.9f ? normalize(cross(d, Vec3(1, 0, 0))) : normalize(cross(d, Vec3(0, 1, 0)));
+  e2 = cross(d, e1);
+}
+
+}  // namespace
+
+VolPathIntegrator::VolPathIntegrator(const Camera& camera, const std::vector<Light>& lights,
+                                     const RenderSettings& settings, const Majorants& majorants)
+    : cam_(camera), lights_(lights), s_(settings), majorants_(majorants), phase_(settings.phase) {}
+
+float VolPathIntegrator::random(Track& t) const { return unit_float(hash32(t.key, t.dim++)); }
+
+bool VolPathIntegrator::start(Track& t, const Vec3& o, const Vec3& d, float t1) const {
+  t.o = o;
+  t.d = d;
+  if (!t.walk.begin(majorants_, o, d, 0.0f, t1)) return false;
+  t.t = t.walk.start();
+  t.end = t.t;
+  t.mu = 0;
+  return true;
+}
+
+bool VolPathIntegrator::next_tentative(Track& t) const {
+  // Exponential flights at each run's majorant; a flight past a run's end restarts at
+  // the end (the exponential is memoryless).
+  for (;;) {
+    if (t.mu > 0) {
+      const float u = unit_float(hash32(t.key, t.dim++));
+      const float at = t.t - std::log(1.0f - u) / t.mu;
+      if (at < t.end) {
+        t.t = at;
+        return true;
+      }
+    }
+    t.t = t.end;
+    if (!t.walk.next(&t.end, &t.mu)) return false;
+  }
+}
+
+void VolPathIntegrator::extinction(VolPathWorker& w, size_t n) const {
+  w.rho.resize(n);
+  float* o = w.rho.data();
+  // Every point is looked up in the zones: constant ones give their value, others
+  // their pruned tape (the same bits as the full tape).
+  w.everywhere.resize(n, 1);
+  w.density.eval(w.x.data(), w.y.data(), w.z.data(), n, &o, w.everywhere.data());
+  for (size_t i = 0; i < n; ++i) w.rho[i] = s_.kappa * std::max(0.0f, w.rho[i]);  // NaN reads as 0, as in the march
+}
+
+float VolPathIntegrator::phase(float cos_theta) const { return float(phase_.value(double(cos_theta))); }
+
+Vec3 VolPathIntegrator::sample_phase(Track& t, const Vec3& d, float* weight) const {
+  const float u1 = random(t), u2 = random(t);
+  double w;
+  const float c = float(phase_.sample(double(u1), &w));
+  *weight = float(w);
+  const float sn = std::sqrt(std::max(0.0f, 1 - c * c)), phi = 2 * kPi * u2;
+  Vec3 e1, e2;
+  frame_of(d, e1, e2);
+  return normalize(e1 * (sn * std::cos(phi)) + e2 * (sn * std::sin(phi)) + d * c);
+}
+
+void VolPathIntegrator::track_shadows(VolPathWorker& w) const {
+  for (;;) {
+    w.x.clear(), w.y.clear(), w.z.clear(), w.owner.clear();
+    for (size_t i = 0; i < w.shadows.size(); ++i) {
+      VolPathWorker::Shadow& sh = w.shadows[i];
+      if (!sh.alive) continue;
+      if (!next_tentative(sh.track)) {  // out of the medium: what is left arrives
+        sh.alive = false;
+        if (sh.camera) w.sum_T[sh.path] += double(sh.T);
+        else w.paths[sh.path].L += sh.weight * sh.T;
+        continue;
+      }
+      const Vec3 p = sh.track.o + sh.track.d * sh.track.t;
+      w.x.push_back(p.x), w.y.push_back(p.y), w.z.push_back(p.z);
+      w.owner.push_back(uint32_t(i));
+    }
+    const size_t n = w.owner.size();
+    if (n == 0) break;
+    extinction(w, n);
+    for (size_t k = 0; k < n; ++k) {
+      VolPathWorker::Shadow& sh = w.shadows[w.owner[k]];
+      const float ratio = w.rho[k] / sh.track.mu;
+      ++w.tentative;
+      w.efficiency_sum += double(ratio);
+      if (ratio > 1) ++w.violations;
+      sh.T *= std::max(0.0f, 1 - ratio);
+      // Russian roulette on a faint transmittance: unbiased, and it ends long rays.
+      if (sh.T < 0.1f) {
+        if (random(sh.track) < 0.5f) {
+          sh.alive = false;  // absorbed: adds nothing
+        } else {
+          sh.T *= 2;
+        }
+      }
+    }
+  }
+  w.shadows.clear();
+}
+
+void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img) const {
+  const int x0 = tx * kTile, y0 = ty * kTile;
+  const int x1 = std::min(x0 + kTile, img.width), y1 = std::min(y0 + kTile, img.height);
+  const int tw = x1 - x0;
+  const size_t pixels = size_t(tw) * size_t(y1 - y0);
+  w.sum_rgb.assign(3 * pixels, 0.0);
+  w.sum_T.assign(pixels, 0.0);
+  for (int sample = 0; sample < s_.spp; ++sample) {
+    w.paths.clear();
+    w.shadows.clear();
+    // Camera paths, jittered within their pixels, and the camera rays' transmittance.
+    for (size_t q = 0; q < pixels; ++q) {
+      const int px = x0 + int(q % size_t(tw)), py = y0 + int(q / size_t(tw));
+      VolPathWorker::Path path;
+      path.pixel = q;
+      path.track.key = hash32(s_.seed, uint32_t(py * 65536 + px), uint32_t(sample));
+      const float jx = random(path.track), jy = random(path.track);
+      const Ray ray = cam_.ray(float(px) + jx, float(py) + jy);
+      if (!start(path.track, ray.origin, ray.direction, INFINITY)) {
+        w.sum_T[q] += 1;  // no medium on this ray
+        continue;
+      }
+      VolPathWorker::Shadow camera;
+      camera.track = path.track;
+      camera.track.key = hash32(path.track.key, 0xffffffffu);
+      camera.track.dim = 0;
+      camera.path = q;
+      camera.camera = true;
+      w.shadows.push_back(camera);
+      w.paths.push_back(path);
+    }
+    track_shadows(w);
+    bool any = !w.paths.empty();
+    while (any) {
+      // Every live path to its next tentative collision.
+      w.x.clear(), w.y.clear(), w.z.clear(), w.owner.clear();
+      for (size_t i = 0; i < w.paths.size(); ++i) {
+        VolPathWorker::Path& path = w.paths[i];
+        if (!path.alive) continue;
+        if (!next_tentative(path.track)) {  // left the medium: the sky, seen after a scattering
+          path.alive = false;
+          if (path.depth > 0) path.L += hadamard(path.beta, s_.sky);
+          continue;
+        }
+        const Vec3 p = path.track.o + path.track.d * path.track.t;
+        w.x.push_back(p.x), w.y.push_back(p.y), w.z.push_back(p.z);
+        w.owner.push_back(uint32_t(i));
+      }
+      const size_t n = w.owner.size();
+      if (n == 0) break;
+      extinction(w, n);
+      // Real collisions with probability extinction / majorant; the rest are null.
+      w.hits.clear();
+      for (size_t k = 0; k < n; ++k) {
+        VolPathWorker::Path& path = w.paths[w.owner[k]];
+        const float ratio = w.rho[k] / path.track.mu;
+        ++w.tentative;
+        w.efficiency_sum += double(ratio);
+        if (ratio > 1) ++w.violations;
+        if (random(path.track) < ratio) w.hits.push_back(uint32_t(k));
+      }
+      // Emission and albedo where they collided, in one batch (the points compacted).
+      const size_t m = w.hits.size();
+      for (size_t h = 0; h < m; ++h) {
+        const size_t k = w.hits[h];
+        w.x[h] = w.x[k], w.y[h] = w.y[k], w.z[h] = w.z[k];
+      }
+      float* co[6];
+      for (int c = 0; c < 6; ++c) {
+        w.c[c].resize(m);
+        co[c] = w.c[c].data();
+      }
+      w.colors.eval(w.x.data(), w.y.data(), w.z.data(), m, co);
+      for (size_t h = 0; h < m; ++h) {
+        VolPathWorker::Path& path = w.paths[w.owner[w.hits[h]]];
+        const Vec3 p(w.x[h], w.y[h], w.z[h]);
+        const Vec3 emission(w.c[0][h], w.c[1][h], w.c[2][h]);
+        const Vec3 albedo(std::clamp(w.c[3][h], 0.0f, 1.0f), std::clamp(w.c[4][h], 0.0f, 1.0f),
+                          std::clamp(w.c[5][h], 0.0f, 1.0f));
+        // Emission per unit length emission * density over extinction kappa * density:
+        // the collision estimator's weight.
+        path.L += hadamard(path.beta, emission) * (1 / s_.kappa);
+        if (path.depth + 1 > s_.max_depth) {
+          path.alive = false;
+          continue;
+        }
+        const Vec3 through = hadamard(path.beta, albedo);
+        // Next-event estimation toward each light (irradiance 4 pi its colour).
+        for (size_t li = 0; li < lights_.size(); ++li) {
+          const Light& l = lights_[li];
+          const Vec3 to = toward_light(l, p);
+          const float reach = l.kind == Light::Kind::Point ? length(l.position - p) : INFINITY;
+          VolPathWorker::Shadow sh;
+          sh.weight = hadamard(through, l.color) * (4 * kPi * phase(dot(to, path.track.d)));
+          sh.path = w.owner[w.hits[h]];
+          sh.track.key = hash32(path.track.key, path.track.dim, uint32_t(li));
+          if (max_component(sh.weight) <= 0) continue;
+          if (!start(sh.track, p, to, reach)) {
+            path.L += sh.weight;  // nothing between the point and the light
+            continue;
+          }
+          w.shadows.push_back(sh);
+        }
+        // Scatter: the albedo's share continues, in a direction drawn from the phase.
+        ++path.depth;
+        path.beta = through;
+        if (path.depth >= 3) {
+          const float survive = std::min(1.0f, std::max(max_component(path.beta), 0.05f));
+          if (random(path.track) >= survive) {
+            path.alive = false;
+            continue;
+          }
+          path.beta = path.beta * (1 / survive);
+        }
+        if (!(max_component(path.beta) > 0)) {
+          path.alive = false;
+          continue;
+        }
+        float weight;
+        const Vec3 d = sample_phase(path.track, path.track.d, &weight);
+        path.beta = path.beta * weight;
+        if (!start(path.track, p, d, INFINITY)) {
+          path.alive = false;  // no medium ahead: it sees the sky at once
+          path.L += hadamard(path.beta, s_.sky);
+        }
+      }
+      track_shadows(w);
+      any = false;
+      for (const VolPathWorker::Path& path : w.paths) any |= path.alive;
+    }
+    for (const VolPathWorker::Path& path : w.paths)
+      for (int c = 0; c < 3; ++c) w.sum_rgb[3 * path.pixel + size_t(c)] += double(path.L[c]);
+  }
+  const double inv = 1.0 / double(s_.spp);
+  for (size_t q = 0; q < pixels; ++q) {
+    float* px = img.pixel(x0 + int(q % size_t(tw)), y0 + int(q / size_t(tw)));
+    for (int c = 0; c < 3; ++c) px[c] = float(w.sum_rgb[3 * q + size_t(c)] * inv);
+    px[3] = float(1 - w.sum_T[q] * inv);
+  }
+}
+
+}  // namespace felt

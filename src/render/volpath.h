@@ -1,0 +1,112 @@
+// The physically based integrator, render(..., integrator = "volpath"): an unbiased
+// estimator of the volume rendering equation with multiple scattering
+// (docs/rendering.md#volpath). Free flights by delta tracking and transmittances toward
+// the lights by ratio tracking, both against the piecewise-constant majorants of
+// render/majorants.h (guaranteed by the density's interval bounds); the phase function
+// sampled (render/phase.h: isotropic and Henyey-Greenstein exactly, Fournier-Forand from
+// a table, weighted); Russian roulette; at most `max_depth` scatterings.
+//
+// The physical reading of the inputs: extinction kappa * density; single-scattering
+// albedo `scattering`, clamped to [0, 1] per channel; emitted radiance per unit length
+// `emission` * density (the march's own emission term), scattered like any other light;
+// a light of colour c gives irradiance 4 pi c, so that the march's unnormalised
+// isotropic P = 1 and this integrator's normalised 1 / (4 pi) light a medium alike;
+// `sky`, a constant environment's radiance, lights the volume from every direction. The
+// image holds premultiplied RGBA as the march's does: RGB the light the volume sends
+// toward the camera (the environment seen straight through it excluded), A = 1 - T of
+// the camera ray (estimated by ratio tracking), so compositing over a background of the
+// sky's radiance gives the whole picture.
+//
+// Paths are traced a tile at a time as a wavefront: every live path of a tile takes its
+// next tentative collision, their densities are evaluated in one batch, and so on; the
+// shadow rays a round spawns are tracked together the same way. Random numbers are hashes
+// of (seed, pixel, sample, dimension): the same bits on any thread count.
+#pragma once
+
+#include <vector>
+
+#include "render/camera.h"
+#include "render/density_eval.h"
+#include "render/image.h"
+#include "render/majorants.h"
+#include "render/march_worker.h"
+#include "render/render_settings.h"
+
+namespace felt {
+
+// One thread's evaluators and lanes.
+struct VolPathWorker {
+  DensityEval density;
+  TimedEval colors;
+  // Tracker state (paths, shadow rays) and the round's points.
+  struct Track {
+    Vec3 o, d;
+    float t = 0;                // where it is
+    float end = 0, mu = 0;      // the end and majorant of the run of zones it is in
+    Majorants::Walk walk;       // the runs ahead
+    uint32_t key = 0, dim = 0;  // its random numbers: hash32(key, dim++)
+  };
+  struct Path {
+    Track track;
+    Vec3 beta{1, 1, 1}, L;
+    int depth = 0;
+    size_t pixel = 0;  // in the tile
+    bool alive = true;
+  };
+  struct Shadow {
+    Track track;
+    Vec3 weight;  // what full transmission adds
+    float T = 1;
+    size_t path = 0;  // its path, or (camera transmittance) its pixel
+    bool camera = false;
+    bool alive = true;
+  };
+  std::vector<Path> paths;
+  std::vector<Shadow> shadows;
+  std::vector<uint32_t> owner, hits;
+  std::vector<uint8_t> everywhere;  // all ones: every point is looked up in the zones
+  std::vector<float> x, y, z, rho, c[6];
+  std::vector<double> sum_rgb, sum_T;  // per pixel of the tile, over its samples
+  // Statistics: tentative collisions, those where the extinction exceeded the majorant
+  // (never, by construction), and the sum of extinction / majorant over them.
+  uint64_t tentative = 0, violations = 0;
+  double efficiency_sum = 0;
+
+  VolPathWorker(const Tapes& t, const EmptySpace* zones, double expected_points)
+      : density(t.density, zones, expected_points), colors(t.colors) {}
+};
+
+class VolPathIntegrator {
+ public:
+  static constexpr int kTile = kTilePixels;
+
+  VolPathIntegrator(const Camera& camera, const std::vector<Light>& lights, const RenderSettings& settings,
+                    const Majorants& majorants);
+
+  // Traces the tile's paths, sample after sample, and writes its pixels.
+  void shade_tile(VolPathWorker& w, int tx, int ty, Image& img) const;
+
+ private:
+  using Track = VolPathWorker::Track;
+  float random(Track& t) const;
+  // A tracker from o along d over [0, t1] inside the bounds; false if it meets no medium.
+  bool start(Track& t, const Vec3& o, const Vec3& d, float t1) const;
+  // Moves a tracker to its next tentative collision; false when it leaves the medium.
+  bool next_tentative(Track& t) const;
+  // The extinction at the round's n points (owner[i] names the tracker).
+  void extinction(VolPathWorker& w, size_t n) const;
+  // Ratio-tracks every live shadow ray to its end, adding what reaches it.
+  void track_shadows(VolPathWorker& w) const;
+  // Normalised phase function value, and a direction drawn from it around d (with the
+  // weight value / density the draw needs: 1 where sampled exactly).
+  float phase(float cos_theta) const;
+  Vec3 sample_phase(Track& t, const Vec3& d, float* weight) const;
+
+  const Camera& cam_;
+  const std::vector<Light>& lights_;
+  const RenderSettings& s_;
+  const Majorants& majorants_;
+  PhaseSampler phase_;
+};
+
+}  // namespace felt

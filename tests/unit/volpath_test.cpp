@@ -1,0 +1,241 @@
+// The volpath integrator (render/volpath.h) against references it did not compute:
+// the white furnace, Beer-Lambert, the emission-only slab, the march for single
+// scattering, thread counts, and the majorant guarantee over every render.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "render/phase.h"
+#include "render/renderer.h"
+#include "util/error.h"
+#include "util/parallel.h"
+
+namespace felt {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Mean and standard error of the composite over a background of radiance `bg`
+// (RGB + (1 - A) bg), channel c, over every pixel: each pixel an independent estimate.
+struct Estimate {
+  double mean = 0, error = 0;
+};
+Estimate composite(const Image& img, int c, double bg) {
+  const size_t n = size_t(img.width) * size_t(img.height);
+  double sum = 0, sum2 = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double v = double(img.rgba[4 * i + size_t(c)]) + (1 - double(img.rgba[4 * i + 3])) * bg;
+    sum += v;
+    sum2 += v * v;
+  }
+  Estimate e;
+  e.mean = sum / double(n);
+  e.error = std::sqrt(std::max(0.0, sum2 / double(n) - e.mean * e.mean) / double(n - 1));
+  return e;
+}
+
+RenderSettings volpath(const Domain& bounds, int spp) {
+  RenderSettings s;
+  s.integrator = Integrator::VolPath;
+  s.bounds = bounds;
+  s.spp = spp;
+  s.max_depth = 100000;
+  return s;
+}
+
+const Domain& ball_bounds() {
+  static const Domain d({-0.35f, -0.35f, -0.35f}, {0.7f, 0.7f, 0.7f}, {0, 0, 0}, {0.05f, 0.05f, 0.05f});
+  return d;
+}
+
+// A ball of density `rho` with a noisy edge: any shape will do, as long as the medium
+// does not absorb.
+Field ball(float rho) {
+  const Field x = identity();
+  return Field(rho) * clamp(Field(8.0f) * (Field(0.3f) - length(x)) + Field(0.3f) * sin(Field(9.0f) * component(x, 0)),
+                            Field(0.0f), Field(1.0f));
+}
+
+TEST(VolPath, WhiteFurnaceRendersTheSkyEverywhere) {
+  // Albedo 1 under a sky of radiance 1: every pixel is 1, whatever the extinction.
+  const Camera cam = Camera::perspective({0.2f, 0.1f, 1.6f}, {0, 0, 0}, {0, 1, 0}, 30, 8, 8);
+  for (const float rho : {0.1f, 1.0f, 10.0f, 100.0f}) {
+    RenderInputs in;
+    in.density = ball(rho);
+    RenderSettings s = volpath(ball_bounds(), 48);
+    s.sky = Vec3(1, 1, 1);
+    RenderStats stats;
+    const Image img = render(cam, in, {}, s, &stats);
+    for (int c = 0; c < 3; ++c) {
+      const Estimate e = composite(img, c, 1.0);
+      EXPECT_NEAR(e.mean, 1.0, 3 * e.error + 1e-6) << "density " << rho << ", channel " << c;
+    }
+    EXPECT_EQ(stats.majorant_violations, 0u);
+    EXPECT_GT(stats.tentative_collisions, 0u);
+    if (rho >= 10) {  // the medium is seen: the camera rays' transmittance is not 1
+      double alpha = 0;
+      for (size_t i = 0; i < 64; ++i) alpha += img.rgba[4 * i + 3];
+      EXPECT_GT(alpha / 64, 0.15) << rho;
+    }
+  }
+}
+
+// A slab 0 <= z <= L seen along -z by an orthographic camera, as the march's tests use.
+const Domain& slab() {
+  static const Domain d({-1, -1, 0}, {2, 2, 0.8f}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  return d;
+}
+Camera slab_camera() { return Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 1.0f, 8, 8); }
+
+TEST(VolPath, AbsorbingAndEmittingSlabsAreBeerLambert) {
+  // Albedo 0: A = 1 - exp(-kappa rho L), and the emission C_E rho integrates to
+  // C_E / kappa (1 - exp(-kappa rho L)).
+  const float rho = 1.3f, kappa = 1.7f, L = 0.8f;
+  const Vec3 ce(0.5f, 1.0f, 0.25f);
+  RenderInputs in;
+  in.density = Field(rho);
+  in.emission = Field(ce);
+  in.scattering = Field(Vec3(0, 0, 0));
+  RenderSettings s = volpath(slab(), 256);
+  s.kappa = kappa;
+  RenderStats stats;
+  const Image img = render(slab_camera(), in, {}, s, &stats);
+  const double T = std::exp(-double(kappa) * rho * L);
+  double alpha = 0;
+  for (size_t i = 0; i < 64; ++i) alpha += img.rgba[4 * i + 3];
+  // The majorant is the density there, so each camera ray's estimate is 0 or 1.
+  EXPECT_NEAR(alpha / 64, 1 - T, 3 * std::sqrt(T * (1 - T) / (64 * 256)));
+  for (int c = 0; c < 3; ++c) {
+    const Estimate e = composite(img, c, 0.0);
+    EXPECT_NEAR(e.mean, ce[c] / kappa * (1 - T), 3 * e.error + 1e-6) << "channel " << c;
+    EXPECT_GT(e.error, 0.0);
+  }
+  EXPECT_EQ(stats.majorant_violations, 0u);
+}
+
+TEST(VolPath, OneScatteringConvergesToTheMarch) {
+  // A lit heterogeneous slab with maxdepth 1 and kappa 1: volpath's estimate of single
+  // scattering is the march's integral (isotropic P = 1 there, 1 / (4 pi) times a light
+  // of irradiance 4 pi here), which the march computes to its step's accuracy.
+  const Field x = identity();
+  RenderInputs in;
+  // Varying along the view only, so volpath's jittered pixels see what the march's
+  // centres do.
+  in.density = Field(0.9f) + Field(0.6f) * sin(Field(9.0f) * component(x, 2));
+  in.scattering = Field(Vec3(0.8f, 0.6f, 0.4f));
+  Light sun;
+  sun.direction = normalize(Vec3(-0.3f, -0.4f, -1.0f));
+  sun.color = Vec3(1.0f, 0.9f, 0.8f);
+  RenderSettings march;
+  march.bounds = slab();
+  march.step = 0.0005f;
+  march.threshold = 0;
+  // Every pixel sees the same (the slab varies along the view only, and the light rays
+  // leave through its top), so the march needs few.
+  const Image want = render(Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 1.0f, 2, 2), in, {sun}, march);
+  RenderSettings s = volpath(slab(), 512);
+  s.max_depth = 1;
+  RenderStats stats;
+  const Image got = render(slab_camera(), in, {sun}, s, &stats);
+  for (int c = 0; c < 3; ++c) {
+    double m = 0;
+    for (size_t i = 0; i < 4; ++i) m += want.rgba[4 * i + size_t(c)];
+    m /= 4;
+    EXPECT_NEAR(want.rgba[size_t(c)], m, 1e-6 * m);  // as said
+    const Estimate e = composite(got, c, 0.0);
+    EXPECT_NEAR(e.mean, m, 3 * e.error + 2e-3 * m) << "channel " << c;
+  }
+  EXPECT_EQ(stats.majorant_violations, 0u);
+}
+
+TEST(VolPath, SameBitsOnAnyThreadCount) {
+  RenderInputs in;
+  in.density = ball(6.0f);
+  in.scattering = Field(Vec3(0.9f, 0.7f, 0.5f));
+  in.emission = Field(Vec3(0.05f, 0.02f, 0.0f));
+  Light sun;
+  sun.direction = normalize(Vec3(-1, -0.8f, -0.6f));
+  RenderSettings s = volpath(ball_bounds(), 4);
+  s.sky = Vec3(0.2f, 0.3f, 0.5f);
+  s.phase = Phase::henyey_greenstein(0.4);
+  const Camera cam = Camera::perspective({0.2f, 0.1f, 1.6f}, {0, 0, 0}, {0, 1, 0}, 30, 40, 24);
+  set_thread_count(1);
+  const Image one = render(cam, in, {sun}, s);
+  set_thread_count(3);
+  const Image three = render(cam, in, {sun}, s);
+  set_thread_count(0);
+  const Image all = render(cam, in, {sun}, s);
+  ASSERT_EQ(one.rgba.size(), three.rgba.size());
+  EXPECT_EQ(std::memcmp(one.rgba.data(), three.rgba.data(), one.rgba.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(one.rgba.data(), all.rgba.data(), one.rgba.size() * sizeof(float)), 0);
+}
+
+TEST(VolPath, ForwardScatteringPhaseFunctionsAreSampledWithoutBias) {
+  // The furnace again with Henyey-Greenstein (sampled exactly) and Fournier-Forand
+  // (sampled uniformly, weighted): a phase function only redistributes light.
+  const Camera cam = Camera::perspective({0.2f, 0.1f, 1.6f}, {0, 0, 0}, {0, 1, 0}, 30, 8, 8);
+  for (const Phase& phase :
+       {Phase::henyey_greenstein(0.8), Phase::henyey_greenstein(-0.5), Phase::fournier_forand(1.1, 3.6)}) {
+    RenderInputs in;
+    in.density = ball(8.0f);
+    RenderSettings s = volpath(ball_bounds(), 48);
+    s.sky = Vec3(1, 1, 1);
+    s.phase = phase;
+    const Image img = render(cam, in, {}, s);
+    const Estimate e = composite(img, 0, 1.0);
+    EXPECT_NEAR(e.mean, 1.0, 3 * e.error + 1e-6) << "phase " << int(phase.kind()) << " g " << phase.g();
+  }
+}
+
+// The sampler's draws, weighted, against the phase function integrated over bins of
+// theta (packed toward the forward peak): sum of weights in a bin / draws estimates the
+// bin's share of the sphere's scattering, the integral of 2 pi p(theta) sin(theta).
+TEST(VolPath, PhaseSamplersDrawTheirPhaseFunctions) {
+  for (const Phase& phase : {Phase::isotropic(), Phase::henyey_greenstein(0.9), Phase::henyey_greenstein(-0.5),
+                             Phase::fournier_forand(1.05, 3.5), Phase::fournier_forand(1.1, 4.2)}) {
+    const PhaseSampler sampler(phase);
+    constexpr int kBins = 24, kDraws = 400000;
+    auto edge = [](int i) { return kPi * std::pow(double(i) / kBins, 2); };
+    auto bin_of = [&](double theta) { return std::min(kBins - 1, int(std::sqrt(std::max(theta, 0.0) / kPi) * kBins)); };
+    std::vector<double> got(kBins, 0.0), want(kBins, 0.0);
+    for (int i = 0; i < kDraws; ++i) {
+      double w;
+      const double c = sampler.sample((i + 0.5) / kDraws, &w);  // stratified
+      got[size_t(bin_of(std::acos(std::clamp(c, -1.0, 1.0))))] += w / kDraws;
+    }
+    for (int b = 0; b < kBins; ++b) {
+      const int m = 2000;  // the midpoint rule in theta, fine enough for the peak
+      for (int k = 0; k < m; ++k) {
+        const double t = edge(b) + (edge(b + 1) - edge(b)) * (k + 0.5) / m;
+        const double p = phase.kind() == PhaseKind::Isotropic ? 1 / (4 * kPi) : phase.at_angle(t);
+        want[size_t(b)] += 2 * kPi * p * std::sin(t) * (edge(b + 1) - edge(b)) / m;
+      }
+    }
+    for (int b = 0; b < kBins; ++b)
+      EXPECT_NEAR(got[size_t(b)], want[size_t(b)], 0.01 * want[size_t(b)] + 2e-4)
+          << "phase " << int(phase.kind()) << " g " << phase.g() << " mu " << phase.mu() << ", bin " << b;
+  }
+}
+
+TEST(VolPath, UnboundedDensitiesAndNoExtinctionAreClearErrors) {
+  RenderInputs in;
+  in.density = Field(1.0f) / component(identity(), 0);  // unbounded where x = 0
+  RenderSettings s = volpath(ball_bounds(), 1);
+  const Camera cam = Camera::perspective({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 30, 4, 4);
+  try {
+    render(cam, in, {}, s);
+    ADD_FAILURE() << "an unbounded density rendered";
+  } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find("finite bound"), std::string::npos) << e.what(); }
+  in.density = Field(1.0f);
+  s.kappa = 0;
+  EXPECT_THROW(render(cam, in, {}, s), Error);
+  s.kappa = 1;
+  s.spp = 0;
+  EXPECT_THROW(render(cam, in, {}, s), Error);
+}
+
+}  // namespace
+}  // namespace felt
