@@ -29,14 +29,22 @@ Majorants::Majorants(const EmptySpace& zones, const Domain& bounds, float kappa)
     hi[z] = std::max(b[z].v.hi, 0.0f);
   }
   majorant_.resize(b.size());
+  exact_.assign(b.size(), -1.0f);
   for (int64_t k = 0; k < nz; ++k)
     for (int64_t j = 0; j < ny; ++j)
       for (int64_t i = 0; i < nx; ++i) {
         float m = 0;
+        const Bound& own = b[size_t((k * ny + j) * nx + i)];
+        bool exact = is_constant(own);
         for (int64_t c = std::max<int64_t>(k - 1, 0); c <= std::min(k + 1, nz - 1); ++c)
           for (int64_t r = std::max<int64_t>(j - 1, 0); r <= std::min(j + 1, ny - 1); ++r)
-            for (int64_t q = std::max<int64_t>(i - 1, 0); q <= std::min(i + 1, nx - 1); ++q)
+            for (int64_t q = std::max<int64_t>(i - 1, 0); q <= std::min(i + 1, nx - 1); ++q) {
+              const Bound& nb = b[size_t((c * ny + r) * nx + q)];
               m = std::max(m, hi[size_t((c * ny + r) * nx + q)]);
+              exact = exact && is_constant(nb) && nb.v.lo == own.v.lo;
+            }
+        // The extinction a tracker computes from that density, bit for bit.
+        if (exact) exact_[size_t((k * ny + j) * nx + i)] = kappa * std::max(0.0f, own.v.lo);
         // Rounded up: kappa * m in float may round below the product.
         const float mu = m > 0 ? std::nextafter(kappa * m, INFINITY) : 0.0f;
         majorant_[size_t((k * ny + j) * nx + i)] = mu;
@@ -73,17 +81,20 @@ bool Majorants::Walk::begin(const Majorants& m, const Vec3& o, const Vec3& d, fl
   return true;
 }
 
-bool Majorants::Walk::next(float* end, float* mu) {
+bool Majorants::Walk::next(float* end, float* mu, float* exact) {
   if (done_) return false;
   if (rest_) {  // left the zones early (rounding): the rest of the ray gets the largest
     done_ = true;
     *end = s1_;
     *mu = m_->largest_;
+    *exact = -1;
     return true;
   }
   const int64_t* n = m_->zones_;
-  *mu = m_->majorant_[size_t((cell_[2] * n[1] + cell_[1]) * n[0] + cell_[0])];
-  // Along the zones while the majorant stays the same.
+  auto zone = [&] { return size_t((cell_[2] * n[1] + cell_[1]) * n[0] + cell_[0]); };
+  *mu = m_->majorant_[zone()];
+  *exact = m_->exact_[zone()];
+  // Along the zones while the majorant (and exactness) stay the same.
   for (;;) {
     const int a = next_[0] <= next_[1] ? (next_[0] <= next_[2] ? 0 : 2) : (next_[1] <= next_[2] ? 1 : 2);
     const float exit = std::min(std::max(next_[a], t_), s1_);
@@ -99,7 +110,7 @@ bool Majorants::Walk::next(float* end, float* mu) {
       rest_ = true;
       return true;
     }
-    if (m_->majorant_[size_t((cell_[2] * n[1] + cell_[1]) * n[0] + cell_[0])] != *mu) return true;
+    if (m_->majorant_[zone()] != *mu || m_->exact_[zone()] != *exact) return true;
   }
 }
 

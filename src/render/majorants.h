@@ -29,8 +29,11 @@ class Majorants {
     bool begin(const Majorants& m, const Vec3& o, const Vec3& d, float t0, float t1);
     float start() const { return start_; }
     // The next run of zones of one majorant: it ends at *end and has majorant *mu (0:
-    // empty, to be crossed without sampling); false when the walk has left the bounds.
-    bool next(float* end, float* mu);
+    // empty, to be crossed without sampling), and *exact is the extinction itself
+    // where the run's zones and their neighbours all hold one constant density (so
+    // transmittance across it is exp(-exact * length)), else -1. False when the walk
+    // has left the bounds.
+    bool next(float* end, float* mu, float* exact);
 
    private:
     const Majorants* m_ = nullptr;
@@ -48,6 +51,7 @@ class Majorants {
   int64_t zones_[3];
   Vec3 zone_;                    // zone lengths along the bounds' axes
   std::vector<float> majorant_;  // per zone, x fastest: kappa times the dilated upper bound
+  std::vector<float> exact_;     // per zone: the extinction where it and its neighbours are one constant, else -1
   float largest_ = 0;
 };
 

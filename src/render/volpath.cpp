@@ -36,14 +36,17 @@ bool VolPathIntegrator::start(Track& t, const Vec3& o, const Vec3& d, float t1) 
   t.t = t.walk.start();
   t.end = t.t;
   t.mu = 0;
+  t.exact = -1;
   return true;
 }
 
-bool VolPathIntegrator::next_tentative(Track& t) const {
+bool VolPathIntegrator::next_tentative(Track& t, float* transmittance) const {
   // Exponential flights at each run's majorant; a flight past a run's end restarts at
   // the end (the exponential is memoryless).
   for (;;) {
-    if (t.mu > 0) {
+    if (transmittance && t.exact >= 0) {
+      *transmittance *= std::exp(-t.exact * (t.end - t.t));
+    } else if (t.mu > 0) {
       const float u = unit_float(hash32(t.key, t.dim++));
       const float at = t.t - std::log(1.0f - u) / t.mu;
       if (at < t.end) {
@@ -52,7 +55,7 @@ bool VolPathIntegrator::next_tentative(Track& t) const {
       }
     }
     t.t = t.end;
-    if (!t.walk.next(&t.end, &t.mu)) return false;
+    if (!t.walk.next(&t.end, &t.mu, &t.exact)) return false;
   }
 }
 
@@ -85,7 +88,7 @@ void VolPathIntegrator::track_shadows(VolPathWorker& w) const {
     for (size_t i = 0; i < w.shadows.size(); ++i) {
       VolPathWorker::Shadow& sh = w.shadows[i];
       if (!sh.alive) continue;
-      if (!next_tentative(sh.track)) {  // out of the medium: what is left arrives
+      if (!next_tentative(sh.track, &sh.T)) {  // out of the medium: what is left arrives
         sh.alive = false;
         if (sh.camera) w.sum_T[sh.path] += double(sh.T);
         else w.paths[sh.path].L += sh.weight * sh.T;

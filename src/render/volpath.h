@@ -43,6 +43,7 @@ struct VolPathWorker {
     Vec3 o, d;
     float t = 0;                // where it is
     float end = 0, mu = 0;      // the end and majorant of the run of zones it is in
+    float exact = -1;           // the run\'s extinction where it is one constant, else -1
     Majorants::Walk walk;       // the runs ahead
     uint32_t key = 0, dim = 0;  // its random numbers: hash32(key, dim++)
   };
@@ -92,7 +93,9 @@ class VolPathIntegrator {
   // A tracker from o along d over [0, t1] inside the bounds; false if it meets no medium.
   bool start(Track& t, const Vec3& o, const Vec3& d, float t1) const;
   // Moves a tracker to its next tentative collision; false when it leaves the medium.
-  bool next_tentative(Track& t) const;
+  // A ratio tracker (`transmittance` given) crosses runs of one constant extinction in
+  // one step, multiplying *transmittance by their exact exp(-extinction * length).
+  bool next_tentative(Track& t, float* transmittance = nullptr) const;
   // The extinction at the round's n points (owner[i] names the tracker).
   void extinction(VolPathWorker& w, size_t n) const;
   // Ratio-tracks every live shadow ray to its end, adding what reaches it.

@@ -106,8 +106,8 @@ TEST(VolPath, AbsorbingAndEmittingSlabsAreBeerLambert) {
   const double T = std::exp(-double(kappa) * rho * L);
   double alpha = 0;
   for (size_t i = 0; i < 64; ++i) alpha += img.rgba[4 * i + 3];
-  // The majorant is the density there, so each camera ray's estimate is 0 or 1.
-  EXPECT_NEAR(alpha / 64, 1 - T, 3 * std::sqrt(T * (1 - T) / (64 * 256)));
+  // One constant density throughout: ratio tracking crosses it in closed form.
+  EXPECT_NEAR(alpha / 64, 1 - T, 1e-5);
   for (int c = 0; c < 3; ++c) {
     const Estimate e = composite(img, c, 0.0);
     EXPECT_NEAR(e.mean, ce[c] / kappa * (1 - T), 3 * e.error + 1e-6) << "channel " << c;
