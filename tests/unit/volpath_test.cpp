@@ -10,6 +10,7 @@
 
 #include "render/phase.h"
 #include "render/renderer.h"
+#include "test_util.h"
 #include "util/error.h"
 #include "util/parallel.h"
 
@@ -149,6 +150,58 @@ TEST(VolPath, OneScatteringConvergesToTheMarch) {
     EXPECT_NEAR(e.mean, m, 3 * e.error + 2e-3 * m) << "channel " << c;
   }
   EXPECT_EQ(stats.majorant_violations, 0u);
+}
+
+// Chandrasekhar's H-function of isotropic scattering with albedo w, at mu in (0, 1], from
+// its equation H(mu) = 1 / (1 - (w / 2) mu int_0^1 H(m) / (mu + m) dm), iterated on a
+// midpoint grid (independent of the renderer).
+double chandrasekhar_h(double w, double mu) {
+  constexpr int kNodes = 400;  // to six digits for w <= 0.99 (1000 nodes, 300 iterations agree)
+  std::vector<double> m(kNodes), h(kNodes, 1.0);
+  for (int i = 0; i < kNodes; ++i) m[size_t(i)] = (i + 0.5) / kNodes;
+  auto integral = [&](double at) {
+    double sum = 0;
+    for (int i = 0; i < kNodes; ++i) sum += h[size_t(i)] / (at + m[size_t(i)]);
+    return sum / kNodes;
+  };
+  for (int it = 0; it < 100; ++it) {
+    std::vector<double> next(kNodes);
+    for (int i = 0; i < kNodes; ++i) next[size_t(i)] = 1 / (1 - w / 2 * m[size_t(i)] * integral(m[size_t(i)]));
+    h = next;
+  }
+  return 1 / (1 - w / 2 * mu * integral(mu));
+}
+
+TEST(VolPath, HalfSpaceReflectsChandrasekharsSolution) {
+  // A homogeneous isotropic half-space (deep and wide enough to be one: 60 mean free
+  // paths) lit and seen along its normal: reflected radiance w E / (4 pi) mu0 / (mu + mu0)
+  // H(mu) H(mu0) for irradiance E = 4 pi (a light of colour 1) and mu = mu0 = 1, that
+  // is w H(1)^2 / 2; with one scattering, w / 2.
+  const Domain half({-60, -60, -60}, {120, 120, 60}, {0, 0, 0}, {1, 1, 1});
+  const Camera cam = Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 0.5f, 16, 16);
+  Light sun;
+  sun.direction = Vec3(0, 0, -1);
+  const int spp = test::full_size() ? 384 : 16;
+  for (const double w : {0.5, 0.9, 0.99}) {
+    RenderInputs in;
+    in.density = Field(1.0f);
+    in.scattering = Field(Vec3(float(w), float(w), float(w)));
+    for (const int depth : {1, 100000}) {
+      RenderSettings s = volpath(half, spp);
+      s.step = 1;  // zones of 8 mean free paths: all one constant
+      s.max_depth = depth;
+      RenderStats stats;
+      const Image img = render(cam, in, {sun}, s, &stats);
+      const double h = chandrasekhar_h(w, 1.0);
+      const double want = depth == 1 ? w / 2 : w * h * h / 2;
+      const Estimate e = composite(img, 0, 0.0);
+      // Within 1% at the full size (the standard error there is under a third of it).
+      if (test::full_size()) { EXPECT_LT(3 * e.error, 0.01 * want) << "albedo " << w; }
+      EXPECT_NEAR(e.mean, want, std::max(0.01 * want, 3 * e.error))
+          << "albedo " << w << ", maxdepth " << depth << ", H(1) = " << h;
+      EXPECT_EQ(stats.majorant_violations, 0u);
+    }
+  }
 }
 
 TEST(VolPath, SameBitsOnAnyThreadCount) {
