@@ -88,26 +88,35 @@ void keep_strip(Image& img, const RenderSettings& s, int row_begin, int row_end)
   img.height = row_end - row_begin;
 }
 
-Image render_volpath(const Camera& camera, const Tapes& tapes, const std::vector<Light>& lights,
-                     const RenderSettings& s, int row_begin, int row_end, RenderStats* stats) {
-  constexpr int kTile = VolPathIntegrator::kTile;
-  const auto start = Clock::now();
-  // The zones' bounds are the majorants (of about eight march steps, as the march's).
-  const EmptySpace zones(tapes.density, s.bounds, 8 * s.step);
-  const Majorants majorants(zones, s.bounds, s.kappa);
-  PerThread<VolPathWorker> workers([&] { return VolPathWorker(tapes, &zones, 0); });
+// The tiles of the strip's rows, in parallel, each by `integrator` with its thread's
+// worker; then the strip's rows kept.
+template <class Integrator, class Worker>
+Image shade_tiles(const Camera& camera, const Integrator& integrator, PerThread<Worker>& workers,
+                  const RenderSettings& s, int row_begin, int row_end) {
+  constexpr int kTile = kTilePixels;
   Image img = blank_image(camera);
-  const VolPathIntegrator integrator(camera, lights, s, majorants);
   const int tiles_x = (img.width + kTile - 1) / kTile, first_tile_row = row_begin / kTile;
   const int tiles = tiles_x * ((row_end - row_begin + kTile - 1) / kTile);
   Progress progress("render", tiles, s.progress);
   for_each_batch(
       tiles, 1, workers,
-      [&](VolPathWorker& w, int64_t t, int64_t) {
+      [&](Worker& w, int64_t t, int64_t) {
         integrator.shade_tile(w, int(t % tiles_x), first_tile_row + int(t / tiles_x), img);
       },
       &progress);
   keep_strip(img, s, row_begin, row_end);
+  return img;
+}
+
+Image render_volpath(const Camera& camera, const Tapes& tapes, const std::vector<Light>& lights,
+                     const RenderSettings& s, int row_begin, int row_end, RenderStats* stats) {
+  const auto start = Clock::now();
+  // The zones' bounds are the majorants (of about eight march steps, as the march's).
+  const EmptySpace zones(tapes.density, s.bounds, 8 * s.step);
+  const Majorants majorants(zones, s.bounds, s.kappa);
+  PerThread<VolPathWorker> workers([&] { return VolPathWorker(tapes, &zones, 0); });
+  const VolPathIntegrator integrator(camera, lights, s, majorants);
+  Image img = shade_tiles(camera, integrator, workers, s, row_begin, row_end);
   if (stats) {
     stats->empty_fraction = zones.empty_fraction();
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -153,18 +162,8 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   std::vector<GridRef> shadow_grids;
   if (s.shadows == Shadows::Grid && !lights.empty()) shadow_grids = bake_shadow_grids(lights, s, skip, workers);
 
-  Image img = blank_image(camera);
   const PacketIntegrator integrator(camera, lights, s, tapes, shadow_grids, skip);
-  const int tiles_x = (img.width + kTile - 1) / kTile, first_tile_row = row_begin / kTile;
-  const int tiles = tiles_x * ((row_end - row_begin + kTile - 1) / kTile);
-  Progress progress("render", tiles, s.progress);
-  for_each_batch(
-      tiles, 1, workers,
-      [&](MarchWorker& w, int64_t t, int64_t) {
-        integrator.shade_tile(w, int(t % tiles_x), first_tile_row + int(t / tiles_x), img);
-      },
-      &progress);
-  keep_strip(img, s, row_begin, row_end);
+  Image img = shade_tiles(camera, integrator, workers, s, row_begin, row_end);
   if (stats) {
     stats->empty_fraction = empty ? empty->empty_fraction() : 0.0;
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();

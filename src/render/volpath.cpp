@@ -59,6 +59,20 @@ bool VolPathIntegrator::next_tentative(Track& t, float* transmittance) const {
   }
 }
 
+void VolPathIntegrator::queue(VolPathWorker& w, const Track& t, size_t owner) {
+  const Vec3 p = t.o + t.d * t.t;
+  w.x.push_back(p.x), w.y.push_back(p.y), w.z.push_back(p.z);
+  w.owner.push_back(uint32_t(owner));
+}
+
+float VolPathIntegrator::ratio_at(VolPathWorker& w, size_t k, const Track& t) {
+  const float ratio = w.rho[k] / t.mu;
+  ++w.tentative;
+  w.efficiency_sum += double(ratio);
+  if (ratio > 1) ++w.violations;  // never, by construction (render/majorants.h)
+  return ratio;
+}
+
 void VolPathIntegrator::extinction(VolPathWorker& w, size_t n) const {
   w.rho.resize(n);
   float* o = w.rho.data();
@@ -94,20 +108,14 @@ void VolPathIntegrator::track_shadows(VolPathWorker& w) const {
         else w.paths[sh.path].L += sh.weight * sh.T;
         continue;
       }
-      const Vec3 p = sh.track.o + sh.track.d * sh.track.t;
-      w.x.push_back(p.x), w.y.push_back(p.y), w.z.push_back(p.z);
-      w.owner.push_back(uint32_t(i));
+      queue(w, sh.track, i);
     }
     const size_t n = w.owner.size();
     if (n == 0) break;
     extinction(w, n);
     for (size_t k = 0; k < n; ++k) {
       VolPathWorker::Shadow& sh = w.shadows[w.owner[k]];
-      const float ratio = w.rho[k] / sh.track.mu;
-      ++w.tentative;
-      w.efficiency_sum += double(ratio);
-      if (ratio > 1) ++w.violations;
-      sh.T *= std::max(0.0f, 1 - ratio);
+      sh.T *= std::max(0.0f, 1 - ratio_at(w, k, sh.track));
       // Russian roulette on a faint transmittance: unbiased, and it ends long rays.
       if (sh.T < 0.1f) {
         if (random(sh.track) < 0.5f) {
@@ -165,9 +173,7 @@ void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img)
           if (path.depth > 0) path.L += hadamard(path.beta, s_.sky);
           continue;
         }
-        const Vec3 p = path.track.o + path.track.d * path.track.t;
-        w.x.push_back(p.x), w.y.push_back(p.y), w.z.push_back(p.z);
-        w.owner.push_back(uint32_t(i));
+        queue(w, path.track, i);
       }
       const size_t n = w.owner.size();
       if (n == 0) break;
@@ -176,11 +182,7 @@ void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img)
       w.hits.clear();
       for (size_t k = 0; k < n; ++k) {
         VolPathWorker::Path& path = w.paths[w.owner[k]];
-        const float ratio = w.rho[k] / path.track.mu;
-        ++w.tentative;
-        w.efficiency_sum += double(ratio);
-        if (ratio > 1) ++w.violations;
-        if (random(path.track) < ratio) w.hits.push_back(uint32_t(k));
+        if (random(path.track) < ratio_at(w, k, path.track)) w.hits.push_back(uint32_t(k));
       }
       // Emission and albedo where they collided, in one batch (the points compacted).
       const size_t m = w.hits.size();

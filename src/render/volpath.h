@@ -96,8 +96,12 @@ class VolPathIntegrator {
   // A ratio tracker (`transmittance` given) crosses runs of one constant extinction in
   // one step, multiplying *transmittance by their exact exp(-extinction * length).
   bool next_tentative(Track& t, float* transmittance = nullptr) const;
-  // The extinction at the round's n points (owner[i] names the tracker).
+  // A tracker's tentative collision queued for the round's batch (owner: its index).
+  static void queue(VolPathWorker& w, const Track& t, size_t owner);
+  // The extinction at the round's n queued points.
   void extinction(VolPathWorker& w, size_t n) const;
+  // Extinction over majorant at the k-th, counted for the statistics.
+  static float ratio_at(VolPathWorker& w, size_t k, const Track& t);
   // Ratio-tracks every live shadow ray to its end, adding what reaches it.
   void track_shadows(VolPathWorker& w) const;
   // Normalised phase function value, and a direction drawn from it around d (with the
