@@ -20,5 +20,10 @@ run examples/bunny_cloud.felt --wedge billow=0.33,0.5,0.67,1,2 -o "$out/billow.p
 run examples/bunny_cloud.felt --wedge advection=0,1,2.5 -o "$out/advection.png"
 # Fig. 3.8: spatially varying displacement.
 run examples/bunny_spatial.felt -o "$out/spatial.png"
+# Beyond the notes: the default cloud with multiple scattering (integrator = "volpath")
+# beside the march, as rendered and 1.6 stops darker.
+run examples/pyroclastic_sphere.felt -o "$out/pyroclastic_march.png"
+run examples/pyroclastic_sphere.felt --set integrator=volpath -o "$out/pyroclastic_volpath.png"
+run examples/pyroclastic_sphere.felt --set integrator=volpath --set exposure=-1.6 -o "$out/pyroclastic_volpath_exposed.png"
 # Beyond the notes: a CSG union of 200 shapes, rendered on tapes pruned per region.
 run examples/csg_union.felt -o "$out/csg_union.png"

@@ -101,7 +101,7 @@ void register_render_builtins(Registry& r) {
       "       phase = \"isotropic\" | \"hg\" | \"ff\", g = 0, n = 1.1, mu = 3.5, backscatter = B (ff by (n, B) instead "
       "of mu),\n"
       "       threshold = 0.001, frame = F (fills %04d in path), background = (0,0,0) (png only), seed = 0,\n"
-      "       integrator = \"march\" | \"volpath\", spp = 16, maxdepth = 64, sky = (0,0,0))\n"
+      "       integrator = \"march\" | \"volpath\", spp = 16, maxdepth = 64, sky = (0,0,0), exposure = 0 (stops))\n"
       "The march runs where camera rays cross `bounds`. EXR holds premultiplied RGBA (A = 1 - T).\n"
       "integrator = \"volpath\" traces multiple scattering without bias (delta and ratio tracking against the\n"
       "density's interval bounds): spp paths per pixel, at most maxdepth scatterings, albedo = scattering (clamped\n"
@@ -140,7 +140,8 @@ void register_render_builtins(Registry& r) {
        optional_param("integrator", S, std::string("march")),
        optional_param("spp", I, int64_t(16)),
        optional_param("maxdepth", I, int64_t(64)),
-       optional_param("sky", V, Vec3(0, 0, 0))},
+       optional_param("sky", V, Vec3(0, 0, 0)),
+       optional_param("exposure", F, 0.0)},
       Kind::Void, [](const CallArgs& a) {
         const RenderOverrides ov = a.render ? *a.render : RenderOverrides{};
         Camera cam = a.get("camera").as_camera();
@@ -172,6 +173,7 @@ void register_render_builtins(Registry& r) {
         s.spp = int(std::clamp<int64_t>(a.integer("spp"), 0, int64_t(1) << 30));
         s.max_depth = int(std::clamp<int64_t>(a.integer("maxdepth"), 0, int64_t(1) << 30));
         s.sky = a.vector("sky");
+        s.exposure = a.number("exposure");
         s.progress = progress_enabled();
         if (ov.strips > 0) {
           s.strip = ov.strip;

@@ -60,6 +60,9 @@ struct RenderSettings {
   int strip = 0, strips = 1;
   // volpath: paths per pixel, scatterings per path at most, and the radiance of a
   // constant environment lighting the volume.
+  // Both integrators: the image's light times 2^exposure (alpha untouched), as a
+  // camera's exposure in stops; 0 leaves every bit as rendered.
+  float exposure = 0;
   int spp = 16;
   int max_depth = 64;
   Vec3 sky{0, 0, 0};

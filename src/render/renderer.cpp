@@ -39,6 +39,7 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
   if (s.shadow_resolution < 2 || s.shadow_resolution > 2048)
     throw Error("render: shadow resolution must be between 2 and 2048");
   if (!(s.threshold >= 0 && s.threshold < 1)) throw Error("render: threshold must be in [0, 1)");
+  if (!std::isfinite(s.exposure) || std::fabs(s.exposure) > 64) throw Error("render: exposure must be within 64 stops");
   if (s.integrator == Integrator::VolPath) {
     if (!(s.kappa > 0)) throw Error("render: integrator \"volpath\" needs kappa > 0 (it samples collisions)");
     if (s.spp < 1 || s.spp > 1 << 20) throw Error("render: spp must be between 1 and 2^20");
@@ -78,8 +79,13 @@ Image blank_image(const Camera& camera) {
   return img;
 }
 
-// A strip keeps its rows only.
+// The exposure applied, then a strip keeps its rows only.
 void keep_strip(Image& img, const RenderSettings& s, int row_begin, int row_end) {
+  if (s.exposure != 0) {
+    const float scale = std::exp2(s.exposure);
+    for (size_t i = 0; i < img.rgba.size(); ++i)
+      if (i % 4 != 3) img.rgba[i] *= scale;
+  }
   if (s.strips <= 1) return;
   img.rgba.erase(img.rgba.begin() + ptrdiff_t(row_end) * img.width * 4, img.rgba.end());
   img.rgba.erase(img.rgba.begin(), img.rgba.begin() + ptrdiff_t(row_begin) * img.width * 4);

@@ -127,6 +127,22 @@ TEST(Render, ThresholdStopsAtTheStepAOneStepMarchStopsAt) {
   }
 }
 
+TEST(Render, ExposureScalesTheLightNotTheAlpha) {
+  const Slab slab;
+  RenderInputs in;
+  in.density = Field(0.7f);
+  in.emission = Field(Vec3(0.3f, 0.6f, 0.9f));
+  RenderSettings s = settings_for(slab.bounds(), 0.05f);
+  const Image plain = render(slab.camera(), in, {}, s);
+  s.exposure = 1;  // one stop: twice the light, every bit (a power of two)
+  const Image brighter = render(slab.camera(), in, {}, s);
+  ASSERT_EQ(plain.rgba.size(), brighter.rgba.size());
+  for (size_t i = 0; i < plain.rgba.size(); ++i)
+    EXPECT_EQ(brighter.rgba[i], i % 4 == 3 ? plain.rgba[i] : 2 * plain.rgba[i]) << i;
+  s.exposure = NAN;
+  EXPECT_THROW(render(slab.camera(), in, {}, s), Error);
+}
+
 TEST(Render, EmissionOnlySlabIsExactForAnyNumberOfSteps) {
   const Slab slab;
   const float rho = 0.9f, kappa = 2.0f;
