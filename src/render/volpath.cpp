@@ -47,8 +47,7 @@ bool VolPathIntegrator::next_tentative(Track& t, float* transmittance) const {
     if (transmittance && t.exact >= 0) {
       *transmittance *= std::exp(-t.exact * (t.end - t.t));
     } else if (t.mu > 0) {
-      const float u = unit_float(hash32(t.key, t.dim++));
-      const float at = t.t - std::log(1.0f - u) / t.mu;
+      const float at = t.t - std::log(1.0f - random(t)) / t.mu;
       if (at < t.end) {
         t.t = at;
         return true;
@@ -117,7 +116,9 @@ void VolPathIntegrator::track_shadows(VolPathWorker& w) const {
       VolPathWorker::Shadow& sh = w.shadows[w.owner[k]];
       sh.T *= std::max(0.0f, 1 - ratio_at(w, k, sh.track));
       // Russian roulette on a faint transmittance: unbiased, and it ends long rays.
-      if (sh.T < 0.1f) {
+      if (sh.T <= 0) {
+        sh.alive = false;
+      } else if (sh.T < 0.1f) {
         if (random(sh.track) < 0.5f) {
           sh.alive = false;  // absorbed: adds nothing
         } else {
