@@ -106,7 +106,8 @@ void register_render_builtins(Registry& r) {
       "integrator = \"volpath\" traces multiple scattering without bias (delta and ratio tracking against the\n"
       "density's interval bounds): spp paths per pixel, at most maxdepth scatterings, albedo = scattering (clamped\n"
       "to [0,1]), lights of irradiance 4 pi their colour, a constant sky lighting the volume (composite over a\n"
-      "background = sky to see it through the volume); kappa must be > 0. docs/rendering.md#volpath.\n"
+      "background = sky to see it through the volume); kappa must be > 0 (docs/rendering.md, \"Multiple "
+      "scattering\").\n"
       "felt run --width W --height H --step S -o PATH override the script; -o names one image, so a second\n"
       "render() onto the same file is an error (give -o a %04d pattern and each render() its own frame).\n"
       "Statistics of each render go to the error stream.";
