@@ -1,7 +1,7 @@
 // The physically based integrator, render(..., integrator = "volpath"): an unbiased
-// estimator of the volume rendering equation with multiple scattering
-// (docs/rendering.md, "Multiple scattering"). Free flights by delta tracking and transmittances toward
-// the lights by ratio tracking, both against the piecewise-constant majorants of
+// estimator of the volume rendering equation with multiple scattering (docs/rendering.md,
+// "Multiple scattering"). Free flights by delta tracking and transmittances toward the
+// lights by ratio tracking, both against the piecewise-constant majorants of
 // render/majorants.h (guaranteed by the density's interval bounds); the phase function
 // sampled (render/phase.h: isotropic and Henyey-Greenstein exactly, Fournier-Forand from
 // a table, weighted); Russian roulette; at most `max_depth` scatterings.
