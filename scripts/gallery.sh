@@ -25,5 +25,8 @@ run examples/bunny_spatial.felt -o "$out/spatial.png"
 run examples/pyroclastic_sphere.felt -o "$out/pyroclastic_march.png"
 run examples/pyroclastic_sphere.felt --set integrator=volpath -o "$out/pyroclastic_volpath.png"
 run examples/pyroclastic_sphere.felt --set integrator=volpath --set exposure=-1.6 -o "$out/pyroclastic_volpath_exposed.png"
+# ... and the bunny cloud (albedo 1) under its blue sky, 2 stops darker.
+run examples/bunny_cloud.felt -o "$out/bunny_march.png"
+run examples/bunny_cloud.felt --set integrator=volpath --set spp=64 --set exposure=-2 -o "$out/bunny_volpath.png"
 # Beyond the notes: a CSG union of 200 shapes, rendered on tapes pruned per region.
 run examples/csg_union.felt -o "$out/csg_union.png"
