@@ -626,22 +626,30 @@ TEST(RenderStrips, EachStripHasTheWholeRendersBits) {
   s.sampling = Sampling::Subdivide;
   s.samples = 3;
   const Camera cam = Camera::perspective({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 40, 37, 53);
-  const Image whole = render(cam, in, {point}, s);
-  int rows = 0;
-  for (int k = 0; k < 3; ++k) {
-    s.strip = k;
-    s.strips = 3;
-    const Image strip = render(cam, in, {point}, s);
-    EXPECT_EQ(strip.full_height, 53);
-    EXPECT_EQ(strip.y0, rows);
-    ASSERT_EQ(strip.rgba.size(), size_t(strip.height) * 37 * 4);
-    EXPECT_EQ(std::memcmp(strip.rgba.data(), whole.rgba.data() + size_t(strip.y0) * 37 * 4,
-                          strip.rgba.size() * sizeof(float)),
-              0)
-        << "strip " << k;
-    rows += strip.height;
+  // The march, and volpath (its random numbers are per pixel and sample, so a strip's
+  // paths are the whole render's).
+  for (const Integrator integrator : {Integrator::March, Integrator::VolPath}) {
+    s.integrator = integrator;
+    s.spp = 2;
+    s.strip = 0;
+    s.strips = 1;
+    const Image whole = render(cam, in, {point}, s);
+    int rows = 0;
+    for (int k = 0; k < 3; ++k) {
+      s.strip = k;
+      s.strips = 3;
+      const Image strip = render(cam, in, {point}, s);
+      EXPECT_EQ(strip.full_height, 53);
+      EXPECT_EQ(strip.y0, rows);
+      ASSERT_EQ(strip.rgba.size(), size_t(strip.height) * 37 * 4);
+      EXPECT_EQ(std::memcmp(strip.rgba.data(), whole.rgba.data() + size_t(strip.y0) * 37 * 4,
+                            strip.rgba.size() * sizeof(float)),
+                0)
+          << "strip " << k << ", integrator " << int(integrator);
+      rows += strip.height;
+    }
+    EXPECT_EQ(rows, 53);
   }
-  EXPECT_EQ(rows, 53);
 }
 
 }  // namespace
