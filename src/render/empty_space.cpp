@@ -7,6 +7,7 @@
 
 #include "field/region_bounds.h"
 #include "render/ray_box.h"
+#include "render/zone_dda.h"
 
 namespace felt {
 
@@ -166,67 +167,34 @@ void EmptySpace::occupied(const Vec3& o, const Vec3& d, float t0, float t1, std:
   const float s0 = std::max(t0, ta), s1 = std::min(t1, tb);
   // A 3D DDA over the zones, in zone coordinates q(t) = qo + t qd.
   const Vec3 lo = bounds_.to_local(o), ld = d * bounds_.rotation();
-  const Vec3 qo(lo.x / zone_.x, lo.y / zone_.y, lo.z / zone_.z), qd(ld.x / zone_.x, ld.y / zone_.y, ld.z / zone_.z);
-  int64_t cell[3];
-  float next[3], delta[3];
-  int stepdir[3];
-  for (int a = 0; a < 3; ++a) {
-    const float q = qo[a] + s0 * qd[a];
-    cell[a] = std::clamp<int64_t>(int64_t(std::floor(q)), 0, zones_[a] - 1);
-    stepdir[a] = qd[a] > 0 ? 1 : (qd[a] < 0 ? -1 : 0);
-    delta[a] = stepdir[a] != 0 ? 1 / std::fabs(qd[a]) : INFINITY;
-  }
-  // Where the ray crosses into the next zone along each axis.
-  auto next_crossings = [&] {
-    for (int a = 0; a < 3; ++a)
-      next[a] = stepdir[a] > 0 ? (float(cell[a] + 1) - qo[a]) / qd[a]
-                               : (stepdir[a] < 0 ? (float(cell[a]) - qo[a]) / qd[a] : INFINITY);
-  };
-  next_crossings();
+  ZoneDda dda;
+  dda.begin(Vec3(lo.x / zone_.x, lo.y / zone_.y, lo.z / zone_.z), Vec3(ld.x / zone_.x, ld.y / zone_.y, ld.z / zone_.z),
+            s0, zones_);
   float t = s0;
   for (;;) {
-    const uint8_t far = distance_[size_t((cell[2] * zones_[1] + cell[1]) * zones_[0] + cell[0])];
+    const uint8_t far = distance_[dda.zone(zones_)];
     if (far >= 2) {
       // Every zone within far - 1 of this one is empty: cross that cube in one jump,
       // leaving it through the face the ray meets first.
-      const int64_t r = far - 1;
-      float out_t = INFINITY;
-      int out_axis = 0;
-      for (int a = 0; a < 3; ++a) {
-        if (stepdir[a] == 0) continue;
-        const float face = float(stepdir[a] > 0 ? cell[a] + r + 1 : cell[a] - r);
-        const float cross = (face - qo[a]) / qd[a];
-        if (cross < out_t) out_t = cross, out_axis = a;
-      }
-      const float exit = std::min(std::max(out_t, t), s1);
-      if (exit >= s1) break;
-      t = exit;
-      for (int a = 0; a < 3; ++a) {
-        if (a == out_axis) {
-          cell[a] += stepdir[a] * (r + 1);
-        } else {
-          const int64_t q = int64_t(std::floor(qo[a] + t * qd[a]));
-          cell[a] = std::clamp(q, std::max<int64_t>(cell[a] - r, 0), std::min(cell[a] + r, zones_[a] - 1));
-        }
-      }
-      if (cell[out_axis] < 0 || cell[out_axis] >= zones_[out_axis]) {
+      const ZoneDda::Jump jump = dda.jump(far - 1, t, s1, zones_);
+      if (jump == ZoneDda::Jump::Done) break;
+      if (jump == ZoneDda::Jump::Left) {
         add(t, s1);  // left the zones early (rounding): the rest counts as occupied
         break;
       }
-      next_crossings();
       continue;
     }
-    const int a = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
-    const float exit = std::min(std::max(next[a], t), s1);
-    if (far == 0) add(t, exit, special_[size_t((cell[2] * zones_[1] + cell[1]) * zones_[0] + cell[0])] >= 0);
+    const int a = dda.axis();
+    const float exit = std::min(std::max(dda.next[a], t), s1);
+    if (far == 0) add(t, exit, special_[dda.zone(zones_)] >= 0);
     if (exit >= s1) break;
     t = exit;
-    cell[a] += stepdir[a];
-    if (cell[a] < 0 || cell[a] >= zones_[a]) {
+    dda.cell[a] += dda.step[a];
+    if (dda.cell[a] < 0 || dda.cell[a] >= zones_[a]) {
       add(t, s1);  // left the zones early (rounding): the rest counts as occupied
       break;
     }
-    next[a] += delta[a];
+    dda.next[a] += dda.delta[a];
   }
   if (t1 > tb) add(tb, t1);
 }

@@ -45,6 +45,8 @@ Majorants::Majorants(const EmptySpace& zones, const Domain& bounds, float kappa)
             }
         // The extinction a tracker computes from that density, bit for bit.
         if (exact) exact_[size_t((k * ny + j) * nx + i)] = kappa * std::max(0.0f, own.v.lo);
+        // A zone of majorant 0 has extinction 0, whatever its neighbours' bounds.
+        if (m <= 0) exact_[size_t((k * ny + j) * nx + i)] = 0;
         // Rounded up: kappa * m in float may round below the product.
         const float mu = m > 0 ? std::nextafter(kappa * m, INFINITY) : 0.0f;
         majorant_[size_t((k * ny + j) * nx + i)] = mu;
@@ -68,16 +70,8 @@ bool Majorants::Walk::begin(const Majorants& m, const Vec3& o, const Vec3& d, fl
   done_ = false;
   // Zone coordinates q(t) = qo + t qd, as EmptySpace's.
   const Vec3 lo = m.bounds_.to_local(o), ld = d * m.bounds_.rotation();
-  for (int a = 0; a < 3; ++a) {
-    qo_[a] = lo[a] / m.zone_[a];
-    qd_[a] = ld[a] / m.zone_[a];
-    cell_[a] = std::clamp<int64_t>(int64_t(std::floor(qo_[a] + s0 * qd_[a])), 0, m.zones_[a] - 1);
-    step_[a] = qd_[a] > 0 ? 1 : (qd_[a] < 0 ? -1 : 0);
-    delta_[a] = step_[a] != 0 ? 1 / std::fabs(qd_[a]) : INFINITY;
-    next_[a] = step_[a] > 0   ? (float(cell_[a] + 1) - qo_[a]) / qd_[a]
-               : step_[a] < 0 ? (float(cell_[a]) - qo_[a]) / qd_[a]
-                              : INFINITY;
-  }
+  dda_.begin(Vec3(lo.x / m.zone_.x, lo.y / m.zone_.y, lo.z / m.zone_.z),
+             Vec3(ld.x / m.zone_.x, ld.y / m.zone_.y, ld.z / m.zone_.z), s0, m.zones_);
   return true;
 }
 
@@ -91,26 +85,27 @@ bool Majorants::Walk::next(float* end, float* mu, float* exact) {
     return true;
   }
   const int64_t* n = m_->zones_;
-  auto zone = [&] { return size_t((cell_[2] * n[1] + cell_[1]) * n[0] + cell_[0]); };
-  *mu = m_->majorant_[zone()];
-  *exact = m_->exact_[zone()];
-  // Along the zones while the majorant (and exactness) stay the same.
+  *mu = m_->majorant_[dda_.zone(n)];
+  *exact = m_->exact_[dda_.zone(n)];
+  // Along the zones while the majorant (and exactness) stay the same. (Jumping across
+  // cubes of empty zones, as the march does, was measured: no faster, as the runs that
+  // cost are inside the medium.)
   for (;;) {
-    const int a = next_[0] <= next_[1] ? (next_[0] <= next_[2] ? 0 : 2) : (next_[1] <= next_[2] ? 1 : 2);
-    const float exit = std::min(std::max(next_[a], t_), s1_);
+    const int a = dda_.axis();
+    const float exit = std::min(std::max(dda_.next[a], t_), s1_);
     t_ = exit;
     *end = exit;
     if (exit >= s1_) {
       done_ = true;
       return true;
     }
-    cell_[a] += step_[a];
-    next_[a] += delta_[a];
-    if (cell_[a] < 0 || cell_[a] >= n[a]) {
+    dda_.cell[a] += dda_.step[a];
+    dda_.next[a] += dda_.delta[a];
+    if (dda_.cell[a] < 0 || dda_.cell[a] >= n[a]) {
       rest_ = true;
       return true;
     }
-    if (m_->majorant_[zone()] != *mu || m_->exact_[zone()] != *exact) return true;
+    if (m_->majorant_[dda_.zone(n)] != *mu || m_->exact_[dda_.zone(n)] != *exact) return true;
   }
 }
 

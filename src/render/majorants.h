@@ -12,6 +12,7 @@
 
 #include "math/domain.h"
 #include "render/empty_space.h"
+#include "render/zone_dda.h"
 
 namespace felt {
 
@@ -37,9 +38,7 @@ class Majorants {
 
    private:
     const Majorants* m_ = nullptr;
-    float qo_[3], qd_[3], next_[3], delta_[3];
-    int64_t cell_[3];
-    int step_[3];
+    ZoneDda dda_;
     float t_ = 0, s1_ = 0, start_ = 0;
     bool done_ = true, rest_ = false;  // rest_: rounding left the zones early
   };
