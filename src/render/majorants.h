@@ -43,8 +43,6 @@ class Majorants {
     bool done_ = true, rest_ = false;  // rest_: rounding left the zones early
   };
 
-  float largest() const { return largest_; }
-
  private:
   Domain bounds_;
   int64_t zones_[3];

@@ -120,7 +120,7 @@ Image render_volpath(const Camera& camera, const Tapes& tapes, const std::vector
   // The zones' bounds are the majorants (of about eight march steps, as the march's).
   const EmptySpace zones(tapes.density, s.bounds, 8 * s.step);
   const Majorants majorants(zones, s.bounds, s.kappa);
-  PerThread<VolPathWorker> workers([&] { return VolPathWorker(tapes, &zones, 0); });
+  PerThread<VolPathWorker> workers([&] { return VolPathWorker(tapes, &zones); });
   const VolPathIntegrator integrator(camera, lights, s, majorants);
   Image img = shade_tiles(camera, integrator, workers, s, row_begin, row_end);
   if (stats) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "math/hash_rng.h"
 #include "render/lights.h"
@@ -11,7 +12,7 @@ namespace felt {
 
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
+constexpr float kPi = std::numbers::pi_v<float>;
 
 float max_component(const Vec3& v) { return std::max({v.x, v.y, v.z}); }
 

@@ -73,8 +73,7 @@ struct VolPathWorker {
   uint64_t tentative = 0, violations = 0;
   double efficiency_sum = 0;
 
-  VolPathWorker(const Tapes& t, const EmptySpace* zones, double expected_points)
-      : density(t.density, zones, expected_points), colors(t.colors) {}
+  VolPathWorker(const Tapes& t, const EmptySpace* zones) : density(t.density, zones), colors(t.colors) {}
 };
 
 class VolPathIntegrator {
