@@ -26,7 +26,7 @@ set(unit_test_sources
   unit/notes_scripts_test.cpp unit/knife_test.cpp unit/closest_point_test.cpp unit/render_golden_test.cpp
   unit/geom_test.cpp unit/fft_noise_test.cpp unit/cloud_figures_test.cpp unit/sdf_gradient_test.cpp
   unit/builtin_args_test.cpp unit/files_test.cpp unit/script_limits_test.cpp unit/memory_limit_test.cpp
-  unit/vdb_corrupt_test.cpp unit/particles_test.cpp unit/prune_test.cpp unit/compiled_test.cpp)
+  unit/vdb_corrupt_test.cpp unit/particles_test.cpp unit/prune_test.cpp unit/compiled_test.cpp unit/environment_test.cpp)
 set(parallel_test_sources
   unit/parallel_test.cpp unit/evaluator_test.cpp unit/cache_test.cpp unit/sparse_cache_test.cpp
   unit/fftdivfree_test.cpp unit/render_test.cpp unit/particles_parallel_test.cpp unit/region_bounds_test.cpp

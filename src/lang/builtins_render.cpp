@@ -36,6 +36,20 @@ Integrator integrator_named(const std::string& s) {
   throw Error("integrator must be \"march\" or \"volpath\", got \"" + s + "\"");
 }
 
+// The light from afar: a map, a gradient (when a horizon is given) or a constant sky.
+Environment sky_of(const CallArgs& a) {
+  if (a.given("skymap")) {
+    if (a.given("skyhorizon") || a.given("skyground"))
+      throw Error("render: skymap and a gradient sky (skyhorizon, skyground) exclude each other");
+    return Environment::latlong(a.string("skymap"), a.number("skystrength"), a.number("skyrotation"));
+  }
+  if (a.given("skyground") && !a.given("skyhorizon"))
+    throw Error("render: skyground needs skyhorizon (a gradient sky)");
+  if (!a.given("skyhorizon")) return Environment::constant(a.vector("sky"));
+  const Vec3 horizon = a.vector("skyhorizon");
+  return Environment::gradient(a.vector("sky"), horizon, a.given("skyground") ? a.vector("skyground") : horizon);
+}
+
 Phase phase_named(const std::string& s, float g, float n, float mu) {
   if (s == "isotropic") return Phase::isotropic();
   if (s == "hg" || s == "henyey-greenstein") return Phase::henyey_greenstein(g);
@@ -101,13 +115,16 @@ void register_render_builtins(Registry& r) {
       "       phase = \"isotropic\" | \"hg\" | \"ff\", g = 0, n = 1.1, mu = 3.5, backscatter = B (ff by (n, B) instead "
       "of mu),\n"
       "       threshold = 0.001, frame = F (fills %04d in path), background = (0,0,0) (png only), seed = 0,\n"
-      "       integrator = \"march\" | \"volpath\", spp = 16, maxdepth = 64, sky = (0,0,0), exposure = 0 (stops))\n"
+      "       integrator = \"march\" | \"volpath\", spp = 16, maxdepth = 64, sky = (0,0,0) (the zenith's, with\n"
+      "       skyhorizon = H, skyground = skyhorizon: a gradient), skymap = \"env.exr\", skystrength = 1,\n"
+      "       skyrotation = 0 (degrees about +y), skyvisible = false, exposure = 0 (stops))\n"
       "The march runs where camera rays cross `bounds`. EXR holds premultiplied RGBA (A = 1 - T).\n"
       "integrator = \"volpath\" traces multiple scattering without bias (delta and ratio tracking against the\n"
       "density's interval bounds): spp paths per pixel, at most maxdepth scatterings, albedo = scattering (clamped\n"
-      "to [0,1]), lights of irradiance 4 pi their colour, a constant sky lighting the volume (composite over a\n"
-      "background = sky to see it through the volume); kappa must be > 0 (docs/rendering.md, \"Multiple "
-      "scattering\").\n"
+      "to [0,1]), lights of irradiance 4 pi their colour, a sky lighting the volume: constant, a gradient from\n"
+      "sky (up, +y) through skyhorizon to skyground, or a latitude-longitude EXR (top row +y, centre column -z),\n"
+      "importance sampled; skyvisible = true shows it through the volume (an opaque image); kappa must be > 0\n"
+      "(docs/rendering.md, \"Multiple scattering\").\n"
       "felt run --width W --height H --step S -o PATH override the script; -o names one image, so a second\n"
       "render() onto the same file is an error (give -o a %04d pattern and each render() its own frame).\n"
       "Statistics of each render go to the error stream.";
@@ -142,6 +159,12 @@ void register_render_builtins(Registry& r) {
        optional_param("spp", I, int64_t(16)),
        optional_param("maxdepth", I, int64_t(64)),
        optional_param("sky", V, Vec3(0, 0, 0)),
+       unset_param("skyhorizon", V, "none (a constant sky)"),
+       unset_param("skyground", V, "skyhorizon"),
+       unset_param("skymap", S, "none"),
+       optional_param("skystrength", F, 1.0),
+       optional_param("skyrotation", F, 0.0),
+       optional_param("skyvisible", Kind::Bool, false),
        optional_param("exposure", F, 0.0)},
       Kind::Void, [](const CallArgs& a) {
         const RenderOverrides ov = a.render ? *a.render : RenderOverrides{};
@@ -173,7 +196,8 @@ void register_render_builtins(Registry& r) {
         s.integrator = integrator_named(a.string("integrator"));
         s.spp = int(std::clamp<int64_t>(a.integer("spp"), 0, int64_t(1) << 30));
         s.max_depth = int(std::clamp<int64_t>(a.integer("maxdepth"), 0, int64_t(1) << 30));
-        s.sky = a.vector("sky");
+        s.sky = sky_of(a);
+        s.sky_visible = a.get("skyvisible").as_bool();
         s.exposure = a.number("exposure");
         s.progress = progress_enabled();
         if (ov.strips > 0) {

@@ -145,6 +145,21 @@ double PhaseSampler::sample(double u, double* weight) const {
   return 1 - 2 * u;
 }
 
+double PhaseSampler::pdf(double cos_theta) const {
+  switch (phase_.kind()) {
+    case PhaseKind::Isotropic: return 1 / (4 * kPi);
+    case PhaseKind::HenyeyGreenstein: return std::fabs(phase_.g()) < 1e-3 ? 1 / (4 * kPi) : phase_(cos_theta);
+    case PhaseKind::FournierForand: {
+      const double theta = std::acos(std::clamp(cos_theta, -1.0, 1.0));
+      const size_t i = size_t(std::upper_bound(theta_.begin(), theta_.end(), theta) - theta_.begin());
+      const size_t bin = std::clamp<size_t>(i, 1, theta_.size() - 1) - 1;
+      const double a = theta_[bin], b = theta_[bin + 1], mass = cdf_[bin + 1] - cdf_[bin];
+      return mass / (b - a) / (2 * kPi * std::max(std::sin(theta), 1e-300));
+    }
+  }
+  return 1 / (4 * kPi);
+}
+
 double Phase::backscatter_fraction() const {
   // 2 pi * integral over cos theta in [-1, 0] / same over [-1, 1], Simpson in cos theta
   // (the forward peak lies outside the backward half).

@@ -49,6 +49,9 @@ class PhaseSampler {
   // The normalised phase function (isotropic: 1 / (4 pi)).
   double value(double cos_theta) const;
   double sample(double u, double* weight) const;
+  // The density over the sphere with which sample() draws cos_theta (per steradian;
+  // value() itself where it is drawn exactly): for multiple importance sampling.
+  double pdf(double cos_theta) const;
 
  private:
   Phase phase_;

@@ -7,6 +7,7 @@
 
 #include "field/field.h"
 #include "math/domain.h"
+#include "render/environment.h"
 #include "render/phase.h"
 
 namespace felt {
@@ -58,14 +59,16 @@ struct RenderSettings {
   // Render only strip `strip` of `strips`: horizontal strips of whole tile rows (16
   // pixels), the pieces of a farm render; each pixel has the bits of the whole render.
   int strip = 0, strips = 1;
-  // volpath: paths per pixel, scatterings per path at most, and the radiance of a
-  // constant environment lighting the volume.
   // Both integrators: the image's light times 2^exposure (alpha untouched), as a
   // camera's exposure in stops; 0 leaves every bit as rendered.
   float exposure = 0;
+  // volpath: paths per pixel, scatterings per path at most, the light from afar that
+  // surrounds the volume, and whether camera rays show it through the volume (then the
+  // image is opaque; else it holds the volume alone, premultiplied, as the march's).
   int spp = 16;
   int max_depth = 64;
-  Vec3 sky{0, 0, 0};
+  Environment sky;
+  bool sky_visible = false;
 };
 
 struct RenderInputs {

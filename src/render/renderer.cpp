@@ -44,8 +44,6 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
     if (!(s.kappa > 0)) throw Error("render: integrator \"volpath\" needs kappa > 0 (it samples collisions)");
     if (s.spp < 1 || s.spp > 1 << 20) throw Error("render: spp must be between 1 and 2^20");
     if (s.max_depth < 1 || s.max_depth > 100000) throw Error("render: maxdepth must be between 1 and 100000");
-    for (int c = 0; c < 3; ++c)
-      if (!(s.sky[c] >= 0) || !std::isfinite(s.sky[c])) throw Error("render: sky must be finite and non-negative");
   }
   // A march longer than 10^7 steps per ray is a mistake, not a render.
   const Vec3 l = s.bounds.lengths();

@@ -16,10 +16,23 @@ constexpr float kPi = std::numbers::pi_v<float>;
 
 float max_component(const Vec3& v) { return std::max({v.x, v.y, v.z}); }
 
+// The power heuristic's weight of a draw of density a against another technique's b
+// (either may be infinite: a phase function's forward peak).
+float power_heuristic(float a, float b) {
+  if (!(b < INFINITY)) return 0;
+  if (!(a < INFINITY)) return 1;
+  const double a2 = double(a) * double(a), b2 = double(b) * double(b);
+  return a2 > 0 ? float(a2 / (a2 + b2)) : 0.0f;
+}
+
 // Any unit vector perpendicular to the unit d, and a third completing the frame.
 void frame_of(const Vec3& d, Vec3& e1, Vec3& e2) {
   e1 = std::fabs(d.x) < 0.9f ? normalize(cross(d, Vec3(1, 0, 0))) : normalize(cross(d, Vec3(0, 1, 0)));
   e2 = cross(d, e1);
+}
+
+void add_rgb(VolPathWorker& w, size_t pixel, const Vec3& L) {
+  for (int c = 0; c < 3; ++c) w.sum_rgb[3 * pixel + size_t(c)] += double(L[c]);
 }
 
 }  // namespace
@@ -96,6 +109,31 @@ Vec3 VolPathIntegrator::sample_phase(Track& t, const Vec3& d, float* weight) con
   return normalize(e1 * (sn * std::cos(phi)) + e2 * (sn * std::sin(phi)) + d * c);
 }
 
+Vec3 VolPathIntegrator::sky_seen(const Vec3& d, float phase_pdf) const {
+  const Vec3 L = s_.sky.radiance(d);
+  if (s_.sky.uniform()) return L;
+  return L * power_heuristic(phase_pdf, s_.sky.pdf(d));
+}
+
+void VolPathIntegrator::aim_at_sky(VolPathWorker& w, VolPathWorker::Path& path, size_t owner, const Vec3& p,
+                                   const Vec3& through) const {
+  const float u1 = random(path.track), u2 = random(path.track);
+  const Environment::Sample e = s_.sky.sample(u1, u2);
+  if (!(e.pdf > 0)) return;
+  const float cos_theta = dot(e.direction, path.track.d);
+  const float weight = phase(cos_theta) / e.pdf * power_heuristic(e.pdf, float(phase_.pdf(double(cos_theta))));
+  VolPathWorker::Shadow sh;
+  sh.weight = hadamard(through, e.radiance) * weight;
+  if (!(max_component(sh.weight) > 0)) return;
+  sh.path = owner;
+  sh.track.key = hash32(path.track.key, path.track.dim, 0xfffffffeu);
+  if (!start(sh.track, p, e.direction, INFINITY)) {
+    path.L += sh.weight;  // nothing between the point and the sky
+    return;
+  }
+  w.shadows.push_back(sh);
+}
+
 void VolPathIntegrator::track_shadows(VolPathWorker& w) const {
   for (;;) {
     w.x.clear(), w.y.clear(), w.z.clear(), w.owner.clear();
@@ -104,8 +142,10 @@ void VolPathIntegrator::track_shadows(VolPathWorker& w) const {
       if (!sh.alive) continue;
       if (!next_tentative(sh.track, &sh.T)) {  // out of the medium: what is left arrives
         sh.alive = false;
-        if (sh.camera) w.sum_T[sh.path] += double(sh.T);
-        else w.paths[sh.path].L += sh.weight * sh.T;
+        if (sh.camera) {
+          w.sum_T[sh.path] += double(sh.T);
+          if (s_.sky_visible) add_rgb(w, sh.path, s_.sky.radiance(sh.track.d) * sh.T);
+        } else w.paths[sh.path].L += sh.weight * sh.T;
         continue;
       }
       queue(w, sh.track, i);
@@ -151,6 +191,7 @@ void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img)
       const Ray ray = cam_.ray(float(px) + jx, float(py) + jy);
       if (!start(path.track, ray.origin, ray.direction, INFINITY)) {
         w.sum_T[q] += 1;  // no medium on this ray
+        if (s_.sky_visible) add_rgb(w, q, s_.sky.radiance(ray.direction));
         continue;
       }
       VolPathWorker::Shadow camera;
@@ -172,7 +213,7 @@ void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img)
         if (!path.alive) continue;
         if (!next_tentative(path.track)) {  // left the medium: the sky, seen after a scattering
           path.alive = false;
-          if (path.depth > 0) path.L += hadamard(path.beta, s_.sky);
+          if (path.depth > 0) path.L += hadamard(path.beta, sky_seen(path.track.d, path.phase_pdf));
           continue;
         }
         queue(w, path.track, i);
@@ -228,6 +269,7 @@ void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img)
           }
           w.shadows.push_back(sh);
         }
+        if (!s_.sky.uniform()) aim_at_sky(w, path, w.owner[w.hits[h]], p, through);
         // Scatter: the albedo's share continues, in a direction drawn from the phase.
         ++path.depth;
         path.beta = through;
@@ -246,23 +288,23 @@ void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img)
         float weight;
         const Vec3 d = sample_phase(path.track, path.track.d, &weight);
         path.beta = path.beta * weight;
+        if (!s_.sky.uniform()) path.phase_pdf = float(phase_.pdf(double(dot(d, path.track.d))));
         if (!start(path.track, p, d, INFINITY)) {
           path.alive = false;  // no medium ahead: it sees the sky at once
-          path.L += hadamard(path.beta, s_.sky);
+          path.L += hadamard(path.beta, sky_seen(d, path.phase_pdf));
         }
       }
       track_shadows(w);
       any = false;
       for (const VolPathWorker::Path& path : w.paths) any |= path.alive;
     }
-    for (const VolPathWorker::Path& path : w.paths)
-      for (int c = 0; c < 3; ++c) w.sum_rgb[3 * path.pixel + size_t(c)] += double(path.L[c]);
+    for (const VolPathWorker::Path& path : w.paths) add_rgb(w, path.pixel, path.L);
   }
   const double inv = 1.0 / double(s_.spp);
   for (size_t q = 0; q < pixels; ++q) {
     float* px = img.pixel(x0 + int(q % size_t(tw)), y0 + int(q / size_t(tw)));
     for (int c = 0; c < 3; ++c) px[c] = float(w.sum_rgb[3 * q + size_t(c)] * inv);
-    px[3] = float(1 - w.sum_T[q] * inv);
+    px[3] = s_.sky_visible ? 1.0f : float(1 - w.sum_T[q] * inv);
   }
 }
 

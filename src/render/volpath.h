@@ -11,11 +11,13 @@
 // `emission` * density (the march's own emission term), scattered like any other light;
 // a light of colour c gives irradiance 4 pi c, so that the march's unnormalised
 // isotropic P = 1 and this integrator's normalised 1 / (4 pi) light a medium alike;
-// `sky`, a constant environment's radiance, lights the volume from every direction. The
-// image holds premultiplied RGBA as the march's does: RGB the light the volume sends
-// toward the camera (the environment seen straight through it excluded), A = 1 - T of
-// the camera ray (estimated by ratio tracking), so compositing over a background of the
-// sky's radiance gives the whole picture.
+// `sky` (render/environment.h) lights the volume from every direction: a constant sky
+// by phase sampling alone, a gradient or a map also by shadow rays aimed at it, the two
+// weighed by the power heuristic. The image holds premultiplied RGBA as the march's
+// does: RGB the light the volume sends toward the camera (the sky seen straight through
+// it excluded), A = 1 - T of the camera ray (estimated by ratio tracking), so
+// compositing over the sky gives the whole picture; with `sky_visible` the sky seen
+// through the volume is in RGB and the image is opaque.
 //
 // Paths are traced a tile at a time as a wavefront: every live path of a tile takes its
 // next tentative collision, their densities are evaluated in one batch, and so on; the
@@ -50,6 +52,7 @@ struct VolPathWorker {
   struct Path {
     Track track;
     Vec3 beta{1, 1, 1}, L;
+    float phase_pdf = 0;  // the density its last scattering drew its direction with
     int depth = 0;
     size_t pixel = 0;  // in the tile
     bool alive = true;
@@ -107,6 +110,12 @@ class VolPathIntegrator {
   // weight value / density the draw needs: 1 where sampled exactly).
   float phase(float cos_theta) const;
   Vec3 sample_phase(Track& t, const Vec3& d, float* weight) const;
+  // The sky's radiance toward d as a path that scattered with phase density
+  // `phase_pdf` sees it: weighed against the sky's own draws where those are made.
+  Vec3 sky_seen(const Vec3& d, float phase_pdf) const;
+  // Next-event estimation toward the sky from a collision at p of a path along d, with
+  // `through` its weight after the albedo: a shadow ray queued (or its light added).
+  void aim_at_sky(VolPathWorker& w, VolPathWorker::Path& path, size_t owner, const Vec3& p, const Vec3& through) const;
 
   const Camera& cam_;
   const std::vector<Light>& lights_;

@@ -67,7 +67,7 @@ TEST(VolPath, WhiteFurnaceRendersTheSkyEverywhere) {
     RenderInputs in;
     in.density = ball(rho);
     RenderSettings s = volpath(ball_bounds(), 48);
-    s.sky = Vec3(1, 1, 1);
+    s.sky = Environment::constant(Vec3(1, 1, 1));
     RenderStats stats;
     const Image img = render(cam, in, {}, s, &stats);
     for (int c = 0; c < 3; ++c) {
@@ -82,6 +82,60 @@ TEST(VolPath, WhiteFurnaceRendersTheSkyEverywhere) {
       EXPECT_GT(alpha / 64, 0.15) << rho;
     }
   }
+}
+
+class VolPathSky : public test::ScratchTest {};
+
+TEST_F(VolPathSky, TheFurnaceHoldsUnderSkiesDrawnByNextEventEstimation) {
+  // A gradient whose three colours are one, and a map of one value: skies that are
+  // uniform but sampled as any gradient or map is, by shadow rays aimed at them weighed
+  // against phase sampling. The furnace renders 1 only if the weights sum to 1 and each
+  // technique's density is right.
+  Image one;
+  one.width = 16, one.height = 8;
+  one.rgba.assign(size_t(16 * 8 * 4), 1.0f);
+  const float black[3] = {0, 0, 0};
+  write_image(at("one.exr"), one, black);
+  const Camera cam = Camera::perspective({0.2f, 0.1f, 1.6f}, {0, 0, 0}, {0, 1, 0}, 30, 8, 8);
+  const Environment skies[] = {Environment::gradient(Vec3(1, 1, 1), Vec3(1, 1, 1), Vec3(1, 1, 1)),
+                               Environment::latlong(at("one.exr"), 1, 33)};
+  for (const Environment& sky : skies)
+    for (const Phase& phase : {Phase::isotropic(), Phase::henyey_greenstein(0.7), Phase::fournier_forand(1.1, 3.6)}) {
+      RenderInputs in;
+      in.density = ball(6.0f);
+      RenderSettings s = volpath(ball_bounds(), 32);
+      s.sky = sky;
+      s.phase = phase;
+      RenderStats stats;
+      const Image img = render(cam, in, {}, s, &stats);
+      const Estimate e = composite(img, 1, 1.0);
+      EXPECT_NEAR(e.mean, 1.0, 3 * e.error + 1e-6) << "phase " << int(phase.kind());
+      EXPECT_EQ(stats.majorant_violations, 0u);
+    }
+}
+
+TEST_F(VolPathSky, AVisibleSkyIsSeenThroughTheVolume) {
+  // Rays that meet no medium see the sky's radiance in their direction; through an
+  // absorbing slab of constant density, exp(-tau) of it; the image is opaque.
+  const Environment sky = Environment::gradient(Vec3(0.2f, 0.4f, 1.0f), Vec3(1, 0.9f, 0.8f), Vec3(0.1f, 0.1f, 0.1f));
+  const Camera cam = Camera::perspective({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 10, 12, 12);
+  RenderInputs in;
+  in.density = Field(0.7f);
+  in.scattering = Field(Vec3(0, 0, 0));
+  const Domain box({-0.2f, -0.2f, -0.2f}, {0.4f, 0.4f, 0.4f}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  RenderSettings s = volpath(box, 2);
+  s.sky = sky;
+  s.sky_visible = true;
+  const Image img = render(cam, in, {}, s);
+  // The corner pixel misses the box: the sky along its (jittered) rays, near its centre's.
+  const Ray corner = cam.ray(0.5f, 0.5f);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.pixel(0, 0)[c], sky.radiance(corner.direction)[c], 0.02f);
+  EXPECT_EQ(img.pixel(0, 0)[3], 1.0f);
+  // The centre pixel looks through 0.4 of density 0.7: all that reaches it is the sky.
+  const Ray centre = cam.ray(6.0f, 6.0f);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(img.pixel(6, 6)[c], std::exp(-0.7 * 0.4) * sky.radiance(centre.direction)[c], 0.01);
+  EXPECT_EQ(img.pixel(6, 6)[3], 1.0f);
 }
 
 // A slab 0 <= z <= L seen along -z by an orthographic camera, as the march's tests use.
@@ -212,7 +266,7 @@ TEST(VolPath, SameBitsOnAnyThreadCount) {
   Light sun;
   sun.direction = normalize(Vec3(-1, -0.8f, -0.6f));
   RenderSettings s = volpath(ball_bounds(), 4);
-  s.sky = Vec3(0.2f, 0.3f, 0.5f);
+  s.sky = Environment::constant(Vec3(0.2f, 0.3f, 0.5f));
   s.phase = Phase::henyey_greenstein(0.4);
   const Camera cam = Camera::perspective({0.2f, 0.1f, 1.6f}, {0, 0, 0}, {0, 1, 0}, 30, 40, 24);
   set_thread_count(1);
@@ -235,7 +289,7 @@ TEST(VolPath, ForwardScatteringPhaseFunctionsAreSampledWithoutBias) {
     RenderInputs in;
     in.density = ball(8.0f);
     RenderSettings s = volpath(ball_bounds(), 48);
-    s.sky = Vec3(1, 1, 1);
+    s.sky = Environment::constant(Vec3(1, 1, 1));
     s.phase = phase;
     const Image img = render(cam, in, {}, s);
     const Estimate e = composite(img, 0, 1.0);
