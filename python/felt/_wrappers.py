@@ -29,6 +29,8 @@ def render(camera, density, bounds, path=None, **settings):
 
     Returns the image as an (H, W, 4) float32 array of premultiplied linear RGBA
     (A = 1 - T), rows top to bottom; with `path` (.exr or .png) it also writes the file.
+    With integrator="volpath" it returns (image, aovs): aovs maps "albedo", "depth",
+    "transmittance", "variance" and "samples" to (H, W, C) arrays (docs/rendering.md).
     The settings are those of FELT's render() (see below).
     """
     return _felt.call("render", path or "", camera, density, bounds, **settings)

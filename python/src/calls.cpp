@@ -23,12 +23,22 @@ void write_to(const char* stream, const std::string& text) {
   if (!text.empty()) py::module_::import("sys").attr(stream).attr("write")(text);
 }
 
-// An image as an (H, W, 4) float32 array of premultiplied linear RGBA, without a copy.
-py::array image_array(Image image) {
-  auto* pixels = new std::vector<float>(std::move(image.rgba));
+// Pixels as an (H, W, C) float32 array, without a copy.
+py::array pixel_array(std::vector<float> values, int width, int height, size_t channels) {
+  auto* pixels = new std::vector<float>(std::move(values));
   py::capsule owner(pixels, [](void* p) { delete static_cast<std::vector<float>*>(p); });
-  return py::array_t<float>({py::ssize_t(image.height), py::ssize_t(image.width), py::ssize_t(4)}, pixels->data(),
-                            owner);
+  return py::array_t<float>({py::ssize_t(height), py::ssize_t(width), py::ssize_t(channels)}, pixels->data(), owner);
+}
+
+// An image as an (H, W, 4) array of premultiplied linear RGBA; one with layers (volpath's
+// AOVs) as (image, {name: (H, W, C) array}).
+py::object image_result(Image image) {
+  py::array rgba = pixel_array(std::move(image.rgba), image.width, image.height, 4);
+  if (image.layers.empty()) return rgba;
+  py::dict aovs;
+  for (ImageLayer& l : image.layers)
+    aovs[py::str(l.name)] = pixel_array(std::move(l.values), image.width, image.height, l.channels.size());
+  return py::make_tuple(rgba, aovs);
 }
 
 py::object call_builtin(const std::string& name, py::args args, py::kwargs kwargs) {
@@ -86,7 +96,7 @@ py::object call_builtin(const std::string& name, py::args args, py::kwargs kwarg
   }
   write_to("stdout", out.str());
   write_to("stderr", err.str());
-  if (!render.images->empty()) return image_array(std::move(render.images->back()));
+  if (!render.images->empty()) return image_result(std::move(render.images->back()));
   return from_value({std::move(result), o->result});
 }
 

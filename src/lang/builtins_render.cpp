@@ -117,7 +117,8 @@ void register_render_builtins(Registry& r) {
       "       threshold = 0.001, frame = F (fills %04d in path), background = (0,0,0) (png only), seed = 0,\n"
       "       integrator = \"march\" | \"volpath\", spp = 16, maxdepth = 64, sky = (0,0,0) (the zenith's, with\n"
       "       skyhorizon = H, skyground = skyhorizon: a gradient), skymap = \"env.exr\", skystrength = 1,\n"
-      "       skyrotation = 0 (degrees about +y), skyvisible = false, exposure = 0 (stops))\n"
+      "       skyrotation = 0 (degrees about +y), skyvisible = false, noise = 0 (adaptive: a pixel stops once its\n"
+      "       standard error is within noise of it), minspp = 16, exposure = 0 (stops))\n"
       "The march runs where camera rays cross `bounds`. EXR holds premultiplied RGBA (A = 1 - T).\n"
       "integrator = \"volpath\" traces multiple scattering without bias (delta and ratio tracking against the\n"
       "density's interval bounds): spp paths per pixel, at most maxdepth scatterings, albedo = scattering (clamped\n"
@@ -165,6 +166,8 @@ void register_render_builtins(Registry& r) {
        optional_param("skystrength", F, 1.0),
        optional_param("skyrotation", F, 0.0),
        optional_param("skyvisible", Kind::Bool, false),
+       optional_param("noise", F, 0.0),
+       optional_param("minspp", I, int64_t(16)),
        optional_param("exposure", F, 0.0)},
       Kind::Void, [](const CallArgs& a) {
         const RenderOverrides ov = a.render ? *a.render : RenderOverrides{};
@@ -198,6 +201,8 @@ void register_render_builtins(Registry& r) {
         s.max_depth = int(std::clamp<int64_t>(a.integer("maxdepth"), 0, int64_t(1) << 30));
         s.sky = sky_of(a);
         s.sky_visible = a.get("skyvisible").as_bool();
+        s.noise = a.number("noise");
+        s.min_spp = int(std::clamp<int64_t>(a.integer("minspp"), 0, int64_t(1) << 30));
         s.exposure = a.number("exposure");
         s.progress = progress_enabled();
         if (ov.strips > 0) {
@@ -249,10 +254,10 @@ void register_render_builtins(Registry& r) {
         (a.err ? *a.err : std::cerr) << line << std::flush;
         if (s.integrator == Integrator::VolPath) {
           std::snprintf(line, sizeof line,
-                        "render: volpath, %d paths a pixel: %.2f M tentative collisions, tracking efficiency %.2f, "
-                        "%llu majorant violations\n",
-                        s.spp, double(stats.tentative_collisions) * 1e-6, stats.tracking_efficiency,
-                        static_cast<unsigned long long>(stats.majorant_violations));
+                        "render: volpath, %.1f paths a pixel (at most %d), noise %.2f%%: %.2f M tentative collisions, "
+                        "tracking efficiency %.2f, %llu majorant violations\n",
+                        stats.mean_spp, s.spp, 100 * stats.noise, double(stats.tentative_collisions) * 1e-6,
+                        stats.tracking_efficiency, static_cast<unsigned long long>(stats.majorant_violations));
           (a.err ? *a.err : std::cerr) << line << std::flush;
         }
         if (ov.images) ov.images->push_back(std::move(img));

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "render/luminance.h"
 #include "util/error.h"
 #include "util/input_file.h"
 #include "util/memory_limit.h"
@@ -19,8 +20,6 @@ namespace felt {
 namespace {
 
 using std::numbers::pi_v;
-
-float luminance(const Vec3& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
 // The first index i with cdf[i + 1] > u among n cells (cdf: n + 1 ascending sums from 0
 // to 1), and where u falls within that cell, in [0, 1).

@@ -34,6 +34,27 @@ const char* const kChannels[4] = {"R", "G", "B", "A"};
 const char* const kRenderAttribute = "felt.render";
 const char* const kStripAttribute = "felt.strip";
 
+// Every channel of an image with where its pixel (0, y0) lies and its strides: the one
+// description write_exr and read_strip share.
+struct ChannelSlice {
+  std::string name;
+  char* base;
+  size_t xs, ys;
+};
+std::vector<ChannelSlice> channel_slices(const Image& img) {
+  std::vector<ChannelSlice> out;
+  auto add = [&](const std::string& name, const float* first, size_t count) {
+    const size_t xs = count * sizeof(float), ys = xs * size_t(img.width);
+    // OpenEXR addresses pixel (x, y) of the data window at base + x xs + y ys.
+    out.push_back({name, (char*)first - ptrdiff_t(img.y0) * ptrdiff_t(ys), xs, ys});
+  };
+  for (int c = 0; c < 4; ++c) add(kChannels[c], img.rgba.data() + c, 4);
+  for (const ImageLayer& l : img.layers)
+    for (size_t c = 0; c < l.channels.size(); ++c)
+      add(l.name + "." + l.channels[c], l.values.data() + c, l.channels.size());
+  return out;
+}
+
 void write_exr(const std::string& path, const Image& img) {
   write_atomically(path, [&](const std::string& temp) {
     try {
@@ -41,7 +62,8 @@ void write_exr(const std::string& path, const Image& img) {
       const Imath::Box2i display({0, 0}, {img.width - 1, full - 1});
       const Imath::Box2i data({0, img.y0}, {img.width - 1, img.y0 + img.height - 1});
       Imf::Header header(display, data);
-      for (const char* n : kChannels) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
+      const std::vector<ChannelSlice> slices = channel_slices(img);
+      for (const ChannelSlice& c : slices) header.channels().insert(c.name, Imf::Channel(Imf::FLOAT));
       if (img.strips > 0) {
         header.insert(kRenderAttribute, Imf::StringAttribute(img.render_id));
         header.insert(kStripAttribute,
@@ -49,10 +71,7 @@ void write_exr(const std::string& path, const Image& img) {
       }
       Imf::OutputFile file(temp.c_str(), header);
       Imf::FrameBuffer fb;
-      const size_t xs = 4 * sizeof(float), ys = xs * size_t(img.width);
-      // OpenEXR addresses pixel (x, y) of the data window at base + x xs + y ys.
-      char* base = (char*)img.rgba.data() - ptrdiff_t(img.y0) * ptrdiff_t(ys);
-      for (int c = 0; c < 4; ++c) fb.insert(kChannels[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+      for (const ChannelSlice& c : slices) fb.insert(c.name, Imf::Slice(Imf::FLOAT, c.base, c.xs, c.ys));
       file.setFrameBuffer(fb);
       file.writePixels(img.height);
     } catch (const std::exception& e) { throw Error("cannot write '" + path + "': " + e.what()); }
@@ -80,12 +99,24 @@ Image read_strip(const std::string& path) {
     img.full_height = display.max.y + 1;
     img.y0 = data.min.y;
     img.height = data.max.y - data.min.y + 1;
-    check_allocation(double(img.width) * double(img.height) * 4 * sizeof(float), "the strip '" + path + "'");
-    img.rgba.assign(size_t(img.width) * size_t(img.height) * 4, 0.0f);
+    // Its layers: the channels named layer.channel.
+    size_t channels = 4;
+    for (auto c = file.header().channels().begin(); c != file.header().channels().end(); ++c) {
+      const std::string name = c.name();
+      const size_t dot = name.rfind('.');
+      if (dot == std::string::npos || dot == 0 || dot + 1 == name.size()) continue;
+      const std::string layer = name.substr(0, dot);
+      if (img.layers.empty() || img.layers.back().name != layer) img.layers.push_back({layer, {}, {}});
+      img.layers.back().channels.push_back(name.substr(dot + 1));
+      ++channels;
+    }
+    check_allocation(double(img.width) * double(img.height) * double(channels) * sizeof(float),
+                     "the strip '" + path + "'");
+    const size_t pixels = size_t(img.width) * size_t(img.height);
+    img.rgba.assign(pixels * 4, 0.0f);
+    for (ImageLayer& l : img.layers) l.values.assign(pixels * l.channels.size(), 0.0f);
     Imf::FrameBuffer fb;
-    const size_t xs = 4 * sizeof(float), ys = xs * size_t(img.width);
-    char* base = (char*)img.rgba.data() - ptrdiff_t(img.y0) * ptrdiff_t(ys);
-    for (int c = 0; c < 4; ++c) fb.insert(kChannels[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+    for (const ChannelSlice& c : channel_slices(img)) fb.insert(c.name, Imf::Slice(Imf::FLOAT, c.base, c.xs, c.ys));
     file.setFrameBuffer(fb);
     file.readPixels(data.min.y, data.max.y);
     return img;
@@ -134,10 +165,15 @@ void assemble_strips(const std::vector<std::string>& strips, const std::string& 
     if (whole.width == 0) {
       first = strip;
       first.rgba.clear();
+      first.layers.clear();
       whole.width = strip.width;
       whole.height = strip.full_height;
-      check_allocation(double(whole.width) * double(whole.height) * 4 * sizeof(float), "the assembled image");
+      size_t channels = 4;
+      for (const ImageLayer& l : strip.layers) channels += l.channels.size();
+      check_allocation(double(whole.width) * double(whole.height) * double(channels) * sizeof(float),
+                       "the assembled image");
       whole.rgba.assign(size_t(whole.width) * size_t(whole.height) * 4, 0.0f);
+      for (const ImageLayer& l : strip.layers) whole.add_layer(l.name, l.channels);
       owner.assign(size_t(whole.height), std::string());
     } else if (strip.render_id != first.render_id) {
       throw Error("assemble: '" + b + "' is a strip of another render than '" + strips[0] +
@@ -156,11 +192,33 @@ void assemble_strips(const std::vector<std::string>& strips, const std::string& 
       owner[size_t(y)] = b;
     }
     std::copy(strip.rgba.begin(), strip.rgba.end(), whole.rgba.begin() + ptrdiff_t(strip.y0) * whole.width * 4);
+    if (strip.layers.size() != whole.layers.size())
+      throw Error("assemble: '" + b + "' has other layers than '" + strips[0] + "'");
+    for (size_t k = 0; k < strip.layers.size(); ++k) {
+      const ImageLayer &from = strip.layers[k], &to = whole.layers[k];
+      if (from.name != to.name || from.channels != to.channels)
+        throw Error("assemble: '" + b + "' has other layers than '" + strips[0] + "'");
+      std::copy(from.values.begin(), from.values.end(),
+                whole.layers[k].values.begin() + ptrdiff_t(strip.y0) * whole.width * ptrdiff_t(to.channels.size()));
+    }
   }
   for (int y = 0; y < whole.height; ++y)
     if (owner[size_t(y)].empty())
       throw Error("assemble: no strip holds row " + std::to_string(y) + " (a strip is missing)");
   write_exr(path, whole);
+}
+
+ImageLayer& Image::add_layer(const std::string& name, std::vector<std::string> channels) {
+  ImageLayer l{name, std::move(channels), {}};
+  l.values.assign(size_t(width) * size_t(height) * l.channels.size(), 0.0f);
+  layers.push_back(std::move(l));
+  return layers.back();
+}
+
+const ImageLayer* Image::layer(const std::string& name) const {
+  for (const ImageLayer& l : layers)
+    if (l.name == name) return &l;
+  return nullptr;
 }
 
 void check_image_path(const std::string& path) {

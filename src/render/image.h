@@ -7,9 +7,23 @@
 
 namespace felt {
 
+// Channels an image carries beside its RGBA (volpath's AOVs: albedo, depth, ...); EXR
+// names them `name.channel` (albedo.R, depth.Z), as Houdini and Blender read layers.
+struct ImageLayer {
+  std::string name;
+  std::vector<std::string> channels;
+  std::vector<float> values;  // per pixel its channels in order, rows top to bottom
+  float* at(size_t pixel) { return &values[pixel * channels.size()]; }
+  const float* at(size_t pixel) const { return &values[pixel * channels.size()]; }
+};
+
 struct Image {
   int width = 0, height = 0;
   std::vector<float> rgba;  // premultiplied, linear, rows top to bottom
+  std::vector<ImageLayer> layers;
+  // A layer of zeros over the image, and a layer by name (null if absent).
+  ImageLayer& add_layer(const std::string& name, std::vector<std::string> channels);
+  const ImageLayer* layer(const std::string& name) const;
   // A strip of a taller image (felt run --strip K/N): these rows are rows y0.. of an image
   // full_height tall (0: the image is whole). EXR keeps it as the data window.
   int y0 = 0, full_height = 0;

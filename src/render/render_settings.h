@@ -66,6 +66,11 @@ struct RenderSettings {
   // surrounds the volume, and whether camera rays show it through the volume (then the
   // image is opaque; else it holds the volume alone, premultiplied, as the march's).
   int spp = 16;
+  // Adaptive sampling (noise > 0): a pixel stops, after min_spp paths and at every 8th
+  // after, once the standard error of its luminance is within `noise` of it (and that
+  // of its alpha within `noise`); spp is then the most any pixel takes.
+  float noise = 0;
+  int min_spp = 16;
   int max_depth = 64;
   Environment sky;
   bool sky_visible = false;
@@ -90,6 +95,8 @@ struct RenderStats {
   // over them (the tracking efficiency).
   uint64_t tentative_collisions = 0, majorant_violations = 0;
   double tracking_efficiency = 0;
+  // volpath: the mean paths a pixel, and the mean relative standard error of the pixels.
+  double mean_spp = 0, noise = 0;
 };
 
 }  // namespace felt

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <optional>
+#include <string>
 
 #include "render/empty_space.h"
 #include "render/integrator.h"
@@ -44,6 +46,8 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
     if (!(s.kappa > 0)) throw Error("render: integrator \"volpath\" needs kappa > 0 (it samples collisions)");
     if (s.spp < 1 || s.spp > 1 << 20) throw Error("render: spp must be between 1 and 2^20");
     if (s.max_depth < 1 || s.max_depth > 100000) throw Error("render: maxdepth must be between 1 and 100000");
+    if (!(s.noise >= 0 && s.noise < 1)) throw Error("render: noise must be in [0, 1) (0: no adaptive sampling)");
+    if (s.min_spp < 1) throw Error("render: minspp must be at least 1");
   }
   // A march longer than 10^7 steps per ray is a mistake, not a render.
   const Vec3 l = s.bounds.lengths();
@@ -77,16 +81,23 @@ Image blank_image(const Camera& camera) {
   return img;
 }
 
-// The exposure applied, then a strip keeps its rows only.
+// The exposure applied (to the light, and to its variance), then a strip keeps its rows only.
 void keep_strip(Image& img, const RenderSettings& s, int row_begin, int row_end) {
   if (s.exposure != 0) {
     const float scale = std::exp2(s.exposure);
     for (size_t i = 0; i < img.rgba.size(); ++i)
       if (i % 4 != 3) img.rgba[i] *= scale;
+    for (ImageLayer& l : img.layers)
+      if (l.name == "variance")
+        for (float& v : l.values) v *= scale * scale;
   }
   if (s.strips <= 1) return;
-  img.rgba.erase(img.rgba.begin() + ptrdiff_t(row_end) * img.width * 4, img.rgba.end());
-  img.rgba.erase(img.rgba.begin(), img.rgba.begin() + ptrdiff_t(row_begin) * img.width * 4);
+  auto keep_rows = [&](std::vector<float>& v, size_t channels) {
+    v.erase(v.begin() + ptrdiff_t(row_end) * img.width * ptrdiff_t(channels), v.end());
+    v.erase(v.begin(), v.begin() + ptrdiff_t(row_begin) * img.width * ptrdiff_t(channels));
+  };
+  keep_rows(img.rgba, 4);
+  for (ImageLayer& l : img.layers) keep_rows(l.values, l.channels.size());
   img.full_height = img.height;
   img.y0 = row_begin;
   img.height = row_end - row_begin;
@@ -94,14 +105,15 @@ void keep_strip(Image& img, const RenderSettings& s, int row_begin, int row_end)
 
 // The tiles of the strip's rows, in parallel, each by `integrator` with its thread's
 // worker; then the strip's rows kept.
+// `note`, if given, adds to the progress line.
 template <class Integrator, class Worker>
-Image shade_tiles(const Camera& camera, const Integrator& integrator, PerThread<Worker>& workers,
-                  const RenderSettings& s, int row_begin, int row_end) {
+Image shade_tiles(Image img, const Integrator& integrator, PerThread<Worker>& workers, const RenderSettings& s,
+                  int row_begin, int row_end, std::function<std::string()> note = {}) {
   constexpr int kTile = kTilePixels;
-  Image img = blank_image(camera);
   const int tiles_x = (img.width + kTile - 1) / kTile, first_tile_row = row_begin / kTile;
   const int tiles = tiles_x * ((row_end - row_begin + kTile - 1) / kTile);
   Progress progress("render", tiles, s.progress);
+  progress.set_note(std::move(note));
   for_each_batch(
       tiles, 1, workers,
       [&](Worker& w, int64_t t, int64_t) {
@@ -120,11 +132,14 @@ Image render_volpath(const Camera& camera, const Tapes& tapes, const std::vector
   const Majorants majorants(zones, s.bounds, s.kappa);
   PerThread<VolPathWorker> workers([&] { return VolPathWorker(tapes, &zones); });
   const VolPathIntegrator integrator(camera, lights, s, majorants);
-  Image img = shade_tiles(camera, integrator, workers, s, row_begin, row_end);
+  Image img = blank_image(camera);
+  VolPathIntegrator::add_layers(img);
+  img = shade_tiles(std::move(img), integrator, workers, s, row_begin, row_end,
+                    [&] { return integrator.progress_note(); });
   if (stats) {
     stats->empty_fraction = zones.empty_fraction();
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    double efficiency = 0;
+    double efficiency = 0, pixels = 0;
     for (const VolPathWorker& w : workers) {
       stats->field_seconds += w.density.seconds + w.colors.seconds;
       stats->samples += w.density.samples;
@@ -133,7 +148,12 @@ Image render_volpath(const Camera& camera, const Tapes& tapes, const std::vector
       stats->tentative_collisions += w.tentative;
       stats->majorant_violations += w.violations;
       efficiency += w.efficiency_sum;
+      stats->mean_spp += w.spp_sum;
+      stats->noise += w.noise_sum;
+      pixels += double(w.pixels);
     }
+    stats->mean_spp /= std::max(pixels, 1.0);
+    stats->noise /= std::max(pixels, 1.0);
     stats->tracking_efficiency = efficiency / double(std::max<uint64_t>(stats->tentative_collisions, 1));
   }
   return img;
@@ -167,7 +187,7 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   if (s.shadows == Shadows::Grid && !lights.empty()) shadow_grids = bake_shadow_grids(lights, s, skip, workers);
 
   const PacketIntegrator integrator(camera, lights, s, tapes, shadow_grids, skip);
-  Image img = shade_tiles(camera, integrator, workers, s, row_begin, row_end);
+  Image img = shade_tiles(blank_image(camera), integrator, workers, s, row_begin, row_end);
   if (stats) {
     stats->empty_fraction = empty ? empty->empty_fraction() : 0.0;
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();

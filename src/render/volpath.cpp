@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "math/hash_rng.h"
 #include "render/lights.h"
+#include "render/luminance.h"
 
 namespace felt {
 
@@ -31,15 +33,50 @@ void frame_of(const Vec3& d, Vec3& e1, Vec3& e2) {
   e2 = cross(d, e1);
 }
 
-void add_rgb(VolPathWorker& w, size_t pixel, const Vec3& L) {
-  for (int c = 0; c < 3; ++c) w.sum_rgb[3 * pixel + size_t(c)] += double(L[c]);
+// The variance of the mean of n samples of sum `sum` and sum of squares `sum2`.
+double variance_of_mean(double sum, double sum2, uint32_t n) {
+  if (n < 2) return 0;
+  const double mean = sum / double(n);
+  return std::max(0.0, (sum2 - double(n) * mean * mean) / (double(n) - 1)) / double(n);
 }
+
+// A pixel's standard error relative to its luminance (floored at 1e-4: dark pixels are
+// judged absolutely), or, if larger, its alpha's standard error.
+double relative_error(const VolPathWorker::PixelSums& p) {
+  const double lum = std::sqrt(variance_of_mean(p.lum, p.lum2, p.samples)) /
+                     std::max(p.lum / double(std::max<uint32_t>(p.samples, 1)), 1e-4);
+  return std::max(lum, std::sqrt(variance_of_mean(p.T, p.T2, p.samples)));
+}
+
+bool within_noise(const VolPathWorker::PixelSums& p, float noise) { return relative_error(p) <= double(noise); }
 
 }  // namespace
 
 VolPathIntegrator::VolPathIntegrator(const Camera& camera, const std::vector<Light>& lights,
                                      const RenderSettings& settings, const Majorants& majorants)
     : cam_(camera), lights_(lights), s_(settings), majorants_(majorants), phase_(settings.phase) {}
+
+void VolPathIntegrator::add_layers(Image& img) {
+  img.add_layer("albedo", {"R", "G", "B"});
+  img.add_layer("depth", {"Z"});
+  img.add_layer("transmittance", {"Y"});
+  img.add_layer("variance", {"R", "G", "B"});
+  img.add_layer("samples", {"Y"});
+}
+
+void VolPathIntegrator::Running::add(double spp, double noise, uint64_t pixels) {
+  const std::lock_guard<std::mutex> lock(m_);
+  spp_ += spp, noise_ += noise, pixels_ += pixels;
+}
+
+std::string VolPathIntegrator::Running::note() const {
+  const std::lock_guard<std::mutex> lock(m_);
+  if (pixels_ == 0) return {};
+  char line[96];
+  std::snprintf(line, sizeof line, "%.1f paths/pixel, noise %.2f%%", spp_ / double(pixels_),
+                100 * noise_ / double(pixels_));
+  return line;
+}
 
 float VolPathIntegrator::random(Track& t) const { return unit_float(hash32(t.key, t.dim++)); }
 
@@ -143,8 +180,8 @@ void VolPathIntegrator::track_shadows(VolPathWorker& w) const {
       if (!next_tentative(sh.track, &sh.T)) {  // out of the medium: what is left arrives
         sh.alive = false;
         if (sh.camera) {
-          w.sum_T[sh.path] += double(sh.T);
-          if (s_.sky_visible) add_rgb(w, sh.path, s_.sky.radiance(sh.track.d) * sh.T);
+          w.sample_T[sh.path] = sh.T;
+          if (s_.sky_visible) w.sample_rgb[sh.path] += s_.sky.radiance(sh.track.d) * sh.T;
         } else w.paths[sh.path].L += sh.weight * sh.T;
         continue;
       }
@@ -176,13 +213,26 @@ void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img)
   const int x1 = std::min(x0 + kTile, img.width), y1 = std::min(y0 + kTile, img.height);
   const int tw = x1 - x0;
   const size_t pixels = size_t(tw) * size_t(y1 - y0);
-  w.sum_rgb.assign(3 * pixels, 0.0);
-  w.sum_T.assign(pixels, 0.0);
+  w.sums.assign(pixels, VolPathWorker::PixelSums());
+  w.sample_rgb.assign(pixels, Vec3(0, 0, 0));
+  w.sample_T.assign(pixels, 0.0f);
+  const int min_spp = std::min(s_.min_spp, s_.spp);
   for (int sample = 0; sample < s_.spp; ++sample) {
+    // Adaptive sampling: every 8 samples from min_spp on, pixels within the noise
+    // threshold stop (each pixel's samples are its own: the same bits on any thread count).
+    if (s_.noise > 0 && sample >= min_spp && (sample - min_spp) % 8 == 0) {
+      bool any_left = false;
+      for (VolPathWorker::PixelSums& p : w.sums) {
+        p.converged = p.converged || within_noise(p, s_.noise);
+        any_left |= !p.converged;
+      }
+      if (!any_left) break;
+    }
     w.paths.clear();
     w.shadows.clear();
     // Camera paths, jittered within their pixels, and the camera rays' transmittance.
     for (size_t q = 0; q < pixels; ++q) {
+      if (w.sums[q].converged) continue;
       const int px = x0 + int(q % size_t(tw)), py = y0 + int(q / size_t(tw));
       VolPathWorker::Path path;
       path.pixel = q;
@@ -190,8 +240,8 @@ void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img)
       const float jx = random(path.track), jy = random(path.track);
       const Ray ray = cam_.ray(float(px) + jx, float(py) + jy);
       if (!start(path.track, ray.origin, ray.direction, INFINITY)) {
-        w.sum_T[q] += 1;  // no medium on this ray
-        if (s_.sky_visible) add_rgb(w, q, s_.sky.radiance(ray.direction));
+        w.sample_T[q] = 1;  // no medium on this ray
+        if (s_.sky_visible) w.sample_rgb[q] += s_.sky.radiance(ray.direction);
         continue;
       }
       VolPathWorker::Shadow camera;
@@ -248,6 +298,12 @@ void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img)
         // Emission per unit length emission * density over extinction kappa * density:
         // the collision estimator's weight.
         path.L += hadamard(path.beta, emission) * (1 / s_.kappa);
+        if (path.depth == 0) {  // the first scattering: the albedo and depth AOVs
+          VolPathWorker::PixelSums& sums = w.sums[path.pixel];
+          for (int c = 0; c < 3; ++c) sums.albedo[c] += double(albedo[c]);
+          sums.depth += double(length(p - path.track.o));
+          ++sums.collided;
+        }
         if (path.depth + 1 > s_.max_depth) {
           path.alive = false;
           continue;
@@ -298,14 +354,55 @@ void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img)
       any = false;
       for (const VolPathWorker::Path& path : w.paths) any |= path.alive;
     }
-    for (const VolPathWorker::Path& path : w.paths) add_rgb(w, path.pixel, path.L);
+    for (const VolPathWorker::Path& path : w.paths) w.sample_rgb[path.pixel] += path.L;
+    // This sample into each pixel's sums.
+    for (size_t q = 0; q < pixels; ++q) {
+      VolPathWorker::PixelSums& p = w.sums[q];
+      if (p.converged) continue;
+      const Vec3 L = w.sample_rgb[q];
+      const double T = double(w.sample_T[q]), lum = double(luminance(L));
+      for (int c = 0; c < 3; ++c) {
+        p.rgb[c] += double(L[c]);
+        p.rgb2[c] += double(L[c]) * double(L[c]);
+      }
+      p.lum += lum, p.lum2 += lum * lum;
+      p.T += T, p.T2 += T * T;
+      ++p.samples;
+      w.sample_rgb[q] = Vec3(0, 0, 0);
+      w.sample_T[q] = 0;
+    }
   }
-  const double inv = 1.0 / double(s_.spp);
-  for (size_t q = 0; q < pixels; ++q) {
-    float* px = img.pixel(x0 + int(q % size_t(tw)), y0 + int(q / size_t(tw)));
-    for (int c = 0; c < 3; ++c) px[c] = float(w.sum_rgb[3 * q + size_t(c)] * inv);
-    px[3] = s_.sky_visible ? 1.0f : float(1 - w.sum_T[q] * inv);
+  write_pixels(w, x0, y0, tw, img);
+}
+
+void VolPathIntegrator::write_pixels(VolPathWorker& w, int x0, int y0, int tw, Image& img) const {
+  ImageLayer* albedo = &img.layers[kAlbedo];
+  ImageLayer* depth = &img.layers[kDepth];
+  ImageLayer* transmittance = &img.layers[kTransmittance];
+  ImageLayer* variance = &img.layers[kVariance];
+  ImageLayer* samples = &img.layers[kSamples];
+  double noise = 0, spp = 0;
+  for (size_t q = 0; q < w.sums.size(); ++q) {
+    const VolPathWorker::PixelSums& p = w.sums[q];
+    const size_t at = size_t(y0 + int(q / size_t(tw))) * size_t(img.width) + size_t(x0 + int(q % size_t(tw)));
+    const double n = double(std::max<uint32_t>(p.samples, 1));
+    float* px = &img.rgba[4 * at];
+    for (int c = 0; c < 3; ++c) {
+      px[c] = float(p.rgb[c] / n);
+      albedo->at(at)[c] = float(p.albedo[c] / n);
+      variance->at(at)[c] = float(variance_of_mean(p.rgb[c], p.rgb2[c], p.samples));
+    }
+    px[3] = s_.sky_visible ? 1.0f : float(1 - p.T / n);
+    depth->at(at)[0] = p.collided ? float(p.depth / double(p.collided)) : 0.0f;
+    transmittance->at(at)[0] = float(p.T / n);
+    samples->at(at)[0] = float(p.samples);
+    noise += relative_error(p);
+    spp += double(p.samples);
   }
+  // For the progress line and the statistics.
+  const double pixels = double(w.sums.size());
+  w.noise_sum += noise, w.spp_sum += spp, w.pixels += uint64_t(pixels);
+  progress_.add(spp, noise, uint64_t(pixels));
 }
 
 }  // namespace felt

@@ -25,6 +25,8 @@
 // of (seed, pixel, sample, dimension): the same bits on any thread count.
 #pragma once
 
+#include <mutex>
+#include <string>
 #include <vector>
 
 #include "render/camera.h"
@@ -70,7 +72,20 @@ struct VolPathWorker {
   std::vector<uint32_t> owner, hits;
   std::vector<uint8_t> everywhere;  // all ones: every point is looked up in the zones
   std::vector<float> x, y, z, rho, c[6];
-  std::vector<double> sum_rgb, sum_T;  // per pixel of the tile, over its samples
+  // Per pixel of the tile: this sample's light and camera transmittance, and the sums
+  // over its samples so far (the pixel's estimate, its variance, its AOVs).
+  struct PixelSums {
+    double rgb[3] = {}, rgb2[3] = {}, lum = 0, lum2 = 0, T = 0, T2 = 0;
+    double albedo[3] = {}, depth = 0;  // at first scatterings (depth: from the camera)
+    uint32_t collided = 0, samples = 0;
+    bool converged = false;  // adaptive sampling stopped it
+  };
+  std::vector<Vec3> sample_rgb;
+  std::vector<float> sample_T;
+  std::vector<PixelSums> sums;
+  // Over the tiles it shaded: paths and relative standard errors summed over pixels.
+  double spp_sum = 0, noise_sum = 0;
+  uint64_t pixels = 0;
   // Statistics: tentative collisions, those where the extinction exceeded the majorant
   // (never, by construction), and the sum of extinction / majorant over them.
   uint64_t tentative = 0, violations = 0;
@@ -86,8 +101,18 @@ class VolPathIntegrator {
   VolPathIntegrator(const Camera& camera, const std::vector<Light>& lights, const RenderSettings& settings,
                     const Majorants& majorants);
 
+  // The layers (AOVs) shade_tile writes beside RGBA, in this order: the mean albedo at
+  // each sample's first scattering (0 for samples that met none), the mean distance from
+  // the camera to it (over the samples that met one; 0 where none did), the camera
+  // ray's mean transmittance, the variance of the pixel's RGB estimate, and the paths
+  // it took.
+  enum Layer { kAlbedo, kDepth, kTransmittance, kVariance, kSamples };
+  static void add_layers(Image& img);
+
   // Traces the tile's paths, sample after sample, and writes its pixels.
   void shade_tile(VolPathWorker& w, int tx, int ty, Image& img) const;
+  // The progress line's note: the mean paths a pixel and noise of the tiles done.
+  std::string progress_note() const { return progress_.note(); }
 
  private:
   using Track = VolPathWorker::Track;
@@ -117,6 +142,20 @@ class VolPathIntegrator {
   // `through` its weight after the albedo: a shadow ray queued (or its light added).
   void aim_at_sky(VolPathWorker& w, VolPathWorker::Path& path, size_t owner, const Vec3& p, const Vec3& through) const;
 
+  void write_pixels(VolPathWorker& w, int x0, int y0, int tw, Image& img) const;
+
+  // The tiles done so far, for the progress line only (every thread adds to it).
+  class Running {
+   public:
+    void add(double spp, double noise, uint64_t pixels);
+    std::string note() const;
+
+   private:
+    mutable std::mutex m_;
+    double spp_ = 0, noise_ = 0;
+    uint64_t pixels_ = 0;
+  };
+  mutable Running progress_;
   const Camera& cam_;
   const std::vector<Light>& lights_;
   const RenderSettings& s_;

@@ -33,8 +33,9 @@ void Progress::advance(int64_t units) {
   shown_ = pct;
   drawn_ = true;
   const int bar = pct * 40 / 100;
-  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), bar, "########################################",
-               40 - bar, "", pct);
+  const std::string note = note_ ? note_() : std::string();
+  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%%s%s\x1b[K", label_.c_str(), bar,
+               "########################################", 40 - bar, "", pct, note.empty() ? "" : "  ", note.c_str());
   std::fflush(stderr);
 }
 

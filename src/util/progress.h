@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <string>
 
@@ -24,6 +25,9 @@ class Progress {
 
   // Thread-safe; cheap when the percentage has not changed.
   void advance(int64_t units = 1);
+  // Text drawn after the percentage, asked for at each redraw (the render's samples and
+  // noise so far); thread-safe itself, as any thread may redraw.
+  void set_note(std::function<std::string()> note) { note_ = std::move(note); }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -33,6 +37,7 @@ class Progress {
   Clock::time_point start_;
   std::atomic<int64_t> done_{0};
   std::atomic<int> shown_{-1};
+  std::function<std::string()> note_;
   std::mutex draw_;
   bool drawn_ = false;
 };

@@ -59,4 +59,24 @@ execute_process(COMMAND ${FELT} run ${SCRIPT} -o ${D}/cloud.png --strip 0/3 RESU
 if(rc EQUAL 0 OR NOT err MATCHES "strips of an EXR image")
   message(FATAL_ERROR "a PNG strip was accepted (${rc}): ${err}")
 endif()
+# volpath strips carry their AOV layers (adaptive sampling included): the same file again.
+file(MAKE_DIRECTORY ${D}/volpath)
+execute_process(COMMAND ${FELT} run ${SCRIPT} --set integrator=volpath -o ${D}/volpath/whole.exr RESULT_VARIABLE rc
+                ERROR_VARIABLE err)
+foreach(k 0 1)
+  execute_process(COMMAND ${FELT} run ${SCRIPT} --set integrator=volpath -o ${D}/volpath/cloud.exr --strip ${k}/2
+                  RESULT_VARIABLE rk ERROR_VARIABLE err)
+  math(EXPR rc "${rc} + ${rk}")
+endforeach()
+execute_process(COMMAND ${FELT} assemble -o ${D}/volpath/joined.exr ${D}/volpath/cloud.strip1of2.exr
+                        ${D}/volpath/cloud.strip0of2.exr RESULT_VARIABLE rk ERROR_VARIABLE err)
+math(EXPR rc "${rc} + ${rk}")
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${D}/volpath/whole.exr ${D}/volpath/joined.exr
+                RESULT_VARIABLE same)
+file(READ ${D}/volpath/joined.exr head LIMIT 2000 HEX)
+string(HEX "albedo.R" albedo)
+string(TOLOWER "${albedo}" albedo)
+if(NOT rc EQUAL 0 OR NOT same EQUAL 0 OR NOT head MATCHES "${albedo}")
+  message(FATAL_ERROR "volpath strips with their layers did not assemble into the whole render (${rc}, ${same}): ${err}")
+endif()
 file(REMOVE_RECURSE ${D})

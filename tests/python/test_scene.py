@@ -87,9 +87,16 @@ def test_volpath_renders_multiple_scattering_brighter_than_one():
     density = 5 * felt.mask(felt.sphere((0, 0, 0), 1))
     bounds = felt.Domain((-1.2, -1.2, -1.2), (2.4, 2.4, 2.4), cell_size=0.1)
     sun = felt.directionallight((0, -1, -1), (1, 1, 1))
-    once = felt.render(cam, density, bounds, light=sun, step=0.05, integrator="volpath", spp=16, maxdepth=1)
-    many = felt.render(cam, density, bounds, light=sun, step=0.05, integrator="volpath", spp=16, maxdepth=64)
+    once, _ = felt.render(cam, density, bounds, light=sun, step=0.05, integrator="volpath", spp=16, maxdepth=1)
+    many, aovs = felt.render(cam, density, bounds, light=sun, step=0.05, integrator="volpath", spp=16, maxdepth=64)
     assert once.shape == (12, 16, 4) and once[6, 8, 3] > 0.9
     assert many[..., :3].sum() > 1.5 * once[..., :3].sum()
+    # The AOVs: white albedo where the ball scattered, the camera 3 from its near side,
+    # transmittance 1 - alpha, every pixel its 16 paths.
+    assert set(aovs) == {"albedo", "depth", "transmittance", "variance", "samples"}
+    assert aovs["albedo"].shape == (12, 16, 3) and aovs["depth"].shape == (12, 16, 1)
+    assert abs(aovs["albedo"][6, 8, 0] - 1) < 1e-6 and 3.0 < aovs["depth"][6, 8, 0] < 3.2
+    assert np.allclose(aovs["transmittance"][..., 0], 1 - many[..., 3], atol=1e-6)
+    assert np.all(aovs["samples"] == 16) and np.all(aovs["variance"] >= 0)
     with pytest.raises(felt.Error):
         felt.render(cam, density, bounds, light=sun, integrator="pathtracer")

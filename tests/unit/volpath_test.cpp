@@ -171,6 +171,87 @@ TEST(VolPath, AbsorbingAndEmittingSlabsAreBeerLambert) {
   EXPECT_EQ(stats.majorant_violations, 0u);
 }
 
+TEST(VolPath, AovsReadTheFirstScatteringAndTheVariance) {
+  // A dense slab of one albedo seen head on: every sample scatters first near its face,
+  // at an exponential depth of mean 1 / extinction past it.
+  const float rho = 50;
+  const Vec3 albedo(0.9f, 0.5f, 0.2f);
+  RenderInputs in;
+  in.density = Field(rho);
+  in.scattering = Field(albedo);
+  in.emission = Field(Vec3(0.3f, 0.3f, 0.3f));
+  Light sun;
+  sun.direction = normalize(Vec3(0.3f, -0.2f, -1));
+  RenderSettings s = volpath(slab(), 64);
+  const Image img = render(slab_camera(), in, {sun}, s);
+  const ImageLayer *a = img.layer("albedo"), *depth = img.layer("depth"), *t = img.layer("transmittance"),
+                   *var = img.layer("variance"), *n = img.layer("samples");
+  ASSERT_TRUE(a && depth && t && var && n);
+  double mean_depth = 0, mean_var = 0, mean = 0, mean2 = 0;
+  const size_t pixels = 64;
+  for (size_t i = 0; i < pixels; ++i) {
+    for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(a->at(i)[c], albedo[c]) << i;  // every sample scattered
+    EXPECT_NEAR(t->at(i)[0], 1 - img.rgba[4 * i + 3], 1e-6);
+    EXPECT_EQ(n->at(i)[0], 64.0f);
+    mean_depth += depth->at(i)[0] / double(pixels);
+    mean_var += var->at(i)[0] / double(pixels);
+    mean += img.rgba[4 * i] / double(pixels);
+    mean2 += double(img.rgba[4 * i]) * img.rgba[4 * i] / double(pixels);
+  }
+  // The camera is 5 from the slab's near face at z = 0.8.
+  EXPECT_NEAR(mean_depth, 4.2 + 1 / double(rho), 0.002);
+  // Each pixel's estimated variance against the spread of the pixels, which are
+  // independent estimates of one value (its sample variance is within ~18% at 64).
+  const double spread = (mean2 - mean * mean) * double(pixels) / double(pixels - 1);
+  EXPECT_GT(spread, 0.0);
+  EXPECT_NEAR(mean_var, spread, 0.35 * spread) << "the estimated variance of a pixel's mean";
+}
+
+TEST(VolPath, AdaptiveSamplingStopsPixelsAtTheNoiseThreshold) {
+  // Left of the image an empty box (no noise at all), right of it a scattering ball.
+  // Pixels that stop after min_spp paths have the bits of a render of min_spp paths;
+  // those that take them all, the bits of a render of spp (the same random numbers).
+  RenderInputs in;
+  const Field x = identity();
+  in.density =
+      Field(8.0f) * clamp(Field(6.0f) * (Field(0.25f) - length(x - Field(Vec3(0.3f, 0, 0)))), Field(0.0f), Field(1.0f));
+  in.scattering = Field(Vec3(0.9f, 0.9f, 0.9f));
+  Light sun;
+  sun.direction = normalize(Vec3(-1, -0.8f, -0.6f));
+  const Domain bounds({-0.6f, -0.35f, -0.35f}, {1.2f, 0.7f, 0.7f}, {0, 0, 0}, {0.05f, 0.05f, 0.05f});
+  const Camera cam = Camera::perspective({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 30, 24, 16);
+  RenderSettings s = volpath(bounds, 48);
+  s.min_spp = 8;
+  s.noise = 1e-4f;  // too strict for any lit pixel: they all take 48
+  const Image adaptive = render(cam, in, {sun}, s);
+  s.noise = 0;
+  const Image full = render(cam, in, {sun}, s);
+  s.spp = 8;
+  const Image least = render(cam, in, {sun}, s);
+  const ImageLayer* n = adaptive.layer("samples");
+  int stopped = 0, ran = 0;
+  for (size_t i = 0; i < size_t(24 * 16); ++i) {
+    const float took = n->at(i)[0];
+    const Image& same = took == 8 ? least : full;
+    ASSERT_TRUE(took == 8 || took == 48) << took;
+    (took == 8 ? stopped : ran) += 1;
+    EXPECT_EQ(std::memcmp(&adaptive.rgba[4 * i], &same.rgba[4 * i], 4 * sizeof(float)), 0) << "pixel " << i;
+  }
+  EXPECT_GT(stopped, 24 * 16 / 4);  // the empty left
+  EXPECT_GT(ran, 24 * 16 / 8);      // the ball
+  // A looser threshold: the lit pixels stop in between, each within it.
+  s.spp = 256;
+  s.noise = 0.1f;
+  RenderStats stats;
+  const Image loose = render(cam, in, {sun}, s, &stats);
+  int between = 0;
+  for (size_t i = 0; i < size_t(24 * 16); ++i)
+    between += loose.layer("samples")->at(i)[0] > 8 && loose.layer("samples")->at(i)[0] < 256;
+  EXPECT_GT(between, 24 * 16 / 16);
+  EXPECT_LT(stats.mean_spp, 256.0);
+  EXPECT_LE(stats.noise, 0.1);
+}
+
 TEST(VolPath, OneScatteringConvergesToTheMarch) {
   // A lit heterogeneous slab with maxdepth 1 and kappa 1: volpath's estimate of single
   // scattering is the march's integral (isotropic P = 1 there, 1 / (4 pi) times a light
@@ -278,6 +359,20 @@ TEST(VolPath, SameBitsOnAnyThreadCount) {
   ASSERT_EQ(one.rgba.size(), three.rgba.size());
   EXPECT_EQ(std::memcmp(one.rgba.data(), three.rgba.data(), one.rgba.size() * sizeof(float)), 0);
   EXPECT_EQ(std::memcmp(one.rgba.data(), all.rgba.data(), one.rgba.size() * sizeof(float)), 0);
+  // Adaptive sampling, a sky map's shadow rays and the AOVs too.
+  s.noise = 0.02f;
+  s.min_spp = 4;
+  s.spp = 64;
+  s.sky = Environment::gradient(Vec3(0.2f, 0.3f, 0.5f), Vec3(0.8f, 0.8f, 0.7f), Vec3(0.1f, 0.1f, 0.1f));
+  set_thread_count(1);
+  const Image one_adaptive = render(cam, in, {sun}, s);
+  set_thread_count(3);
+  const Image three_adaptive = render(cam, in, {sun}, s);
+  set_thread_count(0);
+  EXPECT_EQ(std::memcmp(one_adaptive.rgba.data(), three_adaptive.rgba.data(), one.rgba.size() * sizeof(float)), 0);
+  ASSERT_EQ(one_adaptive.layers.size(), three_adaptive.layers.size());
+  for (size_t k = 0; k < one_adaptive.layers.size(); ++k)
+    EXPECT_EQ(one_adaptive.layers[k].values, three_adaptive.layers[k].values) << one_adaptive.layers[k].name;
 }
 
 TEST(VolPath, ForwardScatteringPhaseFunctionsAreSampledWithoutBias) {
