@@ -60,7 +60,7 @@ felt_layer(image
   LIBS PNG::PNG)
 felt_layer(render
   SOURCES render/phase.cpp render/camera.cpp render/image.cpp render/ray_box.cpp render/step_sampling.cpp
-          render/lights.cpp render/integrator.cpp render/empty_space.cpp render/density_eval.cpp render/majorants.cpp render/environment.cpp render/volpath.cpp render/renderer.cpp
+          render/lights.cpp render/integrator.cpp render/empty_space.cpp render/density_eval.cpp render/majorants.cpp render/environment.cpp render/volpath.cpp render/denoise.cpp render/renderer.cpp
   LAYERS image grid field math util
   LIBS TBB::tbb OpenEXR::OpenEXR)
 felt_layer(geom

@@ -30,7 +30,7 @@ set(unit_test_sources
 set(parallel_test_sources
   unit/parallel_test.cpp unit/evaluator_test.cpp unit/cache_test.cpp unit/sparse_cache_test.cpp
   unit/fftdivfree_test.cpp unit/render_test.cpp unit/particles_parallel_test.cpp unit/region_bounds_test.cpp
-  unit/volpath_test.cpp)
+  unit/volpath_test.cpp unit/denoise_test.cpp)
 set(study_test_sources unit/advection_study_test.cpp)
 file(GLOB all_unit_tests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 foreach(source IN LISTS all_unit_tests)

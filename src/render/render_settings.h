@@ -74,6 +74,9 @@ struct RenderSettings {
   int max_depth = 64;
   Environment sky;
   bool sky_visible = false;
+  // The feature-guided denoiser over the whole image (render/denoise.h); the noisy
+  // RGBA is kept as a layer "noisy".
+  bool denoise = false;
 };
 
 struct RenderInputs {

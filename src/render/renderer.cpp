@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "render/denoise.h"
 #include "render/empty_space.h"
 #include "render/integrator.h"
 #include "render/lights.h"
@@ -42,12 +43,19 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
     throw Error("render: shadow resolution must be between 2 and 2048");
   if (!(s.threshold >= 0 && s.threshold < 1)) throw Error("render: threshold must be in [0, 1)");
   if (!std::isfinite(s.exposure) || std::fabs(s.exposure) > 64) throw Error("render: exposure must be within 64 stops");
+  if (s.denoise && s.integrator != Integrator::VolPath)
+    throw Error("render: denoise needs integrator = \"volpath\" (the march's images are not noisy)");
   if (s.integrator == Integrator::VolPath) {
     if (!(s.kappa > 0)) throw Error("render: integrator \"volpath\" needs kappa > 0 (it samples collisions)");
     if (s.spp < 1 || s.spp > 1 << 20) throw Error("render: spp must be between 1 and 2^20");
     if (s.max_depth < 1 || s.max_depth > 100000) throw Error("render: maxdepth must be between 1 and 100000");
     if (!(s.noise >= 0 && s.noise < 1)) throw Error("render: noise must be in [0, 1) (0: no adaptive sampling)");
     if (s.min_spp < 1) throw Error("render: minspp must be at least 1");
+    // Each pixel of a strip has the bits of the whole render; a filter across the
+    // strips' seams would break that.
+    if (s.denoise && s.strips > 1)
+      throw Error("render: denoise filters the whole image, so it cannot run on strips (--strip); render the strips "
+                  "without it");
   }
   // A march longer than 10^7 steps per ray is a mistake, not a render.
   const Vec3 l = s.bounds.lengths();
@@ -136,6 +144,7 @@ Image render_volpath(const Camera& camera, const Tapes& tapes, const std::vector
   VolPathIntegrator::add_layers(img);
   img = shade_tiles(std::move(img), integrator, workers, s, row_begin, row_end,
                     [&] { return integrator.progress_note(); });
+  if (s.denoise) denoise(img);
   if (stats) {
     stats->empty_fraction = zones.empty_fraction();
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -60,7 +60,7 @@ void VolPathIntegrator::add_layers(Image& img) {
   img.add_layer("albedo", {"R", "G", "B"});
   img.add_layer("depth", {"Z"});
   img.add_layer("transmittance", {"Y"});
-  img.add_layer("variance", {"R", "G", "B"});
+  img.add_layer("variance", {"R", "G", "B", "A"});
   img.add_layer("samples", {"Y"});
 }
 
@@ -389,10 +389,11 @@ void VolPathIntegrator::write_pixels(VolPathWorker& w, int x0, int y0, int tw, I
     float* px = &img.rgba[4 * at];
     for (int c = 0; c < 3; ++c) {
       px[c] = float(p.rgb[c] / n);
-      albedo->at(at)[c] = float(p.albedo[c] / n);
+      albedo->at(at)[c] = p.collided ? float(p.albedo[c] / double(p.collided)) : 0.0f;
       variance->at(at)[c] = float(variance_of_mean(p.rgb[c], p.rgb2[c], p.samples));
     }
     px[3] = s_.sky_visible ? 1.0f : float(1 - p.T / n);
+    variance->at(at)[3] = s_.sky_visible ? 0.0f : float(variance_of_mean(p.T, p.T2, p.samples));
     depth->at(at)[0] = p.collided ? float(p.depth / double(p.collided)) : 0.0f;
     transmittance->at(at)[0] = float(p.T / n);
     samples->at(at)[0] = float(p.samples);

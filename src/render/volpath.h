@@ -102,9 +102,9 @@ class VolPathIntegrator {
                     const Majorants& majorants);
 
   // The layers (AOVs) shade_tile writes beside RGBA, in this order: the mean albedo at
-  // each sample's first scattering (0 for samples that met none), the mean distance from
-  // the camera to it (over the samples that met one; 0 where none did), the camera
-  // ray's mean transmittance, the variance of the pixel's RGB estimate, and the paths
+  // the samples' first scatterings and the mean distance from the camera to them (over
+  // the samples that scattered; 0 where none did), the camera
+  // ray's mean transmittance, the variance of the pixel's RGBA estimate, and the paths
   // it took.
   enum Layer { kAlbedo, kDepth, kTransmittance, kVariance, kSamples };
   static void add_layers(Image& img);
