@@ -28,5 +28,11 @@ run examples/pyroclastic_sphere.felt --set integrator=volpath --set exposure=-1.
 # ... and the bunny cloud (albedo 1) under its blue sky, 2 stops darker.
 run examples/bunny_cloud.felt -o "$out/bunny_march.png"
 run examples/bunny_cloud.felt --set integrator=volpath --set spp=64 --set exposure=-2 -o "$out/bunny_volpath.png"
+# ... and both under a daylight sky (a blue gradient, seen behind them): the sphere at 16
+# paths a pixel as traced and denoised, the bunny at 32 denoised.
+day=(--set integrator=volpath --set daylight=true --set exposure=-1.6)
+run examples/pyroclastic_sphere.felt "${day[@]}" --set spp=16 -o "$out/pyroclastic_daylight_noisy.png"
+run examples/pyroclastic_sphere.felt "${day[@]}" --set spp=16 --set denoise=true -o "$out/pyroclastic_daylight.png"
+run examples/bunny_cloud.felt "${day[@]}" --set spp=32 --set denoise=true -o "$out/bunny_daylight.png"
 # Beyond the notes: a CSG union of 200 shapes, rendered on tapes pruned per region.
 run examples/csg_union.felt -o "$out/csg_union.png"
