@@ -34,5 +34,8 @@ day=(--set integrator=volpath --set daylight=true --set exposure=-1.6)
 run examples/pyroclastic_sphere.felt "${day[@]}" --set spp=16 -o "$out/pyroclastic_daylight_noisy.png"
 run examples/pyroclastic_sphere.felt "${day[@]}" --set spp=16 --set denoise=true -o "$out/pyroclastic_daylight.png"
 run examples/bunny_cloud.felt "${day[@]}" --set spp=32 --set denoise=true -o "$out/bunny_daylight.png"
+# Figs. A.1 and A.2: the phase functions, with what their sampler draws.
+./build/felt phaseplot hg 0.99 0.5 -0.5 -0.99 -o "$out/phase_hg.svg"
+./build/felt phaseplot ff 3.5 4 4.5 5 --n 1.05 -o "$out/phase_ff.svg"
 # Beyond the notes: a CSG union of 200 shapes, rendered on tapes pruned per region.
 run examples/csg_union.felt -o "$out/csg_union.png"

@@ -69,6 +69,9 @@ gtest_discover_tests(felt_study_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "reduced
 add_test(NAME cli.default_job
   COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tmp/cli-demo.png
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/default_job.cmake)
+add_test(NAME cli.phaseplot
+  COMMAND ${CMAKE_COMMAND} -DFELT=$<TARGET_FILE:felt_cli> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/phaseplot.cmake)
 add_test(NAME cli.bad_option COMMAND felt_cli --width -3)
 set_tests_properties(cli.bad_option PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.version COMMAND felt_cli --version)

@@ -177,7 +177,9 @@ void PacketIntegrator::shade_lit_points(MarchWorker& w) const {
     const Light& l = lights_[li];
     if (s_.shadows == Shadows::Grid) {
       float* to = tl.data();
-      sample_grid(*shadow_grids_[li], Interpolation::Linear, 0, w.px.data(), w.py.data(), w.pz.data(), m, &to);
+      sample_grid(*shadow_grids_[li], Interpolation::Cubic, 0, w.px.data(), w.py.data(), w.pz.data(), m, &to);
+      // Catmull-Rom may overshoot below 0 beside a shadow's edge: T stays at most 1.
+      for (size_t a = 0; a < m; ++a) tl[a] = std::exp(-std::max(tl[a], 0.0f));
     } else {
       light_transmittance(w, l, s_, empty_, m, w.px.data(), w.py.data(), w.pz.data(), tl.data());
     }

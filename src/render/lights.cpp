@@ -14,8 +14,8 @@ Vec3 toward_light(const Light& l, const Vec3& p) {
   return l.kind == Light::Kind::Directional ? -l.direction : normalize(l.position - p);
 }
 
-void light_transmittance(MarchWorker& w, const Light& l, const RenderSettings& s, const EmptySpace* empty, size_t n,
-                         const float* x, const float* y, const float* z, float* t_out) {
+void light_optical_depth(MarchWorker& w, const Light& l, const RenderSettings& s, const EmptySpace* empty, size_t n,
+                         const float* x, const float* y, const float* z, float* tau_out) {
   const float ds = s.shadow_step.value_or(s.step);
   w.tau.assign(n, 0.0f);
   w.left.resize(n);
@@ -100,7 +100,13 @@ void light_transmittance(MarchWorker& w, const Light& l, const RenderSettings& s
     for (size_t i = 0; i < n; ++i)
       if (w.lk[i] == kExhausted) w.lk[i] = -1;
   }
-  for (size_t i = 0; i < n; ++i) t_out[i] = std::exp(-w.tau[i]);
+  std::copy(w.tau.begin(), w.tau.begin() + ptrdiff_t(n), tau_out);
+}
+
+void light_transmittance(MarchWorker& w, const Light& l, const RenderSettings& s, const EmptySpace* empty, size_t n,
+                         const float* x, const float* y, const float* z, float* t_out) {
+  light_optical_depth(w, l, s, empty, n, x, y, z, t_out);
+  for (size_t i = 0; i < n; ++i) t_out[i] = std::exp(-t_out[i]);
 }
 
 std::vector<GridRef> bake_shadow_grids(const std::vector<Light>& lights, const RenderSettings& s,
@@ -110,12 +116,14 @@ std::vector<GridRef> bake_shadow_grids(const std::vector<Light>& lights, const R
   const Vec3 l = sd.lengths();
   const float h = std::max({l.x, l.y, l.z}) / float(s.shadow_resolution);
   const Domain grid_domain(sd.origin(), l, sd.orientation(), Vec3(h, h, h));
-  const float read_reach = 1.75f * h + 1.01f * s.step;
+  // Lit points read the grid by a Catmull-Rom kernel: centres up to two cells away on
+  // each axis (2 sqrt 3 h < 3.5 h), from points a step beyond occupied zones at most.
+  const float read_reach = 3.5f * h + 1.01f * s.step;
   constexpr int64_t kChunk = 256;
   const int64_t chunks_per_light = (grid_domain.cell_count() + kChunk - 1) / kChunk;
   Progress progress("shadows", chunks_per_light * int64_t(lights.size()), s.progress);
   for (const Light& light : lights) {
-    auto g = std::make_shared<GridData>(grid_domain, 1, 1.0f);
+    auto g = std::make_shared<GridData>(grid_domain, 1, 0.0f);
     const int64_t total = grid_domain.cell_count();
     const int64_t nx = grid_domain.cells()[0], ny = grid_domain.cells()[1];
     float* out = g->mutable_data();
@@ -127,7 +135,7 @@ std::vector<GridRef> bake_shadow_grids(const std::vector<Light>& lights, const R
           for (int64_t cell = begin; cell != end; ++cell) {
             const Vec3 p = grid_domain.cell_center(cell % nx, (cell / nx) % ny, cell / (nx * ny));
             // The grid is read only at lit points, which lie within a step of occupied
-            // zones, by a kernel one cell wide: other cells keep T = 1, unread.
+            // zones: other cells keep optical depth 0, unread.
             if (empty && !empty->occupied_near(p, read_reach)) continue;
             cells.push_back(cell);
             x.push_back(p.x);
@@ -135,7 +143,7 @@ std::vector<GridRef> bake_shadow_grids(const std::vector<Light>& lights, const R
             z.push_back(p.z);
           }
           t.resize(cells.size());
-          light_transmittance(w, light, s, empty, cells.size(), x.data(), y.data(), z.data(), t.data());
+          light_optical_depth(w, light, s, empty, cells.size(), x.data(), y.data(), z.data(), t.data());
           for (size_t q = 0; q < cells.size(); ++q) out[cells[size_t(q)]] = t[q];
         },
         &progress);

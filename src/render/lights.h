@@ -1,5 +1,9 @@
 // T_L, the transmissivity from a point toward a light (ch. 1.1, A.7): marched exactly
-// from each point, or baked once per light into a grid that lit points then read.
+// from each point, or baked once per light into a grid that lit points then read. The
+// grid holds the optical depth tau, read by Catmull-Rom and then exponentiated:
+// interpolating T itself (convex in tau) makes a coarse grid's shadows too bright, 3.5%
+// on the default scene at 64 cells, and trilinear tau too dark, 2.5%; Catmull-Rom tau
+// is within 0.3% there at the same cost (bench/shadow_grid_accuracy.py).
 #pragma once
 
 #include <vector>
@@ -20,9 +24,13 @@ Vec3 toward_light(const Light& light, const Vec3& p);
 void light_transmittance(MarchWorker& w, const Light& light, const RenderSettings& s, const EmptySpace* empty, size_t n,
                          const float* x, const float* y, const float* z, float* t_out);
 
-// One T_L grid per light over the shadow domain (the bounds by default), with cubic
+// tau toward `light` from n points, as light_transmittance marches it (T = exp(-tau)).
+void light_optical_depth(MarchWorker& w, const Light& light, const RenderSettings& s, const EmptySpace* empty, size_t n,
+                         const float* x, const float* y, const float* z, float* tau_out);
+
+// One tau grid per light over the shadow domain (the bounds by default), with cubic
 // cells of 1/shadow_resolution of its longest side. With `empty`, only cells a lit
-// point can read are marched (others keep T = 1, unread).
+// point can read are marched (others keep tau = 0, unread).
 std::vector<GridRef> bake_shadow_grids(const std::vector<Light>& lights, const RenderSettings& s,
                                        const EmptySpace* empty, PerThread<MarchWorker>& workers);
 

@@ -160,6 +160,20 @@ double PhaseSampler::pdf(double cos_theta) const {
   return 1 / (4 * kPi);
 }
 
+std::vector<double> sampled_density(const PhaseSampler& sampler, const std::vector<double>& edges, int draws) {
+  if (edges.size() < 2 || draws < 1) throw Error("sampled_density: needs two bin edges and a draw at least");
+  std::vector<double> sum(edges.size() - 1, 0.0);
+  for (int i = 0; i < draws; ++i) {
+    double w;
+    const double theta = std::acos(std::clamp(sampler.sample((i + 0.5) / draws, &w), -1.0, 1.0));
+    const size_t k = size_t(std::upper_bound(edges.begin(), edges.end(), theta) - edges.begin());
+    if (k >= 1 && k < edges.size()) sum[k - 1] += w;
+  }
+  for (size_t b = 0; b < sum.size(); ++b)
+    sum[b] /= double(draws) * 2 * kPi * (std::cos(edges[b]) - std::cos(edges[b + 1]));
+  return sum;
+}
+
 double Phase::backscatter_fraction() const {
   // 2 pi * integral over cos theta in [-1, 0] / same over [-1, 1], Simpson in cos theta
   // (the forward peak lies outside the backward half).

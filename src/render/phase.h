@@ -58,4 +58,10 @@ class PhaseSampler {
   std::vector<double> theta_, cdf_;  // bin edges in theta, and the distribution at them
 };
 
+// What a sampler's draws say of its phase function: `draws` stratified draws, weighted,
+// binned by theta between `edges` (radians, ascending, from 0 to pi), each bin's weight
+// over its solid angle — an estimate of the normalised phase function per steradian
+// there, to set beside its value (figures A.1 and A.2, felt phaseplot).
+std::vector<double> sampled_density(const PhaseSampler& sampler, const std::vector<double>& edges, int draws);
+
 }  // namespace felt

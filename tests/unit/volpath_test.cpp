@@ -401,13 +401,12 @@ TEST(VolPath, PhaseSamplersDrawTheirPhaseFunctions) {
     const PhaseSampler sampler(phase);
     constexpr int kBins = 24, kDraws = 400000;
     auto edge = [](int i) { return kPi * std::pow(double(i) / kBins, 2); };
-    auto bin_of = [&](double theta) { return std::min(kBins - 1, int(std::sqrt(std::max(theta, 0.0) / kPi) * kBins)); };
-    std::vector<double> got(kBins, 0.0), want(kBins, 0.0);
-    for (int i = 0; i < kDraws; ++i) {
-      double w;
-      const double c = sampler.sample((i + 0.5) / kDraws, &w);  // stratified
-      got[size_t(bin_of(std::acos(std::clamp(c, -1.0, 1.0))))] += w / kDraws;
-    }
+    // What felt phaseplot draws (figures A.1, A.2): density per steradian in each bin,
+    // times the bin's solid angle.
+    std::vector<double> edges, want(kBins, 0.0);
+    for (int b = 0; b <= kBins; ++b) edges.push_back(edge(b));
+    std::vector<double> got = sampled_density(sampler, edges, kDraws);
+    for (int b = 0; b < kBins; ++b) got[size_t(b)] *= 2 * kPi * (std::cos(edge(b)) - std::cos(edge(b + 1)));
     for (int b = 0; b < kBins; ++b) {
       const int m = 2000;  // the midpoint rule in theta, fine enough for the peak
       for (int k = 0; k < m; ++k) {

@@ -7,7 +7,7 @@ add_custom_command(
   DEPENDS ${PROJECT_SOURCE_DIR}/examples/pyroclastic_sphere.felt ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
   COMMENT "Embedding the default scene")
 # The command line as a library: the executable and the Python module (python3 -m felt).
-add_library(felt_cli_main STATIC cli.cpp demo.cpp farm.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
+add_library(felt_cli_main STATIC cli.cpp demo.cpp farm.cpp phase_plot.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
 target_include_directories(felt_cli_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(felt_cli_main PRIVATE felt_warnings felt_fp CLI11::CLI11 PUBLIC felt)
 add_executable(felt_cli main.cpp)

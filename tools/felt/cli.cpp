@@ -19,6 +19,7 @@
 #include "farm.h"
 #include "felt/version.h"
 #include "lang/driver.h"
+#include "phase_plot.h"
 #include "render/image.h"
 #include "util/error.h"
 #include "util/parallel.h"
@@ -121,6 +122,14 @@ int cli_main(int argc, char** argv) {
   };
   render_options(&app);
 
+  felt::PhasePlotOptions phase_plot;
+  auto* phase_cmd = app.add_subcommand(
+      "phaseplot", "plot phase functions and their sampler's draws as SVG (figs. A.1, A.2): phaseplot hg 0.99 0.5");
+  phase_cmd->add_option("kind", phase_plot.kind, "hg (values: g) or ff (values: mu, with --n)")->required();
+  phase_cmd->add_option("values", phase_plot.values, "one curve per value")->required();
+  phase_cmd->add_option("--n", phase_plot.n, "Fournier-Forand refractive index")->capture_default_str();
+  phase_cmd->add_option("--draws", phase_plot.draws, "sampler draws per curve")->capture_default_str();
+  phase_cmd->add_option("-o,--output", phase_plot.output, "output SVG path")->capture_default_str();
   felt::DemoOptions demo;
   auto* demo_cmd = app.add_subcommand("demo", "write a slice image of a procedural field and its exact gradient");
   demo_cmd->add_option("-o,--output", demo.output, "output PNG path")->capture_default_str();
@@ -324,6 +333,15 @@ int cli_main(int argc, char** argv) {
   if (*run_cmd || *check_cmd) {
     options.check_only = bool(*check_cmd);
     return felt::lang::run_script(script, options, std::cout, std::cerr);
+  }
+  if (*phase_cmd) {
+    try {
+      felt::write_phase_plot(phase_plot);
+    } catch (const felt::Error& e) {
+      std::fprintf(stderr, "felt: error: %s\n", e.what());
+      return 1;
+    }
+    return 0;
   }
   if (*demo_cmd) {
     try {

@@ -1,0 +1,32 @@
+# felt phaseplot draws figures A.1 and A.2: one curve and one set of sampled dots per
+# value, the dots lying on their curves (sampled_density's agreement is tested in
+# VolPath.PhaseSamplersDrawTheirPhaseFunctions); bad kinds, values and paths are refused.
+set(D ${DIR}/phaseplot)
+file(REMOVE_RECURSE ${D})
+file(MAKE_DIRECTORY ${D})
+foreach(args "hg;0.99;0.5;-0.5;-0.99" "ff;3.5;4;4.5;5;--n;1.05")
+  list(GET args 0 kind)
+  execute_process(COMMAND ${FELT} phaseplot ${args} --draws 20000 -o ${D}/${kind}.svg RESULT_VARIABLE rc
+                  ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT EXISTS ${D}/${kind}.svg)
+    message(FATAL_ERROR "phaseplot ${args} failed (${rc}): ${err}")
+  endif()
+  file(READ ${D}/${kind}.svg svg)
+  string(REGEX MATCHALL "<polyline" curves "${svg}")
+  string(REGEX MATCHALL "<circle" dots "${svg}")
+  list(LENGTH curves nc)
+  list(LENGTH dots nd)
+  if(NOT nc EQUAL 4 OR nd LESS 100)
+    message(FATAL_ERROR "phaseplot ${args}: ${nc} curves and ${nd} dots, not 4 and 100 or more")
+  endif()
+endforeach()
+foreach(case "between -1 and 1|hg;1.5;-o;${D}/bad.svg" "the kind is hg|xx;1;-o;${D}/bad.svg"
+             "an SVG file|hg;0.5;-o;${D}/bad.png" "n must be between|ff;3.5;--n;0.9;-o;${D}/bad.svg")
+  string(REGEX REPLACE "\\|.*" "" expect "${case}")
+  string(REGEX REPLACE "^[^|]*\\|" "" args "${case}")
+  execute_process(COMMAND ${FELT} phaseplot ${args} RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(rc EQUAL 0 OR EXISTS ${D}/bad.svg OR EXISTS ${D}/bad.png OR NOT err MATCHES "${expect}")
+    message(FATAL_ERROR "phaseplot ${args}: exit ${rc}, not an error saying '${expect}': ${err}")
+  endif()
+endforeach()
+file(REMOVE_RECURSE ${D})
