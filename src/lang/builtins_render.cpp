@@ -119,7 +119,8 @@ void register_render_builtins(Registry& r) {
       "       skyhorizon = H, skyground = skyhorizon: a gradient), skymap = \"env.exr\", skystrength = 1,\n"
       "       skyrotation = 0 (degrees about +y), skyvisible = false, noise = 0 (adaptive: a pixel stops once its\n"
       "       standard error is within noise of it), minspp = 16, denoise = false (an a-trous filter guided by the\n"
-      "       AOVs; the noisy image kept as layer noisy), exposure = 0 (stops))\n"
+      "       AOVs; the noisy image kept as layer noisy), majorantres = 0 (zones of the majorants along the\n"
+      "       bounds' longest side; 0: about 8 steps, at most 64), exposure = 0 (stops))\n"
       "The march runs where camera rays cross `bounds`. EXR holds premultiplied RGBA (A = 1 - T).\n"
       "integrator = \"volpath\" traces multiple scattering without bias (delta and ratio tracking against the\n"
       "density's interval bounds): spp paths per pixel, at most maxdepth scatterings, albedo = scattering (clamped\n"
@@ -170,6 +171,7 @@ void register_render_builtins(Registry& r) {
        optional_param("noise", F, 0.0),
        optional_param("minspp", I, int64_t(16)),
        optional_param("denoise", Kind::Bool, false),
+       optional_param("majorantres", I, int64_t(0)),
        optional_param("exposure", F, 0.0)},
       Kind::Void, [](const CallArgs& a) {
         const RenderOverrides ov = a.render ? *a.render : RenderOverrides{};
@@ -205,6 +207,7 @@ void register_render_builtins(Registry& r) {
         s.sky_visible = a.get("skyvisible").as_bool();
         s.noise = a.number("noise");
         s.denoise = a.get("denoise").as_bool();
+        s.majorant_resolution = int(std::clamp<int64_t>(a.integer("majorantres"), -1, 100000));
         s.min_spp = int(std::clamp<int64_t>(a.integer("minspp"), 0, int64_t(1) << 30));
         s.exposure = a.number("exposure");
         s.progress = progress_enabled();

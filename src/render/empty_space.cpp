@@ -11,16 +11,21 @@
 
 namespace felt {
 
-EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float zone_length) : bounds_(bounds) {
+EmptySpace::EmptySpace(const Tape& density, const Domain& bounds, float zone_length, int64_t most_per_axis)
+    : bounds_(bounds) {
   const Vec3 L = bounds.lengths();
   // Classifying costs one interval evaluation of the whole tape per zone: a long tape
-  // (a deep advection chain) gets coarser zones, so that stays under ~5e7 instructions.
-  const double most_zones = std::clamp(5e7 / double(std::max<size_t>(density.code.size(), 1)), 1.0, 262144.0);
+  // (a deep advection chain) gets coarser zones, so that stays under ~5e7 instructions
+  // (~8 times that where more than 64 zones a side are asked for: a choice made for it).
+  const double cube = double(most_per_axis) * double(most_per_axis) * double(most_per_axis);
+  const double budget = most_per_axis > 64 ? 4e8 : 5e7;
+  const double most_zones = std::clamp(budget / double(std::max<size_t>(density.code.size(), 1)), 1.0, cube);
   const double shrink = std::max(
       1.0, std::cbrt(double(L.x / zone_length) * double(L.y / zone_length) * double(L.z / zone_length) / most_zones));
   std::array<int64_t, 3> zones{};
   for (int a = 0; a < 3; ++a) {
-    zones_[a] = zones[size_t(a)] = std::clamp<int64_t>(int64_t(std::ceil(double(L[a] / zone_length) / shrink)), 1, 64);
+    zones_[a] = zones[size_t(a)] =
+        std::clamp<int64_t>(int64_t(std::ceil(double(L[a] / zone_length) / shrink)), 1, most_per_axis);
     zone_[a] = L[a] / float(zones_[a]);
   }
   const Domain lattice = Domain::with_cells(bounds.origin(), L, bounds.orientation(), zones);

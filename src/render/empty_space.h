@@ -33,9 +33,9 @@ class EmptySpace {
     bool special = false;  // it crosses only constant or pruned zones: look its points up
   };
 
-  // Zones of about `zone_length` (at most 64 per axis, and coarser for a long tape, so
-  // that classifying stays cheap), classified in parallel.
-  EmptySpace(const Tape& density, const Domain& bounds, float zone_length);
+  // Zones of about `zone_length` (at most `most_per_axis` per axis, 64 unless asked, and
+  // coarser for a long tape, so that classifying stays cheap), classified in parallel.
+  EmptySpace(const Tape& density, const Domain& bounds, float zone_length, int64_t most_per_axis = 64);
 
   // Appends to `out` the sorted spans of o + t d, t in [t0, t1], that cross occupied
   // zones, each widened a little against rounding (so neighbours may overlap by that);

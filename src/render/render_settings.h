@@ -71,6 +71,10 @@ struct RenderSettings {
   // of its alpha within `noise`); spp is then the most any pixel takes.
   float noise = 0;
   int min_spp = 16;
+  // Zones of the majorants along the bounds' longest side (0: automatic, about eight
+  // march steps, at most 64 a side). Finer zones bound a thin shell more tightly (fewer
+  // tentative collisions) but cost classification and steps of the trackers' walks.
+  int majorant_resolution = 0;
   int max_depth = 64;
   Environment sky;
   bool sky_visible = false;

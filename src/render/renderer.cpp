@@ -51,6 +51,8 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
     if (s.max_depth < 1 || s.max_depth > 100000) throw Error("render: maxdepth must be between 1 and 100000");
     if (!(s.noise >= 0 && s.noise < 1)) throw Error("render: noise must be in [0, 1) (0: no adaptive sampling)");
     if (s.min_spp < 1) throw Error("render: minspp must be at least 1");
+    if (s.majorant_resolution < 0 || s.majorant_resolution > 512)
+      throw Error("render: majorantres must be between 0 (automatic) and 512");
     // Each pixel of a strip has the bits of the whole render; a filter across the
     // strips' seams would break that.
     if (s.denoise && s.strips > 1)
@@ -135,8 +137,15 @@ Image shade_tiles(Image img, const Integrator& integrator, PerThread<Worker>& wo
 Image render_volpath(const Camera& camera, const Tapes& tapes, const std::vector<Light>& lights,
                      const RenderSettings& s, int row_begin, int row_end, RenderStats* stats) {
   const auto start = Clock::now();
-  // The zones' bounds are the majorants (of about eight march steps, as the march's).
-  const EmptySpace zones(tapes.density, s.bounds, 8 * s.step);
+  // The zones' bounds are the majorants (of about eight march steps, as the march's,
+  // unless a resolution is asked for).
+  const Vec3 L = s.bounds.lengths();
+  const int res = s.majorant_resolution;
+  if (res > 0)
+    check_allocation(double(res) * res * res * (sizeof(Bound) + sizeof(float) * 2 + 8),
+                     "majorants of " + std::to_string(res) + " zones a side");
+  const EmptySpace zones = res > 0 ? EmptySpace(tapes.density, s.bounds, std::max({L.x, L.y, L.z}) / float(res), res)
+                                   : EmptySpace(tapes.density, s.bounds, 8 * s.step);
   const Majorants majorants(zones, s.bounds, s.kappa);
   PerThread<VolPathWorker> workers([&] { return VolPathWorker(tapes, &zones); });
   const VolPathIntegrator integrator(camera, lights, s, majorants);

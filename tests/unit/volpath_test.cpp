@@ -138,6 +138,32 @@ TEST_F(VolPathSky, AVisibleSkyIsSeenThroughTheVolume) {
   EXPECT_EQ(img.pixel(6, 6)[3], 1.0f);
 }
 
+TEST(VolPath, FinerMajorantsTrackMoreEfficientlyWithoutBias) {
+  // The furnace with majorants of 14 zones a side (the default here: 0.05 steps of 8
+  // over 0.7) and of 96: both render 1, with no violation, and the finer zones waste
+  // fewer tentative collisions on the ball's soft, noisy edge.
+  const Camera cam = Camera::perspective({0.2f, 0.1f, 1.6f}, {0, 0, 0}, {0, 1, 0}, 30, 8, 8);
+  RenderInputs in;
+  in.density = ball(10.0f);
+  double efficiency[2];
+  for (int k = 0; k < 2; ++k) {
+    RenderSettings s = volpath(ball_bounds(), 48);
+    s.step = 0.05f / 8;
+    s.sky = Environment::constant(Vec3(1, 1, 1));
+    s.majorant_resolution = k == 0 ? 0 : 96;
+    RenderStats stats;
+    const Image img = render(cam, in, {}, s, &stats);
+    const Estimate e = composite(img, 0, 1.0);
+    EXPECT_NEAR(e.mean, 1.0, 3 * e.error + 1e-6) << "majorantres " << s.majorant_resolution;
+    EXPECT_EQ(stats.majorant_violations, 0u);
+    efficiency[k] = stats.tracking_efficiency;
+  }
+  EXPECT_GT(efficiency[1], efficiency[0] + 0.1) << efficiency[0] << " -> " << efficiency[1];
+  RenderSettings s = volpath(ball_bounds(), 1);
+  s.majorant_resolution = 600;
+  EXPECT_THROW(render(cam, in, {}, s), Error);
+}
+
 // A slab 0 <= z <= L seen along -z by an orthographic camera, as the march's tests use.
 const Domain& slab() {
   static const Domain d({-1, -1, 0}, {2, 2, 0.8f}, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
