@@ -21,7 +21,8 @@ struct Image {
   int width = 0, height = 0;
   std::vector<float> rgba;  // premultiplied, linear, rows top to bottom
   std::vector<ImageLayer> layers;
-  // A layer of zeros over the image, and a layer by name (null if absent).
+  // A layer of zeros over the image (a reference that the next add_layer may move), and
+  // a layer by name (null if absent).
   ImageLayer& add_layer(const std::string& name, std::vector<std::string> channels);
   const ImageLayer* layer(const std::string& name) const;
   // A strip of a taller image (felt run --strip K/N): these rows are rows y0.. of an image

@@ -21,9 +21,10 @@ Image synthetic(int W, int H, float v, F f) {
   Image img;
   img.width = W, img.height = H;
   img.rgba.assign(size_t(W * H * 4), 0.0f);
-  ImageLayer& albedo = img.add_layer("albedo", {"R", "G", "B"});
-  ImageLayer& depth = img.add_layer("depth", {"Z"});
-  ImageLayer& variance = img.add_layer("variance", {"R", "G", "B", "A"});
+  img.add_layer("albedo", {"R", "G", "B"});
+  img.add_layer("depth", {"Z"});
+  img.add_layer("variance", {"R", "G", "B", "A"});
+  ImageLayer &albedo = img.layers[0], &depth = img.layers[1], &variance = img.layers[2];
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       const size_t p = size_t(y * W + x);

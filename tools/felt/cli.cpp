@@ -334,24 +334,18 @@ int cli_main(int argc, char** argv) {
     options.check_only = bool(*check_cmd);
     return felt::lang::run_script(script, options, std::cout, std::cerr);
   }
-  if (*phase_cmd) {
+  // A subcommand's felt::Error is one line and exit status 1.
+  auto reporting = [](auto&& run) {
     try {
-      felt::write_phase_plot(phase_plot);
+      run();
     } catch (const felt::Error& e) {
       std::fprintf(stderr, "felt: error: %s\n", e.what());
       return 1;
     }
     return 0;
-  }
-  if (*demo_cmd) {
-    try {
-      felt::run_demo(demo);
-    } catch (const felt::Error& e) {
-      std::fprintf(stderr, "felt: error: %s\n", e.what());
-      return 1;
-    }
-    return 0;
-  }
+  };
+  if (*phase_cmd) return reporting([&] { felt::write_phase_plot(phase_plot); });
+  if (*demo_cmd) return reporting([&] { felt::run_demo(demo); });
   std::fprintf(stderr,
                "felt: no command given: rendering the default scene (examples/pyroclastic_sphere.felt) to %s; "
                "felt --help lists the commands\n",
