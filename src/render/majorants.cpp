@@ -28,8 +28,7 @@ Majorants::Majorants(const EmptySpace& zones, const Domain& bounds, float kappa)
           "log of something that may be 0, an unbounded pow); clamp it (min(density, D)) or use the march");
     hi[z] = std::max(b[z].v.hi, 0.0f);
   }
-  majorant_.resize(b.size());
-  exact_.assign(b.size(), -1.0f);
+  zone_of_.assign(b.size(), Zone{0.0f, -1.0f});
   for (int64_t k = 0; k < nz; ++k)
     for (int64_t j = 0; j < ny; ++j)
       for (int64_t i = 0; i < nx; ++i) {
@@ -43,14 +42,14 @@ Majorants::Majorants(const EmptySpace& zones, const Domain& bounds, float kappa)
               m = std::max(m, hi[size_t((c * ny + r) * nx + q)]);
               exact = exact && is_constant(nb) && nb.v.lo == own.v.lo;
             }
+        Zone& zone = zone_of_[size_t((k * ny + j) * nx + i)];
         // The extinction a tracker computes from that density, bit for bit.
-        if (exact) exact_[size_t((k * ny + j) * nx + i)] = kappa * std::max(0.0f, own.v.lo);
+        if (exact) zone.exact = kappa * std::max(0.0f, own.v.lo);
         // A zone of majorant 0 has extinction 0, whatever its neighbours' bounds.
-        if (m <= 0) exact_[size_t((k * ny + j) * nx + i)] = 0;
+        if (m <= 0) zone.exact = 0;
         // Rounded up: kappa * m in float may round below the product.
-        const float mu = m > 0 ? std::nextafter(kappa * m, INFINITY) : 0.0f;
-        majorant_[size_t((k * ny + j) * nx + i)] = mu;
-        largest_ = std::max(largest_, mu);
+        zone.majorant = m > 0 ? std::nextafter(kappa * m, INFINITY) : 0.0f;
+        largest_ = std::max(largest_, zone.majorant);
       }
   if (std::isinf(largest_))
     throw Error("render: kappa times the density's bound overflows a float somewhere in the bounds");
@@ -72,6 +71,9 @@ bool Majorants::Walk::begin(const Majorants& m, const Vec3& o, const Vec3& d, fl
   const Vec3 lo = m.bounds_.to_local(o), ld = d * m.bounds_.rotation();
   dda_.begin(Vec3(lo.x / m.zone_.x, lo.y / m.zone_.y, lo.z / m.zone_.z),
              Vec3(ld.x / m.zone_.x, ld.y / m.zone_.y, ld.z / m.zone_.z), s0, m.zones_);
+  index_ = int64_t(dda_.zone(m.zones_));
+  const int64_t along[3] = {1, m.zones_[0], m.zones_[0] * m.zones_[1]};
+  for (int a = 0; a < 3; ++a) stride_[a] = dda_.step[a] * along[a];
   return true;
 }
 
@@ -85,28 +87,34 @@ bool Majorants::Walk::next(float* end, float* mu, float* exact) {
     return true;
   }
   const int64_t* n = m_->zones_;
-  *mu = m_->majorant_[dda_.zone(n)];
-  *exact = m_->exact_[dda_.zone(n)];
-  // Along the zones while the majorant (and exactness) stay the same. (Jumping across
-  // cubes of empty zones, as the march does, was measured: no faster, as the runs that
-  // cost are inside the medium.)
+  const Zone* zones = m_->zone_of_.data();
+  const Zone run = zones[index_];
+  // Along the zones while the majorant (and exactness) stay the same, in locals (the
+  // outputs may alias the zones for all the compiler knows). (Jumping across cubes of
+  // empty zones, as the march does, was measured: no faster, as the runs that cost are
+  // inside the medium.)
   for (;;) {
     const int a = dda_.axis();
     const float exit = std::min(std::max(dda_.next[a], t_), s1_);
     t_ = exit;
-    *end = exit;
     if (exit >= s1_) {
       done_ = true;
-      return true;
+      break;
     }
     dda_.cell[a] += dda_.step[a];
     dda_.next[a] += dda_.delta[a];
     if (dda_.cell[a] < 0 || dda_.cell[a] >= n[a]) {
       rest_ = true;
-      return true;
+      break;
     }
-    if (m_->majorant_[dda_.zone(n)] != *mu || m_->exact_[dda_.zone(n)] != *exact) return true;
+    index_ += stride_[a];
+    const Zone& next = zones[index_];
+    if (next.majorant != run.majorant || next.exact != run.exact) break;
   }
+  *end = t_;
+  *mu = run.majorant;
+  *exact = run.exact;
+  return true;
 }
 
 }  // namespace felt

@@ -39,16 +39,23 @@ class Majorants {
    private:
     const Majorants* m_ = nullptr;
     ZoneDda dda_;
+    int64_t index_ = 0;    // the zone the walk is in, x fastest
+    int64_t stride_[3]{};  // what a step along each axis adds to it
     float t_ = 0, s1_ = 0, start_ = 0;
     bool done_ = true, rest_ = false;  // rest_: rounding left the zones early
   };
 
  private:
+  // Per zone, x fastest, side by side so that a step of a walk reads one place: kappa
+  // times the dilated upper bound, and the extinction where the zone and its neighbours
+  // are one constant (else -1).
+  struct Zone {
+    float majorant, exact;
+  };
   Domain bounds_;
   int64_t zones_[3];
-  Vec3 zone_;                    // zone lengths along the bounds' axes
-  std::vector<float> majorant_;  // per zone, x fastest: kappa times the dilated upper bound
-  std::vector<float> exact_;     // per zone: the extinction where it and its neighbours are one constant, else -1
+  Vec3 zone_;  // zone lengths along the bounds' axes
+  std::vector<Zone> zone_of_;
   float largest_ = 0;
 };
 

@@ -88,21 +88,26 @@ bool VolPathIntegrator::start(Track& t, const Vec3& o, const Vec3& d, float t1) 
   t.end = t.t;
   t.mu = 0;
   t.exact = -1;
+  t.tau = -1;
   return true;
 }
 
 bool VolPathIntegrator::next_tentative(Track& t, float* transmittance) const {
-  // Exponential flights at each run's majorant; a flight past a run's end restarts at
-  // the end (the exponential is memoryless).
+  // A flight is an exponential optical depth of the majorant, drawn once and spent run
+  // by run: the distance redrawing at each run's start would give (the exponential is
+  // memoryless), with one logarithm a flight instead of one a run crossed.
   for (;;) {
     if (transmittance && t.exact >= 0) {
       *transmittance *= std::exp(-t.exact * (t.end - t.t));
     } else if (t.mu > 0) {
-      const float at = t.t - std::log(1.0f - random(t)) / t.mu;
+      if (t.tau < 0) t.tau = -std::log(1.0f - random(t));
+      const float at = t.t + t.tau / t.mu;
       if (at < t.end) {
         t.t = at;
+        t.tau = -1;
         return true;
       }
+      t.tau = std::max(0.0f, t.tau - t.mu * (t.end - t.t));
     }
     t.t = t.end;
     if (!t.walk.next(&t.end, &t.mu, &t.exact)) return false;

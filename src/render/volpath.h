@@ -48,6 +48,7 @@ struct VolPathWorker {
     float t = 0;                // where it is
     float end = 0, mu = 0;      // the end and majorant of the run of zones it is in
     float exact = -1;           // the run\'s extinction where it is one constant, else -1
+    float tau = -1;             // optical depth left of the flight under way (< 0: none)
     Majorants::Walk walk;       // the runs ahead
     uint32_t key = 0, dim = 0;  // its random numbers: hash32(key, dim++)
   };
