@@ -91,8 +91,8 @@ bool Majorants::Walk::next(float* end, float* mu, float* exact) {
   const Zone run = zones[index_];
   // Along the zones while the majorant (and exactness) stay the same, in locals (the
   // outputs may alias the zones for all the compiler knows). (Jumping across cubes of
-  // empty zones, as the march does, was measured: no faster, as the runs that cost are
-  // inside the medium.)
+  // empty zones, as the march does, and across cubes of zones of one value, were
+  // measured: no faster, docs/benchmarks.md.)
   for (;;) {
     const int a = dda_.axis();
     const float exit = std::min(std::max(dda_.next[a], t_), s1_);

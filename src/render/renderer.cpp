@@ -187,7 +187,9 @@ Image render(const Camera& camera, const RenderInputs& in, const std::vector<Lig
   // bits), only those of its rows.
   const auto [row_begin, row_end] = strip_rows(camera.height(), s.strip, s.strips, kTile);
   // The float image, and the 8-bit copy a PNG is written from.
-  check_allocation(double(camera.width()) * double(camera.height()) * (4 * sizeof(float) + 4),
+  // volpath's layers add ten floats a pixel, and the denoiser's working copies ten more.
+  const double floats = s.integrator == Integrator::VolPath ? (s.denoise ? 24 : 14) : 4;
+  check_allocation(double(camera.width()) * double(camera.height()) * (floats * sizeof(float) + 4),
                    "a " + std::to_string(camera.width()) + "x" + std::to_string(camera.height()) + " image");
   const auto start = Clock::now();
   Tapes tapes{compile({in.density}), compile({in.emission, in.scattering})};
