@@ -13,6 +13,7 @@
 #include <filesystem>
 
 #include "image/png_io.h"
+#include "render/denoise.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/memory_limit.h"
@@ -33,6 +34,7 @@ const char* const kChannels[4] = {"R", "G", "B", "A"};
 // A strip's identity in its EXR header (Image::render_id, strip, strips).
 const char* const kRenderAttribute = "felt.render";
 const char* const kStripAttribute = "felt.strip";
+const char* const kDenoiseAttribute = "felt.denoise";  // "after assembly", on strips
 
 // Every channel of an image with where its pixel (0, y0) lies and its strides: the one
 // description write_exr and read_strip share.
@@ -68,6 +70,7 @@ void write_exr(const std::string& path, const Image& img) {
         header.insert(kRenderAttribute, Imf::StringAttribute(img.render_id));
         header.insert(kStripAttribute,
                       Imf::StringAttribute(std::to_string(img.strip) + "/" + std::to_string(img.strips)));
+        if (img.denoise_after_assembly) header.insert(kDenoiseAttribute, Imf::StringAttribute("after assembly"));
       }
       Imf::OutputFile file(temp.c_str(), header);
       Imf::FrameBuffer fb;
@@ -95,6 +98,7 @@ Image read_strip(const std::string& path) {
         !(img.strip >= 0 && img.strip < img.strips))
       throw Error("'" + path + "' does not say which render and strip it is (felt run --strip K/N writes that)");
     img.render_id = render->value();
+    img.denoise_after_assembly = file.header().findTypedAttribute<Imf::StringAttribute>(kDenoiseAttribute) != nullptr;
     img.width = display.max.x + 1;
     img.full_height = display.max.y + 1;
     img.y0 = data.min.y;
@@ -205,6 +209,8 @@ void assemble_strips(const std::vector<std::string>& strips, const std::string& 
   for (int y = 0; y < whole.height; ++y)
     if (owner[size_t(y)].empty())
       throw Error("assemble: no strip holds row " + std::to_string(y) + " (a strip is missing)");
+  // The strips of one render agree on this (their render id hashes its settings).
+  if (first.denoise_after_assembly) denoise(whole);
   write_exr(path, whole);
 }
 

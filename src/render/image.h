@@ -33,6 +33,9 @@ struct Image {
   // assemble joins only strips of one render split one way.
   int strip = 0, strips = 0;
   std::string render_id;
+  // A strip of a render asked to denoise (render/denoise.h): the filter runs on the
+  // whole image, so felt assemble applies it after joining (EXR keeps this too).
+  bool denoise_after_assembly = false;
   float* pixel(int x, int y) { return &rgba[(size_t(y) * size_t(width) + size_t(x)) * 4]; }
   const float* pixel(int x, int y) const { return &rgba[(size_t(y) * size_t(width) + size_t(x)) * 4]; }
 };
@@ -60,8 +63,9 @@ std::string strip_path(const std::string& path, int strip, int strips);
 
 // Reads the strips (EXR files written from one render with felt run --strip K/N) and writes
 // the whole image to `path`: the same pixels, and the same file, as the render written
-// at once. felt::Error unless they are strips of one render, split one way, that cover
-// each row once, and `path` is none of them.
+// at once (denoised, when the render asked for it, as the whole render would be).
+// felt::Error unless they are strips of one render, split one way, that cover each row
+// once, and `path` is none of them.
 void assemble_strips(const std::vector<std::string>& strips, const std::string& path);
 
 // Expands one printf-style integer field (cloud.%04d.exr) with `frame`; a path without

@@ -79,7 +79,7 @@ struct RenderSettings {
   Environment sky;
   bool sky_visible = false;
   // The feature-guided denoiser over the whole image (render/denoise.h); the noisy
-  // RGBA is kept as a layer "noisy".
+  // RGBA is kept as a layer "noisy". A strip is left noisy for felt assemble to denoise.
   bool denoise = false;
 };
 

@@ -53,11 +53,6 @@ void check_settings(const RenderSettings& s, const RenderInputs& in) {
     if (s.min_spp < 1) throw Error("render: minspp must be at least 1");
     if (s.majorant_resolution < 0 || s.majorant_resolution > 512)
       throw Error("render: majorantres must be between 0 (automatic) and 512");
-    // Each pixel of a strip has the bits of the whole render; a filter across the
-    // strips' seams would break that.
-    if (s.denoise && s.strips > 1)
-      throw Error("render: denoise filters the whole image, so it cannot run on strips (--strip); render the strips "
-                  "without it");
   }
   // A march longer than 10^7 steps per ray is a mistake, not a render.
   const Vec3 l = s.bounds.lengths();
@@ -153,7 +148,10 @@ Image render_volpath(const Camera& camera, const Tapes& tapes, const std::vector
   VolPathIntegrator::add_layers(img);
   img = shade_tiles(std::move(img), integrator, workers, s, row_begin, row_end,
                     [&] { return integrator.progress_note(); });
-  if (s.denoise) denoise(img);
+  // A strip's pixels must have the whole render's bits: the filter, which reads across
+  // the strips' seams, runs after felt assemble joins them.
+  if (s.denoise && s.strips > 1) img.denoise_after_assembly = true;
+  else if (s.denoise) denoise(img);
   if (stats) {
     stats->empty_fraction = zones.empty_fraction();
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();

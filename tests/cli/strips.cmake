@@ -59,12 +59,13 @@ execute_process(COMMAND ${FELT} run ${SCRIPT} -o ${D}/cloud.png --strip 0/3 RESU
 if(rc EQUAL 0 OR NOT err MATCHES "strips of an EXR image")
   message(FATAL_ERROR "a PNG strip was accepted (${rc}): ${err}")
 endif()
-# volpath strips carry their AOV layers (adaptive sampling included): the same file again.
+# volpath strips carry their AOV layers (adaptive sampling included), and the denoiser
+# runs when they are joined: the same file again as the whole, denoised render.
 file(MAKE_DIRECTORY ${D}/volpath)
-execute_process(COMMAND ${FELT} run ${SCRIPT} --set integrator=volpath -o ${D}/volpath/whole.exr RESULT_VARIABLE rc
-                ERROR_VARIABLE err)
+set(vp --set integrator=volpath --set denoise=true)
+execute_process(COMMAND ${FELT} run ${SCRIPT} ${vp} -o ${D}/volpath/whole.exr RESULT_VARIABLE rc ERROR_VARIABLE err)
 foreach(k 0 1)
-  execute_process(COMMAND ${FELT} run ${SCRIPT} --set integrator=volpath -o ${D}/volpath/cloud.exr --strip ${k}/2
+  execute_process(COMMAND ${FELT} run ${SCRIPT} ${vp} -o ${D}/volpath/cloud.exr --strip ${k}/2
                   RESULT_VARIABLE rk ERROR_VARIABLE err)
   math(EXPR rc "${rc} + ${rk}")
 endforeach()
@@ -76,7 +77,9 @@ execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${D}/volpath/whole.exr
 file(READ ${D}/volpath/joined.exr head LIMIT 2000 HEX)
 string(HEX "albedo.R" albedo)
 string(TOLOWER "${albedo}" albedo)
-if(NOT rc EQUAL 0 OR NOT same EQUAL 0 OR NOT head MATCHES "${albedo}")
+string(HEX "noisy.R" noisy)
+string(TOLOWER "${noisy}" noisy)
+if(NOT rc EQUAL 0 OR NOT same EQUAL 0 OR NOT head MATCHES "${albedo}" OR NOT head MATCHES "${noisy}")
   message(FATAL_ERROR "volpath strips with their layers did not assemble into the whole render (${rc}, ${same}): ${err}")
 endif()
 file(REMOVE_RECURSE ${D})

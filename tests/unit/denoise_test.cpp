@@ -119,7 +119,7 @@ TEST(Denoise, BringsAFewSampleRenderNearerTheReference) {
   EXPECT_EQ(one.rgba, img.rgba);
 }
 
-TEST(Denoise, NeedsVolpathsLayersAndTheWholeImage) {
+TEST(Denoise, NeedsVolpathsLayersAndWaitsForTheWholeImage) {
   Image plain;
   plain.width = 2, plain.height = 2;
   plain.rgba.assign(16, 0.5f);
@@ -132,10 +132,16 @@ TEST(Denoise, NeedsVolpathsLayersAndTheWholeImage) {
   const Camera cam = Camera::perspective({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 30, 4, 32);
   EXPECT_THROW(render(cam, in, {}, s), Error);  // the march
   s.integrator = Integrator::VolPath;
+  // A strip is left noisy, marked for felt assemble to denoise the joined image
+  // (cli.strips checks that this gives the whole render's file).
   s.strips = 2;
-  EXPECT_THROW(render(cam, in, {}, s), Error);
+  const Image strip = render(cam, in, {}, s);
+  EXPECT_TRUE(strip.denoise_after_assembly);
+  EXPECT_EQ(strip.layer("noisy"), nullptr);
   s.strips = 1;
-  EXPECT_NO_THROW(render(cam, in, {}, s));
+  const Image whole = render(cam, in, {}, s);
+  EXPECT_FALSE(whole.denoise_after_assembly);
+  EXPECT_NE(whole.layer("noisy"), nullptr);
 }
 
 }  // namespace
