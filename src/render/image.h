@@ -8,7 +8,7 @@
 namespace felt {
 
 // Channels an image carries beside its RGBA (volpath's AOVs: albedo, depth, ...); EXR
-// names them `name.channel` (albedo.R, depth.Z), as Houdini and Blender read layers.
+// names them `name.channel` (albedo.R, depth.Z), OpenEXR's convention for layers.
 struct ImageLayer {
   std::string name;
   std::vector<std::string> channels;
