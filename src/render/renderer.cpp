@@ -155,7 +155,7 @@ Image render_volpath(const Camera& camera, const Tapes& tapes, const std::vector
   if (stats) {
     stats->empty_fraction = zones.empty_fraction();
     stats->seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    double efficiency = 0, pixels = 0;
+    double efficiency = 0;
     for (const VolPathWorker& w : workers) {
       stats->field_seconds += w.density.seconds + w.colors.seconds;
       stats->samples += w.density.samples;
@@ -164,12 +164,9 @@ Image render_volpath(const Camera& camera, const Tapes& tapes, const std::vector
       stats->tentative_collisions += w.tentative;
       stats->majorant_violations += w.violations;
       efficiency += w.efficiency_sum;
-      stats->mean_spp += w.spp_sum;
-      stats->noise += w.noise_sum;
-      pixels += double(w.pixels);
     }
-    stats->mean_spp /= std::max(pixels, 1.0);
-    stats->noise /= std::max(pixels, 1.0);
+    stats->mean_spp = integrator.mean_spp();
+    stats->noise = integrator.mean_noise();
     stats->tracking_efficiency = efficiency / double(std::max<uint64_t>(stats->tentative_collisions, 1));
   }
   return img;

@@ -69,12 +69,20 @@ void VolPathIntegrator::Running::add(double spp, double noise, uint64_t pixels) 
   spp_ += spp, noise_ += noise, pixels_ += pixels;
 }
 
-std::string VolPathIntegrator::Running::note() const {
+double VolPathIntegrator::Running::mean_spp() const {
   const std::lock_guard<std::mutex> lock(m_);
-  if (pixels_ == 0) return {};
+  return spp_ / double(std::max<uint64_t>(pixels_, 1));
+}
+
+double VolPathIntegrator::Running::mean_noise() const {
+  const std::lock_guard<std::mutex> lock(m_);
+  return noise_ / double(std::max<uint64_t>(pixels_, 1));
+}
+
+std::string VolPathIntegrator::Running::note() const {
+  if (mean_spp() == 0) return {};
   char line[96];
-  std::snprintf(line, sizeof line, "%.1f paths/pixel, noise %.2f%%", spp_ / double(pixels_),
-                100 * noise_ / double(pixels_));
+  std::snprintf(line, sizeof line, "%.1f paths/pixel, noise %.2f%%", mean_spp(), 100 * mean_noise());
   return line;
 }
 
@@ -380,7 +388,7 @@ void VolPathIntegrator::shade_tile(VolPathWorker& w, int tx, int ty, Image& img)
   write_pixels(w, x0, y0, tw, img);
 }
 
-void VolPathIntegrator::write_pixels(VolPathWorker& w, int x0, int y0, int tw, Image& img) const {
+void VolPathIntegrator::write_pixels(const VolPathWorker& w, int x0, int y0, int tw, Image& img) const {
   ImageLayer* albedo = &img.layers[kAlbedo];
   ImageLayer* depth = &img.layers[kDepth];
   ImageLayer* transmittance = &img.layers[kTransmittance];
@@ -405,10 +413,7 @@ void VolPathIntegrator::write_pixels(VolPathWorker& w, int x0, int y0, int tw, I
     noise += relative_error(p);
     spp += double(p.samples);
   }
-  // For the progress line and the statistics.
-  const double pixels = double(w.sums.size());
-  w.noise_sum += noise, w.spp_sum += spp, w.pixels += uint64_t(pixels);
-  progress_.add(spp, noise, uint64_t(pixels));
+  done_.add(spp, noise, uint64_t(w.sums.size()));
 }
 
 }  // namespace felt

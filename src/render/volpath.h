@@ -84,9 +84,6 @@ struct VolPathWorker {
   std::vector<Vec3> sample_rgb;
   std::vector<float> sample_T;
   std::vector<PixelSums> sums;
-  // Over the tiles it shaded: paths and relative standard errors summed over pixels.
-  double spp_sum = 0, noise_sum = 0;
-  uint64_t pixels = 0;
   // Statistics: tentative collisions, those where the extinction exceeded the majorant
   // (never, by construction), and the sum of extinction / majorant over them.
   uint64_t tentative = 0, violations = 0;
@@ -112,8 +109,11 @@ class VolPathIntegrator {
 
   // Traces the tile's paths, sample after sample, and writes its pixels.
   void shade_tile(VolPathWorker& w, int tx, int ty, Image& img) const;
-  // The progress line's note: the mean paths a pixel and noise of the tiles done.
-  std::string progress_note() const { return progress_.note(); }
+  // Over the tiles done so far: the progress line's note, and the mean paths a pixel
+  // and relative standard error (the statistics, once every tile is done).
+  std::string progress_note() const { return done_.note(); }
+  double mean_spp() const { return done_.mean_spp(); }
+  double mean_noise() const { return done_.mean_noise(); }
 
  private:
   using Track = VolPathWorker::Track;
@@ -143,20 +143,22 @@ class VolPathIntegrator {
   // `through` its weight after the albedo: a shadow ray queued (or its light added).
   void aim_at_sky(VolPathWorker& w, VolPathWorker::Path& path, size_t owner, const Vec3& p, const Vec3& through) const;
 
-  void write_pixels(VolPathWorker& w, int x0, int y0, int tw, Image& img) const;
+  void write_pixels(const VolPathWorker& w, int x0, int y0, int tw, Image& img) const;
 
-  // The tiles done so far, for the progress line only (every thread adds to it).
+  // The tiles done so far (every thread adds to it).
   class Running {
    public:
     void add(double spp, double noise, uint64_t pixels);
     std::string note() const;
+    double mean_spp() const;
+    double mean_noise() const;
 
    private:
     mutable std::mutex m_;
     double spp_ = 0, noise_ = 0;
     uint64_t pixels_ = 0;
   };
-  mutable Running progress_;
+  mutable Running done_;
   const Camera& cam_;
   const std::vector<Light>& lights_;
   const RenderSettings& s_;

@@ -376,29 +376,32 @@ TEST(VolPath, SameBitsOnAnyThreadCount) {
   s.sky = Environment::constant(Vec3(0.2f, 0.3f, 0.5f));
   s.phase = Phase::henyey_greenstein(0.4);
   const Camera cam = Camera::perspective({0.2f, 0.1f, 1.6f}, {0, 0, 0}, {0, 1, 0}, 30, 40, 24);
-  set_thread_count(1);
-  const Image one = render(cam, in, {sun}, s);
-  set_thread_count(3);
-  const Image three = render(cam, in, {sun}, s);
-  set_thread_count(0);
-  const Image all = render(cam, in, {sun}, s);
-  ASSERT_EQ(one.rgba.size(), three.rgba.size());
-  EXPECT_EQ(std::memcmp(one.rgba.data(), three.rgba.data(), one.rgba.size() * sizeof(float)), 0);
-  EXPECT_EQ(std::memcmp(one.rgba.data(), all.rgba.data(), one.rgba.size() * sizeof(float)), 0);
-  // Adaptive sampling, a sky map's shadow rays and the AOVs too.
+  auto on = [&](int threads) {
+    set_thread_count(threads);
+    Image img = render(cam, in, {sun}, s);
+    set_thread_count(0);
+    return img;
+  };
+  // The bits of RGBA and of every layer.
+  auto expect_same = [](const Image& a, const Image& b, const char* what) {
+    ASSERT_EQ(a.rgba.size(), b.rgba.size()) << what;
+    EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0) << what;
+    ASSERT_EQ(a.layers.size(), b.layers.size()) << what;
+    for (size_t k = 0; k < a.layers.size(); ++k)
+      EXPECT_EQ(
+          std::memcmp(a.layers[k].values.data(), b.layers[k].values.data(), a.layers[k].values.size() * sizeof(float)),
+          0)
+          << what << ", layer " << a.layers[k].name;
+  };
+  const Image one = on(1);
+  expect_same(one, on(3), "3 threads");
+  expect_same(one, on(0), "all cores");
+  // Adaptive sampling and a gradient sky's shadow rays too.
   s.noise = 0.02f;
   s.min_spp = 4;
   s.spp = 64;
   s.sky = Environment::gradient(Vec3(0.2f, 0.3f, 0.5f), Vec3(0.8f, 0.8f, 0.7f), Vec3(0.1f, 0.1f, 0.1f));
-  set_thread_count(1);
-  const Image one_adaptive = render(cam, in, {sun}, s);
-  set_thread_count(3);
-  const Image three_adaptive = render(cam, in, {sun}, s);
-  set_thread_count(0);
-  EXPECT_EQ(std::memcmp(one_adaptive.rgba.data(), three_adaptive.rgba.data(), one.rgba.size() * sizeof(float)), 0);
-  ASSERT_EQ(one_adaptive.layers.size(), three_adaptive.layers.size());
-  for (size_t k = 0; k < one_adaptive.layers.size(); ++k)
-    EXPECT_EQ(one_adaptive.layers[k].values, three_adaptive.layers[k].values) << one_adaptive.layers[k].name;
+  expect_same(on(1), on(3), "adaptive, 3 threads");
 }
 
 TEST(VolPath, ForwardScatteringPhaseFunctionsAreSampledWithoutBias) {
